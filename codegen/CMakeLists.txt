@@ -1,0 +1,1 @@
+# keel-codegen (host only).

@@ -1,0 +1,72 @@
+// Keel QP: problem, settings and result types (the solver's public contract).
+//
+//   minimize   ½ zᵀ H z + gᵀ z
+//   subject to A_eq z = b_eq          (n_eq rows)
+//              l ≤ C z ≤ u            (n_in rows, either side may be ±∞; l = u allowed)
+//              lb ≤ z ≤ ub            (n simple bounds, ±∞ allowed)
+//
+// Capacities are template parameters; the active sizes (n, n_eq, n_in) are run-time values
+// ≤ the capacities, so contacts can come and go without allocation or re-instantiation.
+// Only the leading n×n / n_eq×n / n_in×n blocks are read.
+//
+// Multiplier sign convention (as ../shared/qp/FORMAT.md §3.1):
+//   H z + g + A_eqᵀ y_eq + Cᵀ y_in + y_bnd = 0,
+//   y_in[i] > 0 ⇔ upper side active, y_in[i] < 0 ⇔ lower side active (same for y_bnd).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+
+namespace keel::qp {
+
+enum class Status : std::uint8_t {
+  kOptimal = 0,          ///< KKT conditions hold to the tolerances
+  kInfeasible,           ///< constraints are inconsistent (certificate in y, see solver docs)
+  kIterationLimit,       ///< cap reached: z is the best iterate (documented criterion)
+  kNumericalFailure,     ///< factorisation broke down (e.g. H not positive definite)
+  kBadInput,             ///< NaN/Inf in data, l > u, lb > ub, or sizes above capacity
+};
+
+/// Human-readable status name (static storage).
+const char* toString(Status s);
+
+/// Per-row state of a general inequality or a bound in the final working set.
+enum class ActiveSide : std::int8_t { kInactive = 0, kLower = -1, kUpper = 1, kEquality = 2 };
+
+template <typename Scalar, int NMax, int NEqMax, int NInMax>
+struct Problem {
+  using Mat = Eigen::Matrix<Scalar, NMax, NMax>;
+  using Vec = Eigen::Matrix<Scalar, NMax, 1>;
+  int n = 0, n_eq = 0, n_in = 0;
+  Mat H;                                      ///< n×n, symmetric positive definite
+  Vec g;                                      ///< n
+  Eigen::Matrix<Scalar, NEqMax, NMax> A_eq;   ///< n_eq×n
+  Eigen::Matrix<Scalar, NEqMax, 1> b_eq;      ///< n_eq
+  Eigen::Matrix<Scalar, NInMax, NMax> C;      ///< n_in×n
+  Eigen::Matrix<Scalar, NInMax, 1> l, u;      ///< n_in, ±∞ allowed
+  Vec lb, ub;                                 ///< n, ±∞ allowed
+};
+
+struct Settings {
+  int max_iter = 200;              ///< run-time cap (clamped to the compile-time maximum)
+  double tol_primal = 1e-9;        ///< constraint violation accepted as satisfied (scaled)
+  double tol_dual = 1e-9;          ///< wrong-sign multiplier accepted (scaled)
+  bool warm_start = true;          ///< start from the previous call's working set
+};
+
+template <typename Scalar, int NMax, int NEqMax, int NInMax>
+struct Result {
+  Status status = Status::kBadInput;
+  int iterations = 0;
+  Scalar primal_residual = 0;   ///< max violation of equalities, rows and bounds
+  Scalar dual_residual = 0;     ///< max |H z + g + A_eqᵀ y_eq + Cᵀ y_in + y_bnd|
+  Scalar objective = 0;         ///< ½ zᵀHz + gᵀz
+  Eigen::Matrix<Scalar, NMax, 1> z;
+  Eigen::Matrix<Scalar, NEqMax, 1> y_eq;
+  Eigen::Matrix<Scalar, NInMax, 1> y_in;
+  Eigen::Matrix<Scalar, NMax, 1> y_bnd;
+  ActiveSide active_in[NInMax > 0 ? NInMax : 1];
+  ActiveSide active_bnd[NMax];
+};
+
+}  // namespace keel::qp

@@ -1,0 +1,1 @@
+# Committed generated dynamics (one folder per robot).

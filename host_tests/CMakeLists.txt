@@ -1,0 +1,1 @@
+# Host tests (GoogleTest + CTest), Simbody reference, benchmarks.
