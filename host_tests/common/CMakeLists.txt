@@ -1,0 +1,1 @@
+keel_add_gtest(keel_alloc_counter_test SOURCES alloc_counter_test.cpp ALLOC_COUNTER LABELS unit)
