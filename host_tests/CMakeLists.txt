@@ -9,10 +9,11 @@ add_library(keel_test_support STATIC common/alloc_counter.cpp)
 target_include_directories(keel_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(keel_test_support PUBLIC GTest::gtest Eigen3::Eigen)
 
-# keel_add_gtest(<name> SOURCES ... [LIBS ...] [LABELS ...] [ALLOC_COUNTER])
+# keel_add_gtest(<name> SOURCES ... [LIBS ...] [LABELS ...] [ALLOC_COUNTER] [RUN_SERIAL])
 # ALLOC_COUNTER links the counting malloc/operator new replacement into the binary.
+# RUN_SERIAL: ctest runs these tests alone (wall-clock timing tests on the 2-core machines).
 function(keel_add_gtest name)
-  cmake_parse_arguments(T "ALLOC_COUNTER" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "ALLOC_COUNTER;RUN_SERIAL" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE keel_test_support GTest::gtest_main ${T_LIBS})
   if(T_ALLOC_COUNTER)
@@ -21,7 +22,11 @@ function(keel_add_gtest name)
   target_compile_definitions(${name} PRIVATE
     KEEL_MODELS_DIR="${KEEL_MODELS_DIR}" KEEL_QP_FIXTURES_DIR="${KEEL_QP_FIXTURES_DIR}"
     KEEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+  set(serial FALSE)
+  if(T_RUN_SERIAL)
+    set(serial TRUE)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}" RUN_SERIAL ${serial})
 endfunction()
 set(KEEL_HOST_TESTS_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 

@@ -1,0 +1,40 @@
+// Keel loop: PosixClock — CLOCK_MONOTONIC time and absolute-deadline sleeping (Linux, POSIX).
+//
+// waitUntil uses clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME): the kernel wakes the thread
+// at the deadline itself, so a preemption between computing the deadline and going to sleep
+// cannot shift the schedule (unlike a relative nanosleep). EINTR (a signal) restarts the
+// sleep with the same absolute deadline, at most kMaxRestarts times.
+// Cost here: clock_gettime ≈ 30–40 ns (vDSO, ../shared/NOTES.md "Timing on these machines").
+#pragma once
+
+#include <cerrno>
+#include <ctime>
+
+#include "keel/loop/histogram.hpp"
+
+namespace keel::loop {
+
+class PosixClock {
+ public:
+  /// Bound on EINTR restarts of one wait (a signal storm cannot keep the loop asleep).
+  static constexpr int kMaxRestarts = 64;
+
+  /// CLOCK_MONOTONIC time [ns].
+  static Nanos now() {
+    timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return static_cast<Nanos>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+  }
+
+  /// Sleeps until CLOCK_MONOTONIC ≥ t [ns] (absolute); returns at once if t is past.
+  static void waitUntil(Nanos t) {
+    timespec ts;
+    ts.tv_sec = static_cast<time_t>(t / 1000000000);
+    ts.tv_nsec = static_cast<long>(t % 1000000000);
+    for (int i = 0; i < kMaxRestarts; ++i) {
+      if (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != EINTR) return;
+    }
+  }
+};
+
+}  // namespace keel::loop

@@ -1,0 +1,114 @@
+// LoopRunner on the real clock (PosixClock, absolute-deadline sleeping) at 1 kHz for 2 s.
+//
+// These machines are shared, 2-core VMs with measured wake-up spikes of 4–19 ms
+// (../shared/NOTES.md), so the gates are statistical and generous, never one maximum:
+//   median period within 1 % of 1 ms     (absolute deadlines: no drift even when loaded)
+//   missed slots + overruns < 5 % of the slots
+//   median wake latency < 500 µs         (typical here: tens of µs)
+// The loop thread is pinned to the last allowed CPU and made SCHED_FIFO 80 when permitted
+// (root); the report printed says which took effect. Numbers are printed for the record.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <thread>
+
+#include "keel/loop/clock_posix.hpp"
+#include "keel/loop/loop_runner.hpp"
+#include "keel/loop/rt_setup.hpp"
+
+namespace {
+
+using namespace keel::loop;
+
+struct State {
+  double q[12];
+  std::uint64_t seq;
+};
+struct Command {
+  double tau[12];
+};
+
+/// Sensor stand-in: a deterministic signal.
+struct SignalIo {
+  using State = ::State;
+  using Command = ::Command;
+  std::uint64_t n = 0;
+  double sink = 0;
+  bool read(State& s) {
+    for (int i = 0; i < 12; ++i) s.q[i] = std::sin(1e-3 * static_cast<double>(n) + i);
+    s.seq = n++;
+    return true;
+  }
+  void write(const Command& c) { sink += c.tau[0]; }
+};
+
+/// A few µs of arithmetic: PD on 12 joints iterated 50 times.
+struct PdController {
+  bool operator()(const State& s, Command& c) {
+    for (int i = 0; i < 12; ++i) c.tau[i] = 0;
+    for (int k = 0; k < 50; ++k)
+      for (int i = 0; i < 12; ++i) c.tau[i] = 0.99 * c.tau[i] - 40.0 * s.q[i] + 1e-3 * k;
+    return true;
+  }
+};
+
+void printHistogram(const char* name, const TimingHistogram<2048>& h) {
+  std::printf("[ loop ] %-8s n=%llu min %.1f  p50 %.1f  p99 %.1f  p99.9 %.1f  max %.1f  mean %.1f us"
+              " (bin %.2f us, overflow %llu)\n",
+              name, static_cast<unsigned long long>(h.count()), h.min() * 1e-3,
+              h.percentile(0.5) * 1e-3, h.percentile(0.99) * 1e-3, h.percentile(0.999) * 1e-3,
+              h.max() * 1e-3, h.mean() * 1e-3, h.binWidth() * 1e-3,
+              static_cast<unsigned long long>(h.overflow()));
+}
+
+TEST(LoopRealtime, OneKilohertzForTwoSeconds) {
+  constexpr Nanos kT = 1000000;
+  constexpr Nanos kRun = 2000 * kT;
+  LoopCounters c;
+  TimingHistogram<2048> latency, period, busy;
+  RtReport rt;
+  std::thread t([&] {
+    RtRequest req;
+    const RtReport now = queryRealtimeState();
+    (void)now;
+    int cpus = std::thread::hardware_concurrency() > 1 ? 1 : 0;
+    req.cpu = cpus;
+    req.fifo_priority = 80;
+    req.prefault_stack_kib = 128;
+    rt = applyRealtimeSetup(req);
+    PosixClock clock;
+    SignalIo io;
+    PdController ctrl;
+    LoopConfig cfg;
+    cfg.period = kT;
+    LoopRunner<PosixClock, SignalIo, PdController> loop(clock, io, ctrl, cfg, Command{});
+    loop.start();
+    while (loop.nextRelease() - loop.anchor() < kRun) loop.tick();
+    c = loop.counters();
+    latency = loop.timing().latency;
+    period = loop.timing().period;
+    busy = loop.timing().busy;
+  });
+  t.join();
+  char text[1024];
+  rt.format(text, sizeof(text));
+  std::printf("[ loop ] real-time setup:\n%s", text);
+  const std::uint64_t slots = c.ticks + c.missed_slots;
+  std::printf("[ loop ] slots %llu, ticks %llu, missed slots %llu, overruns %llu\n",
+              static_cast<unsigned long long>(slots), static_cast<unsigned long long>(c.ticks),
+              static_cast<unsigned long long>(c.missed_slots),
+              static_cast<unsigned long long>(c.overruns));
+  printHistogram("latency", latency);
+  printHistogram("period", period);
+  printHistogram("busy", busy);
+
+  EXPECT_EQ(slots, static_cast<std::uint64_t>(kRun / kT));
+  EXPECT_NEAR(static_cast<double>(period.percentile(0.5)), static_cast<double>(kT), 0.01 * kT);
+  EXPECT_LT(static_cast<double>(c.missed_slots + c.overruns), 0.05 * static_cast<double>(slots));
+  EXPECT_LT(latency.percentile(0.5), 500000);
+  EXPECT_EQ(c.fresh + c.late, c.ticks);  // the controller never fails here
+}
+
+}  // namespace
