@@ -86,10 +86,13 @@ void pinSelf(int cpu) {
 }
 
 void printStats(const char* name, const TimingHistogram<2048>& h) {
-  std::printf("  %-8s n=%-6llu min %7.1f  p50 %7.1f  p99 %7.1f  p99.9 %7.1f  max %8.1f  mean %7.1f us\n",
+  // Percentiles are upper bounds within one bin; a rank beyond the range reports max.
+  std::printf("  %-8s n=%-6llu min %7.1f  p50 %7.1f  p99 %7.1f  p99.9 %7.1f  max %8.1f  mean %7.1f us"
+              "  (bin %.2f us, %llu above %.0f us)\n",
               name, static_cast<unsigned long long>(h.count()), h.min() * 1e-3,
               h.percentile(0.5) * 1e-3, h.percentile(0.99) * 1e-3, h.percentile(0.999) * 1e-3,
-              h.max() * 1e-3, h.mean() * 1e-3);
+              h.max() * 1e-3, h.mean() * 1e-3, h.binWidth() * 1e-3,
+              static_cast<unsigned long long>(h.overflow()), h.hi() * 1e-3);
 }
 
 /// Text histogram: the 1 µs bins grouped into display rows with a log-scaled bar.

@@ -43,3 +43,9 @@ template class keel::loop::LoopRunner<keel::loop::ManualClock, keel::loop::detai
 template class keel::loop::LoopRunner<keel::loop::PosixClock, keel::loop::detail::InstantiationIo,
                                       keel::loop::detail::InstantiationController>;
 #endif
+#if defined(__ARM_ARCH_7EM__) || defined(__ARM_ARCH_7M__) || defined(__ARM_ARCH_8M_MAIN__)
+template class keel::loop::CycleCounterClock<keel::loop::DwtCycleCounter, 480000000u>;
+template class keel::loop::LoopRunner<
+    keel::loop::CycleCounterClock<keel::loop::DwtCycleCounter, 480000000u>,
+    keel::loop::detail::InstantiationIo, keel::loop::detail::InstantiationController>;
+#endif
