@@ -16,3 +16,6 @@ keel_add_gtest(keel_loop_rt_setup_test SOURCES rt_setup_test.cpp LIBS keel::loop
                LABELS unit)
 add_executable(keel_loop_demo keel_loop_demo.cpp)
 target_link_libraries(keel_loop_demo PRIVATE keel::loop Threads::Threads)
+
+add_executable(keel_loop_bench loop_bench.cpp)
+target_link_libraries(keel_loop_bench PRIVATE keel::loop benchmark::benchmark)

@@ -63,6 +63,19 @@ void printHistogram(const char* name, const TimingHistogram<2048>& h) {
               static_cast<unsigned long long>(h.overflow()));
 }
 
+TEST(PosixClock, NeverWakesBeforeTheDeadlineAndIsMonotonic) {
+  // 200 absolute waits of 0–300 µs (and some already past): the wait may be late, never early.
+  Nanos prev = PosixClock::now();
+  for (int i = 0; i < 200; ++i) {
+    const Nanos deadline = prev + (i % 7 == 0 ? -50000 : (i * 1543) % 300000);
+    PosixClock::waitUntil(deadline);
+    const Nanos t = PosixClock::now();
+    EXPECT_GE(t, deadline);
+    EXPECT_GE(t, prev);
+    prev = t;
+  }
+}
+
 TEST(LoopRealtime, OneKilohertzForTwoSeconds) {
   constexpr Nanos kT = 1000000;
   constexpr Nanos kRun = 2000 * kT;
@@ -71,10 +84,7 @@ TEST(LoopRealtime, OneKilohertzForTwoSeconds) {
   RtReport rt;
   std::thread t([&] {
     RtRequest req;
-    const RtReport now = queryRealtimeState();
-    (void)now;
-    int cpus = std::thread::hardware_concurrency() > 1 ? 1 : 0;
-    req.cpu = cpus;
+    req.cpu = std::thread::hardware_concurrency() > 1 ? 1 : 0;
     req.fifo_priority = 80;
     req.prefault_stack_kib = 128;
     rt = applyRealtimeSetup(req);
