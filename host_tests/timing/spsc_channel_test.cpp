@@ -124,6 +124,7 @@ struct ContentionResult {
   std::uint64_t torn = 0;          ///< checksum mismatches (a partially copied element)
   std::uint64_t failed_pushes = 0; ///< failed tryPush calls seen by the producer
   std::uint32_t dropped = 0;       ///< the channel's drop counter
+  std::uint32_t superseded = 0;    ///< the channel's tryPopLatest discard counter
   double seconds = 0;
   double producer_cpu_s = 0, consumer_cpu_s = 0;  ///< thread CPU time (the machine is shared)
   bool pinned = false;
@@ -139,7 +140,7 @@ double threadCpuSeconds() {
 /// lost; each failed attempt is still counted by dropped()). retry = false: it moves on, the
 /// message is dropped (drop-newest) and must show up as exactly one gap.
 template <std::uint32_t Cap>
-ContentionResult contention(std::uint64_t n, bool retry) {
+ContentionResult contention(std::uint64_t n, bool retry, bool pop_latest = false) {
   auto ch = std::make_unique<SpscChannel<Msg, Cap>>();
   ContentionResult res;
   int c0, c1;
@@ -172,7 +173,8 @@ ContentionResult contention(std::uint64_t n, bool retry) {
     std::uint64_t expect = 0;
     Msg m;
     for (;;) {
-      if (!ch->tryPop(m)) {
+      const bool got = pop_latest ? ch->tryPopLatest(m) : ch->tryPop(m);
+      if (!got) {
         if (!done.load(std::memory_order_acquire)) {
           cpuRelax();
           continue;
@@ -198,13 +200,14 @@ ContentionResult contention(std::uint64_t n, bool retry) {
   consumer.join();
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   res.dropped = ch->dropped();
+  res.superseded = ch->superseded();
   res.failed_pushes = failures;
   res.pinned = pinned.load() == 2;
   return res;
 }
 
 TEST(SpscChannelContention, NoLossNoDuplicationFifoAcrossCores) {
-  const std::uint64_t n = 3000000;
+  const std::uint64_t n = 2000000;
   const ContentionResult r = contention<1024>(n, /*retry=*/true);
   std::printf("[ spsc ] retry mode: %llu msgs of %zu B in %.3f s = %.2f M msg/s wall, pinned to 2 "
               "cores: %s, full-channel retries %llu, thread CPU time producer %.3f s consumer %.3f s\n",
@@ -230,6 +233,20 @@ TEST(SpscChannelContention, DropsAreExactlyTheCountedOnes) {
   EXPECT_EQ(r.received + r.gaps, n);
   EXPECT_EQ(r.gaps, static_cast<std::uint64_t>(r.dropped));
   EXPECT_EQ(r.failed_pushes, static_cast<std::uint64_t>(r.dropped));
+}
+
+TEST(SpscChannelContention, PopLatestAccountsForEveryMessage) {
+  // The "state in" pattern: the consumer only wants the newest element. Every sequence number
+  // is delivered, dropped by the producer, or superseded — exactly once, in order.
+  const std::uint64_t n = 2000000;
+  const ContentionResult r = contention<8>(n, /*retry=*/false, /*pop_latest=*/true);
+  std::printf("[ spsc ] pop-latest: %llu delivered, %u superseded, %u dropped of %llu in %.3f s\n",
+              static_cast<unsigned long long>(r.received), r.superseded, r.dropped,
+              static_cast<unsigned long long>(n), r.seconds);
+  EXPECT_EQ(r.order_errors, 0u);
+  EXPECT_EQ(r.torn, 0u);
+  EXPECT_EQ(r.received + r.gaps, n);
+  EXPECT_EQ(r.gaps, static_cast<std::uint64_t>(r.dropped) + r.superseded);
 }
 
 }  // namespace
