@@ -15,6 +15,19 @@
 #include <string>
 #include <thread>
 
+// Sanitizer runtimes turn mlockall into a successful no-op; the setup must notice.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kMlockIntercepted = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+constexpr bool kMlockIntercepted = true;
+#else
+constexpr bool kMlockIntercepted = false;
+#endif
+#else
+constexpr bool kMlockIntercepted = false;
+#endif
+
 namespace {
 
 using keel::loop::applyRealtimeSetup;
@@ -101,7 +114,10 @@ TEST(RtSetup, MemoryLockAndStackPrefault) {
   q.lock_memory = true;
   q.prefault_stack_kib = 512;
   const RtReport r = onThread(q);
-  if (r.memory_lock.status == RtStatus::kOk) {
+  if (kMlockIntercepted) {
+    EXPECT_EQ(r.memory_lock.status, RtStatus::kUnsupported) << r.memory_lock.message;
+    EXPECT_TRUE(contains(r.memory_lock.message, "not in effect")) << r.memory_lock.message;
+  } else if (r.memory_lock.status == RtStatus::kOk) {
     EXPECT_GT(r.locked_kib, 512) << "VmLck must cover at least the prefaulted stack";
     munlockall();
   } else {
@@ -169,12 +185,16 @@ TEST(RtSetup, UnprivilegedUserIsRefusedClearly) {
   std::printf("[ rt ] as uid 65534: %s\n", buf);
   EXPECT_EQ(aff, static_cast<int>(RtStatus::kOk));  // pinning needs no privilege
   EXPECT_EQ(sch, static_cast<int>(RtStatus::kRefused));
-  EXPECT_EQ(mem, static_cast<int>(RtStatus::kRefused));
   const std::string text(buf);
   EXPECT_NE(text.find("SCHED_FIFO 10 refused: EPERM"), std::string::npos) << text;
   EXPECT_NE(text.find("RLIMIT_RTPRIO 0"), std::string::npos) << text;
-  EXPECT_NE(text.find("mlockall(MCL_CURRENT|MCL_FUTURE) refused"), std::string::npos) << text;
-  EXPECT_NE(text.find("RLIMIT_MEMLOCK 65536"), std::string::npos) << text;
+  if (kMlockIntercepted) {
+    EXPECT_EQ(mem, static_cast<int>(RtStatus::kUnsupported)) << text;
+  } else {
+    EXPECT_EQ(mem, static_cast<int>(RtStatus::kRefused));
+    EXPECT_NE(text.find("mlockall(MCL_CURRENT|MCL_FUTURE) refused"), std::string::npos) << text;
+    EXPECT_NE(text.find("RLIMIT_MEMLOCK 65536"), std::string::npos) << text;
+  }
 }
 
 }  // namespace

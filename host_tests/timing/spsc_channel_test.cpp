@@ -14,6 +14,12 @@
 #include <memory>
 #include <thread>
 
+// Sanitizer builds (ThreadSanitizer is ~10x slower) may shrink the contention runs:
+//   g++ -fsanitize=thread -DKEEL_SPSC_TEST_DIVISOR=10 …
+#ifndef KEEL_SPSC_TEST_DIVISOR
+#define KEEL_SPSC_TEST_DIVISOR 1
+#endif
+
 namespace {
 
 using keel::loop::SpscChannel;
@@ -207,7 +213,7 @@ ContentionResult contention(std::uint64_t n, bool retry, bool pop_latest = false
 }
 
 TEST(SpscChannelContention, NoLossNoDuplicationFifoAcrossCores) {
-  const std::uint64_t n = 2000000;
+  const std::uint64_t n = 2000000 / KEEL_SPSC_TEST_DIVISOR;
   const ContentionResult r = contention<1024>(n, /*retry=*/true);
   std::printf("[ spsc ] retry mode: %llu msgs of %zu B in %.3f s = %.2f M msg/s wall, pinned to 2 "
               "cores: %s, full-channel retries %llu, thread CPU time producer %.3f s consumer %.3f s\n",
@@ -223,7 +229,7 @@ TEST(SpscChannelContention, NoLossNoDuplicationFifoAcrossCores) {
 
 TEST(SpscChannelContention, DropsAreExactlyTheCountedOnes) {
   // A small channel and a producer that never waits: many drops, each one a single gap.
-  const std::uint64_t n = 2000000;
+  const std::uint64_t n = 2000000 / KEEL_SPSC_TEST_DIVISOR;
   const ContentionResult r = contention<64>(n, /*retry=*/false);
   std::printf("[ spsc ] drop mode: %llu delivered, %u dropped of %llu in %.3f s, pinned: %s\n",
               static_cast<unsigned long long>(r.received), r.dropped,
@@ -238,7 +244,7 @@ TEST(SpscChannelContention, DropsAreExactlyTheCountedOnes) {
 TEST(SpscChannelContention, PopLatestAccountsForEveryMessage) {
   // The "state in" pattern: the consumer only wants the newest element. Every sequence number
   // is delivered, dropped by the producer, or superseded — exactly once, in order.
-  const std::uint64_t n = 2000000;
+  const std::uint64_t n = 2000000 / KEEL_SPSC_TEST_DIVISOR;
   const ContentionResult r = contention<8>(n, /*retry=*/false, /*pop_latest=*/true);
   std::printf("[ spsc ] pop-latest: %llu delivered, %u superseded, %u dropped of %llu in %.3f s\n",
               static_cast<unsigned long long>(r.received), r.superseded, r.dropped,

@@ -211,7 +211,15 @@ void lockMemory(RtStepReport& r) {
         errName(e), std::strerror(e), softLimit(RLIMIT_MEMLOCK), static_cast<int>(geteuid()));
     return;
   }
-  say(r, RtStatus::kOk, 0, "mlockall(MCL_CURRENT|MCL_FUTURE), VmLck %ld KiB", lockedKib());
+  const long kib = lockedKib();
+  if (kib == 0) {
+    // Success without effect: sanitizer runtimes (ASan, TSan) intercept mlockall as a no-op.
+    say(r, RtStatus::kUnsupported, 0,
+        "mlockall(MCL_CURRENT|MCL_FUTURE) returned success but VmLck is 0 KiB: not in effect "
+        "(intercepted, e.g. by a sanitizer runtime)");
+    return;
+  }
+  say(r, RtStatus::kOk, 0, "mlockall(MCL_CURRENT|MCL_FUTURE), VmLck %ld KiB", kib);
 }
 
 /// Touches `bytes` of fresh stack below the caller's frame, top (near sp) to bottom, one

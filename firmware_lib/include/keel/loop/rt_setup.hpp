@@ -8,7 +8,9 @@
 //   4. stack prefault touch N KiB of this thread's stack, one write per page, so those pages
 //                     are resident (and locked, after step 3) before the loop starts
 // What took effect is read back from the kernel (sched_getaffinity, pthread_getschedparam,
-// /proc/self/status VmLck) and reported next to what was requested.
+// /proc/self/status VmLck) and reported next to what was requested; a call that succeeds
+// without effect is not reported as kOk (e.g. mlockall under a sanitizer runtime, which
+// intercepts it as a no-op: kUnsupported).
 // Typical refusals: EPERM without CAP_SYS_NICE / RLIMIT_RTPRIO (scheduler), ENOMEM/EPERM
 // above RLIMIT_MEMLOCK (mlockall), EINVAL for a CPU that is offline or outside the cpuset.
 #pragma once
