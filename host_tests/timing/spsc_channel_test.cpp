@@ -133,6 +133,7 @@ struct ContentionResult {
   std::uint32_t superseded = 0;    ///< the channel's tryPopLatest discard counter
   double seconds = 0;
   double producer_cpu_s = 0, consumer_cpu_s = 0;  ///< thread CPU time (the machine is shared)
+  double best_block_rate = 0;  ///< fastest 4096-message block [msg/s]: both threads on CPU
   bool pinned = false;
 };
 
@@ -178,6 +179,7 @@ ContentionResult contention(std::uint64_t n, bool retry, bool pop_latest = false
     }
     std::uint64_t expect = 0;
     Msg m;
+    auto block_start = std::chrono::steady_clock::now();
     for (;;) {
       const bool got = pop_latest ? ch->tryPopLatest(m) : ch->tryPop(m);
       if (!got) {
@@ -196,6 +198,12 @@ ContentionResult contention(std::uint64_t n, bool retry, bool pop_latest = false
         expect = m.seq + 1;
       }
       ++res.received;
+      if ((res.received & 0xFFF) == 0) {  // every 4096 messages
+        const auto now = std::chrono::steady_clock::now();
+        const double dt = std::chrono::duration<double>(now - block_start).count();
+        if (dt > 0 && 4096.0 / dt > res.best_block_rate) res.best_block_rate = 4096.0 / dt;
+        block_start = now;
+      }
     }
     res.gaps += n - expect;  // lost at the end
     res.consumer_cpu_s = threadCpuSeconds();
@@ -216,10 +224,12 @@ TEST(SpscChannelContention, NoLossNoDuplicationFifoAcrossCores) {
   const std::uint64_t n = 2000000 / KEEL_SPSC_TEST_DIVISOR;
   const ContentionResult r = contention<1024>(n, /*retry=*/true);
   std::printf("[ spsc ] retry mode: %llu msgs of %zu B in %.3f s = %.2f M msg/s wall, pinned to 2 "
-              "cores: %s, full-channel retries %llu, thread CPU time producer %.3f s consumer %.3f s\n",
+              "cores: %s, full-channel retries %llu, thread CPU time producer %.3f s consumer %.3f s, "
+              "fastest 4Ki block %.1f M msg/s\n",
               static_cast<unsigned long long>(r.received), sizeof(Msg), r.seconds,
               static_cast<double>(r.received) / r.seconds * 1e-6, r.pinned ? "yes" : "no",
-              static_cast<unsigned long long>(r.failed_pushes), r.producer_cpu_s, r.consumer_cpu_s);
+              static_cast<unsigned long long>(r.failed_pushes), r.producer_cpu_s, r.consumer_cpu_s,
+              r.best_block_rate * 1e-6);
   EXPECT_EQ(r.received, n);
   EXPECT_EQ(r.gaps, 0u);
   EXPECT_EQ(r.order_errors, 0u);
