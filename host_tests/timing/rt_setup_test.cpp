@@ -84,9 +84,19 @@ TEST(RtSetup, PriorityOutOfRangeIsInvalid) {
   EXPECT_TRUE(contains(r.scheduler.message, "outside [1, 99]")) << r.scheduler.message;
 }
 
+/// The lowest CPU this process may run on (CI containers may have a restricted cpuset).
+int firstAllowedCpu() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  sched_getaffinity(0, sizeof(set), &set);
+  for (int c = 0; c < CPU_SETSIZE; ++c)
+    if (CPU_ISSET(c, &set)) return c;
+  return 0;
+}
+
 TEST(RtSetup, FifoAndAffinityAsRootOrClearRefusal) {
   RtRequest q;
-  q.cpu = 0;
+  q.cpu = firstAllowedCpu();
   q.fifo_priority = 10;
   const RtReport r = onThread(q);
   char text[1024];
@@ -94,7 +104,7 @@ TEST(RtSetup, FifoAndAffinityAsRootOrClearRefusal) {
   std::printf("[ rt ] euid %d:\n%s", static_cast<int>(geteuid()), text);
   EXPECT_EQ(r.affinity.status, RtStatus::kOk) << r.affinity.message;
   EXPECT_EQ(r.effective_cpu_count, 1);
-  EXPECT_EQ(r.effective_first_cpu, 0);
+  EXPECT_EQ(r.effective_first_cpu, q.cpu);
   rlimit rt{};
   getrlimit(RLIMIT_RTPRIO, &rt);
   if (geteuid() == 0 || rt.rlim_cur >= 10) {
@@ -157,7 +167,7 @@ TEST(RtSetup, UnprivilegedUserIsRefusedClearly) {
     RtRequest q;
     q.fifo_priority = 10;
     q.lock_memory = true;
-    q.cpu = 0;
+    q.cpu = firstAllowedCpu();
     const RtReport r = applyRealtimeSetup(q);
     char buf[1024];
     const int n = std::snprintf(buf, sizeof(buf), "%d %d %d|%s|%s", static_cast<int>(r.affinity.status),
