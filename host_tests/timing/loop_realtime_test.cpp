@@ -82,6 +82,7 @@ TEST(LoopRealtime, OneKilohertzForTwoSeconds) {
   LoopCounters c;
   TimingHistogram<2048> latency, period, busy;
   RtReport rt;
+  Nanos span = 0;  // nextRelease() − anchor() at the end
   std::thread t([&] {
     RtRequest req;
     req.cpu = std::thread::hardware_concurrency() > 1 ? 1 : 0;
@@ -97,6 +98,7 @@ TEST(LoopRealtime, OneKilohertzForTwoSeconds) {
     loop.start();
     while (loop.nextRelease() - loop.anchor() < kRun) loop.tick();
     c = loop.counters();
+    span = loop.nextRelease() - loop.anchor();
     latency = loop.timing().latency;
     period = loop.timing().period;
     busy = loop.timing().busy;
@@ -114,7 +116,9 @@ TEST(LoopRealtime, OneKilohertzForTwoSeconds) {
   printHistogram("period", period);
   printHistogram("busy", busy);
 
-  EXPECT_EQ(slots, static_cast<std::uint64_t>(kRun / kT));
+  // Every grid slot is either a tick or a counted miss (the last tick may skip past 2 s).
+  EXPECT_EQ(slots, static_cast<std::uint64_t>(span / kT));
+  EXPECT_GE(slots, static_cast<std::uint64_t>(kRun / kT));
   EXPECT_NEAR(static_cast<double>(period.percentile(0.5)), static_cast<double>(kT), 0.01 * kT);
   EXPECT_LT(static_cast<double>(c.missed_slots + c.overruns), 0.05 * static_cast<double>(slots));
   EXPECT_LT(latency.percentile(0.5), 500000);
