@@ -181,11 +181,13 @@ int main(int argc, char** argv) {
               control_cpu, other_cpu);
   std::printf("real-time setup:\n%s", text);
   const std::uint64_t slots = counters.ticks + counters.missed_slots;
-  std::printf("slots %llu  ticks %llu  missed slots %llu (%.3f %%)  overruns %llu  held %llu\n",
+  std::printf("slots %llu  ticks %llu  missed slots %llu (%.3f %%)  deadline misses %llu  "
+              "overruns %llu  held %llu\n",
               static_cast<unsigned long long>(slots),
               static_cast<unsigned long long>(counters.ticks),
               static_cast<unsigned long long>(counters.missed_slots),
               slots ? 100.0 * static_cast<double>(counters.missed_slots) / static_cast<double>(slots) : 0.0,
+              static_cast<unsigned long long>(counters.deadline_misses),
               static_cast<unsigned long long>(counters.overruns),
               static_cast<unsigned long long>(counters.held_no_state + counters.held_invalid +
                                               counters.held_late));

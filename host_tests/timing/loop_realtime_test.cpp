@@ -1,10 +1,16 @@
 // LoopRunner on the real clock (PosixClock, absolute-deadline sleeping) at 1 kHz for 2 s.
 //
 // These machines are shared, 2-core VMs with measured wake-up spikes of 4–19 ms
-// (../shared/NOTES.md), so the gates are statistical and generous, never one maximum:
-//   median period within 1 % of 1 ms     (absolute deadlines: no drift even when loaded)
-//   missed slots + overruns < 5 % of the slots
-//   median wake latency < 500 µs         (typical here: tens of µs)
+// (../shared/NOTES.md) and, at load ≈ 5 (four parallel builds), single stalls of a
+// SCHED_FIFO 80 thread of up to 103 ms (no RT competitor, no steal reported: the vCPU).
+// So the gates are statistical and generous, never one maximum:
+//   median period within 1 % of 1 ms          (absolute deadlines: no drift even when loaded)
+//   deadline misses < 5 % of the ticks        (a tick that woke >= T late, overran or ended
+//                                              past the next release: one stall = one miss)
+//   missed slots < 15 % of the slots          (downtime: one 100 ms stall costs 5 % alone)
+//   median wake latency < 500 µs              (typical here: 40 µs FIFO, 90 µs SCHED_OTHER)
+// Measured at load ≈ 5 with SCHED_FIFO: 1.5–3.3 % of the slots missed (once 7.8 %, the
+// 103 ms stall), 0 overruns.
 // The loop thread is pinned to the last allowed CPU and made SCHED_FIFO 80 when permitted
 // (root); the report printed says which took effect. Numbers are printed for the record.
 #include <gtest/gtest.h>
@@ -108,9 +114,11 @@ TEST(LoopRealtime, OneKilohertzForTwoSeconds) {
   rt.format(text, sizeof(text));
   std::printf("[ loop ] real-time setup:\n%s", text);
   const std::uint64_t slots = c.ticks + c.missed_slots;
-  std::printf("[ loop ] slots %llu, ticks %llu, missed slots %llu, overruns %llu\n",
+  std::printf("[ loop ] slots %llu, ticks %llu, missed slots %llu, deadline misses %llu, "
+              "overruns %llu\n",
               static_cast<unsigned long long>(slots), static_cast<unsigned long long>(c.ticks),
               static_cast<unsigned long long>(c.missed_slots),
+              static_cast<unsigned long long>(c.deadline_misses),
               static_cast<unsigned long long>(c.overruns));
   printHistogram("latency", latency);
   printHistogram("period", period);
@@ -120,7 +128,8 @@ TEST(LoopRealtime, OneKilohertzForTwoSeconds) {
   EXPECT_EQ(slots, static_cast<std::uint64_t>(span / kT));
   EXPECT_GE(slots, static_cast<std::uint64_t>(kRun / kT));
   EXPECT_NEAR(static_cast<double>(period.percentile(0.5)), static_cast<double>(kT), 0.01 * kT);
-  EXPECT_LT(static_cast<double>(c.missed_slots + c.overruns), 0.05 * static_cast<double>(slots));
+  EXPECT_LT(static_cast<double>(c.deadline_misses), 0.05 * static_cast<double>(c.ticks));
+  EXPECT_LT(static_cast<double>(c.missed_slots), 0.15 * static_cast<double>(slots));
   EXPECT_LT(latency.percentile(0.5), 500000);
   EXPECT_EQ(c.fresh + c.late, c.ticks);  // the controller never fails here
 }

@@ -135,6 +135,7 @@ TEST(LoopRunner, NominalScheduleIsOnTheGrid) {
   EXPECT_EQ(c.fresh, 10u);
   EXPECT_EQ(c.overruns, 0u);
   EXPECT_EQ(c.missed_slots, 0u);
+  EXPECT_EQ(c.deadline_misses, 0u);
   expectInvariant(loop);
   const auto& tm = loop.timing();
   EXPECT_EQ(tm.latency.max(), 0);
@@ -174,6 +175,7 @@ void slowStepScenario(LateResult policy) {
   const auto& c = loop.counters();
   EXPECT_EQ(c.overruns, 1u);
   EXPECT_EQ(c.missed_slots, 2u);
+  EXPECT_EQ(c.deadline_misses, 1u);  // one slow tick, two slots lost
   EXPECT_EQ(c.ticks, 6u);
   expectInvariant(loop);
   // The period histogram sees the gap: 3 T between wakes 3 and 4.
@@ -218,6 +220,7 @@ TEST(LoopRunner, BudgetShorterThanPeriod) {
   EXPECT_EQ(t[3].release, kT0 + 3 * kT);
   EXPECT_EQ(loop.counters().overruns, 1u);
   EXPECT_EQ(loop.counters().missed_slots, 0u);
+  EXPECT_EQ(loop.counters().deadline_misses, 1u);
   EXPECT_EQ(loop.config().budget, 500 * kUs);
   expectInvariant(loop);
   // A budget above the period is clamped to the period.
@@ -242,6 +245,7 @@ TEST(LoopRunner, OversleptWaitRunsLatestGridPointAndCountsSkippedSlots) {
   EXPECT_EQ(t[2].outcome, TickOutcome::kFresh);
   EXPECT_EQ(t[3].release, r2 + 4 * kT);
   EXPECT_EQ(loop.counters().missed_slots, 3u);
+  EXPECT_EQ(loop.counters().deadline_misses, 1u);
   EXPECT_EQ(loop.timing().latency.max(), 400 * kUs);
   expectInvariant(loop);
 }
@@ -293,7 +297,7 @@ TEST(LoopRunner, RandomScriptKeepsGridInvariantAndExactStatistics) {
   }
   auto loop = rig.make();
   TickInfo prev;
-  std::uint64_t overruns = 0, missed = 0;
+  std::uint64_t overruns = 0, missed = 0, misses = 0;
   std::vector<Nanos> steps;
   for (int k = 0; k < n; ++k) {
     const TickInfo t = loop.tick();
@@ -311,10 +315,13 @@ TEST(LoopRunner, RandomScriptKeepsGridInvariantAndExactStatistics) {
     EXPECT_EQ(t.overrun, overrun);
     overruns += overrun;
     missed += t.missed_before + t.missed_after;
+    misses += (t.missed_before + t.missed_after > 0 || overrun) ? 1 : 0;
     prev = t;
   }
   EXPECT_EQ(loop.counters().overruns, overruns);
   EXPECT_EQ(loop.counters().missed_slots, missed);
+  EXPECT_EQ(loop.counters().deadline_misses, misses);
+  EXPECT_GT(missed, misses);  // multi-slot stalls happened
   EXPECT_EQ(loop.counters().late, overruns);
   EXPECT_GT(overruns, 50u);
   expectInvariant(loop);

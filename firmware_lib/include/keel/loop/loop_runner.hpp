@@ -117,6 +117,9 @@ struct LoopCounters {
   std::uint64_t held_invalid = 0;   ///< TickOutcome::kHeldInvalid
   std::uint64_t overruns = 0;       ///< ticks whose command was ready after the deadline
   std::uint64_t missed_slots = 0;   ///< grid releases in which no tick started
+  /// Ticks that missed a deadline: woke ≥ T late, overran, or ended after the next release
+  /// (one long stall is one event here but many missed_slots).
+  std::uint64_t deadline_misses = 0;
   std::uint32_t consecutive_held = 0;      ///< current run of held ticks
   std::uint32_t max_consecutive_held = 0;  ///< longest run of held ticks
 };
@@ -215,6 +218,7 @@ class LoopRunner {
       counters_.missed_slots += static_cast<std::uint64_t>(m);
     }
     release_ = next;
+    if (info.missed_before > 0 || info.missed_after > 0 || info.overrun) ++counters_.deadline_misses;
     return info;
   }
 
