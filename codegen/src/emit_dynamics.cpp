@@ -1,6 +1,8 @@
 // <robot>_dynamics.hpp/.cpp: the per-tick workspace Data<S> and the public functions, each
 // composed from the passes of the emitter families.
 #include <cctype>
+#include <map>
+#include <set>
 #include <sstream>
 
 #include "emit.hpp"
@@ -95,134 +97,394 @@ std::vector<Fn> functions(const Model& m) {
   auto add = [&](const std::string& name, const std::string& doc, const std::string& params, auto build) {
     Code c(m);
     build(c);
-    std::string body = eliminateDeadLocals(c.str());
-    if (body.find("d.") == std::string::npos) body = "  (void)d;\n" + body;
+    const std::string body = eliminateDeadLocals(c.str());
     fns.push_back({name, doc, params, body});
   };
   add("forwardKinematics", "Placements of every link (R_WL, p_WL) and operational frame (R_WF, p_WF).",
       kQ, [](Code& c) {
+        c.line("//@@pass kinematics");
         emitKinematics(c);
+        c.line("//@@pass placements");
         emitLinkAndFrameOutputs(c);
       });
   add("frameJacobians", "Forward kinematics + J[f] (6 x kNv, LOCAL_WORLD_ALIGNED [lin; ang]).", kQ, [](Code& c) {
+    c.line("//@@pass kinematics");
     emitKinematics(c);
+    c.line("//@@pass placements");
     emitLinkAndFrameOutputs(c);
+    c.line("//@@pass motionSubspaces");
     emitMotionSubspaces(c);
+    c.line("//@@pass frameJacobians");
     emitFrameJacobians(c);
   });
   add("frameJacobianDrifts", "Forward kinematics + Jdot_v[f] (6, classical acceleration at a = 0, World).",
       std::string(kQ) + kV, [](Code& c) {
+        c.line("//@@pass kinematics");
         emitKinematics(c);
+        c.line("//@@pass placements");
         emitLinkAndFrameOutputs(c);
+        c.line("//@@pass motionSubspaces");
         emitMotionSubspaces(c);
+        c.line("//@@pass velocities");
         emitVelocities(c);
+        c.line("//@@pass biasAccelerations");
         emitAccelerations(c, AccelMode::Bias);
+        c.line("//@@pass frameDrifts");
         emitFrameDrifts(c, false);
       });
   add("crba", "M (kNv x kNv, full symmetric, armature on the joint diagonal) by CRBA.", kQ, [](Code& c) {
+    c.line("//@@pass kinematics");
     emitKinematics(c);
+    c.line("//@@pass motionSubspaces");
     emitMotionSubspaces(c);
+    c.line("//@@pass bodyInertias");
     emitBodyInertias(c, true);
+    c.line("//@@pass compositeInertias");
     emitComposites(c, true);
+    c.line("//@@pass crbaForces");
     emitCrbaForces(c, true);
+    c.line("//@@pass massMatrix");
     emitMassMatrix(c);
   });
   add("nonLinearEffects", "nle = C(q, v) v + g(q) by RNEA at a = 0.", std::string(kQ) + kV, [](Code& c) {
+    c.line("//@@pass kinematics");
     emitKinematics(c);
+    c.line("//@@pass motionSubspaces");
     emitMotionSubspaces(c);
+    c.line("//@@pass velocities");
     emitVelocities(c);
+    c.line("//@@pass biasAccelerationsWithGravity");
     emitAccelerations(c, AccelMode::BiasWithGravity);
+    c.line("//@@pass bodyInertias");
     emitBodyInertias(c, true);
+    c.line("//@@pass bodyForces");
     emitBodyForces(c, true);
+    c.line("//@@pass backwardPass");
     emitBackwardPass(c, true);
+    c.line("//@@pass jointForcesNle");
     emitJointForces(c, "d.nle", false);
   });
   add("gravity", "g(q), the generalised gravity force.", kQ, [](Code& c) {
+    c.line("//@@pass kinematics");
     emitKinematics(c);
+    c.line("//@@pass motionSubspaces");
     emitMotionSubspaces(c);
+    c.line("//@@pass bodyFirstMoments");
     emitBodyInertias(c, false);
+    c.line("//@@pass compositeFirstMoments");
     emitComposites(c, false);
+    c.line("//@@pass gravity");
     emitGravity(c);
   });
   add("rnea", "tau = M(q) a + C(q, v) v + g(q), armature included (RNEA).",
       std::string(kQ) + kV + ", const TangentVector<S>& a, TangentVector<S>& tau", [](Code& c) {
+        c.line("//@@pass kinematics");
         emitKinematics(c);
+        c.line("//@@pass motionSubspaces");
         emitMotionSubspaces(c);
+        c.line("//@@pass velocities");
         emitVelocities(c);
+        c.line("//@@pass accelerations");
         emitAccelerations(c, AccelMode::Full);
+        c.line("//@@pass bodyInertias");
         emitBodyInertias(c, true);
+        c.line("//@@pass bodyForces");
         emitBodyForces(c, true);
+        c.line("//@@pass backwardPass");
         emitBackwardPass(c, true);
+        c.line("//@@pass jointForcesTau");
         emitJointForces(c, "tau", true);
       });
   add("centerOfMass", "com (World) and Jcom (3 x kNv).", kQ, [](Code& c) {
+    c.line("//@@pass kinematics");
     emitKinematics(c);
+    c.line("//@@pass motionSubspaces");
     emitMotionSubspaces(c);
+    c.line("//@@pass bodyFirstMoments");
     emitBodyInertias(c, false);
+    c.line("//@@pass compositeFirstMoments");
     emitComposites(c, false);
+    c.line("//@@pass crbaLinearForces");
     emitCrbaForces(c, false);
+    c.line("//@@pass centerOfMass");
     emitCenterOfMass(c);
+    c.line("//@@pass comJacobian");
     emitComJacobian(c);
   });
   add("centerOfMassDrift", "Jcom_dot_v (3): CoM acceleration at a = 0.", std::string(kQ) + kV, [](Code& c) {
+    c.line("//@@pass kinematics");
     emitKinematics(c);
+    c.line("//@@pass motionSubspaces");
     emitMotionSubspaces(c);
+    c.line("//@@pass velocities");
     emitVelocities(c);
+    c.line("//@@pass biasAccelerations");
     emitAccelerations(c, AccelMode::Bias);
+    c.line("//@@pass bodyFirstMoments");
     emitBodyInertias(c, false);
+    c.line("//@@pass bodyLinearForces");
     emitBodyForces(c, false);
+    c.line("//@@pass backwardPassLinear");
     emitBackwardPass(c, false);
+    c.line("//@@pass comDrift");
     emitComDrift(c, false);
   });
   add("centroidalMomentum", "com, Ag (6 x kNv), hg = Ag v and Ag_dot_v (Orin & Goswami, [lin; ang about CoM], World).",
       std::string(kQ) + kV, [](Code& c) {
+        c.line("//@@pass kinematics");
         emitKinematics(c);
+        c.line("//@@pass motionSubspaces");
         emitMotionSubspaces(c);
+        c.line("//@@pass bodyInertias");
         emitBodyInertias(c, true);
+        c.line("//@@pass compositeInertias");
         emitComposites(c, true);
+        c.line("//@@pass crbaForces");
         emitCrbaForces(c, true);
+        c.line("//@@pass centerOfMass");
         emitCenterOfMass(c);
+        c.line("//@@pass centroidalMatrix");
         emitCentroidalMatrix(c);
+        c.line("//@@pass velocities");
         emitVelocities(c);
+        c.line("//@@pass biasAccelerations");
         emitAccelerations(c, AccelMode::Bias);
+        c.line("//@@pass bodyForces");
         emitBodyForces(c, true);
+        c.line("//@@pass backwardPass");
         emitBackwardPass(c, true);
+        c.line("//@@pass centroidalMomentum");
         emitCentroidalMomentumAndDrift(c, false);
       });
   add("update", "Everything a tick needs except rnea, computed once and shared: FK, J, Jdot_v, M, nle, g, com, Jcom, Jcom_dot_v, Ag, Ag_dot_v, hg.",
       std::string(kQ) + kV, [](Code& c) {
+        c.line("//@@pass kinematics");
         emitKinematics(c);
+        c.line("//@@pass placements");
         emitLinkAndFrameOutputs(c);
+        c.line("//@@pass motionSubspaces");
         emitMotionSubspaces(c);
+        c.line("//@@pass frameJacobians");
         emitFrameJacobians(c);
+        c.line("//@@pass bodyInertias");
         emitBodyInertias(c, true);
+        c.line("//@@pass compositeInertias");
         emitComposites(c, true);
+        c.line("//@@pass crbaForces");
         emitCrbaForces(c, true);
+        c.line("//@@pass massMatrix");
         emitMassMatrix(c);
+        c.line("//@@pass gravity");
         emitGravity(c);
+        c.line("//@@pass centerOfMass");
         emitCenterOfMass(c);
+        c.line("//@@pass comJacobian");
         emitComJacobian(c);
+        c.line("//@@pass centroidalMatrix");
         emitCentroidalMatrix(c);
+        c.line("//@@pass velocities");
         emitVelocities(c);
+        c.line("//@@pass biasAccelerationsWithGravity");
         emitAccelerations(c, AccelMode::BiasWithGravity);
+        c.line("//@@pass frameDriftsFromGravityOffset");
         emitFrameDrifts(c, true);
+        c.line("//@@pass bodyForces");
         emitBodyForces(c, true);
+        c.line("//@@pass backwardPass");
         emitBackwardPass(c, true);
+        c.line("//@@pass jointForcesNle");
         emitJointForces(c, "d.nle", false);
+        c.line("//@@pass comDriftFromGravityOffset");
         emitComDrift(c, true);
+        c.line("//@@pass centroidalMomentumFromGravityOffset");
         emitCentroidalMomentumAndDrift(c, true);
       });
   return fns;
 }
 
+
+// ---- splitting public functions into shared pass functions over a workspace ----
+
+bool identChar(char ch) { return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_'; }
+
+/// Identifier tokens of a line that are not member accesses (not preceded by '.').
+std::vector<std::pair<std::size_t, std::string>> freeIdentifiers(const std::string& l) {
+  std::vector<std::pair<std::size_t, std::string>> out;
+  std::size_t i = 0;
+  while (i < l.size()) {
+    if (l.compare(i, 2, "//") == 0) break;
+    if (identChar(l[i]) && !std::isdigit(static_cast<unsigned char>(l[i]))) {
+      std::size_t j = i;
+      while (j < l.size() && identChar(l[j])) ++j;
+      const bool member = i > 0 && l[i - 1] == '.';
+      if (!member) out.push_back({i, l.substr(i, j - i)});
+      i = j;
+    } else if (std::isdigit(static_cast<unsigned char>(l[i]))) {
+      while (i < l.size() && (identChar(l[i]) || l[i] == '.')) ++i;
+    } else {
+      ++i;
+    }
+  }
+  return out;
+}
+
+/// "const T X = ..." / "T X = ..." / "T X;" / "const T X{{...}};" -> (type, name, rest after name).
+bool parseDecl(const std::string& l, std::string* type, std::string* name, std::string* rest) {
+  std::string t = l.substr(l.find_first_not_of(' '));
+  if (t.rfind("const ", 0) == 0) t = t.substr(6);
+  const auto sp = t.find(' ');
+  if (sp == std::string::npos) return false;
+  const std::string ty = t.substr(0, sp);
+  if (ty != "S" && ty != "Vec3<S>" && ty != "Mat3<S>" && ty != "Sym3<S>") return false;
+  std::string r = t.substr(sp + 1);
+  std::size_t e = 0;
+  while (e < r.size() && identChar(r[e])) ++e;
+  *type = ty;
+  *name = r.substr(0, e);
+  *rest = r.substr(e);
+  return true;
+}
+
+struct Segment {
+  std::string pass;
+  std::vector<std::string> lines;
+};
+
+struct PassFn {
+  std::string name, text;  // text: the body after rewriting
+  std::vector<std::string> params;  // subset of d, w, q, v, a, tau in this order
+};
+
+struct Layout {
+  std::vector<std::pair<std::string, std::string>> members;  // (type, name), first-declaration order
+  std::vector<PassFn> passes;
+  std::vector<std::vector<int>> calls;  // per public function: pass indices
+};
+
+Layout layout(const std::vector<Fn>& fns) {
+  Layout L;
+  // Split each DCE'd body at the markers.
+  std::vector<std::vector<Segment>> segs(fns.size());
+  for (std::size_t f = 0; f < fns.size(); ++f) {
+    std::istringstream in(fns[f].body);
+    for (std::string l; std::getline(in, l);) {
+      const auto m = l.find("//@@pass ");
+      if (m != std::string::npos) {
+        segs[f].push_back({l.substr(m + 9), {}});
+        continue;
+      }
+      if (segs[f].empty()) segs[f].push_back({"prologue", {}});
+      segs[f].back().lines.push_back(l);
+    }
+  }
+  // Names declared in one segment and read in another become workspace members.
+  std::map<std::string, std::string> shared_type;
+  for (auto& fs : segs) {
+    std::map<std::string, std::pair<int, std::string>> decl;  // name -> (segment, type)
+    for (std::size_t k = 0; k < fs.size(); ++k)
+      for (const std::string& l : fs[k].lines) {
+        std::string ty, nm, rest;
+        if (parseDecl(l, &ty, &nm, &rest) && !decl.count(nm)) decl[nm] = {int(k), ty};
+      }
+    for (std::size_t k = 0; k < fs.size(); ++k)
+      for (const std::string& l : fs[k].lines)
+        for (const auto& id : freeIdentifiers(l)) {
+          auto it = decl.find(id.second);
+          if (it != decl.end() && it->second.first != int(k)) {
+            if (!shared_type.count(id.second)) {
+              shared_type[id.second] = it->second.second;
+            }
+          }
+        }
+  }
+  std::set<std::string> member_seen;
+  std::map<std::string, int> pass_index;  // text -> index
+  std::map<std::string, int> name_count;
+  for (std::size_t f = 0; f < fns.size(); ++f) {
+    std::vector<int> calls;
+    for (const Segment& sg : segs[f]) {
+      std::string text;
+      for (const std::string& l0 : sg.lines) {
+        std::string l = l0;
+        std::string ty, nm, rest;
+        if (parseDecl(l, &ty, &nm, &rest) && shared_type.count(nm)) {
+          if (!member_seen.count(nm)) {
+            member_seen.insert(nm);
+            L.members.push_back({ty, nm});
+          }
+          const std::string indent = l.substr(0, l.find_first_not_of(' '));
+          if (rest == ";") continue;  // "Mat3<S> R_x;": the member exists already
+          if (rest.rfind(" = ", 0) == 0) l = indent + nm + rest;
+          else if (rest.rfind("{{", 0) == 0) l = indent + nm + " = " + ty + rest;
+        }
+        // prefix shared names with "w."
+        const auto ids = freeIdentifiers(l);
+        for (auto it = ids.rbegin(); it != ids.rend(); ++it)
+          if (shared_type.count(it->second)) l.insert(it->first, "w.");
+        text += l + "\n";
+      }
+      auto found = pass_index.find(text);
+      if (found == pass_index.end()) {
+        PassFn pf;
+        const int n = ++name_count[sg.pass];
+        pf.name = sg.pass + (n > 1 ? std::to_string(n) : "");
+        pf.text = text;
+        std::set<std::string> used;
+        std::istringstream in(text);
+        for (std::string l; std::getline(in, l);)
+          for (const auto& id : freeIdentifiers(l)) used.insert(id.second);
+        for (const char* prm : {"d", "w", "q", "v", "a", "tau"})
+          if (used.count(prm)) pf.params.push_back(prm);
+        L.passes.push_back(pf);
+        found = pass_index.emplace(text, int(L.passes.size()) - 1).first;
+      }
+      calls.push_back(found->second);
+    }
+    L.calls.push_back(calls);
+  }
+  return L;
+}
+
+std::string paramDecl(const std::string& p) {
+  if (p == "d") return "Data<S>& d";
+  if (p == "w") return "detail::Work<S>& w";
+  if (p == "q") return "const ConfigVector<S>& q";
+  if (p == "v") return "const TangentVector<S>& v";
+  if (p == "a") return "const TangentVector<S>& a";
+  return "TangentVector<S>& tau";
+}
+
+std::string instantiate(std::string g, const char* s) {
+  g.insert(g.find('('), "<" + std::string(s) + ">");
+  std::string out;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (g[i] == 'S' && i > 0 && g[i - 1] == '<' && i + 1 < g.size() && g[i + 1] == '>') out += s;
+    else out += g[i];
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string emitDynamicsHeader(const Model& m) {
+  const std::vector<Fn> fns = functions(m);
+  const Layout L = layout(fns);
   std::ostringstream o;
   o << generatedBanner(m);
   o << "// Rigid-body dynamics of the " << m.name << " model: per-tick workspace and free functions.\n"
        "// Conventions: keel/conventions.hpp. API contract: codegen/README.md.\n"
-       "#pragma once\n\n#include <Eigen/Core>\n\n#include \"" << m.name << "_model.hpp\"\n\nnamespace keel::" << m.name << " {\n\n";
+       "#pragma once\n\n#include <Eigen/Core>\n\n#include \"" << m.name << "_model.hpp\"\n"
+       "#include \"keel/spatial/small3.hpp\"\n#include \"keel/spatial/sym3.hpp\"\n\nnamespace keel::" << m.name << " {\n\n";
+  o << "namespace detail {\n/// Intermediate per-body quantities shared between the passes (World axes, base origin;\n"
+       "/// see codegen/src/emit.hpp for the naming).\ntemplate <typename S>\nstruct Work {\n";
+  for (const auto& mem : L.members) {
+    std::string ty = mem.first;
+    if (ty == "Vec3<S>") ty = "keel::spatial::V3<S>";
+    else if (ty == "Mat3<S>") ty = "keel::spatial::M3<S>";
+    else if (ty == "Sym3<S>") ty = "keel::spatial::Sym3<S>";
+    o << "  " << ty << " " << mem.second << ";\n";
+  }
+  o << "};\n}  // namespace detail\n\n";
   o << "/// Per-tick workspace: every output by value (no heap). The constructor zeroes everything;\n"
        "/// the structural zeros of M, J, Jcom and Ag (non-ancestor pairs) are never written again.\n"
        "template <typename S>\nstruct Data {\n  Data();\n";
@@ -241,62 +503,67 @@ std::string emitDynamicsHeader(const Model& m) {
   o << "  Eigen::Matrix<S, 6, kNv> Ag;                     ///< h_G = Ag v, [linear; angular about CoM], World\n";
   o << "  Eigen::Matrix<S, 6, 1> Ag_dot_v;                 ///< hdot_G at a = 0\n";
   o << "  Eigen::Matrix<S, 6, 1> hg;                       ///< h_G = Ag v\n";
+  o << "  detail::Work<S> work;                            ///< internal: quantities shared between passes\n";
   o << "};\n\n";
-  for (const Fn& f : functions(m)) o << "/// " << f.doc << "\ntemplate <typename S>\n" << sig(f) << ";\n";
+  for (const Fn& f : fns) o << "/// " << f.doc << "\ntemplate <typename S>\n" << sig(f) << ";\n";
   o << "\n";
   for (const char* s : {"double", "float"}) {
     o << "extern template struct Data<" << s << ">;\n";
-    for (const Fn& f : functions(m)) {
-      std::string g = sig(f);
-      const auto p = g.find('(');
-      g.insert(p, "<" + std::string(s) + ">");
-      std::string params = g;
-      // replace S with the scalar in the parameter list
-      std::string out;
-      for (std::size_t i = 0; i < params.size(); ++i) {
-        if (params[i] == 'S' && (i + 1 < params.size()) && (params[i + 1] == '>') && i > 0 && params[i - 1] == '<')
-          out += s;
-        else
-          out += params[i];
-      }
-      o << "extern template " << out << ";\n";
-    }
+    for (const Fn& f : fns) o << "extern template " << instantiate(sig(f), s) << ";\n";
   }
   o << "\n}  // namespace keel::" << m.name << "\n";
   return o.str();
 }
 
 std::string emitDynamicsSource(const Model& m) {
+  const std::vector<Fn> fns = functions(m);
+  const Layout L = layout(fns);
   std::ostringstream o;
   o << generatedBanner(m);
-  o << "// Straight-line dynamics of the " << m.name << " model; see codegen/src/emit.hpp for the quantities.\n";
-  o << "#include \"" << m.name << "_dynamics.hpp\"\n\n#include <cmath>\n\n#include \"keel/conventions.hpp\"\n"
-       "#include \"keel/spatial/small3.hpp\"\n#include \"keel/spatial/sym3.hpp\"\n\n";
+  o << "// Straight-line dynamics of the " << m.name << " model; see codegen/src/emit.hpp for the quantities.\n"
+       "// Each pass is one straight-line function over every body; the public functions call the\n"
+       "// passes they need, in dependency order (update() shares every pass once).\n";
+  o << "#include \"" << m.name << "_dynamics.hpp\"\n\n#include <cmath>\n\n#include \"keel/conventions.hpp\"\n\n";
   o << "namespace keel::" << m.name << " {\n\n";
   o << "static_assert(keel::kGravity == 9.81, \"regenerate: gravity constants were folded with 9.81\");\n\n";
   o << "namespace {\ntemplate <typename S>\nusing Vec3 = keel::spatial::V3<S>;\ntemplate <typename S>\nusing Mat3 = "
-       "keel::spatial::M3<S>;\ntemplate <typename S>\nusing Sym3 = keel::spatial::Sym3<S>;\n}  // namespace\n\n";
-  o << "template <typename S>\nData<S>::Data() {\n"
+       "keel::spatial::M3<S>;\ntemplate <typename S>\nusing Sym3 = keel::spatial::Sym3<S>;\n\n";
+  for (const PassFn& p : L.passes) {
+    std::string params;
+    for (const std::string& x : p.params) params += (params.empty() ? "" : ", ") + paramDecl(x);
+    o << "template <typename S>\n[[gnu::noinline]] void " << p.name << "(" << params << ") {\n";
+    if (p.text.find("cos(") != std::string::npos) o << "  using std::cos;\n  using std::sin;\n";
+    o << p.text << "}\n\n";
+  }
+  o << "}  // namespace\n\n";
+  o << "template <typename S>\nData<S>::Data() : work() {\n"
        "  for (auto& x : R_WL) x.setIdentity();\n  for (auto& x : p_WL) x.setZero();\n"
        "  for (auto& x : R_WF) x.setIdentity();\n  for (auto& x : p_WF) x.setZero();\n"
        "  for (auto& x : J) x.setZero();\n  for (auto& x : Jdot_v) x.setZero();\n"
        "  M.setZero();\n  nle.setZero();\n  g.setZero();\n  com.setZero();\n  Jcom.setZero();\n"
        "  Jcom_dot_v.setZero();\n  Ag.setZero();\n  Ag_dot_v.setZero();\n  hg.setZero();\n}\n\n";
-  for (const Fn& f : functions(m)) {
-    o << "template <typename S>\n" << sig(f) << " {\n  using std::cos;\n  using std::sin;\n" << f.body << "}\n\n";
+  for (std::size_t f = 0; f < fns.size(); ++f) {
+    o << "template <typename S>\n" << sig(fns[f]) << " {\n";
+    std::set<std::string> used;
+    std::string calls;
+    for (int pi : L.calls[f]) {
+      const PassFn& p = L.passes[pi];
+      std::string args;
+      for (const std::string& x : p.params) {
+        args += (args.empty() ? "" : ", ") + (x == "w" ? std::string("d.work") : x);
+        used.insert(x == "w" ? "d" : x);
+      }
+      calls += "  " + p.name + "(" + args + ");\n";
+    }
+    for (const char* prm : {"d", "q", "v", "a", "tau"}) {
+      const bool declared = std::string(prm) == "d" || (fns[f].params + ",").find(std::string("& ") + prm + ",") != std::string::npos;
+      if (declared && !used.count(prm)) o << "  (void)" << prm << ";\n";
+    }
+    o << calls << "}\n\n";
   }
   for (const char* s : {"double", "float"}) {
     o << "template struct Data<" << s << ">;\n";
-    for (const Fn& f : functions(m)) {
-      std::string g = sig(f);
-      g.insert(g.find('('), "<" + std::string(s) + ">");
-      std::string out;
-      for (std::size_t i = 0; i < g.size(); ++i) {
-        if (g[i] == 'S' && i > 0 && g[i - 1] == '<' && i + 1 < g.size() && g[i + 1] == '>') out += s;
-        else out += g[i];
-      }
-      o << "template " << out << ";\n";
-    }
+    for (const Fn& f : fns) o << "template " << instantiate(sig(f), s) << ";\n";
   }
   o << "\n}  // namespace keel::" << m.name << "\n";
   return o.str();

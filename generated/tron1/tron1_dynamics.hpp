@@ -6,8 +6,177 @@
 #include <Eigen/Core>
 
 #include "tron1_model.hpp"
+#include "keel/spatial/small3.hpp"
+#include "keel/spatial/sym3.hpp"
 
 namespace keel::tron1 {
+
+namespace detail {
+/// Intermediate per-body quantities shared between the passes (World axes, base origin;
+/// see codegen/src/emit.hpp for the naming).
+template <typename S>
+struct Work {
+  keel::spatial::V3<S> p_WB;
+  keel::spatial::M3<S> R_base_Link;
+  keel::spatial::M3<S> R_abad_L_Link;
+  keel::spatial::V3<S> p_abad_L_Link;
+  keel::spatial::M3<S> R_hip_L_Link;
+  keel::spatial::V3<S> p_hip_L_Link;
+  keel::spatial::M3<S> R_knee_L_Link;
+  keel::spatial::V3<S> p_knee_L_Link;
+  keel::spatial::M3<S> R_abad_R_Link;
+  keel::spatial::V3<S> p_abad_R_Link;
+  keel::spatial::M3<S> R_hip_R_Link;
+  keel::spatial::V3<S> p_hip_R_Link;
+  keel::spatial::M3<S> R_knee_R_Link;
+  keel::spatial::V3<S> p_knee_R_Link;
+  keel::spatial::V3<S> pF_left_foot;
+  keel::spatial::V3<S> pF_right_foot;
+  keel::spatial::V3<S> pF_left_contact;
+  keel::spatial::V3<S> pF_right_contact;
+  keel::spatial::V3<S> Sw_abad_L_Link;
+  keel::spatial::V3<S> Sv_abad_L_Link;
+  keel::spatial::V3<S> Sw_hip_L_Link;
+  keel::spatial::V3<S> Sv_hip_L_Link;
+  keel::spatial::V3<S> Sw_knee_L_Link;
+  keel::spatial::V3<S> Sv_knee_L_Link;
+  keel::spatial::V3<S> Sw_abad_R_Link;
+  keel::spatial::V3<S> Sv_abad_R_Link;
+  keel::spatial::V3<S> Sw_hip_R_Link;
+  keel::spatial::V3<S> Sv_hip_R_Link;
+  keel::spatial::V3<S> Sw_knee_R_Link;
+  keel::spatial::V3<S> Sv_knee_R_Link;
+  keel::spatial::V3<S> v_base_Link;
+  keel::spatial::V3<S> w_base_Link;
+  keel::spatial::V3<S> wJ_abad_L_Link;
+  keel::spatial::V3<S> vJ_abad_L_Link;
+  keel::spatial::V3<S> w_abad_L_Link;
+  keel::spatial::V3<S> v_abad_L_Link;
+  keel::spatial::V3<S> wJ_hip_L_Link;
+  keel::spatial::V3<S> vJ_hip_L_Link;
+  keel::spatial::V3<S> w_hip_L_Link;
+  keel::spatial::V3<S> v_hip_L_Link;
+  keel::spatial::V3<S> wJ_knee_L_Link;
+  keel::spatial::V3<S> vJ_knee_L_Link;
+  keel::spatial::V3<S> w_knee_L_Link;
+  keel::spatial::V3<S> v_knee_L_Link;
+  keel::spatial::V3<S> wJ_abad_R_Link;
+  keel::spatial::V3<S> vJ_abad_R_Link;
+  keel::spatial::V3<S> w_abad_R_Link;
+  keel::spatial::V3<S> v_abad_R_Link;
+  keel::spatial::V3<S> wJ_hip_R_Link;
+  keel::spatial::V3<S> vJ_hip_R_Link;
+  keel::spatial::V3<S> w_hip_R_Link;
+  keel::spatial::V3<S> v_hip_R_Link;
+  keel::spatial::V3<S> wJ_knee_R_Link;
+  keel::spatial::V3<S> vJ_knee_R_Link;
+  keel::spatial::V3<S> w_knee_R_Link;
+  keel::spatial::V3<S> v_knee_R_Link;
+  keel::spatial::V3<S> a_abad_L_Link;
+  keel::spatial::V3<S> al_abad_L_Link;
+  keel::spatial::V3<S> a_hip_L_Link;
+  keel::spatial::V3<S> al_hip_L_Link;
+  keel::spatial::V3<S> a_knee_L_Link;
+  keel::spatial::V3<S> al_knee_L_Link;
+  keel::spatial::V3<S> a_abad_R_Link;
+  keel::spatial::V3<S> al_abad_R_Link;
+  keel::spatial::V3<S> a_hip_R_Link;
+  keel::spatial::V3<S> al_hip_R_Link;
+  keel::spatial::V3<S> a_knee_R_Link;
+  keel::spatial::V3<S> al_knee_R_Link;
+  keel::spatial::V3<S> h_base_Link;
+  keel::spatial::Sym3<S> I_base_Link;
+  keel::spatial::V3<S> h_abad_L_Link;
+  keel::spatial::Sym3<S> I_abad_L_Link;
+  keel::spatial::V3<S> h_hip_L_Link;
+  keel::spatial::Sym3<S> I_hip_L_Link;
+  keel::spatial::V3<S> h_knee_L_Link;
+  keel::spatial::Sym3<S> I_knee_L_Link;
+  keel::spatial::V3<S> h_abad_R_Link;
+  keel::spatial::Sym3<S> I_abad_R_Link;
+  keel::spatial::V3<S> h_hip_R_Link;
+  keel::spatial::Sym3<S> I_hip_R_Link;
+  keel::spatial::V3<S> h_knee_R_Link;
+  keel::spatial::Sym3<S> I_knee_R_Link;
+  keel::spatial::V3<S> hc_knee_R_Link;
+  keel::spatial::Sym3<S> Ic_knee_R_Link;
+  keel::spatial::V3<S> hc_hip_R_Link;
+  keel::spatial::Sym3<S> Ic_hip_R_Link;
+  keel::spatial::V3<S> hc_abad_R_Link;
+  keel::spatial::Sym3<S> Ic_abad_R_Link;
+  keel::spatial::V3<S> hc_knee_L_Link;
+  keel::spatial::Sym3<S> Ic_knee_L_Link;
+  keel::spatial::V3<S> hc_hip_L_Link;
+  keel::spatial::Sym3<S> Ic_hip_L_Link;
+  keel::spatial::V3<S> hc_abad_L_Link;
+  keel::spatial::Sym3<S> Ic_abad_L_Link;
+  keel::spatial::V3<S> hc_base_Link;
+  keel::spatial::Sym3<S> Ic_base_Link;
+  keel::spatial::V3<S> Ff_abad_L_Link;
+  keel::spatial::V3<S> Fn_abad_L_Link;
+  keel::spatial::V3<S> Ff_hip_L_Link;
+  keel::spatial::V3<S> Fn_hip_L_Link;
+  keel::spatial::V3<S> Ff_knee_L_Link;
+  keel::spatial::V3<S> Fn_knee_L_Link;
+  keel::spatial::V3<S> Ff_abad_R_Link;
+  keel::spatial::V3<S> Fn_abad_R_Link;
+  keel::spatial::V3<S> Ff_hip_R_Link;
+  keel::spatial::V3<S> Fn_hip_R_Link;
+  keel::spatial::V3<S> Ff_knee_R_Link;
+  keel::spatial::V3<S> Fn_knee_R_Link;
+  keel::spatial::V3<S> a_base_Link;
+  keel::spatial::V3<S> l_base_Link;
+  keel::spatial::V3<S> f_base_Link;
+  keel::spatial::V3<S> k_base_Link;
+  keel::spatial::V3<S> n_base_Link;
+  keel::spatial::V3<S> l_abad_L_Link;
+  keel::spatial::V3<S> f_abad_L_Link;
+  keel::spatial::V3<S> k_abad_L_Link;
+  keel::spatial::V3<S> n_abad_L_Link;
+  keel::spatial::V3<S> l_hip_L_Link;
+  keel::spatial::V3<S> f_hip_L_Link;
+  keel::spatial::V3<S> k_hip_L_Link;
+  keel::spatial::V3<S> n_hip_L_Link;
+  keel::spatial::V3<S> l_knee_L_Link;
+  keel::spatial::V3<S> f_knee_L_Link;
+  keel::spatial::V3<S> k_knee_L_Link;
+  keel::spatial::V3<S> n_knee_L_Link;
+  keel::spatial::V3<S> l_abad_R_Link;
+  keel::spatial::V3<S> f_abad_R_Link;
+  keel::spatial::V3<S> k_abad_R_Link;
+  keel::spatial::V3<S> n_abad_R_Link;
+  keel::spatial::V3<S> l_hip_R_Link;
+  keel::spatial::V3<S> f_hip_R_Link;
+  keel::spatial::V3<S> k_hip_R_Link;
+  keel::spatial::V3<S> n_hip_R_Link;
+  keel::spatial::V3<S> l_knee_R_Link;
+  keel::spatial::V3<S> f_knee_R_Link;
+  keel::spatial::V3<S> k_knee_R_Link;
+  keel::spatial::V3<S> n_knee_R_Link;
+  keel::spatial::V3<S> fc_knee_R_Link;
+  keel::spatial::V3<S> nc_knee_R_Link;
+  keel::spatial::V3<S> fc_hip_R_Link;
+  keel::spatial::V3<S> nc_hip_R_Link;
+  keel::spatial::V3<S> fc_abad_R_Link;
+  keel::spatial::V3<S> nc_abad_R_Link;
+  keel::spatial::V3<S> fc_knee_L_Link;
+  keel::spatial::V3<S> nc_knee_L_Link;
+  keel::spatial::V3<S> fc_hip_L_Link;
+  keel::spatial::V3<S> nc_hip_L_Link;
+  keel::spatial::V3<S> fc_abad_L_Link;
+  keel::spatial::V3<S> nc_abad_L_Link;
+  keel::spatial::V3<S> fc_base_Link;
+  keel::spatial::V3<S> nc_base_Link;
+  keel::spatial::V3<S> al_base_Link;
+  S qdd_abad_L_Joint;
+  S qdd_hip_L_Joint;
+  S qdd_knee_L_Joint;
+  S qdd_abad_R_Joint;
+  S qdd_hip_R_Joint;
+  S qdd_knee_R_Joint;
+  keel::spatial::V3<S> cG;
+};
+}  // namespace detail
 
 /// Per-tick workspace: every output by value (no heap). The constructor zeroes everything;
 /// the structural zeros of M, J, Jcom and Ag (non-ancestor pairs) are never written again.
@@ -29,6 +198,7 @@ struct Data {
   Eigen::Matrix<S, 6, kNv> Ag;                     ///< h_G = Ag v, [linear; angular about CoM], World
   Eigen::Matrix<S, 6, 1> Ag_dot_v;                 ///< hdot_G at a = 0
   Eigen::Matrix<S, 6, 1> hg;                       ///< h_G = Ag v
+  detail::Work<S> work;                            ///< internal: quantities shared between passes
 };
 
 /// Placements of every link (R_WL, p_WL) and operational frame (R_WF, p_WF).
