@@ -18,4 +18,4 @@ add_executable(keel-codegen
 target_include_directories(keel-codegen SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS} ${KEEL_TINYXML_INCLUDE_DIR})
 target_link_libraries(keel-codegen PRIVATE urdfdom::urdfdom_model Eigen3::Eigen keel_warnings)
 add_executable(keel::codegen ALIAS keel-codegen)
-install(TARGETS keel-codegen EXPORT keelTargets RUNTIME DESTINATION bin)
+

@@ -1,4 +1,5 @@
 // keel-codegen: URDF (+ robot spec) -> fixed-size straight-line C++ dynamics.
+#include <cctype>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
@@ -13,8 +14,8 @@
 namespace {
 
 const char* kHelp =
-    "usage: keel-codegen --urdf FILE [--spec FILE] --out DIR\n"
-    "       keel-codegen --urdf FILE [--spec FILE] --check DIR\n"
+    "usage: keel-codegen --urdf FILE [--spec FILE] [--name ROBOT] --out DIR\n"
+    "       keel-codegen --urdf FILE [--spec FILE] [--name ROBOT] --check DIR\n"
     "       keel-codegen --help\n"
     "\n"
     "Generates <robot>_model.hpp, <robot>_dynamics.hpp and <robot>_dynamics.cpp (namespace\n"
@@ -22,13 +23,15 @@ const char* kHelp =
     "  --out DIR    write the files (a temporary directory renamed into place; nothing is\n"
     "               written when the input is refused)\n"
     "  --check DIR  exit 1 and name the first differing file and line when DIR is stale\n"
+    "  --name ROBOT namespace keel::ROBOT and file prefix (default: the spec's 'robot', else the\n"
+    "               URDF robot name made an identifier)\n"
     "Without --spec: floating base at the root link, a frame at every link, URDF file order.\n"
     "Exit codes: 0 ok, 1 stale (--check), 2 refused input, 64 usage.\n";
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string urdf, spec, out, check;
+  std::string urdf, spec, out, check, name;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](std::string& dst) {
@@ -45,6 +48,8 @@ int main(int argc, char** argv) {
       value(urdf);
     } else if (a == "--spec") {
       value(spec);
+    } else if (a == "--name") {
+      value(name);
     } else if (a == "--out") {
       value(out);
     } else if (a == "--check") {
@@ -63,7 +68,13 @@ int main(int argc, char** argv) {
     const UrdfRobot robot = readUrdf(urdf);
     Spec s;
     if (!spec.empty()) s = readSpec(spec);
-    const Model model = buildModel(robot, spec.empty() ? nullptr : &s);
+    if (!name.empty()) {
+      bool ok = std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_';
+      for (char ch : name) ok = ok && (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_');
+      if (!ok) throw Refusal("--name '" + name + "' is not a C++ identifier");
+      s.robot = name;
+    }
+    const Model model = buildModel(robot, &s);
     const std::vector<GeneratedFile> files = generateAll(model);
     if (!check.empty()) {
       const std::string diff = checkAll(check, files);

@@ -8,6 +8,8 @@
 
 #include <Eigen/Cholesky>
 
+#include "arm_dynamics.hpp"
+#include "arm_floating_dynamics.hpp"
 #include "g1_dynamics.hpp"
 #include "robot_traits.hpp"
 #include "tron1_dynamics.hpp"
@@ -16,6 +18,8 @@ namespace {
 
 KEEL_ROBOT_TRAITS(G1, g1);
 KEEL_ROBOT_TRAITS(Tron1, tron1);
+KEEL_ROBOT_TRAITS(Arm, arm);                  // fixed base, prismatic, general axes, branches
+KEEL_ROBOT_TRAITS(ArmFloating, arm_floating);  // same URDF, no spec
 
 using keel::test::RandomStates;
 
@@ -39,7 +43,7 @@ class Dynamics : public ::testing::Test {
   RandomStates<R> rs{12345};
 };
 
-using Robots = ::testing::Types<G1, Tron1>;
+using Robots = ::testing::Types<G1, Tron1, Arm, ArmFloating>;
 TYPED_TEST_SUITE(Dynamics, Robots);
 
 TYPED_TEST(Dynamics, RneaEqualsCrbaTimesAPlusNle) {
@@ -264,4 +268,19 @@ TEST(Dynamics, G1SolePointsAtZeroConfiguration) {
   EXPECT_NEAR(p.z(), -0.79186, 1e-4);
 }
 
+}  // namespace
+
+namespace {
+TEST(Dynamics, DefaultsWithoutSpecFollowTheUrdf) {
+  // No spec: floating base at the root, URDF file order of the moving joints, a frame per link.
+  EXPECT_TRUE(keel::arm_floating::kFloatingBase);
+  EXPECT_FALSE(keel::arm::kFloatingBase);
+  const char* order[] = {"shoulder", "slide", "wrist", "elbow", "pivot", "tilt"};
+  for (int j = 0; j < keel::arm_floating::kNj; ++j) EXPECT_STREQ(keel::arm_floating::kJointNames[j], order[j]);
+  EXPECT_EQ(int(keel::arm_floating::OpFrame::kCount), keel::arm_floating::kNumLinks);
+  // The spec's order and armature.
+  EXPECT_STREQ(keel::arm::kJointNames[0], "elbow");
+  EXPECT_EQ(keel::arm::kArmature[2], 0.3);
+  EXPECT_NEAR(keel::arm::kTotalMass, 2.0 + 1.2 + 0.8 + 0.4 + 0.1 + 0.6 + 0.2, 1e-12);
+}
 }  // namespace
