@@ -1,0 +1,60 @@
+# Simbody reference: URDF -> Simbody builder (independent of codegen/), Keel <-> Simbody state
+# conversions, reference dynamics, the generic per-robot parity test and keel-parity-report.
+find_package(Simbody REQUIRED)
+find_package(urdfdom REQUIRED)
+
+# Every Simbody translation unit must be compiled WITHOUT NDEBUG: Debian's Simbody was built
+# without it and a class layout depends on it (Release flags segfault in realizeTopology()).
+if(NOT TARGET keel_simbody_flags)
+  add_library(keel_simbody_flags INTERFACE)
+  target_compile_options(keel_simbody_flags INTERFACE -UNDEBUG)
+  target_include_directories(keel_simbody_flags SYSTEM INTERFACE ${Simbody_INCLUDE_DIR})
+  target_link_libraries(keel_simbody_flags INTERFACE SimTKsimbody SimTKmath SimTKcommon)
+endif()
+
+add_library(keel_simbody_ref STATIC
+  src/urdf_simbody_model.cpp
+  src/keel_state_map.cpp
+  src/simbody_reference.cpp)
+target_include_directories(keel_simbody_ref PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(keel_simbody_ref PUBLIC keel_simbody_flags Eigen3::Eigen urdfdom::urdfdom_model)
+
+keel_add_gtest(keel_simbody_model_test
+  SOURCES test/simbody_model_test.cpp
+  LIBS keel_simbody_ref
+  LABELS simbody)
+
+set(KEEL_SIMBODY_DIR ${CMAKE_CURRENT_SOURCE_DIR} CACHE INTERNAL "host_tests/simbody")
+
+# keel_add_robot_parity_test(NAME <robot> URDF <file> TARGET <lib target> [SPEC <file>])
+# Builds test/robot_parity_test.cpp once for this robot against its generated library and
+# registers it with CTest. The generated header is <robot>_dynamics.hpp in namespace
+# keel::<robot>; the op frames' parent links and offsets come from the generated model's
+# kOpFrameParentLink / kOpFrameOffset when it has them, else from SPEC (see op_frames.hpp).
+function(keel_add_robot_parity_test)
+  cmake_parse_arguments(P "" "NAME;URDF;TARGET;SPEC" "" ${ARGN})
+  if(NOT P_NAME OR NOT P_URDF OR NOT P_TARGET)
+    message(FATAL_ERROR "keel_add_robot_parity_test: NAME, URDF and TARGET are required")
+  endif()
+  set(test keel_parity_${P_NAME}_test)
+  add_executable(${test} ${KEEL_SIMBODY_DIR}/test/robot_parity_test.cpp)
+  target_link_libraries(${test} PRIVATE keel_simbody_ref ${P_TARGET} GTest::gtest_main)
+  target_compile_definitions(${test} PRIVATE
+    KEEL_ROBOT_HEADER="${P_NAME}_dynamics.hpp"
+    KEEL_ROBOT_NS=keel::${P_NAME}
+    KEEL_ROBOT_NAME="${P_NAME}"
+    KEEL_ROBOT_URDF="${P_URDF}"
+    KEEL_ROBOT_SPEC="${P_SPEC}")
+  gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "simbody;parity")
+endfunction()
+
+if(TARGET keel_g1)
+  keel_add_robot_parity_test(NAME g1 URDF ${KEEL_MODELS_DIR}/g1_29dof.urdf TARGET keel_g1)
+  add_executable(keel-parity-report parity_report.cpp)
+  target_link_libraries(keel-parity-report PRIVATE keel_simbody_ref keel_g1)
+  target_compile_definitions(keel-parity-report PRIVATE
+    KEEL_MODELS_DIR="${KEEL_MODELS_DIR}" KEEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
+if(TARGET keel_tron1)
+  keel_add_robot_parity_test(NAME tron1 URDF ${KEEL_MODELS_DIR}/pointfoot_PF_TRON1A.urdf TARGET keel_tron1)
+endif()
