@@ -45,10 +45,14 @@ SimbodyReference::SimbodyReference(const UrdfSimbodyModel& model, std::vector<Fr
 }
 
 SimTK::Vector_<SpatialVec> SimbodyReference::gravityBodyForces(const SimTK::State& s) const {
-  const SimTK::SimbodyMatterSubsystem& matter = model_.matter();
+  return simbody::gravityBodyForces(model_, s);
+}
+
+SimTK::Vector_<SpatialVec> gravityBodyForces(const UrdfSimbodyModel& model, const SimTK::State& s) {
+  const SimTK::SimbodyMatterSubsystem& matter = model.matter();
   SimTK::Vector_<SpatialVec> F(matter.getNumBodies());
   F.setToZero();
-  for (const LinkBody& l : model_.links()) {
+  for (const LinkBody& l : model.links()) {
     const MobilizedBody& b = matter.getMobilizedBody(l.mobod);
     const Vec3 f(0, 0, -9.81 * l.mass);
     const Vec3 r_W = b.getBodyRotation(s) * l.com_L;  // body origin -> CoM, in Ground

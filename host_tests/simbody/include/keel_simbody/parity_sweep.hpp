@@ -10,7 +10,9 @@
 #include KEEL_ROBOT_HEADER
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -141,16 +143,29 @@ inline ParityResult runParitySweep(const std::string& urdf, int n, std::uint64_t
     acc.cmp("centroidalMomentum() alone", d1.Ag, r.Ag);
     acc.cmp("centroidalMomentum() Adot*v", d1.Ag_dot_v, r.Ag_dot_v);
   }
-  // Constants against the URDF as Simbody read it.
-  Eigen::VectorXd lim_gen(4 * robot::kNj), lim_ref(4 * robot::kNj);
+  // Constants against the URDF as Simbody read it. A missing URDF limit is ±inf in the
+  // generated model (velocity/effort 0 or absent in the URDF count as missing); a mismatch of
+  // finiteness counts as error 1.
+  double lim_err = 0, lim_ref = 0;
+  auto limit = [&](double gen, double ref_value) {
+    const bool fg = std::isfinite(gen), fr = std::isfinite(ref_value);
+    if (fg != fr) {
+      lim_err = 1;
+      return;
+    }
+    if (!fg) return;
+    lim_err = std::max(lim_err, std::abs(gen - ref_value) / std::max(1.0, std::abs(ref_value)));
+    lim_ref = std::max(lim_ref, std::abs(ref_value));
+  };
+  const double inf = std::numeric_limits<double>::infinity();
   for (int j = 0; j < robot::kNj; ++j) {
     const JointDof& jd = model.joints()[j];
-    const bool bounded = std::isfinite(jd.lower);
-    lim_gen.segment<4>(4 * j) << (bounded ? robot::kPosLower[j] : 0.0), (bounded ? robot::kPosUpper[j] : 0.0),
-        robot::kVelLimit[j], robot::kEffortLimit[j];
-    lim_ref.segment<4>(4 * j) << (bounded ? jd.lower : 0.0), (bounded ? jd.upper : 0.0), jd.velocity, jd.effort;
+    limit(robot::kPosLower[j], jd.lower);
+    limit(robot::kPosUpper[j], jd.upper);
+    limit(robot::kVelLimit[j], jd.velocity > 0 ? jd.velocity : inf);
+    limit(robot::kEffortLimit[j], jd.effort > 0 ? jd.effort : inf);
   }
-  acc.cmp("limits (pos, vel, effort)", lim_gen, lim_ref);
+  acc.add("limits (pos, vel, effort)", lim_err, lim_ref);
   acc.cmp("total mass", Eigen::Matrix<double, 1, 1>(robot::kTotalMass), Eigen::Matrix<double, 1, 1>(model.totalMass()));
   ParityResult res;
   res.n_states = n;

@@ -57,6 +57,10 @@ struct Reference {
   Vec6 hg_simbody;                     ///< Simbody's central momentum as [linear; angular]
 };
 
+/// Gravity (9.81 m/s² along −z at every link's CoM) as Simbody body forces: one spatial force
+/// [torque about the body origin; force], in Ground, per mobilized body (Ground included).
+SimTK::Vector_<SimTK::SpatialVec> gravityBodyForces(const UrdfSimbodyModel& model, const SimTK::State& s);
+
 /// Computes Reference quantities for one model and a set of operational frames.
 class SimbodyReference {
  public:

@@ -1,0 +1,24 @@
+// The G1's plant options and nominal stance (../shared/qp/FORMAT.md §6.1 q_nom): hip pitch
+// −0.312, knee 0.669, ankle pitch −0.357, shoulder pitch 0.2, shoulder roll ±0.2 (left +),
+// elbow 0.6 rad, all others 0.
+#pragma once
+
+#include <string>
+
+#include "keel_sim/plant.hpp"
+
+namespace keel::sim {
+
+/// The 29 G1 joints in Keel/motor order (models/README.md §1.3).
+std::vector<std::string> g1JointOrder();
+/// G1 armature per joint [kg·m²] (Keel order), the values the controller's model uses.
+std::vector<double> g1Armature();
+/// Plant options: G1 URDF from KEEL_MODELS_DIR, sole spheres of both ankle_roll links,
+/// NOTES.md contact parameters, armature, RK3.
+PlantOptions g1PlantOptions();
+/// Sum of the G1 URDF masses [kg].
+double g1TotalMass();
+/// q_nom joint angles (NJ) in the model's joint order.
+VecX g1NominalJoints(const simbody::UrdfSimbodyModel& model);
+
+}  // namespace keel::sim
