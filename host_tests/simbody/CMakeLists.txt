@@ -17,7 +17,11 @@ add_library(keel_simbody_ref STATIC
   src/keel_state_map.cpp
   src/simbody_reference.cpp)
 target_include_directories(keel_simbody_ref PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(keel_simbody_ref PUBLIC keel_simbody_flags Eigen3::Eigen urdfdom::urdfdom_model)
+# keel::deterministic PUBLIC: it defines EIGEN_DONT_VECTORIZE, which changes the layout of
+# fixed-size Eigen members (Reference's Vec6); every TU sharing these headers with the
+# generated code must agree on it.
+target_link_libraries(keel_simbody_ref PUBLIC keel_simbody_flags keel::deterministic Eigen3::Eigen
+  urdfdom::urdfdom_model)
 
 keel_add_gtest(keel_simbody_model_test
   SOURCES test/simbody_model_test.cpp
