@@ -50,6 +50,16 @@ function(keel_add_robot_parity_test)
     KEEL_ROBOT_URDF="${P_URDF}"
     KEEL_ROBOT_SPEC="${P_SPEC}")
   gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "simbody;parity")
+
+  # Reference vectors for cross-target tests (README.md, "Reference vectors").
+  set(tool keel-reference-vectors-${P_NAME})
+  add_executable(${tool} ${KEEL_SIMBODY_DIR}/reference_vectors.cpp)
+  target_link_libraries(${tool} PRIVATE keel_simbody_ref ${P_TARGET})
+  target_compile_definitions(${tool} PRIVATE
+    KEEL_ROBOT_HEADER="${P_NAME}_dynamics.hpp"
+    KEEL_ROBOT_NS=keel::${P_NAME}
+    KEEL_ROBOT_NAME="${P_NAME}"
+    KEEL_ROBOT_URDF="${P_URDF}")
 endfunction()
 
 if(TARGET keel_g1)
