@@ -140,6 +140,9 @@ int main(int argc, char** argv) {
     else
       std::printf("  %-38s %9.3f %14s %8s\n", fn.name, us, "-", "-");
   }
+  std::printf("Pinocchio 3 figures: issue 2's measurements on these machines (clang 14 -O3 -march=native);\n"
+              "its Jacobian/drift figures are for FK + 4 frames, Keel's rows compute all %d op frames.\n",
+              static_cast<int>(robot::OpFrame::kCount));
   std::printf("\nparity: %s\n", ok ? "PASS (every quantity <= 1e-10)" : "FAIL");
   return ok ? 0 : 1;
 }

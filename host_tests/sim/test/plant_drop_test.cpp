@@ -10,7 +10,7 @@
 #include <chrono>
 #include <cstdio>
 
-#include "keel_sim/g1_stance.hpp"
+#include "keel_sim/robot_presets.hpp"
 #include "keel_sim/plant.hpp"
 #include "keel_simbody/simbody_reference.hpp"
 
@@ -99,9 +99,9 @@ DropResult dropAndHold(IntegratorKind kind, double seconds) {
 // (M + D) a + h = Sᵀτ + Σ_c J_cᵀ f_c + J_baseᵀ f_push, with M, h (armature included) from the
 // independent Simbody reference and the contact forces the plant reports, while standing on
 // the ground (contacts active), with random torques and a push.
-TEST(PlantG1, AccelerationSatisfiesArmatureEquationsOfMotion) {
+void checkEquationsOfMotion(const PlantOptions& robot_options, int expected_contacts) {
   for (ArmatureModel am : {ArmatureModel::kExactForce, ArmatureModel::kRotorConstraint}) {
-    PlantOptions po = g1PlantOptions();
+    PlantOptions po = robot_options;
     po.armature_model = am;
     Plant plant(po);
     simbody::UrdfSimbodyModel ctrl(po.urdf, simbody::ModelOptions{po.joint_order});
@@ -110,7 +110,7 @@ TEST(PlantG1, AccelerationSatisfiesArmatureEquationsOfMotion) {
     for (int j = 0; j < plant.nj(); ++j) arm[j] = po.armature[j];
     simbody::VecX q0 = simbody::VecX::Zero(plant.nq()), v0 = simbody::VecX::Zero(plant.nv());
     q0[6] = 1.0;
-    q0.tail(plant.nj()) = g1NominalJoints(plant.model());
+    if (expected_contacts == 8) q0.tail(plant.nj()) = g1NominalJoints(plant.model());
     plant.setState(q0, v0);
     double lowest = 1e9;
     for (const SphereContact& c : plant.contacts()) lowest = std::min(lowest, c.center_W.z() - c.radius);
@@ -137,7 +137,7 @@ TEST(PlantG1, AccelerationSatisfiesArmatureEquationsOfMotion) {
       f.link = c.link;
       frames.push_back(f);
     }
-    ASSERT_EQ(n_active, 8) << "all 8 sole spheres should touch";
+    ASSERT_EQ(n_active, expected_contacts) << "every contact sphere should touch";
     FrameDef base;
     base.name = base.link = ctrl.links()[0].name;
     frames.push_back(base);
@@ -170,6 +170,9 @@ TEST(PlantG1, AccelerationSatisfiesArmatureEquationsOfMotion) {
     EXPECT_LT(err, am == ArmatureModel::kExactForce ? 1e-9 : 1e-6);
   }
 }
+
+TEST(PlantG1, AccelerationSatisfiesArmatureEquationsOfMotion) { checkEquationsOfMotion(g1PlantOptions(), 8); }
+TEST(PlantTron1, AccelerationSatisfiesArmatureEquationsOfMotion) { checkEquationsOfMotion(tron1PlantOptions(), 2); }
 
 TEST(PlantG1, DropFrom1cmAndHoldStance) {
   const double mg = g1TotalMass() * 9.81;

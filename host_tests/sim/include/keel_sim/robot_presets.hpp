@@ -1,3 +1,7 @@
+// Plant presets for Keel's two robots. The armature and joint order come from the generated
+// models (keel::g1 / keel::tron1 kArmature, kJointNames) when those are built, so the plant
+// and the controller share one source of truth.
+//
 // The G1's plant options and nominal stance (../shared/qp/FORMAT.md §6.1 q_nom): hip pitch
 // −0.312, knee 0.669, ankle pitch −0.357, shoulder pitch 0.2, shoulder roll ±0.2 (left +),
 // elbow 0.6 rad, all others 0.
@@ -20,5 +24,9 @@ PlantOptions g1PlantOptions();
 double g1TotalMass();
 /// q_nom joint angles (NJ) in the model's joint order.
 VecX g1NominalJoints(const simbody::UrdfSimbodyModel& model);
+
+/// TRON1 point-foot: URDF from KEEL_MODELS_DIR, the r = 0.032 m sphere at each foot_*_Link
+/// origin, NOTES.md contact parameters, armature (spec: 0.01 kg·m² per joint).
+PlantOptions tron1PlantOptions();
 
 }  // namespace keel::sim

@@ -1,11 +1,15 @@
 // G1 plant options and nominal stance; see g1_stance.hpp.
-#include "keel_sim/g1_stance.hpp"
+#include "keel_sim/robot_presets.hpp"
 
 #include <stdexcept>
 
 #if __has_include("g1_model.hpp")
 #include "g1_model.hpp"
 #define KEEL_SIM_HAVE_G1_MODEL 1
+#endif
+#if __has_include("tron1_model.hpp")
+#include "tron1_model.hpp"
+#define KEEL_SIM_HAVE_TRON1_MODEL 1
 #endif
 
 namespace keel::sim {
@@ -53,6 +57,19 @@ VecX g1NominalJoints(const simbody::UrdfSimbodyModel& model) {
     if (is("left_elbow_joint") || is("right_elbow_joint")) q[j] = 0.6;
   }
   return q;
+}
+
+PlantOptions tron1PlantOptions() {
+  PlantOptions o;
+  o.urdf = std::string(KEEL_MODELS_DIR) + "/pointfoot_PF_TRON1A.urdf";
+#ifdef KEEL_SIM_HAVE_TRON1_MODEL
+  o.joint_order.assign(keel::tron1::kJointNames, keel::tron1::kJointNames + keel::tron1::kNj);
+  o.armature.assign(keel::tron1::kArmature, keel::tron1::kArmature + keel::tron1::kNj);
+#else
+  o.armature.assign(6, 0.01);  // the spec's value (MJCF default)
+#endif
+  o.contact_links = {"foot_L_Link", "foot_R_Link"};
+  return o;
 }
 
 }  // namespace keel::sim
