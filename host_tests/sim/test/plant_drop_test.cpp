@@ -21,7 +21,7 @@ using simbody::FrameDef;
 using simbody::MatX;
 
 struct DropResult {
-  double mean_fz = 0, max_slip = 0, min_base_z = 1e9, rtf = 0, rtf_cpu = 0;
+  double mean_fz = 0, max_slip = 0, slip_landing = 0, min_base_z = 1e9, rtf = 0, rtf_cpu = 0;
   long steps = 0;
 };
 
@@ -86,6 +86,10 @@ DropResult dropAndHold(IntegratorKind kind, double seconds) {
       ++n_avg;
     }
     if (k == 100) plant.resetSlip();  // slip counted after the landing transient (0.1 s)
+    if (k == 1000) {                  // and separately over the last second
+      res.slip_landing = plant.maxFootSlip();
+      plant.resetSlip();
+    }
   }
   res.mean_fz /= n_avg;
   res.max_slip = plant.maxFootSlip();
@@ -179,11 +183,12 @@ TEST(PlantG1, DropFrom1cmAndHoldStance) {
   for (IntegratorKind kind : {IntegratorKind::kRungeKutta3, IntegratorKind::kSemiExplicitEuler2}) {
     const char* name = kind == IntegratorKind::kRungeKutta3 ? "RK3" : "SemiExplicitEuler2";
     const DropResult r = dropAndHold(kind, 2.0);
-    std::printf("%-18s mean Fz (last 0.5 s) %.2f N (m g = %.2f N, %+.3f%%), slip %.3f mm, min base z %.4f m, "
+    std::printf("%-18s mean Fz (last 0.5 s) %.2f N (m g = %.2f N, %+.3f%%), slip %.3f mm (0.1-1 s) %.3f mm (1-2 s), min base z %.4f m, "
                 "%ld integrator steps, real-time factor %.2f wall / %.2f thread-CPU (plant only)\n",
-                name, r.mean_fz, mg, 100 * (r.mean_fz / mg - 1), 1e3 * r.max_slip, r.min_base_z, r.steps, r.rtf, r.rtf_cpu);
+                name, r.mean_fz, mg, 100 * (r.mean_fz / mg - 1), 1e3 * r.slip_landing, 1e3 * r.max_slip, r.min_base_z, r.steps, r.rtf, r.rtf_cpu);
     EXPECT_NEAR(r.mean_fz, mg, 0.02 * mg) << name;
     EXPECT_GT(r.min_base_z, 0.6) << name << ": the robot fell";
+    EXPECT_LT(r.slip_landing, 1e-3) << name;
     EXPECT_LT(r.max_slip, 1e-3) << name;
   }
 }

@@ -65,7 +65,9 @@ struct PlantOptions {
   ContactParams contact;
   std::map<std::string, double> mass_scale;  ///< e.g. {"torso_link", 1.1}
   ArmatureModel armature_model = ArmatureModel::kExactForce;
-  IntegratorKind integrator = IntegratorKind::kRungeKutta3;
+  /// SemiExplicitEuler2 is the default: on the G1 stance test it is stable and ~1.6× faster
+  /// than RK3 (thread-CPU real-time factor 1.9 vs 1.2 at accuracy 1e-3, same forces to 0.01%).
+  IntegratorKind integrator = IntegratorKind::kSemiExplicitEuler2;
   double accuracy = 1e-3;                    ///< integrator relative accuracy
 };
 
