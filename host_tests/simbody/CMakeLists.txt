@@ -24,7 +24,7 @@ target_link_libraries(keel_simbody_ref PUBLIC keel_simbody_flags keel::determini
   urdfdom::urdfdom_model)
 
 keel_add_gtest(keel_simbody_model_test
-  SOURCES test/simbody_model_test.cpp
+  SOURCES test/simbody_model_test.cpp test/synthetic_urdf_test.cpp
   LIBS keel_simbody_ref
   LABELS simbody)
 
