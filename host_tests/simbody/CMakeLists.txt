@@ -49,7 +49,8 @@ function(keel_add_robot_parity_test)
     KEEL_ROBOT_NAME="${P_NAME}"
     KEEL_ROBOT_URDF="${P_URDF}"
     KEEL_ROBOT_SPEC="${P_SPEC}")
-  gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "simbody;parity")
+  gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${P_NAME}."
+    PROPERTIES LABELS "simbody;parity")
 
   # Reference vectors for cross-target tests (README.md, "Reference vectors").
   set(tool keel-reference-vectors-${P_NAME})
