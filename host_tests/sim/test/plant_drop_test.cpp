@@ -195,3 +195,50 @@ TEST(PlantG1, DropFrom1cmAndHoldStance) {
 
 }  // namespace
 }  // namespace keel::sim
+
+namespace keel::sim {
+namespace {
+
+// A push is a force at the base origin held for its duration (whole ticks): in the air, with
+// zero torques, the robot's linear momentum along x must change by exactly f·duration, and
+// the z momentum by −m g t (momentum from the independent reference, A v).
+TEST(PlantG1, PushImpulseInTheAir) {
+  PlantOptions po = g1PlantOptions();
+  Plant plant(po);
+  simbody::UrdfSimbodyModel ctrl(po.urdf, simbody::ModelOptions{po.joint_order});
+  ctrl.finalize();
+  simbody::SimbodyReference ref(ctrl, {}, simbody::VecX());
+  simbody::VecX q0 = simbody::VecX::Zero(plant.nq()), v0 = simbody::VecX::Zero(plant.nv());
+  q0[2] = 5.0;  // far above the ground
+  q0[6] = 1.0;
+  q0.tail(plant.nj()) = g1NominalJoints(plant.model());
+  plant.setState(q0, v0);
+  plant.applyBaseForce(Eigen::Vector3d(100, 0, 0), 0.1);
+  const simbody::VecX tau = simbody::VecX::Zero(plant.nj());
+  for (int k = 0; k < 150; ++k) plant.step(tau, 1e-3);
+  simbody::VecX q, v;
+  plant.state(&q, &v);
+  simbody::Reference r;
+  ref.compute(q, v, &r);
+  const double m = ctrl.totalMass();
+  EXPECT_NEAR(plant.time(), 0.15, 1e-12);
+  // Tolerances: the integrator's relative accuracy setting (1e-3); one tick too many or too few
+  // would be 1% off.
+  EXPECT_NEAR(r.hg_simbody[0], 10.0, 1e-3 * 10.0);  // 100 N × 0.1 s
+  EXPECT_NEAR(r.hg_simbody[1], 0.0, 1e-3);
+  EXPECT_NEAR(r.hg_simbody[2], -m * 9.81 * 0.15, 1e-3 * m * 9.81 * 0.15);
+  EXPECT_EQ(plant.totalContactForce().norm(), 0.0);
+  std::printf("momentum after a 100 N x 0.1 s push: [%.6f %.6f %.6f] N s (expected [10, 0, %.6f])\n",
+              r.hg_simbody[0], r.hg_simbody[1], r.hg_simbody[2], -m * 9.81 * 0.15);
+}
+
+TEST(PlantG1, LinkMassScale) {
+  PlantOptions po = g1PlantOptions();
+  po.mass_scale = {{"torso_link", 1.1}};
+  Plant plant(po);
+  EXPECT_NEAR(plant.model().totalMass(), g1TotalMass() + 0.1 * 6.78, 1e-6);
+  EXPECT_NEAR(plant.model().link("torso_link").mass, 7.458, 1e-12);
+}
+
+}  // namespace
+}  // namespace keel::sim
