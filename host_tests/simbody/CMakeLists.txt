@@ -30,13 +30,15 @@ keel_add_gtest(keel_simbody_model_test
 
 set(KEEL_SIMBODY_DIR ${CMAKE_CURRENT_SOURCE_DIR} CACHE INTERNAL "host_tests/simbody")
 
-# keel_add_robot_parity_test(NAME <robot> URDF <file> TARGET <lib target> [SPEC <file>])
+# keel_add_robot_parity_test(NAME <robot> URDF <file> TARGET <lib target>)
 # Builds test/robot_parity_test.cpp once for this robot against its generated library and
-# registers it with CTest. The generated header is <robot>_dynamics.hpp in namespace
-# keel::<robot>; the op frames' parent links and offsets come from the generated model's
-# kOpFrameParentLink / kOpFrameOffset when it has them, else from SPEC (see op_frames.hpp).
+# registers it with CTest (test names prefixed "<robot>."), plus keel-reference-vectors-<robot>.
+# The generated header is <robot>_dynamics.hpp in namespace keel::<robot>; the op frames'
+# parent links and offsets (kOpFrameLink, kOpFrameXyz, kOpFrameRpy), the joint order and the
+# armature are read from the generated model (generated_frames.hpp); everything computed comes
+# from Simbody.
 function(keel_add_robot_parity_test)
-  cmake_parse_arguments(P "" "NAME;URDF;TARGET;SPEC" "" ${ARGN})
+  cmake_parse_arguments(P "" "NAME;URDF;TARGET" "" ${ARGN})
   if(NOT P_NAME OR NOT P_URDF OR NOT P_TARGET)
     message(FATAL_ERROR "keel_add_robot_parity_test: NAME, URDF and TARGET are required")
   endif()
@@ -47,8 +49,7 @@ function(keel_add_robot_parity_test)
     KEEL_ROBOT_HEADER="${P_NAME}_dynamics.hpp"
     KEEL_ROBOT_NS=keel::${P_NAME}
     KEEL_ROBOT_NAME="${P_NAME}"
-    KEEL_ROBOT_URDF="${P_URDF}"
-    KEEL_ROBOT_SPEC="${P_SPEC}")
+    KEEL_ROBOT_URDF="${P_URDF}")
   gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${P_NAME}."
     PROPERTIES LABELS "simbody;parity")
 
@@ -72,4 +73,21 @@ if(TARGET keel_g1)
 endif()
 if(TARGET keel_tron1)
   keel_add_robot_parity_test(NAME tron1 URDF ${KEEL_MODELS_DIR}/pointfoot_PF_TRON1A.urdf TARGET keel_tron1)
+endif()
+
+# End to end on a URDF that is neither robot (oblique and negative axes, prismatic, continuous,
+# inertial rpy, a massless link inside a chain of fixed joints): generate it at build time,
+# without a spec, and run the same parity test. Proves the test is generic over the tree.
+if(TARGET keel-codegen)
+  set(syn_dir ${CMAKE_CURRENT_BINARY_DIR}/generated_synthetic)
+  set(syn_urdf ${CMAKE_CURRENT_SOURCE_DIR}/data/synthetic_tree.urdf)
+  add_custom_command(
+    OUTPUT ${syn_dir}/synthetic_dynamics.cpp ${syn_dir}/synthetic_dynamics.hpp ${syn_dir}/synthetic_model.hpp
+    COMMAND keel-codegen --urdf ${syn_urdf} --out ${syn_dir}
+    DEPENDS keel-codegen ${syn_urdf}
+    COMMENT "keel-codegen: synthetic_tree.urdf")
+  add_library(keel_synthetic STATIC ${syn_dir}/synthetic_dynamics.cpp)
+  target_include_directories(keel_synthetic PUBLIC ${syn_dir})
+  target_link_libraries(keel_synthetic PUBLIC keel::firmware keel::deterministic PRIVATE keel::firmware_flags)
+  keel_add_robot_parity_test(NAME synthetic URDF ${syn_urdf} TARGET keel_synthetic)
 endif()
