@@ -26,7 +26,8 @@ endfunction()
 set(KEEL_HOST_TESTS_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
 # One folder per concern; each has its own CMakeLists.txt.
-foreach(sub common codegen simbody qp wbc sim bench timing)
+# simbody before codegen: it defines keel_add_robot_parity_test(), which keel_add_robot() calls.
+foreach(sub common simbody codegen qp wbc sim bench timing)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

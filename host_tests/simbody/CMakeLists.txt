@@ -76,18 +76,8 @@ if(TARGET keel_tron1)
 endif()
 
 # End to end on a URDF that is neither robot (oblique and negative axes, prismatic, continuous,
-# inertial rpy, a massless link inside a chain of fixed joints): generate it at build time,
-# without a spec, and run the same parity test. Proves the test is generic over the tree.
-if(TARGET keel-codegen)
-  set(syn_dir ${CMAKE_CURRENT_BINARY_DIR}/generated_synthetic)
-  set(syn_urdf ${CMAKE_CURRENT_SOURCE_DIR}/data/synthetic_tree.urdf)
-  add_custom_command(
-    OUTPUT ${syn_dir}/synthetic_dynamics.cpp ${syn_dir}/synthetic_dynamics.hpp ${syn_dir}/synthetic_model.hpp
-    COMMAND keel-codegen --urdf ${syn_urdf} --out ${syn_dir}
-    DEPENDS keel-codegen ${syn_urdf}
-    COMMENT "keel-codegen: synthetic_tree.urdf")
-  add_library(keel_synthetic STATIC ${syn_dir}/synthetic_dynamics.cpp)
-  target_include_directories(keel_synthetic PUBLIC ${syn_dir})
-  target_link_libraries(keel_synthetic PUBLIC keel::firmware keel::deterministic PRIVATE keel::firmware_flags)
-  keel_add_robot_parity_test(NAME synthetic URDF ${syn_urdf} TARGET keel_synthetic)
+# inertial rpy, a massless link inside a chain of fixed joints), through the user-facing path:
+# keel_add_robot() generates it at build time without a spec and calls the function above.
+if(COMMAND keel_add_robot AND TARGET keel-codegen)
+  keel_add_robot(NAME synthetic URDF ${CMAKE_CURRENT_SOURCE_DIR}/data/synthetic_tree.urdf)
 endif()
