@@ -28,7 +28,16 @@ enum class Status : std::uint8_t {
 };
 
 /// Human-readable status name (static storage).
-const char* toString(Status s);
+inline const char* toString(Status s) {
+  switch (s) {
+    case Status::kOptimal: return "optimal";
+    case Status::kInfeasible: return "infeasible";
+    case Status::kIterationLimit: return "iteration_limit";
+    case Status::kNumericalFailure: return "numerical_failure";
+    case Status::kBadInput: return "bad_input";
+  }
+  return "unknown";
+}
 
 /// Per-row state of a general inequality or a bound in the final working set.
 enum class ActiveSide : std::int8_t { kInactive = 0, kLower = -1, kUpper = 1, kEquality = 2 };
@@ -61,6 +70,8 @@ struct Result {
   Scalar primal_residual = 0;   ///< max violation of equalities, rows and bounds
   Scalar dual_residual = 0;     ///< max |H z + g + A_eqᵀ y_eq + Cᵀ y_in + y_bnd|
   Scalar objective = 0;         ///< ½ zᵀHz + gᵀz
+  int working_set_size = 0;     ///< rows in the final working set (equalities included)
+  bool warm_started = false;    ///< the previous call's working set was used as the guess
   Eigen::Matrix<Scalar, NMax, 1> z;
   Eigen::Matrix<Scalar, NEqMax, 1> y_eq;
   Eigen::Matrix<Scalar, NInMax, 1> y_in;

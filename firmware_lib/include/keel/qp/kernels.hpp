@@ -1,0 +1,66 @@
+// Keel QP: the few dense loops the solver is built from.
+//
+// Written as plain loops over contiguous memory so that GCC -O3 can pipeline them without
+// reassociating anything: results are bitwise identical on x86-64, aarch64 and Cortex-M7 under
+// -ffp-contract=off (see ../../../../../shared/NOTES.md). The dot product uses four independent
+// accumulators in a fixed order (a fixed summation order, not a reassociation), which hides the
+// FP-add latency that a single-accumulator reduction would be bound by.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
+
+namespace keel::qp::detail {
+
+/// Σ_k a[k]·b[k] for k < n, summed as ((s0 + s1) + (s2 + s3)) with s_j = Σ_{k ≡ j mod 4}.
+template <typename S>
+inline S dot(const S* a, const S* b, int n) {
+  S s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+  int k = 0;
+  for (; k + 4 <= n; k += 4) {
+    s0 += a[k] * b[k];
+    s1 += a[k + 1] * b[k + 1];
+    s2 += a[k + 2] * b[k + 2];
+    s3 += a[k + 3] * b[k + 3];
+  }
+  for (; k < n; ++k) s0 += a[k] * b[k];
+  return (s0 + s1) + (s2 + s3);
+}
+
+/// y[k] += alpha·x[k] for k < n.
+template <typename S>
+inline void axpy(S* __restrict y, S alpha, const S* __restrict x, int n) {
+  for (int k = 0; k < n; ++k) y[k] += alpha * x[k];
+}
+
+/// Σ_k val[k]·x[idx[k]] (a packed sparse row times a dense vector).
+template <typename S>
+inline S sparseDot(const S* val, const std::int16_t* idx, int nnz, const S* x) {
+  S s0 = 0, s1 = 0;
+  int k = 0;
+  for (; k + 2 <= nnz; k += 2) {
+    s0 += val[k] * x[idx[k]];
+    s1 += val[k + 1] * x[idx[k + 1]];
+  }
+  for (; k < nnz; ++k) s0 += val[k] * x[idx[k]];
+  return s0 + s1;
+}
+
+/// True when every one of the n values is finite (tests the IEEE exponent field, so the loop
+/// is an integer OR-reduction that the compiler may vectorise freely).
+template <typename S>
+inline bool allFinite(const S* p, int n) {
+  static_assert(sizeof(S) == 8 || sizeof(S) == 4, "IEEE binary32/binary64 only");
+  using U = typename std::conditional<sizeof(S) == 8, std::uint64_t, std::uint32_t>::type;
+  constexpr U kExp = sizeof(S) == 8 ? U(0x7FF0000000000000ull) : U(0x7F800000u);
+  U bad = 0;
+  for (int k = 0; k < n; ++k) {
+    U bits;
+    std::memcpy(&bits, p + k, sizeof(S));
+    bad |= static_cast<U>((bits & kExp) == kExp);
+  }
+  return bad == 0;
+}
+
+}  // namespace keel::qp::detail

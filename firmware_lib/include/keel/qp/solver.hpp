@@ -1,0 +1,201 @@
+// Keel QP solver: a dual active-set method (Goldfarb & Idnani 1983) in range-space form,
+// statically sized, allocation-free, with the whole-body-control structure detected at setup.
+//
+//   minimize ½ zᵀHz + gᵀz  s.t.  A_eq z = b_eq,  l ≤ C z ≤ u,  lb ≤ z ≤ ub      (types.hpp)
+//
+// ── Why a dual active-set method ────────────────────────────────────────────────────────────
+// D. Goldfarb, A. Idnani, "A numerically stable dual method for solving strictly convex
+// quadratic programs", Math. Programming 27 (1983) 1–33. The method starts from the
+// unconstrained minimum z₀ = −H⁻¹g, which is dual feasible, and keeps two invariants: every
+// constraint of the working set W is active, and every inequality multiplier is ≥ 0. Each
+// iteration picks a violated constraint p and moves along a primal-dual direction until either
+// p becomes active (full step: p joins W) or a multiplier of W reaches zero (partial step: that
+// constraint leaves W; p is kept and the step continues). Termination argument (GI §3): a full
+// step strictly increases the dual objective, so no working set is ever visited twice after a
+// full step; between two full steps there are at most |W| partial steps (each shrinks W). The
+// number of working sets is finite, hence finite termination — no cycling, no anti-cycling
+// rules. If the direction is purely dual (p linearly dependent on W) and no multiplier blocks,
+// the dual is unbounded and the primal is infeasible: the dual direction itself is a Farkas
+// certificate (returned in y, normalised so that σ(y) = −1, FORMAT.md §3.4).
+// A primal active-set method would need a feasible start (phase 1) and an anti-cycling rule;
+// interior-point methods cannot be warm-started well. GI needs neither and suits a fixed
+// per-tick budget. A hard iteration cap (run time ≤ compile time IterMax) bounds the work.
+//
+// ── Linear algebra (range space, "Schur complement" form; cf. DAQP, Arnström et al. 2022) ──
+// With H = L Lᵀ and ζ = Lᵀz the problem becomes min ½|ζ|² + ĝᵀζ s.t. vᵢᵀζ (≤,=) bᵢ with
+// vᵢ = L⁻¹aᵢ. For a working set W with V = [vᵢ], i ∈ W, the equality-constrained minimum is
+//     S μ = A_W z₀ − b_W,   S = VᵀV = A_W H⁻¹ A_Wᵀ,   z = z₀ − L⁻ᵀ V μ                     (1)
+// and the GI step for p is  r = S⁻¹Vᵀv_p (dual direction),  dζ = V r − v_p (primal direction,
+// |dζ|² = the squared distance of v_p to span V, i.e. the new diagonal of the factor), full
+// step t₁ = violation / |dζ|², partial step t₂ = min_{r_j>0} μ_j / r_j. We keep the Cholesky
+// factor S = RᵀR and update it: adding p appends the column [R⁻ᵀVᵀv_p; |dζ|] (O(m²)),
+// dropping j deletes a column and restores the triangle with Givens rotations (O(m²)); no
+// refactorisation is ever done inside the iteration.
+//
+// ── Structure exploited (detected at every solve, never assumed) ────────────────────────────
+// (1) H = blkdiag(H_dd, D) with D diagonal: the largest trailing block of rows with no
+//     off-diagonal entry is found by a scan; only H_dd (n_d×n_d, 35×35 for the G1 WBC) is
+//     factorised, D costs n square roots. For the WBC, the forces carry only 2·reg·I.
+// (2) Row sparsity: every row of A_eq and C is packed (values + column indices) once per solve.
+//     vᵢ = L⁻¹aᵢ is then zero before the first non-zero of aᵢ in the dense block, and inside the
+//     diagonal block it has exactly the non-zeros of aᵢ. Inner products vᵢᵀv_j cost
+//     O(n_d − max(first_i, first_j)) + O(min(nnz_D,i, nnz_D,j)); a friction row (2 non-zeros,
+//     forces only) costs O(1) instead of O(n). Single-non-zero rows (fz limits) and the simple
+//     bounds are the same object as any other row, at O(1) cost: no special case is needed.
+// (3) Equalities are never "iterations": W starts as the independent rows of A_eq, factorised
+//     as one block (a left-looking Cholesky of A_eq H⁻¹ A_eqᵀ), followed by (1): a range-space
+//     elimination once per solve. Dependent equality rows are detected (|dζ|² ≤ τ|v|²) and left
+//     out; they stay checked like any other row, so an inconsistent one is reported infeasible.
+// (4) Warm start: the previous call's working set (same sizes) is re-factorised in one pass,
+//     (1) is solved on it directly, constraints with a negative multiplier are dropped one at a
+//     time (each drop keeps the guess dual feasible), and the GI iteration continues from that
+//     dual feasible point only if some constraint is still violated. Along a trajectory this is
+//     usually zero or one GI step. Any guess is safe: the empty guess is the cold start.
+// (5) Accuracy: GI updates (z, μ) incrementally; when no constraint is violated, (1) is solved
+//     once more on the final W with one step of iterative refinement, and the iteration goes
+//     on if that cleaner point reveals a violation or a negative multiplier.
+//
+// ── Semidefinite H ──────────────────────────────────────────────────────────────────────────
+// H must be positive definite. A Cholesky pivot (or diagonal entry of D) ≤ 100·ε·max_i H_ii
+// returns Status::kNumericalFailure before any iteration; no regularisation is added silently
+// (the controller owns its regularisation task, so the problem stays the one it asked for).
+// Only the lower triangle of H is read for the factorisation and H z (H is assumed symmetric).
+//
+// ── Tolerances (Settings) ───────────────────────────────────────────────────────────────────
+// A row i is violated when its violation exceeds tol_primal·(1 + |b_i|), b_i the bound on the
+// violated side. Among violated rows the one with the largest violation / ‖a_i‖₂ (distance to
+// the hyperplane) enters. p is linearly dependent on W when |dζ|² ≤ τ|v_p|², τ = 4096·ε.
+// For float, tolerances below 64·ε are raised to 64·ε.
+//
+// ── Iteration cap ───────────────────────────────────────────────────────────────────────────
+// One iteration = one GI step (full or partial) or one multiplier-sign repair drop. When the cap
+// is hit the result is the best iterate seen at the top of the GI loop, by the criterion
+// "smallest maximum distance max_i violation_i/‖a_i‖₂ to a violated half-space". Every such
+// iterate has all (independent) equalities in W, so it satisfies A_eq z = b_eq; its stationarity
+// holds with the returned multipliers, which are sign-correct; primal_residual says how far it
+// is from feasible.
+//
+// ── Cost, memory ────────────────────────────────────────────────────────────────────────────
+// No heap, no exceptions, no recursion, no virtual calls. Every loop is bounded by a capacity.
+// The object holds all workspace (about 8·(3·NMax² + (NEqMax+NInMax+1)·NMax) bytes for double);
+// solve() itself uses a few hundred bytes of stack (measured with -fstack-usage, see
+// host_tests/qp/README.md).
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "keel/qp/kernels.hpp"
+#include "keel/qp/types.hpp"
+
+namespace keel::qp {
+
+/// Dual active-set QP solver with capacities NMax (variables), NEqMax (equalities), NInMax
+/// (general inequalities); IterMax is the compile-time iteration cap.
+template <typename Scalar, int NMax, int NEqMax, int NInMax, int IterMax = 4 * (NMax + NInMax)>
+class Solver {
+  static_assert(NMax > 0 && NEqMax >= 0 && NInMax >= 0, "capacities");
+  static_assert(NEqMax + NInMax + NMax < 32767 && NMax < 32767, "indices are stored as int16");
+
+ public:
+  using ProblemType = Problem<Scalar, NMax, NEqMax, NInMax>;
+  using ResultType = Result<Scalar, NMax, NEqMax, NInMax>;
+  static constexpr int kMaxIterations = IterMax;
+  static constexpr int kMaxConstraints = NEqMax + NInMax + NMax;
+
+  /// Solves qp. Fills every field of res (status, iterations, residuals, z, multipliers, active
+  /// sets). With settings.warm_start, starts from the working set of the previous call on this
+  /// object (when n, n_eq, n_in are unchanged). Deterministic: same inputs and same previous
+  /// state give bitwise the same result.
+  Status solve(const ProblemType& qp, const Settings& settings, ResultType& res);
+
+  /// Forgets the stored working set: the next solve is a cold start.
+  void resetWarmStart() { warm_valid_ = false; }
+
+  /// Size n_d of the dense leading block of H detected by the last solve (H = blkdiag(H_dd, D)).
+  int denseBlockSize() const { return nd_; }
+
+ private:
+  static constexpr int kK = kMaxConstraints;
+  static constexpr int kPool = (NEqMax + NInMax) * NMax + NMax;
+  static constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
+  static constexpr Scalar kEps = std::numeric_limits<Scalar>::epsilon();
+
+  // ---- setup ----
+  Status setup(const ProblemType& qp);
+  Status packRows(const ProblemType& qp);
+  void packBlock(const Scalar* M, int ld, int rows, int id0);
+  // ---- linear algebra on the transformed rows v = L⁻¹a ----
+  void computeV(int id, Scalar sg, Scalar* out) const;
+  Scalar dotV(int s, const Scalar* vp, int idp) const;
+  void axpyV(Scalar* dst, Scalar alpha, int s) const;
+  void solveLt(const Scalar* w, Scalar* x) const;        // x = L⁻ᵀ w
+  void solveS(const Scalar* e, Scalar* x);               // x = S⁻¹ e = R⁻¹R⁻ᵀe
+  void forwardRt(const Scalar* u, Scalar* x) const;      // x = R⁻ᵀ u
+  void backR(Scalar* x) const;                           // x ← R⁻¹ x
+  // ---- working set ----
+  bool addInitial(int id, Scalar sg, bool eq);
+  void appendSlot(int id, Scalar sg, bool eq, Scalar mu, Scalar diag);
+  void dropSlot(int k);
+  Scalar signedRhs(int id, Scalar sg) const { return sg > 0 ? hi_[id] : -lo_[id]; }
+  Scalar rowDot(int id, const Scalar* x) const {
+    return detail::sparseDot(val_ + off_[id], idx_ + off_[id], nnz_[id], x);
+  }
+  void zFromW();
+  void resolve();                                        // (1) + refinement + sign repair
+  Scalar evaluate(int& p, Scalar& psg, Scalar& pviol) const;
+  void saveBest(Scalar worst);
+  enum class Step : std::uint8_t { kDone, kInfeasible, kCap, kNumerical };
+  Step giStep(int p, Scalar sg, Scalar viol, ResultType& res);
+  void finalize(const ProblemType& qp, const Scalar* z, int m, const std::int16_t* id, const Scalar* sg,
+                const Scalar* mu, ResultType& res);
+  void clearResult(ResultType& res) const;
+
+  // sizes
+  int n_ = 0, neq_ = 0, nin_ = 0, nd_ = 0, nk_ = 0, nchecked_ = 0;
+  int iter_ = 0, cap_ = 0;
+  Scalar tolp_ = 0, tau_ = 0;
+  // H = blkdiag(L_d L_dᵀ, D): L_ column-major (ld NMax), Linv_[k] = 1/L_kk (k < n_d), 1/√D_k.
+  Scalar L_[NMax * NMax];
+  Scalar Linv_[NMax];
+  Scalar z0_[NMax], z_[NMax], w_[NMax], vp_[NMax], u_[NMax], r_[NMax], dz_[NMax], e_[NMax], t1_[NMax],
+      t2_[NMax];
+  // packed rows: id = i (A_eq row i), n_eq + i (C row i), n_eq + n_in + j (bound on z_j)
+  Scalar val_[kPool];
+  std::int16_t idx_[kPool];
+  int off_[kK];
+  std::int16_t nnz_[kK], nnzd_[kK], first_[kK], inW_[kK], checked_[kK];
+  Scalar lo_[kK], hi_[kK], nrm_[kK];
+  // working set: slot s < m_ holds constraint sid_[s] on side ssg_[s] (+1 upper, −1 lower),
+  // multiplier mu_[s] ≥ 0 (any sign for equalities), v in V_ column phys_[s]; S = RᵀR.
+  int m_ = 0;
+  std::int16_t sid_[NMax], phys_[NMax];
+  Scalar ssg_[NMax], mu_[NMax];
+  bool seq_[NMax];
+  Scalar V_[NMax * NMax];
+  Scalar R_[NMax * NMax];
+  // best iterate (iteration cap)
+  int bm_ = 0;
+  Scalar bworst_ = 0;
+  std::int16_t bid_[NMax];
+  Scalar bsg_[NMax], bmu_[NMax], bz_[NMax];
+  // warm start memory
+  bool warm_valid_ = false;
+  int wn_ = 0, wneq_ = 0, wnin_ = 0, wm_ = 0;
+  std::int16_t wid_[NMax];
+  Scalar wsg_[NMax];
+};
+
+}  // namespace keel::qp
+
+#include "keel/qp/solver_impl.hpp"
+
+namespace keel::qp {
+// Compiled once in firmware_lib/src/qp/solver_instances.cpp with the firmware flags.
+extern template class Solver<double, 59, 18, 69>;
+extern template class Solver<double, 59, 18, 109>;
+extern template class Solver<double, 67, 18, 29>;
+extern template class Solver<double, 67, 18, 109>;
+extern template class Solver<float, 59, 18, 69>;
+}  // namespace keel::qp
