@@ -129,6 +129,7 @@ class Solver {
   // ---- linear algebra on the transformed rows v = L⁻¹a ----
   void computeV(int id, Scalar sg, Scalar* out) const;
   Scalar dotV(int s, const Scalar* vp, int idp) const;
+  Scalar dotVDense(int s, const Scalar* x) const;
   void axpyV(Scalar* dst, Scalar alpha, int s) const;
   void solveLt(const Scalar* w, Scalar* x) const;        // x = L⁻ᵀ w
   void solveS(const Scalar* e, Scalar* x);               // x = S⁻¹ e = R⁻¹R⁻ᵀe
@@ -155,7 +156,7 @@ class Solver {
   // sizes
   int n_ = 0, neq_ = 0, nin_ = 0, nd_ = 0, nk_ = 0, nchecked_ = 0;
   int iter_ = 0, cap_ = 0;
-  Scalar tolp_ = 0, tau_ = 0;
+  Scalar tolp_ = 0, tau_ = 0, cert_tol_ = 0;
   // H = blkdiag(L_d L_dᵀ, D): L_ column-major (ld NMax), Linv_[k] = 1/L_kk (k < n_d), 1/√D_k.
   Scalar L_[NMax * NMax];
   Scalar Linv_[NMax];

@@ -173,6 +173,17 @@ Scalar KEEL_QP_CLS::dotV(int s, const Scalar* vp, int idp) const {
 }
 
 KEEL_QP_TPL
+Scalar KEEL_QP_CLS::dotVDense(int s, const Scalar* x) const {
+  const Scalar* vs = V_ + phys_[s] * NMax;
+  const int id = sid_[s];
+  const int f = first_[id];
+  Scalar d = f < nd_ ? detail::dot(vs + f, x + f, nd_ - f) : Scalar(0);
+  const int o = off_[id] + nnzd_[id], e = off_[id] + nnz_[id];
+  for (int k = o; k < e; ++k) d += vs[idx_[k]] * x[idx_[k]];
+  return d;
+}
+
+KEEL_QP_TPL
 void KEEL_QP_CLS::axpyV(Scalar* dst, Scalar alpha, int s) const {
   const Scalar* vs = V_ + phys_[s] * NMax;
   const int id = sid_[s];
@@ -401,7 +412,23 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, Re
     backR(r_);                             // r = S⁻¹Vᵀv_p
     for (int k = 0; k < n; ++k) dz_[k] = -vp_[k];
     for (int s = 0; s < m; ++s) axpyV(dz_, r_[s], s);
-    const Scalar d2 = detail::dot(dz_, dz_, n);
+    Scalar d2 = detail::dot(dz_, dz_, n);
+    if (d2 < Scalar(1e-2) * vsq) {
+      // Re-orthogonalise ("twice is enough", Giraud et al. 2005): the projection residual lost
+      // digits to cancellation; project it once more and fold the correction into ρ and r.
+      for (int s = 0; s < m; ++s) u_[s] = dotVDense(s, dz_);
+      forwardRt(u_, t1_);
+      for (int s = 0; s < m; ++s) {
+        e_[s] -= t1_[s];
+        t2_[s] = t1_[s];
+      }
+      backR(t2_);
+      for (int s = 0; s < m; ++s) {
+        r_[s] -= t2_[s];
+        axpyV(dz_, -t2_[s], s);
+      }
+      d2 = detail::dot(dz_, dz_, n);
+    }
     const bool dependent = m >= n || !(d2 > tau_ * vsq);
     const Scalar t1 = dependent ? kInf : viol / d2;
     Scalar rmax = 0;
@@ -433,8 +460,31 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, Re
       };
       put(p, sg * scale);
       for (int s = 0; s < m; ++s) put(sid_[s], -ssg_[s] * r_[s] * scale);
+      // Verify the certificate in z-space before claiming infeasibility: ‖Σ y_c a_c‖∞ must be
+      // small against Σ |y_c|·‖a_c‖₂ (rounding of the combination). Otherwise the dual direction
+      // is not trustworthy (ill-conditioned W) and the call reports a numerical failure.
+      for (int i = 0; i < n; ++i) t2_[i] = 0;
+      Scalar mag = 0;
+      auto acc = [&](int id, Scalar y) {
+        const int o = off_[id];
+        for (int q = 0; q < nnz_[id]; ++q) t2_[idx_[o + q]] += y * val_[o + q];
+        mag += std::fabs(y) * nrm_[id];
+      };
+      acc(p, sg * scale);
+      for (int s = 0; s < m; ++s) acc(sid_[s], -ssg_[s] * r_[s] * scale);
+      Scalar resid = 0;
+      for (int i = 0; i < n; ++i) resid = std::fabs(t2_[i]) > resid ? std::fabs(t2_[i]) : resid;
+#ifdef KEEL_QP_TRACE
+      KEEL_QP_TRACE("certificate sigma %.3e resid %.3e mag %.3e\n", double(sigma), double(resid), double(mag));
+#endif
+      if (!(sigma < 0) || !(resid <= cert_tol_ * (Scalar(1) + mag))) return Step::kNumerical;
       return Step::kInfeasible;
     }
+#ifdef KEEL_QP_TRACE
+    KEEL_QP_TRACE("it %d p %d sg %+.0f viol %.3e m %d d2/v %.3e dep %d t1 %.3e t2 %.3e k %d(%d) rmax %.3e\n", iter_, p,
+                  double(sg), double(viol), m, double(d2 / vsq), int(dependent), double(t1), double(t2), k,
+                  k >= 0 ? sid_[k] : -1, double(rmax));
+#endif
     const bool full = t1 <= t2;
     const Scalar t = full ? t1 : t2;
     for (int s = 0; s < m; ++s) mu_[s] -= t * r_[s];
@@ -554,6 +604,7 @@ Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, Resul
   const Scalar floor_tol = Scalar(64) * kEps;
   tolp_ = Scalar(settings.tol_primal) > floor_tol ? Scalar(settings.tol_primal) : floor_tol;
   tau_ = Scalar(4096) * kEps;
+  cert_tol_ = Scalar(1e-9) > Scalar(1024) * kEps ? Scalar(1e-9) : Scalar(1024) * kEps;
   const Status st = setup(qp);
   if (st != Status::kOptimal) {
     clearResult(res);
