@@ -5,3 +5,5 @@ target_link_libraries(keel_qp_fixtures PUBLIC keel::qp)
 
 add_executable(keel-qp-bench keel_qp_bench.cpp)
 target_link_libraries(keel-qp-bench PRIVATE keel_qp_fixtures)
+
+keel_add_gtest(keel_qp_fixtures_test SOURCES qp_fixtures_test.cpp LIBS keel_qp_fixtures LABELS qp)

@@ -71,9 +71,10 @@ void readVec(Cursor& c, int k, std::vector<double>& v) {
 bool readInstances(const std::string& path, InstanceFile& out, std::string* err) {
   Cursor c;
   if (!slurp(path, c.buf, err)) return false;
-  char magic[8];
-  for (char& ch : magic) ch = c.get<char>();
-  if (!c.ok || std::memcmp(magic, "WBCQP02", 8) != 0) {
+  char magic[8] = {};
+  if (c.buf.size() >= 8) std::memcpy(magic, c.buf.data(), 8);
+  c.pos = 8;
+  if (c.buf.size() < 8 || std::memcmp(magic, "WBCQP02", 8) != 0) {
     if (err) *err = path + ": not a WBCQP02 file";
     return false;
   }
@@ -112,9 +113,10 @@ bool readInstances(const std::string& path, InstanceFile& out, std::string* err)
 bool readRefs(const std::string& path, RefFile& out, std::string* err) {
   Cursor c;
   if (!slurp(path, c.buf, err)) return false;
-  char magic[8];
-  for (char& ch : magic) ch = c.get<char>();
-  if (!c.ok || std::memcmp(magic, "WBCREF1", 8) != 0) {
+  char magic[8] = {};
+  if (c.buf.size() >= 8) std::memcpy(magic, c.buf.data(), 8);
+  c.pos = 8;
+  if (c.buf.size() < 8 || std::memcmp(magic, "WBCREF1", 8) != 0) {
     if (err) *err = path + ": not a WBCREF1 file";
     return false;
   }

@@ -445,6 +445,9 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, Re
         }
       }
     if (dependent && k < 0) {
+      // Multipliers of inequalities within rtol of zero are not blocking: they are zero here.
+      for (int s = 0; s < m; ++s)
+        if (!seq_[s] && r_[s] > 0) r_[s] = 0;
       // Dual unbounded: w_p = 1, w_W = −r is a Farkas certificate, Σ w a = a_p − A_W r ≈ 0 and
       // σ = b_p − rᵀb_W = −violation < 0. Normalised to σ = −1, mapped to the y sign convention.
       Scalar sigma = signedRhs(p, sg);

@@ -57,7 +57,7 @@ struct Problem {
 };
 
 struct Settings {
-  int max_iter = 200;              ///< run-time cap (clamped to the compile-time maximum)
+  int max_iter = 500;              ///< run-time cap (clamped to the compile-time maximum)
   double tol_primal = 1e-9;        ///< constraint violation accepted as satisfied (scaled)
   double tol_dual = 1e-9;          ///< wrong-sign multiplier accepted (scaled)
   bool warm_start = true;          ///< start from the previous call's working set
