@@ -7,3 +7,4 @@ add_executable(keel-qp-bench keel_qp_bench.cpp)
 target_link_libraries(keel-qp-bench PRIVATE keel_qp_fixtures)
 
 keel_add_gtest(keel_qp_fixtures_test SOURCES qp_fixtures_test.cpp LIBS keel_qp_fixtures LABELS qp)
+keel_add_gtest(keel_qp_random_test SOURCES qp_random_test.cpp LIBS keel_qp_fixtures LABELS qp)
