@@ -8,3 +8,4 @@ target_link_libraries(keel-qp-bench PRIVATE keel_qp_fixtures)
 
 keel_add_gtest(keel_qp_fixtures_test SOURCES qp_fixtures_test.cpp LIBS keel_qp_fixtures LABELS qp)
 keel_add_gtest(keel_qp_random_test SOURCES qp_random_test.cpp LIBS keel_qp_fixtures LABELS qp)
+keel_add_gtest(keel_qp_api_test SOURCES qp_api_test.cpp LIBS keel_qp_fixtures ALLOC_COUNTER LABELS qp)

@@ -147,6 +147,7 @@ class Solver {
   void resolve();                                        // (1) + refinement + sign repair
   Scalar evaluate(int& p, Scalar& psg, Scalar& pviol) const;
   void saveBest(Scalar worst);
+  void projectBestOntoEqualities();
   enum class Step : std::uint8_t { kDone, kInfeasible, kCap, kNumerical };
   Step giStep(int p, Scalar sg, Scalar viol, ResultType& res);
   void finalize(const ProblemType& qp, const Scalar* z, int m, const std::int16_t* id, const Scalar* sg,

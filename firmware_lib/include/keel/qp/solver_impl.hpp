@@ -26,17 +26,17 @@ Status KEEL_QP_CLS::setup(const ProblemType& qp) {
     nd = i;
   }
   nd_ = nd;
-  Scalar maxdiag = 0;
-  for (int i = 0; i < n; ++i) maxdiag = H[i * NMax + i] > maxdiag ? H[i * NMax + i] : maxdiag;
-  if (!(maxdiag > 0)) return Status::kNumericalFailure;
-  const Scalar thr = Scalar(100) * kEps * maxdiag;
+  // Positive definiteness: a dense-block pivot must keep more than 100·ε of its original
+  // diagonal entry (less means cancellation: H_dd is semidefinite to working precision); a
+  // diagonal-block entry must be > 0 (its square root is exact to rounding).
+  const Scalar thr = Scalar(100) * kEps;
   // Right-looking Cholesky of H_dd on its lower triangle (column-major, axpy inner loops).
   for (int j = 0; j < nd; ++j)
     for (int i = j; i < nd; ++i) L_[j * NMax + i] = H[j * NMax + i];
   for (int k = 0; k < nd; ++k) {
     Scalar* Lk = L_ + k * NMax;
     const Scalar a = Lk[k];
-    if (!(a > thr)) return Status::kNumericalFailure;
+    if (!(a > thr * H[k * NMax + k])) return Status::kNumericalFailure;
     const Scalar lkk = std::sqrt(a);
     const Scalar inv = Scalar(1) / lkk;
     Lk[k] = lkk;
@@ -46,7 +46,7 @@ Status KEEL_QP_CLS::setup(const ProblemType& qp) {
   }
   for (int k = nd; k < n; ++k) {
     const Scalar a = H[k * NMax + k];
-    if (!(a > thr)) return Status::kNumericalFailure;
+    if (!(a > 0)) return Status::kNumericalFailure;
     Linv_[k] = Scalar(1) / std::sqrt(a);
   }
   // z₀ = −H⁻¹g.
@@ -346,6 +346,31 @@ void KEEL_QP_CLS::resolve() {
     dropSlot(k);
     ++iter_;
     solveS(e_, mu_);
+  }
+}
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::projectBestOntoEqualities() {
+  // The equality slots lead W and are never dropped, so the leading block of R is the factor
+  // of S_EE = A_E H⁻¹ A_Eᵀ for the best iterate too. Two steps of z ← z − H⁻¹A_Eᵀδ,
+  // δ = S_EE⁻¹(A_E z − b_E), with y_eq += δ (stationarity is unchanged), remove the drift that
+  // the incremental updates left in A_E z = b_E.
+  int ne = 0;
+  while (ne < m_ && ne < bm_ && seq_[ne] && sid_[ne] < neq_ && bid_[ne] == sid_[ne]) ++ne;
+  if (ne == 0) return;
+  const int m_save = m_;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int s = 0; s < ne; ++s) t2_[s] = ssg_[s] * rowDot(sid_[s], bz_) - signedRhs(sid_[s], ssg_[s]);
+    m_ = ne;
+    solveS(t2_, u_);
+    m_ = m_save;
+    for (int k = 0; k < n_; ++k) w_[k] = 0;
+    for (int s = 0; s < ne; ++s) {
+      axpyV(w_, u_[s], s);
+      bmu_[s] += u_[s];
+    }
+    solveLt(w_, t1_);
+    for (int k = 0; k < n_; ++k) bz_[k] -= t1_[k];
   }
 }
 
@@ -697,6 +722,7 @@ Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, Resul
     return res.status = status;
   }
   if (use_best && bm_ >= 0) {
+    projectBestOntoEqualities();
     finalize(qp, bz_, bm_, bid_, bsg_, bmu_, res);
   } else {
     finalize(qp, z_, m_, sid_, ssg_, mu_, res);
