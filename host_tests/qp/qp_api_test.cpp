@@ -50,7 +50,8 @@ TEST(QpApi, BadInput) {
     EXPECT_EQ(s->solve(*p, st, *r), Status::kBadInput) << what;
     EXPECT_EQ(r->status, Status::kBadInput) << what;
   };
-  expectBad([](P69& p) { p.H(3, 7) = kNan; }, "NaN in H (upper triangle)");
+  expectBad([](P69& p) { p.H(7, 3) = kNan; }, "NaN in H (lower triangle; the upper one is never read)");
+  expectBad([](P69& p) { p.H(50, 2) = kNan; }, "NaN in H (off the dense block)");
   expectBad([](P69& p) { p.H(50, 50) = kInf; }, "Inf in H");
   expectBad([](P69& p) { p.g[2] = kNan; }, "NaN in g");
   expectBad([](P69& p) { p.A_eq(4, 40) = kInf; }, "Inf in A_eq");

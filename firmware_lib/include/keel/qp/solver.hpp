@@ -59,7 +59,8 @@
 // H must be positive definite. A Cholesky pivot (or diagonal entry of D) ≤ 100·ε·max_i H_ii
 // returns Status::kNumericalFailure before any iteration; no regularisation is added silently
 // (the controller owns its regularisation task, so the problem stays the one it asked for).
-// Only the lower triangle of H is read for the factorisation and H z (H is assumed symmetric).
+// Only the lower triangle of H is read, for the checks, the factorisation and H z (H is assumed
+// symmetric; the upper triangle is never touched, so it is not checked for NaN either).
 //
 // ── Tolerances (Settings) ───────────────────────────────────────────────────────────────────
 // A row i is violated when its violation exceeds tol_primal·(1 + |b_i|), b_i the bound on the
@@ -125,7 +126,7 @@ class Solver {
   // ---- setup ----
   Status setup(const ProblemType& qp);
   Status packRows(const ProblemType& qp);
-  void packBlock(const Scalar* M, int ld, int rows, int id0);
+  bool packBlock(const Scalar* M, int ld, int rows, int id0);
   // ---- linear algebra on the transformed rows v = L⁻¹a ----
   void computeV(int id, Scalar sg, Scalar* out) const;
   Scalar dotV(int s, const Scalar* vp, int idp) const;

@@ -12,9 +12,9 @@ KEEL_QP_TPL
 Status KEEL_QP_CLS::setup(const ProblemType& qp) {
   const int n = n_;
   const Scalar* H = qp.H.data();
-  // Finite data in H and g.
+  // Finite data in H (lower triangle: the upper one is never read) and g.
   for (int j = 0; j < n; ++j)
-    if (!detail::allFinite(H + j * NMax, n)) return Status::kBadInput;
+    if (!detail::allFinite(H + j * NMax + j, n - j)) return Status::kBadInput;
   if (!detail::allFinite(qp.g.data(), n)) return Status::kBadInput;
   // Trailing diagonal block: rows i ≥ n_d have no entry left of the diagonal (lower triangle).
   int nd = n;
@@ -62,46 +62,49 @@ Status KEEL_QP_CLS::setup(const ProblemType& qp) {
 }
 
 KEEL_QP_TPL
-void KEEL_QP_CLS::packBlock(const Scalar* M, int ld, int rows, int id0) {
-  // Column-major scan (contiguous reads); branch-free append of non-zeros to each row's segment.
-  for (int i = 0; i < rows; ++i) {
-    nnz_[id0 + i] = 0;
-    nrm_[id0 + i] = 0;
-  }
-  const int nd = nd_;
-  for (int j = 0; j < n_; ++j) {
-    if (j == nd)
-      for (int i = 0; i < rows; ++i) nnzd_[id0 + i] = nnz_[id0 + i];
-    const Scalar* col = M + j * ld;
-    for (int i = 0; i < rows; ++i) {
-      const int id = id0 + i;
-      const Scalar x = col[i];
-      const int o = off_[id] + nnz_[id];
-      val_[o] = x;
-      idx_[o] = static_cast<std::int16_t>(j);
-      nnz_[id] = static_cast<std::int16_t>(nnz_[id] + (x != Scalar(0)));
-      nrm_[id] += x * x;
-    }
-  }
-  if (nd == n_)
-    for (int i = 0; i < rows; ++i) nnzd_[id0 + i] = nnz_[id0 + i];
+bool KEEL_QP_CLS::packBlock(const Scalar* M, int ld, int rows, int id0) {
+  // Row by row over contiguous memory (A_eq and C are row-major), one pass per row: a
+  // branch-free append of the non-zeros with the counter in a register. Finiteness comes for
+  // free: NaN and ±∞ are non-zeros, so they are packed and make ‖row‖² non-finite (a row with
+  // entries beyond ~1e150 overflows ‖row‖² and is rejected as bad input too).
+  const int n = n_, nd = nd_;
+  bool ok = true;
   for (int i = 0; i < rows; ++i) {
     const int id = id0 + i;
-    first_[id] = static_cast<std::int16_t>(nnzd_[id] > 0 ? idx_[off_[id]] : nd);
-    nrm_[id] = nrm_[id] > 0 ? std::sqrt(nrm_[id]) : Scalar(1);
+    Scalar* __restrict val = val_ + off_[id];
+    std::int16_t* __restrict idx = idx_ + off_[id];
+    const Scalar* __restrict row = M + i * ld;
+    int cnt = 0;
+    for (int j = 0; j < nd; ++j) {
+      const Scalar x = row[j];
+      val[cnt] = x;
+      idx[cnt] = static_cast<std::int16_t>(j);
+      cnt += x != Scalar(0);
+    }
+    const int cntd = cnt;
+    for (int j = nd; j < n; ++j) {
+      const Scalar x = row[j];
+      val[cnt] = x;
+      idx[cnt] = static_cast<std::int16_t>(j);
+      cnt += x != Scalar(0);
+    }
+    nnz_[id] = static_cast<std::int16_t>(cnt);
+    nnzd_[id] = static_cast<std::int16_t>(cntd);
+    first_[id] = static_cast<std::int16_t>(cntd > 0 ? idx[0] : nd);
+    const Scalar nrm2 = detail::dot(val, val, cnt);
+    ok = ok && nrm2 < kInf;
+    nrm_[id] = nrm2 > 0 ? std::sqrt(nrm2) : Scalar(1);
   }
+  return ok;
 }
 
 KEEL_QP_TPL
 Status KEEL_QP_CLS::packRows(const ProblemType& qp) {
   const int n = n_, neq = neq_, nin = nin_;
-  for (int j = 0; j < n; ++j) {
-    if (neq > 0 && !detail::allFinite(qp.A_eq.data() + j * NEqMax, neq)) return Status::kBadInput;
-    if (nin > 0 && !detail::allFinite(qp.C.data() + j * NInMax, nin)) return Status::kBadInput;
-  }
   for (int id = 0; id < neq + nin; ++id) off_[id] = id * NMax;
-  if (neq > 0) packBlock(qp.A_eq.data(), NEqMax, neq, 0);
-  if (nin > 0) packBlock(qp.C.data(), NInMax, nin, neq);
+  static_assert(NMax > 1, "row-major A_eq and C need NMax > 1");
+  if (neq > 0 && !packBlock(qp.A_eq.data(), NMax, neq, 0)) return Status::kBadInput;
+  if (nin > 0 && !packBlock(qp.C.data(), NMax, nin, neq)) return Status::kBadInput;
   nchecked_ = 0;
   for (int i = 0; i < neq; ++i) {
     const Scalar b = qp.b_eq[i];

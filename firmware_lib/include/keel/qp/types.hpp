@@ -7,7 +7,8 @@
 //
 // Capacities are template parameters; the active sizes (n, n_eq, n_in) are run-time values
 // ≤ the capacities, so contacts can come and go without allocation or re-instantiation.
-// Only the leading n×n / n_eq×n / n_in×n blocks are read.
+// Only the leading n×n / n_eq×n / n_in×n blocks are read (H: its lower triangle only).
+// A_eq and C are row-major (the solver packs each row's non-zeros once per call).
 //
 // Multiplier sign convention (as ../shared/qp/FORMAT.md §3.1):
 //   H z + g + A_eqᵀ y_eq + Cᵀ y_in + y_bnd = 0,
@@ -49,9 +50,13 @@ struct Problem {
   int n = 0, n_eq = 0, n_in = 0;
   Mat H;                                      ///< n×n, symmetric positive definite
   Vec g;                                      ///< n
-  Eigen::Matrix<Scalar, NEqMax, NMax> A_eq;   ///< n_eq×n
+  /// Row-major: the solver reads rows (one contiguous pass per row at setup), and the WBC
+  /// writes its tasks and constraints as row blocks.
+  using EqMat = Eigen::Matrix<Scalar, NEqMax, NMax, (NMax > 1 ? Eigen::RowMajor : Eigen::ColMajor)>;
+  using InMat = Eigen::Matrix<Scalar, NInMax, NMax, (NMax > 1 ? Eigen::RowMajor : Eigen::ColMajor)>;
+  EqMat A_eq;                                 ///< n_eq×n, row-major
   Eigen::Matrix<Scalar, NEqMax, 1> b_eq;      ///< n_eq
-  Eigen::Matrix<Scalar, NInMax, NMax> C;      ///< n_in×n
+  InMat C;                                    ///< n_in×n, row-major
   Eigen::Matrix<Scalar, NInMax, 1> l, u;      ///< n_in, ±∞ allowed
   Vec lb, ub;                                 ///< n, ±∞ allowed
 };
