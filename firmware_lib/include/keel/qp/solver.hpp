@@ -128,6 +128,7 @@ class Solver {
   Status packRows(const ProblemType& qp);
   bool packBlock(const Scalar* M, int ld, int rows, int id0);
   // ---- linear algebra on the transformed rows v = L⁻¹a ----
+  void forwardL(Scalar* x, int first) const;            // x ← L_dd⁻¹x on [first, n_d)
   void computeV(int id, Scalar sg, Scalar* out) const;
   Scalar dotV(int s, const Scalar* vp, int idp) const;
   Scalar dotVDense(int s, const Scalar* x) const;
@@ -146,19 +147,19 @@ class Solver {
   }
   void zFromW();
   void resolve();                                        // (1) + refinement + sign repair
-  Scalar evaluate(int& p, Scalar& psg, Scalar& pviol) const;
+  Scalar evaluate(int& p, Scalar& psg, Scalar& pviol);
   void saveBest(Scalar worst);
   void projectBestOntoEqualities();
   enum class Step : std::uint8_t { kDone, kInfeasible, kCap, kNumerical };
   Step giStep(int p, Scalar sg, Scalar viol, ResultType& res);
   void finalize(const ProblemType& qp, const Scalar* z, int m, const std::int16_t* id, const Scalar* sg,
-                const Scalar* mu, ResultType& res);
+                const Scalar* mu, Scalar known_viol, ResultType& res);
   void clearResult(ResultType& res) const;
 
   // sizes
   int n_ = 0, neq_ = 0, nin_ = 0, nd_ = 0, nk_ = 0, nchecked_ = 0;
   int iter_ = 0, cap_ = 0;
-  Scalar tolp_ = 0, tau_ = 0, cert_tol_ = 0;
+  Scalar tolp_ = 0, tau_ = 0, cert_tol_ = 0, last_viol_ = 0;
   // H = blkdiag(L_d L_dᵀ, D): L_ column-major (ld NMax), Linv_[k] = 1/L_kk (k < n_d), 1/√D_k.
   Scalar L_[NMax * NMax];
   Scalar Linv_[NMax];

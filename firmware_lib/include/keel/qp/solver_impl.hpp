@@ -12,11 +12,9 @@ KEEL_QP_TPL
 Status KEEL_QP_CLS::setup(const ProblemType& qp) {
   const int n = n_;
   const Scalar* H = qp.H.data();
-  // Finite data in H (lower triangle: the upper one is never read) and g.
-  for (int j = 0; j < n; ++j)
-    if (!detail::allFinite(H + j * NMax + j, n - j)) return Status::kBadInput;
   if (!detail::allFinite(qp.g.data(), n)) return Status::kBadInput;
-  // Trailing diagonal block: rows i ≥ n_d have no entry left of the diagonal (lower triangle).
+  // Trailing diagonal block: rows i ≥ n_d have no entry left of the diagonal (lower triangle;
+  // the upper triangle is never read). A NaN there counts as an entry, so it lands in H_dd.
   int nd = n;
   for (int i = n - 1; i >= 0; --i) {
     bool diag = true;
@@ -26,36 +24,61 @@ Status KEEL_QP_CLS::setup(const ProblemType& qp) {
     nd = i;
   }
   nd_ = nd;
+  // Copy the lower triangle of H_dd into L_, testing finiteness on the way (IEEE exponent bits).
+  {
+    using U = typename std::conditional<sizeof(Scalar) == 8, std::uint64_t, std::uint32_t>::type;
+    constexpr U kExp = sizeof(Scalar) == 8 ? U(0x7FF0000000000000ull) : U(0x7F800000u);
+    U bad = 0;
+    for (int j = 0; j < nd; ++j) {
+      const Scalar* __restrict src = H + j * NMax;
+      Scalar* __restrict dst = L_ + j * NMax;
+      for (int i = j; i < nd; ++i) {
+        U bits;
+        std::memcpy(&bits, src + i, sizeof(Scalar));
+        bad |= static_cast<U>((bits & kExp) == kExp);
+        dst[i] = src[i];
+      }
+    }
+    if (bad) return Status::kBadInput;
+  }
   // Positive definiteness: a dense-block pivot must keep more than 100·ε of its original
   // diagonal entry (less means cancellation: H_dd is semidefinite to working precision); a
   // diagonal-block entry must be > 0 (its square root is exact to rounding).
   const Scalar thr = Scalar(100) * kEps;
-  // Right-looking Cholesky of H_dd on its lower triangle (column-major, axpy inner loops).
-  for (int j = 0; j < nd; ++j)
-    for (int i = j; i < nd; ++i) L_[j * NMax + i] = H[j * NMax + i];
-  for (int k = 0; k < nd; ++k) {
-    Scalar* Lk = L_ + k * NMax;
-    const Scalar a = Lk[k];
-    if (!(a > thr * H[k * NMax + k])) return Status::kNumericalFailure;
-    const Scalar lkk = std::sqrt(a);
-    const Scalar inv = Scalar(1) / lkk;
-    Lk[k] = lkk;
-    Linv_[k] = inv;
-    for (int i = k + 1; i < nd; ++i) Lk[i] *= inv;
-    for (int j = k + 1; j < nd; ++j) detail::axpy(L_ + j * NMax + j, -Lk[j], Lk + j, nd - j);
+  // Left-looking Cholesky L_dd L_ddᵀ = H_dd (Golub & Van Loan Alg. 4.2.1), column j updated by
+  // four previous columns per pass: y ← (((y − a·A) − b·B) − c·C) − d·D is bitwise the same
+  // sequence of roundings as four single updates, with a quarter of the loads and stores of y.
+  for (int j = 0; j < nd; ++j) {
+    Scalar* __restrict Lj = L_ + j * NMax;
+    int k = 0;
+    for (; k + 4 <= j; k += 4) {
+      const Scalar* A = L_ + k * NMax;
+      const Scalar *B = A + NMax, *C = B + NMax, *D = C + NMax;
+      const Scalar a = A[j], b = B[j], c = C[j], d = D[j];
+      for (int i = j; i < nd; ++i) Lj[i] = (((Lj[i] - a * A[i]) - b * B[i]) - c * C[i]) - d * D[i];
+    }
+    for (; k < j; ++k) {
+      const Scalar* A = L_ + k * NMax;
+      const Scalar a = A[j];
+      for (int i = j; i < nd; ++i) Lj[i] -= a * A[i];
+    }
+    const Scalar piv = Lj[j];
+    if (!(piv > thr * H[j * NMax + j])) return Status::kNumericalFailure;
+    const Scalar ljj = std::sqrt(piv);
+    const Scalar inv = Scalar(1) / ljj;
+    Lj[j] = ljj;
+    Linv_[j] = inv;
+    for (int i = j + 1; i < nd; ++i) Lj[i] *= inv;
   }
   for (int k = nd; k < n; ++k) {
     const Scalar a = H[k * NMax + k];
+    if (!(a - a == Scalar(0))) return Status::kBadInput;
     if (!(a > 0)) return Status::kNumericalFailure;
     Linv_[k] = Scalar(1) / std::sqrt(a);
   }
   // z₀ = −H⁻¹g.
   for (int k = 0; k < n; ++k) t1_[k] = -qp.g[k];
-  for (int k = 0; k < nd; ++k) {
-    const Scalar xk = t1_[k] * Linv_[k];
-    t1_[k] = xk;
-    if (xk != Scalar(0)) detail::axpy(t1_ + k + 1, -xk, L_ + k * NMax + k + 1, nd - k - 1);
-  }
+  forwardL(t1_, 0);
   for (int k = nd; k < n; ++k) t1_[k] *= Linv_[k];
   solveLt(t1_, z0_);
   return packRows(qp);
@@ -144,18 +167,42 @@ KEEL_QP_TPL
 void KEEL_QP_CLS::computeV(int id, Scalar sg, Scalar* out) const {
   // out = sg·L⁻¹a_id: forward substitution from the row's first dense non-zero; the diagonal
   // block only rescales the row's own non-zeros.
-  const int n = n_, nd = nd_;
+  const int n = n_;
   for (int k = 0; k < n; ++k) out[k] = 0;
   const int o = off_[id], nz = nnz_[id];
   for (int k = 0; k < nz; ++k) out[idx_[o + k]] = sg * val_[o + k];
-  for (int k = first_[id]; k < nd; ++k) {
-    const Scalar xk = out[k] * Linv_[k];
-    out[k] = xk;
-    if (xk != Scalar(0)) detail::axpy(out + k + 1, -xk, L_ + k * NMax + k + 1, nd - k - 1);
-  }
+  forwardL(out, first_[id]);
   for (int k = nnzd_[id]; k < nz; ++k) {
     const int i = idx_[o + k];
     out[i] *= Linv_[i];
+  }
+}
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::forwardL(Scalar* x, int f) const {
+  // x[f:n_d] ← L_dd⁻¹ x[f:n_d] (x[0:f] = 0), column-oriented, four columns per pass: the 4×4
+  // diagonal block first, then one fused update of the rows below (same rounding sequence as
+  // one column at a time).
+  const int nd = nd_;
+  int k = f;
+  for (; k + 4 <= nd; k += 4) {
+    const Scalar* L0 = L_ + k * NMax;
+    const Scalar *L1 = L0 + NMax, *L2 = L1 + NMax, *L3 = L2 + NMax;
+    const Scalar x0 = x[k] * Linv_[k];
+    const Scalar x1 = (x[k + 1] - x0 * L0[k + 1]) * Linv_[k + 1];
+    const Scalar x2 = ((x[k + 2] - x0 * L0[k + 2]) - x1 * L1[k + 2]) * Linv_[k + 2];
+    const Scalar x3 = (((x[k + 3] - x0 * L0[k + 3]) - x1 * L1[k + 3]) - x2 * L2[k + 3]) * Linv_[k + 3];
+    x[k] = x0;
+    x[k + 1] = x1;
+    x[k + 2] = x2;
+    x[k + 3] = x3;
+    for (int i = k + 4; i < nd; ++i) x[i] = (((x[i] - x0 * L0[i]) - x1 * L1[i]) - x2 * L2[i]) - x3 * L3[i];
+  }
+  for (; k < nd; ++k) {
+    const Scalar xk = x[k] * Linv_[k];
+    x[k] = xk;
+    const Scalar* Lk = L_ + k * NMax;
+    for (int i = k + 1; i < nd; ++i) x[i] -= xk * Lk[i];
   }
 }
 
@@ -331,13 +378,21 @@ void KEEL_QP_CLS::resolve() {
     for (int s = 0; s < m_; ++s) axpyV(w_, mu_[s], s);
     zFromW();
     // refinement: residual of the working rows at z, correction through the same factor
-    for (int s = 0; s < m_; ++s) t2_[s] = ssg_[s] * rowDot(sid_[s], z_) - signedRhs(sid_[s], ssg_[s]);
-    solveS(t2_, u_);
+    // (skipped when the residual is already three orders below the primal tolerance)
+    bool refine = false;
     for (int s = 0; s < m_; ++s) {
-      mu_[s] += u_[s];
-      axpyV(w_, u_[s], s);
+      const Scalar b = signedRhs(sid_[s], ssg_[s]);
+      t2_[s] = ssg_[s] * rowDot(sid_[s], z_) - b;
+      refine = refine || std::fabs(t2_[s]) > Scalar(1e-3) * tolp_ * (Scalar(1) + std::fabs(b));
     }
-    zFromW();
+    if (refine) {
+      solveS(t2_, u_);
+      for (int s = 0; s < m_; ++s) {
+        mu_[s] += u_[s];
+        axpyV(w_, u_[s], s);
+      }
+      zFromW();
+    }
     int k = -1;
     Scalar most = 0;
     for (int s = 0; s < m_; ++s)
@@ -378,16 +433,19 @@ void KEEL_QP_CLS::projectBestOntoEqualities() {
 }
 
 KEEL_QP_TPL
-Scalar KEEL_QP_CLS::evaluate(int& p, Scalar& psg, Scalar& pviol) const {
+Scalar KEEL_QP_CLS::evaluate(int& p, Scalar& psg, Scalar& pviol) {
   // Returns the largest distance violation/‖a‖ over rows outside W (0 when feasible) and the
   // most violated row p beyond tolerance (−1 if none).
   p = -1;
   Scalar worst = 0, best = 0;
+  Scalar maxviol = 0;
   for (int c = 0; c < nchecked_; ++c) {
     const int id = checked_[c];
-    if (inW_[id] >= 0) continue;
     const Scalar ax = rowDot(id, z_);
     const Scalar vh = ax - hi_[id], vl = lo_[id] - ax;
+    maxviol = vh > maxviol ? vh : maxviol;
+    maxviol = vl > maxviol ? vl : maxviol;
+    if (inW_[id] >= 0) continue;
     const Scalar inv = Scalar(1) / nrm_[id];
     if (vh > 0) {
       const Scalar d = vh * inv;
@@ -411,6 +469,7 @@ Scalar KEEL_QP_CLS::evaluate(int& p, Scalar& psg, Scalar& pviol) const {
       worst = kInf;  // NaN in z
     }
   }
+  last_viol_ = maxviol;
   return worst;
 }
 
@@ -561,7 +620,7 @@ void KEEL_QP_CLS::clearResult(ResultType& res) const {
 
 KEEL_QP_TPL
 void KEEL_QP_CLS::finalize(const ProblemType& qp, const Scalar* z, int m, const std::int16_t* id,
-                           const Scalar* sg, const Scalar* mu, ResultType& res) {
+                           const Scalar* sg, const Scalar* mu, Scalar known_viol, ResultType& res) {
   const int n = n_, nd = nd_, neq = neq_, nin = nin_;
   clearResult(res);
   res.working_set_size = m;
@@ -582,12 +641,15 @@ void KEEL_QP_CLS::finalize(const ProblemType& qp, const Scalar* z, int m, const 
       res.active_bnd[c - neq - nin] = side;
     }
   }
-  Scalar viol = 0;
-  for (int c = 0; c < nchecked_; ++c) {
-    const int i = checked_[c];
-    const Scalar ax = rowDot(i, z);
-    const Scalar v = ax - hi_[i] > lo_[i] - ax ? ax - hi_[i] : lo_[i] - ax;
-    viol = v > viol ? v : viol;
+  Scalar viol = known_viol;
+  if (!(viol >= 0)) {
+    viol = 0;
+    for (int c = 0; c < nchecked_; ++c) {
+      const int i = checked_[c];
+      const Scalar ax = rowDot(i, z);
+      const Scalar v = ax - hi_[i] > lo_[i] - ax ? ax - hi_[i] : lo_[i] - ax;
+      viol = v > viol ? v : viol;
+    }
   }
   res.primal_residual = viol;
   // H z from the lower triangle of the dense block plus the diagonal block.
@@ -726,9 +788,10 @@ Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, Resul
   }
   if (use_best && bm_ >= 0) {
     projectBestOntoEqualities();
-    finalize(qp, bz_, bm_, bid_, bsg_, bmu_, res);
+    finalize(qp, bz_, bm_, bid_, bsg_, bmu_, Scalar(-1), res);
   } else {
-    finalize(qp, z_, m_, sid_, ssg_, mu_, res);
+    // optimal: the last evaluate() was at this very z
+    finalize(qp, z_, m_, sid_, ssg_, mu_, status == Status::kOptimal ? last_viol_ : Scalar(-1), res);
   }
   // Remember the working set for the next call.
   const int m = use_best && bm_ >= 0 ? bm_ : m_;
