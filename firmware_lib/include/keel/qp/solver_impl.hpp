@@ -213,6 +213,8 @@ Scalar KEEL_QP_CLS::dotV(int s, const Scalar* vp, int idp) const {
   const int lo = first_[ids] > first_[idp] ? first_[ids] : first_[idp];
   Scalar d = lo < nd_ ? detail::dot(vs + lo, vp + lo, nd_ - lo) : Scalar(0);
   const int nfs = nnz_[ids] - nnzd_[ids], nfp = nnz_[idp] - nnzd_[idp];
+  const int nf = nfs <= nfp ? nfs : nfp;
+  if (nf > 6) return d + detail::dot(vs + nd_, vp + nd_, n_ - nd_);  // both dense in the forces
   const int id = nfs <= nfp ? ids : idp;
   const int o = off_[id] + nnzd_[id], e = off_[id] + nnz_[id];
   for (int k = o; k < e; ++k) {
@@ -438,14 +440,14 @@ Scalar KEEL_QP_CLS::evaluate(int& p, Scalar& psg, Scalar& pviol) {
   // most violated row p beyond tolerance (−1 if none).
   p = -1;
   Scalar worst = 0, best = 0;
-  Scalar maxviol = 0;
+  Scalar maxviol = 0;  // over the rows outside W (finalize() adds the rows of W)
   for (int c = 0; c < nchecked_; ++c) {
     const int id = checked_[c];
+    if (inW_[id] >= 0) continue;
     const Scalar ax = rowDot(id, z_);
     const Scalar vh = ax - hi_[id], vl = lo_[id] - ax;
     maxviol = vh > maxviol ? vh : maxviol;
     maxviol = vl > maxviol ? vl : maxviol;
-    if (inW_[id] >= 0) continue;
     const Scalar inv = Scalar(1) / nrm_[id];
     if (vh > 0) {
       const Scalar d = vh * inv;
@@ -646,6 +648,13 @@ void KEEL_QP_CLS::finalize(const ProblemType& qp, const Scalar* z, int m, const 
     viol = 0;
     for (int c = 0; c < nchecked_; ++c) {
       const int i = checked_[c];
+      const Scalar ax = rowDot(i, z);
+      const Scalar v = ax - hi_[i] > lo_[i] - ax ? ax - hi_[i] : lo_[i] - ax;
+      viol = v > viol ? v : viol;
+    }
+  } else {
+    for (int s = 0; s < m; ++s) {  // known_viol covers the rows outside W
+      const int i = id[s];
       const Scalar ax = rowDot(i, z);
       const Scalar v = ax - hi_[i] > lo_[i] - ax ? ax - hi_[i] : lo_[i] - ax;
       viol = v > viol ? v : viol;
