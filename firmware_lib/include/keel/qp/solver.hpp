@@ -26,7 +26,7 @@
 // vᵢ = L⁻¹aᵢ. For a working set W with V = [vᵢ], i ∈ W, the equality-constrained minimum is
 //     S μ = A_W z₀ − b_W,   S = VᵀV = A_W H⁻¹ A_Wᵀ,   z = z₀ − L⁻ᵀ V μ                     (1)
 // and the GI step for p is  r = S⁻¹Vᵀv_p (dual direction),  dζ = V r − v_p (primal direction,
-// |dζ|² = the squared distance of v_p to span V, i.e. the new diagonal of the factor), full
+// |dζ|² = the squared distance of v_p to span V, i.e. the next diagonal of the factor), full
 // step t₁ = violation / |dζ|², partial step t₂ = min_{r_j>0} μ_j / r_j. We keep the Cholesky
 // factor S = RᵀR and update it: adding p appends the column [R⁻ᵀVᵀv_p; |dζ|] (O(m²)),
 // dropping j deletes a column and restores the triangle with Givens rotations (O(m²)); no

@@ -493,7 +493,9 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, Re
   computeV(p, sg, vp_);
   const Scalar vsq = detail::dot(vp_, vp_, n);
   Scalar mup = 0;
-  for (;;) {
+  // Each pass either adds p (and leaves) or drops one row of W: at most NMax + 1 passes.
+  bool added = false;
+  for (int pass = 0; pass <= NMax && !added; ++pass) {
     const int m = m_;
     for (int s = 0; s < m; ++s) u_[s] = dotV(s, vp_, p);
     forwardRt(u_, e_);                     // e_ = ρ = R⁻ᵀVᵀv_p (new factor column)
@@ -592,12 +594,14 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, Re
       Scalar* v = V_ + phys_[m] * NMax;
       for (int i = 0; i < n; ++i) v[i] = vp_[i];
       appendSlot(p, sg, p < neq_, mup, std::sqrt(d2));
-      break;
+      added = true;
+      continue;
     }
     mu_[k] = 0;
     dropSlot(k);
     if (iter_ >= cap_) return Step::kCap;
   }
+  if (!added) return Step::kNumerical;
   zFromW();
   if (!detail::allFinite(z_, n)) return Step::kNumerical;
   return Step::kDone;
