@@ -149,6 +149,7 @@ class Solver {
   void resolve();                                        // (1) + refinement + sign repair
   Scalar evaluate(int& p, Scalar& psg, Scalar& pviol);
   void saveBest(Scalar worst);
+  bool workingSetClean() const;
   void projectBestOntoEqualities();
   enum class Step : std::uint8_t { kDone, kInfeasible, kCap, kNumerical };
   Step giStep(int p, Scalar sg, Scalar viol, ResultType& res);

@@ -476,6 +476,17 @@ Scalar KEEL_QP_CLS::evaluate(int& p, Scalar& psg, Scalar& pviol) {
 }
 
 KEEL_QP_TPL
+bool KEEL_QP_CLS::workingSetClean() const {
+  for (int s = 0; s < m_; ++s) {
+    if (!seq_[s] && mu_[s] < 0) return false;
+    const Scalar b = signedRhs(sid_[s], ssg_[s]);
+    const Scalar r = ssg_[s] * rowDot(sid_[s], z_) - b;
+    if (!(std::fabs(r) <= Scalar(1e-3) * tolp_ * (Scalar(1) + std::fabs(b)))) return false;
+  }
+  return true;
+}
+
+KEEL_QP_TPL
 void KEEL_QP_CLS::saveBest(Scalar worst) {
   bworst_ = worst;
   bm_ = m_;
@@ -733,6 +744,7 @@ Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, Resul
   }
   resolve();
   bool refined = true;
+  int steps_total = 0;
   bworst_ = kInf;
   bm_ = -1;
   Status status = Status::kOptimal;
@@ -750,7 +762,12 @@ Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, Resul
     }
     if (worst < bworst_) saveBest(worst);
     if (p < 0) {
-      if (!refined) {
+      // When the whole solve took at most four GI steps (the warm-start case), the incremental
+      // iterate is as good as a fresh solve if its working rows hold to three orders below
+      // tolerance and the signs are right. Otherwise (drift may have accumulated, and on
+      // ill-conditioned problems a small KKT residual does not mean a small error in z) re-solve
+      // (1) and look again.
+      if (!refined && !(steps_total <= 4 && workingSetClean())) {
         resolve();
         refined = true;
         done = false;
@@ -766,6 +783,7 @@ Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, Resul
     }
     const Step step = giStep(p, psg, pviol, res);
     refined = false;
+    ++steps_total;
     if (step == Step::kInfeasible) {
       status = Status::kInfeasible;
       break;
