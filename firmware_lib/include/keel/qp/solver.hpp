@@ -52,8 +52,17 @@
 //     dual feasible point only if some constraint is still violated. Along a trajectory this is
 //     usually zero or one GI step. Any guess is safe: the empty guess is the cold start.
 // (5) Accuracy: GI updates (z, μ) incrementally; when no constraint is violated, (1) is solved
-//     once more on the final W with one step of iterative refinement, and the iteration goes
-//     on if that cleaner point reveals a violation or a negative multiplier.
+//     once more on the final W with one step of iterative refinement (skipped when the residual
+//     is already 1e-3 of the tolerance), and the iteration goes on if that cleaner point reveals
+//     a violation or a negative multiplier. When the whole call took ≤ 4 GI steps and the rows
+//     of W hold to 1e-3 of the tolerance, the incremental iterate is accepted as it is.
+// (6) Near-dependent rows (the `hard` family's near-duplicate friction rows, unloaded contacts
+//     with 5+ rows on 3 forces): the projection v_p − V S⁻¹Vᵀv_p is computed through the
+//     normal-equations factor, which squares cond(V). When it cancels (|dζ|² < 10⁻²|v_p|²) it
+//     is re-orthogonalised once ("twice is enough": Giraud, Langou, Rozložník, Comput. Math.
+//     Appl. 50 (2005)); without this, rounding makes GI cycle on those instances.
+// (7) An infeasibility certificate is verified in z-space before it is returned
+//     (‖Σ y_c a_c‖∞ ≤ 1e-9·(1 + Σ|y_c|‖a_c‖)); an unverifiable one is a kNumericalFailure.
 //
 // ── Semidefinite H ──────────────────────────────────────────────────────────────────────────
 // H must be positive definite. A Cholesky pivot (or diagonal entry of D) ≤ 100·ε·max_i H_ii
@@ -78,9 +87,12 @@
 //
 // ── Cost, memory ────────────────────────────────────────────────────────────────────────────
 // No heap, no exceptions, no recursion, no virtual calls. Every loop is bounded by a capacity.
-// The object holds all workspace (about 8·(3·NMax² + (NEqMax+NInMax+1)·NMax) bytes for double);
-// solve() itself uses a few hundred bytes of stack (measured with -fstack-usage, see
-// host_tests/qp/README.md).
+// The object holds all workspace (about 8·(3·NMax² + (NEqMax+NInMax+1)·NMax) bytes for double,
+// ≈ 150 kB for <double, 59, 18, 69>): keep it in static storage, not on the stack. solve()
+// itself uses at most 640 bytes of stack on x86-64 (GCC 12 -O3, -fstack-usage; deepest chain
+// solve 192 → setup 240 → packRows 64 → packBlock 144; see host_tests/qp/README.md).
+// Cost per call (G1 WBC, 59 variables): one 35×35 Cholesky, one pass over the rows, the block
+// factorisation of the equalities and the warm working set, then O(m² + nnz) per GI step.
 #pragma once
 
 #include <cmath>
