@@ -155,7 +155,9 @@ class Solver {
   void dropSlot(int k);
   Scalar signedRhs(int id, Scalar sg) const { return sg > 0 ? hi_[id] : -lo_[id]; }
   Scalar rowDot(int id, const Scalar* x) const {
-    return detail::sparseDot(val_ + off_[id], idx_ + off_[id], nnz_[id], x);
+    // rows with ≥ n/2 non-zeros: a contiguous dot on the caller's row-major row (no gather)
+    return dense_[id] ? detail::dot(dense_[id], x, n_)
+                      : detail::sparseDot(val_ + off_[id], idx_ + off_[id], nnz_[id], x);
   }
   void zFromW();
   void resolve();                                        // (1) + refinement + sign repair
@@ -182,6 +184,7 @@ class Solver {
   Scalar val_[kPool];
   std::int16_t idx_[kPool];
   int off_[kK];
+  const Scalar* dense_[kK];  // the caller's row (valid during solve()) when it is dense, else null
   std::int16_t nnz_[kK], nnzd_[kK], first_[kK], inW_[kK], checked_[kK];
   Scalar lo_[kK], hi_[kK], nrm_[kK];
   // working set: slot s < m_ holds constraint sid_[s] on side ssg_[s] (+1 upper, −1 lower),

@@ -112,6 +112,7 @@ bool KEEL_QP_CLS::packBlock(const Scalar* M, int ld, int rows, int id0) {
       cnt += x != Scalar(0);
     }
     nnz_[id] = static_cast<std::int16_t>(cnt);
+    dense_[id] = 2 * cnt >= n ? row : nullptr;
     nnzd_[id] = static_cast<std::int16_t>(cntd);
     first_[id] = static_cast<std::int16_t>(cntd > 0 ? idx[0] : nd);
     const Scalar nrm2 = detail::dot(val, val, cnt);
@@ -151,6 +152,7 @@ Status KEEL_QP_CLS::packRows(const ProblemType& qp) {
     val_[off_[id]] = Scalar(1);
     idx_[off_[id]] = static_cast<std::int16_t>(j);
     nnz_[id] = 1;
+    dense_[id] = nullptr;
     nnzd_[id] = static_cast<std::int16_t>(j < nd_ ? 1 : 0);
     first_[id] = static_cast<std::int16_t>(j < nd_ ? j : nd_);
     nrm_[id] = Scalar(1);
