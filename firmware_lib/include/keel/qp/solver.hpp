@@ -145,6 +145,7 @@ class Solver {
   Scalar dotV(int s, const Scalar* vp, int idp) const;
   Scalar dotVDense(int s, const Scalar* x) const;
   void axpyV(Scalar* dst, Scalar alpha, int s) const;
+  void accumulateV(Scalar* dst, const Scalar* coef, Scalar sign) const;  // dst += sign·V coef
   void solveLt(const Scalar* w, Scalar* x) const;        // x = L⁻ᵀ w
   void solveS(const Scalar* e, Scalar* x);               // x = S⁻¹ e = R⁻¹R⁻ᵀe
   void forwardRt(const Scalar* u, Scalar* x) const;      // x = R⁻ᵀ u

@@ -268,12 +268,58 @@ void KEEL_QP_CLS::forwardRt(const Scalar* u, Scalar* x) const {
 
 KEEL_QP_TPL
 void KEEL_QP_CLS::backR(Scalar* x) const {
-  for (int i = m_ - 1; i >= 0; --i) {
+  // Column-oriented back substitution, four columns per pass (the 4×4 diagonal block, then one
+  // fused update above it: the same rounding sequence as one column at a time).
+  int i = m_ - 1;
+  for (; i >= 3; i -= 4) {
+    const Scalar* R0 = R_ + i * NMax;
+    const Scalar *R1 = R0 - NMax, *R2 = R1 - NMax, *R3 = R2 - NMax;
+    const Scalar x0 = x[i] / R0[i];
+    const Scalar x1 = (x[i - 1] - x0 * R0[i - 1]) / R1[i - 1];
+    const Scalar x2 = ((x[i - 2] - x0 * R0[i - 2]) - x1 * R1[i - 2]) / R2[i - 2];
+    const Scalar x3 = (((x[i - 3] - x0 * R0[i - 3]) - x1 * R1[i - 3]) - x2 * R2[i - 3]) / R3[i - 3];
+    x[i] = x0;
+    x[i - 1] = x1;
+    x[i - 2] = x2;
+    x[i - 3] = x3;
+    for (int k = 0; k < i - 3; ++k) x[k] = (((x[k] - x0 * R0[k]) - x1 * R1[k]) - x2 * R2[k]) - x3 * R3[k];
+  }
+  for (; i >= 0; --i) {
     const Scalar* Ri = R_ + i * NMax;
     const Scalar xi = x[i] / Ri[i];
     x[i] = xi;
-    detail::axpy(x, -xi, Ri, i);
+    for (int k = 0; k < i; ++k) x[k] -= xi * Ri[k];
   }
+}
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::accumulateV(Scalar* dst, const Scalar* coef, Scalar sign) const {
+  // dst += sign·Σ_s coef[s]·v_s over W, in slot order for every element (bitwise the same as
+  // m single axpyV calls); the dense parts of four slots share one pass from their largest
+  // first index on, the prefixes and the sparse force parts go one slot at a time.
+  const int m = m_, nd = nd_;
+  int s = 0;
+  for (; s + 4 <= m; s += 4) {
+    const Scalar* v[4];
+    Scalar c[4];
+    int f[4], F = 0;
+    for (int q = 0; q < 4; ++q) {
+      v[q] = V_ + phys_[s + q] * NMax;
+      c[q] = sign * coef[s + q];
+      f[q] = first_[sid_[s + q]];
+      F = f[q] > F ? f[q] : F;
+    }
+    for (int q = 0; q < 4; ++q)
+      for (int i = f[q]; i < F; ++i) dst[i] += c[q] * v[q][i];
+    const Scalar *v0 = v[0], *v1 = v[1], *v2 = v[2], *v3 = v[3];
+    for (int i = F; i < nd; ++i) dst[i] = (((dst[i] + c[0] * v0[i]) + c[1] * v1[i]) + c[2] * v2[i]) + c[3] * v3[i];
+    for (int q = 0; q < 4; ++q) {
+      const int id = sid_[s + q];
+      const int o = off_[id] + nnzd_[id], e = off_[id] + nnz_[id];
+      for (int k = o; k < e; ++k) dst[idx_[k]] += c[q] * v[q][idx_[k]];
+    }
+  }
+  for (; s < m; ++s) axpyV(dst, sign * coef[s], s);
 }
 
 KEEL_QP_TPL
@@ -379,7 +425,7 @@ void KEEL_QP_CLS::resolve() {
   }
   for (int pass = 0; pass <= NMax; ++pass) {
     for (int k = 0; k < n_; ++k) w_[k] = 0;
-    for (int s = 0; s < m_; ++s) axpyV(w_, mu_[s], s);
+    accumulateV(w_, mu_, Scalar(1));
     zFromW();
     // refinement: residual of the working rows at z, correction through the same factor
     // (skipped when the residual is already three orders below the primal tolerance)
@@ -391,10 +437,8 @@ void KEEL_QP_CLS::resolve() {
     }
     if (refine) {
       solveS(t2_, u_);
-      for (int s = 0; s < m_; ++s) {
-        mu_[s] += u_[s];
-        axpyV(w_, u_[s], s);
-      }
+      for (int s = 0; s < m_; ++s) mu_[s] += u_[s];
+      accumulateV(w_, u_, Scalar(1));
       zFromW();
     }
     int k = -1;
@@ -515,7 +559,7 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, Re
     for (int s = 0; s < m; ++s) r_[s] = e_[s];
     backR(r_);                             // r = S⁻¹Vᵀv_p
     for (int k = 0; k < n; ++k) dz_[k] = -vp_[k];
-    for (int s = 0; s < m; ++s) axpyV(dz_, r_[s], s);
+    accumulateV(dz_, r_, Scalar(1));
     Scalar d2 = detail::dot(dz_, dz_, n);
     if (d2 < Scalar(1e-2) * vsq) {
       // Re-orthogonalise ("twice is enough", Giraud et al. 2005): the projection residual lost
@@ -527,10 +571,8 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, Re
         t2_[s] = t1_[s];
       }
       backR(t2_);
-      for (int s = 0; s < m; ++s) {
-        r_[s] -= t2_[s];
-        axpyV(dz_, -t2_[s], s);
-      }
+      for (int s = 0; s < m; ++s) r_[s] -= t2_[s];
+      accumulateV(dz_, t2_, Scalar(-1));
       d2 = detail::dot(dz_, dz_, n);
     }
     const bool dependent = m >= n || !(d2 > tau_ * vsq);
