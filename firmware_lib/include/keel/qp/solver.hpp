@@ -89,8 +89,8 @@
 // No heap, no exceptions, no recursion, no virtual calls. Every loop is bounded by a capacity.
 // The object holds all workspace (about 8·(3·NMax² + (NEqMax+NInMax+1)·NMax) bytes for double,
 // ≈ 150 kB for <double, 59, 18, 69>): keep it in static storage, not on the stack. solve()
-// itself uses at most 640 bytes of stack on x86-64 (GCC 12 -O3, -fstack-usage; deepest chain
-// solve 192 → setup 240 → packRows 64 → packBlock 144; see host_tests/qp/README.md).
+// itself uses at most 656 bytes of stack on x86-64 (GCC 12 -O3, -fstack-usage; deepest chain
+// solve 192 → giStep 208 → accumulateV 256; see host_tests/qp/README.md).
 // Cost per call (G1 WBC, 59 variables): one 35×35 Cholesky, one pass over the rows, the block
 // factorisation of the equalities and the warm working set, then O(m² + nnz) per GI step.
 #pragma once
