@@ -63,8 +63,9 @@ struct Problem {
 
 struct Settings {
   int max_iter = 500;              ///< run-time cap (clamped to the compile-time maximum)
-  double tol_primal = 1e-9;        ///< constraint violation accepted as satisfied (scaled)
-  double tol_dual = 1e-9;          ///< wrong-sign multiplier accepted (scaled)
+  double tol_primal = 1e-9;        ///< row i is satisfied when its violation ≤ tol_primal·(1 + |b_i|)
+  double tol_dual = 1e-9;          ///< reserved: the dual active-set solver keeps inequality
+                                   ///< multipliers sign-exact (a negative one leaves W)
   bool warm_start = true;          ///< start from the previous call's working set
 };
 
