@@ -623,17 +623,9 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, Re
       for (int s = 0; s < m; ++s) acc(sid_[s], -ssg_[s] * r_[s] * scale);
       Scalar resid = 0;
       for (int i = 0; i < n; ++i) resid = std::fabs(t2_[i]) > resid ? std::fabs(t2_[i]) : resid;
-#ifdef KEEL_QP_TRACE
-      KEEL_QP_TRACE("certificate sigma %.3e resid %.3e mag %.3e\n", double(sigma), double(resid), double(mag));
-#endif
       if (!(sigma < 0) || !(resid <= cert_tol_ * (Scalar(1) + mag))) return Step::kNumerical;
       return Step::kInfeasible;
     }
-#ifdef KEEL_QP_TRACE
-    KEEL_QP_TRACE("it %d p %d sg %+.0f viol %.3e m %d d2/v %.3e dep %d t1 %.3e t2 %.3e k %d(%d) rmax %.3e\n", iter_, p,
-                  double(sg), double(viol), m, double(d2 / vsq), int(dependent), double(t1), double(t2), k,
-                  k >= 0 ? sid_[k] : -1, double(rmax));
-#endif
     const bool full = t1 <= t2;
     const Scalar t = full ? t1 : t2;
     for (int s = 0; s < m; ++s) mu_[s] -= t * r_[s];
