@@ -7,7 +7,8 @@
 //
 // Capacities are template parameters; the active sizes (n, n_eq, n_in) are run-time values
 // ≤ the capacities, so contacts can come and go without allocation or re-instantiation.
-// Only the leading n×n / n_eq×n / n_in×n blocks are read.
+// Only the leading n×n / n_eq×n / n_in×n blocks are read (H: its lower triangle only).
+// A_eq and C are row-major (the solver packs each row's non-zeros once per call).
 //
 // Multiplier sign convention (as ../shared/qp/FORMAT.md §3.1):
 //   H z + g + A_eqᵀ y_eq + Cᵀ y_in + y_bnd = 0,
@@ -28,7 +29,16 @@ enum class Status : std::uint8_t {
 };
 
 /// Human-readable status name (static storage).
-const char* toString(Status s);
+inline const char* toString(Status s) {
+  switch (s) {
+    case Status::kOptimal: return "optimal";
+    case Status::kInfeasible: return "infeasible";
+    case Status::kIterationLimit: return "iteration_limit";
+    case Status::kNumericalFailure: return "numerical_failure";
+    case Status::kBadInput: return "bad_input";
+  }
+  return "unknown";
+}
 
 /// Per-row state of a general inequality or a bound in the final working set.
 enum class ActiveSide : std::int8_t { kInactive = 0, kLower = -1, kUpper = 1, kEquality = 2 };
@@ -40,17 +50,22 @@ struct Problem {
   int n = 0, n_eq = 0, n_in = 0;
   Mat H;                                      ///< n×n, symmetric positive definite
   Vec g;                                      ///< n
-  Eigen::Matrix<Scalar, NEqMax, NMax> A_eq;   ///< n_eq×n
+  /// Row-major: the solver reads rows (one contiguous pass per row at setup), and the WBC
+  /// writes its tasks and constraints as row blocks.
+  using EqMat = Eigen::Matrix<Scalar, NEqMax, NMax, (NMax > 1 ? Eigen::RowMajor : Eigen::ColMajor)>;
+  using InMat = Eigen::Matrix<Scalar, NInMax, NMax, (NMax > 1 ? Eigen::RowMajor : Eigen::ColMajor)>;
+  EqMat A_eq;                                 ///< n_eq×n, row-major
   Eigen::Matrix<Scalar, NEqMax, 1> b_eq;      ///< n_eq
-  Eigen::Matrix<Scalar, NInMax, NMax> C;      ///< n_in×n
+  InMat C;                                    ///< n_in×n, row-major
   Eigen::Matrix<Scalar, NInMax, 1> l, u;      ///< n_in, ±∞ allowed
   Vec lb, ub;                                 ///< n, ±∞ allowed
 };
 
 struct Settings {
-  int max_iter = 200;              ///< run-time cap (clamped to the compile-time maximum)
-  double tol_primal = 1e-9;        ///< constraint violation accepted as satisfied (scaled)
-  double tol_dual = 1e-9;          ///< wrong-sign multiplier accepted (scaled)
+  int max_iter = 500;              ///< run-time cap (clamped to the compile-time maximum)
+  double tol_primal = 1e-9;        ///< row i is satisfied when its violation ≤ tol_primal·(1 + |b_i|)
+  double tol_dual = 1e-9;          ///< reserved: the dual active-set solver keeps inequality
+                                   ///< multipliers sign-exact (a negative one leaves W)
   bool warm_start = true;          ///< start from the previous call's working set
 };
 
@@ -61,6 +76,8 @@ struct Result {
   Scalar primal_residual = 0;   ///< max violation of equalities, rows and bounds
   Scalar dual_residual = 0;     ///< max |H z + g + A_eqᵀ y_eq + Cᵀ y_in + y_bnd|
   Scalar objective = 0;         ///< ½ zᵀHz + gᵀz
+  int working_set_size = 0;     ///< rows in the final working set (equalities included)
+  bool warm_started = false;    ///< the previous call's working set was used as the guess
   Eigen::Matrix<Scalar, NMax, 1> z;
   Eigen::Matrix<Scalar, NEqMax, 1> y_eq;
   Eigen::Matrix<Scalar, NInMax, 1> y_in;

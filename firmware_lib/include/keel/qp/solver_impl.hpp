@@ -1,0 +1,883 @@
+// Keel QP solver: implementation of solver.hpp (templates; included from there only).
+#pragma once
+
+namespace keel::qp {
+
+#define KEEL_QP_TPL template <typename Scalar, int NMax, int NEqMax, int NInMax, int IterMax>
+#define KEEL_QP_CLS Solver<Scalar, NMax, NEqMax, NInMax, IterMax>
+
+// ───────────────────────────── setup ─────────────────────────────
+
+KEEL_QP_TPL
+Status KEEL_QP_CLS::setup(const ProblemType& qp) {
+  const int n = n_;
+  const Scalar* H = qp.H.data();
+  if (!detail::allFinite(qp.g.data(), n)) return Status::kBadInput;
+  // Trailing diagonal block: rows i ≥ n_d have no entry left of the diagonal (lower triangle;
+  // the upper triangle is never read). A NaN there counts as an entry, so it lands in H_dd.
+  int nd = n;
+  for (int i = n - 1; i >= 0; --i) {
+    bool diag = true;
+    for (int j = 0; j < i; ++j)
+      if (H[j * NMax + i] != Scalar(0)) { diag = false; break; }
+    if (!diag) break;
+    nd = i;
+  }
+  nd_ = nd;
+  // Copy the lower triangle of H_dd into L_, testing finiteness on the way (IEEE exponent bits).
+  {
+    using U = typename std::conditional<sizeof(Scalar) == 8, std::uint64_t, std::uint32_t>::type;
+    constexpr U kExp = sizeof(Scalar) == 8 ? U(0x7FF0000000000000ull) : U(0x7F800000u);
+    U bad = 0;
+    for (int j = 0; j < nd; ++j) {
+      const Scalar* __restrict src = H + j * NMax;
+      Scalar* __restrict dst = L_ + j * NMax;
+      for (int i = j; i < nd; ++i) {
+        U bits;
+        std::memcpy(&bits, src + i, sizeof(Scalar));
+        bad |= static_cast<U>((bits & kExp) == kExp);
+        dst[i] = src[i];
+      }
+    }
+    if (bad) return Status::kBadInput;
+  }
+  // Positive definiteness: a dense-block pivot must keep more than 100·ε of its original
+  // diagonal entry (less means cancellation: H_dd is semidefinite to working precision); a
+  // diagonal-block entry must be > 0 (its square root is exact to rounding).
+  const Scalar thr = Scalar(100) * kEps;
+  // Left-looking Cholesky L_dd L_ddᵀ = H_dd (Golub & Van Loan Alg. 4.2.1), column j updated by
+  // four previous columns per pass: y ← (((y − a·A) − b·B) − c·C) − d·D is bitwise the same
+  // sequence of roundings as four single updates, with a quarter of the loads and stores of y.
+  for (int j = 0; j < nd; ++j) {
+    Scalar* __restrict Lj = L_ + j * NMax;
+    int k = 0;
+    for (; k + 4 <= j; k += 4) {
+      const Scalar* A = L_ + k * NMax;
+      const Scalar *B = A + NMax, *C = B + NMax, *D = C + NMax;
+      const Scalar a = A[j], b = B[j], c = C[j], d = D[j];
+      for (int i = j; i < nd; ++i) Lj[i] = (((Lj[i] - a * A[i]) - b * B[i]) - c * C[i]) - d * D[i];
+    }
+    for (; k < j; ++k) {
+      const Scalar* A = L_ + k * NMax;
+      const Scalar a = A[j];
+      for (int i = j; i < nd; ++i) Lj[i] -= a * A[i];
+    }
+    const Scalar piv = Lj[j];
+    if (!(piv > thr * H[j * NMax + j])) return Status::kNumericalFailure;
+    const Scalar ljj = std::sqrt(piv);
+    const Scalar inv = Scalar(1) / ljj;
+    Lj[j] = ljj;
+    Linv_[j] = inv;
+    for (int i = j + 1; i < nd; ++i) Lj[i] *= inv;
+  }
+  for (int k = nd; k < n; ++k) {
+    const Scalar a = H[k * NMax + k];
+    if (!(a - a == Scalar(0))) return Status::kBadInput;
+    if (!(a > 0)) return Status::kNumericalFailure;
+    Linv_[k] = Scalar(1) / std::sqrt(a);
+  }
+  // z₀ = −H⁻¹g.
+  for (int k = 0; k < n; ++k) t1_[k] = -qp.g[k];
+  forwardL(t1_, 0);
+  for (int k = nd; k < n; ++k) t1_[k] *= Linv_[k];
+  solveLt(t1_, z0_);
+  return packRows(qp);
+}
+
+KEEL_QP_TPL
+bool KEEL_QP_CLS::packBlock(const Scalar* M, int ld, int rows, int id0) {
+  // Row by row over contiguous memory (A_eq and C are row-major), one pass per row: a
+  // branch-free append of the non-zeros with the counter in a register. Finiteness comes for
+  // free: NaN and ±∞ are non-zeros, so they are packed and make ‖row‖² non-finite (a row with
+  // entries beyond ~1e150 overflows ‖row‖² and is rejected as bad input too).
+  const int n = n_, nd = nd_;
+  bool ok = true;
+  for (int i = 0; i < rows; ++i) {
+    const int id = id0 + i;
+    Scalar* __restrict val = val_ + off_[id];
+    std::int16_t* __restrict idx = idx_ + off_[id];
+    const Scalar* __restrict row = M + i * ld;
+    int cnt = 0;
+    for (int j = 0; j < nd; ++j) {
+      const Scalar x = row[j];
+      val[cnt] = x;
+      idx[cnt] = static_cast<std::int16_t>(j);
+      cnt += x != Scalar(0);
+    }
+    const int cntd = cnt;
+    for (int j = nd; j < n; ++j) {
+      const Scalar x = row[j];
+      val[cnt] = x;
+      idx[cnt] = static_cast<std::int16_t>(j);
+      cnt += x != Scalar(0);
+    }
+    nnz_[id] = static_cast<std::int16_t>(cnt);
+    dense_[id] = 2 * cnt >= n ? row : nullptr;
+    nnzd_[id] = static_cast<std::int16_t>(cntd);
+    first_[id] = static_cast<std::int16_t>(cntd > 0 ? idx[0] : nd);
+    const Scalar nrm2 = detail::dot(val, val, cnt);
+    ok = ok && nrm2 < kInf;
+    nrm_[id] = nrm2 > 0 ? std::sqrt(nrm2) : Scalar(1);
+  }
+  return ok;
+}
+
+KEEL_QP_TPL
+Status KEEL_QP_CLS::packRows(const ProblemType& qp) {
+  const int n = n_, neq = neq_, nin = nin_;
+  for (int id = 0; id < neq + nin; ++id) off_[id] = id * NMax;
+  static_assert(NMax > 1, "row-major A_eq and C need NMax > 1");
+  if (neq > 0 && !packBlock(qp.A_eq.data(), NMax, neq, 0)) return Status::kBadInput;
+  if (nin > 0 && !packBlock(qp.C.data(), NMax, nin, neq)) return Status::kBadInput;
+  nchecked_ = 0;
+  for (int i = 0; i < neq; ++i) {
+    const Scalar b = qp.b_eq[i];
+    if (!(b - b == Scalar(0))) return Status::kBadInput;
+    lo_[i] = hi_[i] = b;
+    checked_[nchecked_++] = static_cast<std::int16_t>(i);
+  }
+  for (int i = 0; i < nin; ++i) {
+    const Scalar l = qp.l[i], u = qp.u[i];
+    if (l != l || u != u || l == kInf || u == -kInf || l > u) return Status::kBadInput;
+    const int id = neq + i;
+    lo_[id] = l;
+    hi_[id] = u;
+    if (l > -kInf || u < kInf) checked_[nchecked_++] = static_cast<std::int16_t>(id);
+  }
+  for (int j = 0; j < n; ++j) {
+    const Scalar l = qp.lb[j], u = qp.ub[j];
+    if (l != l || u != u || l == kInf || u == -kInf || l > u) return Status::kBadInput;
+    const int id = neq + nin + j;
+    off_[id] = (neq + nin) * NMax + j;
+    val_[off_[id]] = Scalar(1);
+    idx_[off_[id]] = static_cast<std::int16_t>(j);
+    nnz_[id] = 1;
+    dense_[id] = nullptr;
+    nnzd_[id] = static_cast<std::int16_t>(j < nd_ ? 1 : 0);
+    first_[id] = static_cast<std::int16_t>(j < nd_ ? j : nd_);
+    nrm_[id] = Scalar(1);
+    lo_[id] = l;
+    hi_[id] = u;
+    if (l > -kInf || u < kInf) checked_[nchecked_++] = static_cast<std::int16_t>(id);
+  }
+  return Status::kOptimal;
+}
+
+// ───────────────────────────── transformed rows ─────────────────────────────
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::computeV(int id, Scalar sg, Scalar* out) const {
+  // out = sg·L⁻¹a_id: forward substitution from the row's first dense non-zero; the diagonal
+  // block only rescales the row's own non-zeros.
+  const int n = n_;
+  for (int k = 0; k < n; ++k) out[k] = 0;
+  const int o = off_[id], nz = nnz_[id];
+  for (int k = 0; k < nz; ++k) out[idx_[o + k]] = sg * val_[o + k];
+  forwardL(out, first_[id]);
+  for (int k = nnzd_[id]; k < nz; ++k) {
+    const int i = idx_[o + k];
+    out[i] *= Linv_[i];
+  }
+}
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::forwardL(Scalar* x, int f) const {
+  // x[f:n_d] ← L_dd⁻¹ x[f:n_d] (x[0:f] = 0), column-oriented, four columns per pass: the 4×4
+  // diagonal block first, then one fused update of the rows below (same rounding sequence as
+  // one column at a time).
+  const int nd = nd_;
+  int k = f;
+  for (; k + 4 <= nd; k += 4) {
+    const Scalar* L0 = L_ + k * NMax;
+    const Scalar *L1 = L0 + NMax, *L2 = L1 + NMax, *L3 = L2 + NMax;
+    const Scalar x0 = x[k] * Linv_[k];
+    const Scalar x1 = (x[k + 1] - x0 * L0[k + 1]) * Linv_[k + 1];
+    const Scalar x2 = ((x[k + 2] - x0 * L0[k + 2]) - x1 * L1[k + 2]) * Linv_[k + 2];
+    const Scalar x3 = (((x[k + 3] - x0 * L0[k + 3]) - x1 * L1[k + 3]) - x2 * L2[k + 3]) * Linv_[k + 3];
+    x[k] = x0;
+    x[k + 1] = x1;
+    x[k + 2] = x2;
+    x[k + 3] = x3;
+    for (int i = k + 4; i < nd; ++i) x[i] = (((x[i] - x0 * L0[i]) - x1 * L1[i]) - x2 * L2[i]) - x3 * L3[i];
+  }
+  for (; k < nd; ++k) {
+    const Scalar xk = x[k] * Linv_[k];
+    x[k] = xk;
+    const Scalar* Lk = L_ + k * NMax;
+    for (int i = k + 1; i < nd; ++i) x[i] -= xk * Lk[i];
+  }
+}
+
+KEEL_QP_TPL
+Scalar KEEL_QP_CLS::dotV(int s, const Scalar* vp, int idp) const {
+  const Scalar* vs = V_ + phys_[s] * NMax;
+  const int ids = sid_[s];
+  const int lo = first_[ids] > first_[idp] ? first_[ids] : first_[idp];
+  Scalar d = lo < nd_ ? detail::dot(vs + lo, vp + lo, nd_ - lo) : Scalar(0);
+  const int nfs = nnz_[ids] - nnzd_[ids], nfp = nnz_[idp] - nnzd_[idp];
+  const int nf = nfs <= nfp ? nfs : nfp;
+  if (nf > 6) return d + detail::dot(vs + nd_, vp + nd_, n_ - nd_);  // both dense in the forces
+  const int id = nfs <= nfp ? ids : idp;
+  const int o = off_[id] + nnzd_[id], e = off_[id] + nnz_[id];
+  for (int k = o; k < e; ++k) {
+    const int i = idx_[k];
+    d += vs[i] * vp[i];
+  }
+  return d;
+}
+
+KEEL_QP_TPL
+Scalar KEEL_QP_CLS::dotVDense(int s, const Scalar* x) const {
+  const Scalar* vs = V_ + phys_[s] * NMax;
+  const int id = sid_[s];
+  const int f = first_[id];
+  Scalar d = f < nd_ ? detail::dot(vs + f, x + f, nd_ - f) : Scalar(0);
+  const int o = off_[id] + nnzd_[id], e = off_[id] + nnz_[id];
+  for (int k = o; k < e; ++k) d += vs[idx_[k]] * x[idx_[k]];
+  return d;
+}
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::axpyV(Scalar* dst, Scalar alpha, int s) const {
+  const Scalar* vs = V_ + phys_[s] * NMax;
+  const int id = sid_[s];
+  const int f = first_[id];
+  if (f < nd_) detail::axpy(dst + f, alpha, vs + f, nd_ - f);
+  const int o = off_[id] + nnzd_[id], e = off_[id] + nnz_[id];
+  for (int k = o; k < e; ++k) {
+    const int i = idx_[k];
+    dst[i] += alpha * vs[i];
+  }
+}
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::solveLt(const Scalar* w, Scalar* x) const {
+  const int n = n_, nd = nd_;
+  for (int k = nd; k < n; ++k) x[k] = w[k] * Linv_[k];
+  for (int k = nd - 1; k >= 0; --k)
+    x[k] = (w[k] - detail::dot(L_ + k * NMax + k + 1, x + k + 1, nd - k - 1)) * Linv_[k];
+}
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::forwardRt(const Scalar* u, Scalar* x) const {
+  for (int i = 0; i < m_; ++i) {
+    const Scalar* Ri = R_ + i * NMax;
+    x[i] = (u[i] - detail::dot(Ri, x, i)) / Ri[i];
+  }
+}
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::backR(Scalar* x) const {
+  // Column-oriented back substitution, four columns per pass (the 4×4 diagonal block, then one
+  // fused update above it: the same rounding sequence as one column at a time).
+  int i = m_ - 1;
+  for (; i >= 3; i -= 4) {
+    const Scalar* R0 = R_ + i * NMax;
+    const Scalar *R1 = R0 - NMax, *R2 = R1 - NMax, *R3 = R2 - NMax;
+    const Scalar x0 = x[i] / R0[i];
+    const Scalar x1 = (x[i - 1] - x0 * R0[i - 1]) / R1[i - 1];
+    const Scalar x2 = ((x[i - 2] - x0 * R0[i - 2]) - x1 * R1[i - 2]) / R2[i - 2];
+    const Scalar x3 = (((x[i - 3] - x0 * R0[i - 3]) - x1 * R1[i - 3]) - x2 * R2[i - 3]) / R3[i - 3];
+    x[i] = x0;
+    x[i - 1] = x1;
+    x[i - 2] = x2;
+    x[i - 3] = x3;
+    for (int k = 0; k < i - 3; ++k) x[k] = (((x[k] - x0 * R0[k]) - x1 * R1[k]) - x2 * R2[k]) - x3 * R3[k];
+  }
+  for (; i >= 0; --i) {
+    const Scalar* Ri = R_ + i * NMax;
+    const Scalar xi = x[i] / Ri[i];
+    x[i] = xi;
+    for (int k = 0; k < i; ++k) x[k] -= xi * Ri[k];
+  }
+}
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::accumulateV(Scalar* dst, const Scalar* coef, Scalar sign) const {
+  // dst += sign·Σ_s coef[s]·v_s over W, in slot order for every element (bitwise the same as
+  // m single axpyV calls); the dense parts of four slots share one pass from their largest
+  // first index on, the prefixes and the sparse force parts go one slot at a time.
+  const int m = m_, nd = nd_;
+  int s = 0;
+  for (; s + 4 <= m; s += 4) {
+    const Scalar* v[4];
+    Scalar c[4];
+    int f[4], F = 0;
+    for (int q = 0; q < 4; ++q) {
+      v[q] = V_ + phys_[s + q] * NMax;
+      c[q] = sign * coef[s + q];
+      f[q] = first_[sid_[s + q]];
+      F = f[q] > F ? f[q] : F;
+    }
+    for (int q = 0; q < 4; ++q)
+      for (int i = f[q]; i < F; ++i) dst[i] += c[q] * v[q][i];
+    const Scalar *v0 = v[0], *v1 = v[1], *v2 = v[2], *v3 = v[3];
+    for (int i = F; i < nd; ++i) dst[i] = (((dst[i] + c[0] * v0[i]) + c[1] * v1[i]) + c[2] * v2[i]) + c[3] * v3[i];
+    for (int q = 0; q < 4; ++q) {
+      const int id = sid_[s + q];
+      const int o = off_[id] + nnzd_[id], e = off_[id] + nnz_[id];
+      for (int k = o; k < e; ++k) dst[idx_[k]] += c[q] * v[q][idx_[k]];
+    }
+  }
+  for (; s < m; ++s) axpyV(dst, sign * coef[s], s);
+}
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::solveS(const Scalar* e, Scalar* x) {
+  forwardRt(e, x);
+  backR(x);
+}
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::zFromW() {
+  solveLt(w_, t1_);
+  for (int k = 0; k < n_; ++k) z_[k] = z0_[k] - t1_[k];
+}
+
+// ───────────────────────────── working set ─────────────────────────────
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::appendSlot(int id, Scalar sg, bool eq, Scalar mu, Scalar diag) {
+  const int m = m_;
+  R_[m * NMax + m] = diag;
+  sid_[m] = static_cast<std::int16_t>(id);
+  ssg_[m] = sg;
+  seq_[m] = eq;
+  mu_[m] = mu;
+  inW_[id] = static_cast<std::int16_t>(m);
+  m_ = m + 1;
+}
+
+KEEL_QP_TPL
+bool KEEL_QP_CLS::addInitial(int id, Scalar sg, bool eq) {
+  // Appends row id to W with the factor update [R⁻ᵀVᵀv; √(|v|² − |R⁻ᵀVᵀv|²)] (left-looking
+  // Cholesky of S, one column at a time); skips it when it is linearly dependent on W.
+  if (m_ >= n_) return false;
+  Scalar* v = V_ + phys_[m_] * NMax;
+  computeV(id, sg, v);
+  const Scalar vsq = detail::dot(v, v, n_);
+  for (int s = 0; s < m_; ++s) u_[s] = dotV(s, v, id);
+  Scalar* col = R_ + m_ * NMax;
+  forwardRt(u_, col);
+  const Scalar d2 = vsq - detail::dot(col, col, m_);
+  if (!(d2 > tau_ * vsq)) return false;
+  appendSlot(id, sg, eq, Scalar(0), std::sqrt(d2));
+  return true;
+}
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::dropSlot(int k) {
+  // Remove slot k: shift the later slots (and their factor columns) left, then return the
+  // upper-Hessenberg part to triangular form with Givens rotations (Golub & Van Loan §6.5.2).
+  const int m = m_;
+  inW_[sid_[k]] = -1;
+  const std::int16_t freed = phys_[k];
+  for (int s = k; s + 1 < m; ++s) {
+    sid_[s] = sid_[s + 1];
+    ssg_[s] = ssg_[s + 1];
+    seq_[s] = seq_[s + 1];
+    mu_[s] = mu_[s + 1];
+    e_[s] = e_[s + 1];
+    phys_[s] = phys_[s + 1];
+    inW_[sid_[s]] = static_cast<std::int16_t>(s);
+  }
+  phys_[m - 1] = freed;
+  for (int j = k; j + 1 < m; ++j) {
+    const Scalar* src = R_ + (j + 1) * NMax;
+    Scalar* dst = R_ + j * NMax;
+    for (int i = 0; i <= j + 1; ++i) dst[i] = src[i];
+  }
+  for (int j = k; j + 1 < m; ++j) {
+    Scalar* Rj = R_ + j * NMax;
+    const Scalar a = Rj[j], b = Rj[j + 1];
+    const Scalar h = std::sqrt(a * a + b * b);
+    const Scalar c = a / h, s = b / h;
+    Rj[j] = h;
+    Rj[j + 1] = 0;
+    for (int col = j + 1; col + 1 < m; ++col) {
+      Scalar* Rc = R_ + col * NMax;
+      const Scalar x = Rc[j], y = Rc[j + 1];
+      Rc[j] = c * x + s * y;
+      Rc[j + 1] = c * y - s * x;
+    }
+  }
+  m_ = m - 1;
+}
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::resolve() {
+  // Equality-constrained minimum on W, eq. (1): S μ = A_W z₀ − b_W. Inequalities with μ < 0 are
+  // dropped one at a time (most negative first); then z, one refinement step, and the sign check
+  // again on the refined multipliers. Bounded: every pass either stops or shrinks W.
+  for (int s = 0; s < m_; ++s) e_[s] = ssg_[s] * rowDot(sid_[s], z0_) - signedRhs(sid_[s], ssg_[s]);
+  for (int pass = 0; pass <= NMax; ++pass) {
+    solveS(e_, mu_);
+    int k = -1;
+    Scalar most = 0;
+    for (int s = 0; s < m_; ++s)
+      if (!seq_[s] && mu_[s] < most) {
+        most = mu_[s];
+        k = s;
+      }
+    if (k < 0) break;
+    dropSlot(k);
+    ++iter_;
+  }
+  for (int pass = 0; pass <= NMax; ++pass) {
+    for (int k = 0; k < n_; ++k) w_[k] = 0;
+    accumulateV(w_, mu_, Scalar(1));
+    zFromW();
+    // refinement: residual of the working rows at z, correction through the same factor
+    // (skipped when the residual is already three orders below the primal tolerance)
+    bool refine = false;
+    for (int s = 0; s < m_; ++s) {
+      const Scalar b = signedRhs(sid_[s], ssg_[s]);
+      t2_[s] = ssg_[s] * rowDot(sid_[s], z_) - b;
+      refine = refine || std::fabs(t2_[s]) > Scalar(1e-3) * tolp_ * (Scalar(1) + std::fabs(b));
+    }
+    if (refine) {
+      solveS(t2_, u_);
+      for (int s = 0; s < m_; ++s) mu_[s] += u_[s];
+      accumulateV(w_, u_, Scalar(1));
+      zFromW();
+    }
+    int k = -1;
+    Scalar most = 0;
+    for (int s = 0; s < m_; ++s)
+      if (!seq_[s] && mu_[s] < most) {
+        most = mu_[s];
+        k = s;
+      }
+    if (k < 0) break;
+    dropSlot(k);
+    ++iter_;
+    solveS(e_, mu_);
+  }
+}
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::projectBestOntoEqualities() {
+  // The equality slots lead W and are never dropped, so the leading block of R is the factor
+  // of S_EE = A_E H⁻¹ A_Eᵀ for the best iterate too. Two steps of z ← z − H⁻¹A_Eᵀδ,
+  // δ = S_EE⁻¹(A_E z − b_E), with y_eq += δ (stationarity is unchanged), remove the drift that
+  // the incremental updates left in A_E z = b_E.
+  int ne = 0;
+  while (ne < m_ && ne < bm_ && seq_[ne] && sid_[ne] < neq_ && bid_[ne] == sid_[ne]) ++ne;
+  if (ne == 0) return;
+  const int m_save = m_;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int s = 0; s < ne; ++s) t2_[s] = ssg_[s] * rowDot(sid_[s], bz_) - signedRhs(sid_[s], ssg_[s]);
+    m_ = ne;
+    solveS(t2_, u_);
+    m_ = m_save;
+    for (int k = 0; k < n_; ++k) w_[k] = 0;
+    for (int s = 0; s < ne; ++s) {
+      axpyV(w_, u_[s], s);
+      bmu_[s] += u_[s];
+    }
+    solveLt(w_, t1_);
+    for (int k = 0; k < n_; ++k) bz_[k] -= t1_[k];
+  }
+}
+
+KEEL_QP_TPL
+Scalar KEEL_QP_CLS::evaluate(int& p, Scalar& psg, Scalar& pviol) {
+  // Returns the largest distance violation/‖a‖ over rows outside W (0 when feasible) and the
+  // most violated row p beyond tolerance (−1 if none).
+  p = -1;
+  Scalar worst = 0, best = 0;
+  Scalar maxviol = 0;  // over the rows outside W (finalize() adds the rows of W)
+  for (int c = 0; c < nchecked_; ++c) {
+    const int id = checked_[c];
+    if (inW_[id] >= 0) continue;
+    const Scalar ax = rowDot(id, z_);
+    const Scalar vh = ax - hi_[id], vl = lo_[id] - ax;
+    maxviol = vh > maxviol ? vh : maxviol;
+    maxviol = vl > maxviol ? vl : maxviol;
+    const Scalar inv = Scalar(1) / nrm_[id];
+    if (vh > 0) {
+      const Scalar d = vh * inv;
+      worst = d > worst ? d : worst;
+      if (vh > tolp_ * (Scalar(1) + std::fabs(hi_[id])) && d > best) {
+        best = d;
+        p = id;
+        psg = 1;
+        pviol = vh;
+      }
+    } else if (vl > 0) {
+      const Scalar d = vl * inv;
+      worst = d > worst ? d : worst;
+      if (vl > tolp_ * (Scalar(1) + std::fabs(lo_[id])) && d > best) {
+        best = d;
+        p = id;
+        psg = -1;
+        pviol = vl;
+      }
+    } else if (!(vh <= 0 || vl <= 0)) {
+      worst = kInf;  // NaN in z
+    }
+  }
+  last_viol_ = maxviol;
+  return worst;
+}
+
+KEEL_QP_TPL
+bool KEEL_QP_CLS::workingSetClean() const {
+  for (int s = 0; s < m_; ++s) {
+    if (!seq_[s] && mu_[s] < 0) return false;
+    const Scalar b = signedRhs(sid_[s], ssg_[s]);
+    const Scalar r = ssg_[s] * rowDot(sid_[s], z_) - b;
+    if (!(std::fabs(r) <= Scalar(1e-3) * tolp_ * (Scalar(1) + std::fabs(b)))) return false;
+  }
+  return true;
+}
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::saveBest(Scalar worst) {
+  bworst_ = worst;
+  bm_ = m_;
+  for (int k = 0; k < n_; ++k) bz_[k] = z_[k];
+  for (int s = 0; s < m_; ++s) {
+    bid_[s] = sid_[s];
+    bsg_[s] = ssg_[s];
+    bmu_[s] = mu_[s];
+  }
+}
+
+KEEL_QP_TPL
+typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, ResultType& res) {
+  const int n = n_;
+  computeV(p, sg, vp_);
+  const Scalar vsq = detail::dot(vp_, vp_, n);
+  Scalar mup = 0;
+  // Each pass either adds p (and leaves) or drops one row of W: at most NMax + 1 passes.
+  bool added = false;
+  for (int pass = 0; pass <= NMax && !added; ++pass) {
+    const int m = m_;
+    for (int s = 0; s < m; ++s) u_[s] = dotV(s, vp_, p);
+    forwardRt(u_, e_);                     // e_ = ρ = R⁻ᵀVᵀv_p (new factor column)
+    for (int s = 0; s < m; ++s) r_[s] = e_[s];
+    backR(r_);                             // r = S⁻¹Vᵀv_p
+    for (int k = 0; k < n; ++k) dz_[k] = -vp_[k];
+    accumulateV(dz_, r_, Scalar(1));
+    Scalar d2 = detail::dot(dz_, dz_, n);
+    if (d2 < Scalar(1e-2) * vsq) {
+      // Re-orthogonalise ("twice is enough", Giraud et al. 2005): the projection residual lost
+      // digits to cancellation; project it once more and fold the correction into ρ and r.
+      for (int s = 0; s < m; ++s) u_[s] = dotVDense(s, dz_);
+      forwardRt(u_, t1_);
+      for (int s = 0; s < m; ++s) {
+        e_[s] -= t1_[s];
+        t2_[s] = t1_[s];
+      }
+      backR(t2_);
+      for (int s = 0; s < m; ++s) r_[s] -= t2_[s];
+      accumulateV(dz_, t2_, Scalar(-1));
+      d2 = detail::dot(dz_, dz_, n);
+    }
+    const bool dependent = m >= n || !(d2 > tau_ * vsq);
+    const Scalar t1 = dependent ? kInf : viol / d2;
+    Scalar rmax = 0;
+    for (int s = 0; s < m; ++s) rmax = std::fabs(r_[s]) > rmax ? std::fabs(r_[s]) : rmax;
+    const Scalar rtol = Scalar(64) * kEps * rmax;
+    int k = -1;
+    Scalar t2 = kInf;
+    for (int s = 0; s < m; ++s)
+      if (!seq_[s] && r_[s] > rtol) {
+        const Scalar q = mu_[s] / r_[s];
+        if (q < t2) {
+          t2 = q;
+          k = s;
+        }
+      }
+    if (dependent && k < 0) {
+      // Multipliers of inequalities within rtol of zero are not blocking: they are zero here.
+      for (int s = 0; s < m; ++s)
+        if (!seq_[s] && r_[s] > 0) r_[s] = 0;
+      // Dual unbounded: w_p = 1, w_W = −r is a Farkas certificate, Σ w a = a_p − A_W r ≈ 0 and
+      // σ = b_p − rᵀb_W = −violation < 0. Normalised to σ = −1, mapped to the y sign convention.
+      Scalar sigma = signedRhs(p, sg);
+      for (int s = 0; s < m; ++s) sigma -= r_[s] * signedRhs(sid_[s], ssg_[s]);
+      const Scalar scale = sigma < 0 ? Scalar(1) / -sigma : Scalar(1);
+      res.y_eq.setZero();
+      res.y_in.setZero();
+      res.y_bnd.setZero();
+      auto put = [&](int id, Scalar y) {
+        if (id < neq_) res.y_eq[id] += y;
+        else if (id < neq_ + nin_) res.y_in[id - neq_] += y;
+        else res.y_bnd[id - neq_ - nin_] += y;
+      };
+      put(p, sg * scale);
+      for (int s = 0; s < m; ++s) put(sid_[s], -ssg_[s] * r_[s] * scale);
+      // Verify the certificate in z-space before claiming infeasibility: ‖Σ y_c a_c‖∞ must be
+      // small against Σ |y_c|·‖a_c‖₂ (rounding of the combination). Otherwise the dual direction
+      // is not trustworthy (ill-conditioned W) and the call reports a numerical failure.
+      for (int i = 0; i < n; ++i) t2_[i] = 0;
+      Scalar mag = 0;
+      auto acc = [&](int id, Scalar y) {
+        const int o = off_[id];
+        for (int q = 0; q < nnz_[id]; ++q) t2_[idx_[o + q]] += y * val_[o + q];
+        mag += std::fabs(y) * nrm_[id];
+      };
+      acc(p, sg * scale);
+      for (int s = 0; s < m; ++s) acc(sid_[s], -ssg_[s] * r_[s] * scale);
+      Scalar resid = 0;
+      for (int i = 0; i < n; ++i) resid = std::fabs(t2_[i]) > resid ? std::fabs(t2_[i]) : resid;
+      if (!(sigma < 0) || !(resid <= cert_tol_ * (Scalar(1) + mag))) return Step::kNumerical;
+      return Step::kInfeasible;
+    }
+    const bool full = t1 <= t2;
+    const Scalar t = full ? t1 : t2;
+    for (int s = 0; s < m; ++s) mu_[s] -= t * r_[s];
+    mup += t;
+    if (!dependent) {
+      detail::axpy(w_, -t, dz_, n);
+      viol -= t * d2;
+    }
+    ++iter_;
+    if (full) {
+      Scalar* col = R_ + m * NMax;
+      for (int s = 0; s < m; ++s) col[s] = e_[s];
+      Scalar* v = V_ + phys_[m] * NMax;
+      for (int i = 0; i < n; ++i) v[i] = vp_[i];
+      appendSlot(p, sg, p < neq_, mup, std::sqrt(d2));
+      added = true;
+      continue;
+    }
+    mu_[k] = 0;
+    dropSlot(k);
+    if (iter_ >= cap_) return Step::kCap;
+  }
+  if (!added) return Step::kNumerical;
+  zFromW();
+  if (!detail::allFinite(z_, n)) return Step::kNumerical;
+  return Step::kDone;
+}
+
+// ───────────────────────────── results ─────────────────────────────
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::clearResult(ResultType& res) const {
+  res.iterations = iter_;
+  res.primal_residual = 0;
+  res.dual_residual = 0;
+  res.objective = 0;
+  res.working_set_size = 0;
+  res.z.setZero();
+  res.y_eq.setZero();
+  res.y_in.setZero();
+  res.y_bnd.setZero();
+  for (int i = 0; i < (NInMax > 0 ? NInMax : 1); ++i) res.active_in[i] = ActiveSide::kInactive;
+  for (int i = 0; i < NMax; ++i) res.active_bnd[i] = ActiveSide::kInactive;
+}
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::finalize(const ProblemType& qp, const Scalar* z, int m, const std::int16_t* id,
+                           const Scalar* sg, const Scalar* mu, Scalar known_viol, ResultType& res) {
+  const int n = n_, nd = nd_, neq = neq_, nin = nin_;
+  clearResult(res);
+  res.working_set_size = m;
+  for (int k = 0; k < n; ++k) res.z[k] = z[k];
+  for (int s = 0; s < m; ++s) {
+    const int c = id[s];
+    const Scalar y = sg[s] * mu[s];
+    const ActiveSide side = lo_[c] == hi_[c] ? ActiveSide::kEquality
+                            : sg[s] > 0      ? ActiveSide::kUpper
+                                             : ActiveSide::kLower;
+    if (c < neq) {
+      res.y_eq[c] = y;
+    } else if (c < neq + nin) {
+      res.y_in[c - neq] = y;
+      res.active_in[c - neq] = side;
+    } else {
+      res.y_bnd[c - neq - nin] = y;
+      res.active_bnd[c - neq - nin] = side;
+    }
+  }
+  Scalar viol = known_viol;
+  if (!(viol >= 0)) {
+    viol = 0;
+    for (int c = 0; c < nchecked_; ++c) {
+      const int i = checked_[c];
+      const Scalar ax = rowDot(i, z);
+      const Scalar v = ax - hi_[i] > lo_[i] - ax ? ax - hi_[i] : lo_[i] - ax;
+      viol = v > viol ? v : viol;
+    }
+  } else {
+    for (int s = 0; s < m; ++s) {  // known_viol covers the rows outside W
+      const int i = id[s];
+      const Scalar ax = rowDot(i, z);
+      const Scalar v = ax - hi_[i] > lo_[i] - ax ? ax - hi_[i] : lo_[i] - ax;
+      viol = v > viol ? v : viol;
+    }
+  }
+  res.primal_residual = viol;
+  // H z from the lower triangle of the dense block plus the diagonal block.
+  Scalar* hz = t2_;  // scratch
+  const Scalar* H = qp.H.data();
+  for (int k = 0; k < n; ++k) hz[k] = 0;
+  for (int j = 0; j < nd; ++j) {
+    const Scalar* Hj = H + j * NMax;
+    hz[j] += Hj[j] * z[j] + detail::dot(Hj + j + 1, z + j + 1, nd - j - 1);
+    detail::axpy(hz + j + 1, z[j], Hj + j + 1, nd - j - 1);
+  }
+  for (int k = nd; k < n; ++k) hz[k] = H[k * NMax + k] * z[k];
+  Scalar obj = 0;
+  for (int k = 0; k < n; ++k) obj += z[k] * (Scalar(0.5) * hz[k] + qp.g[k]);
+  res.objective = obj;
+  for (int k = 0; k < n; ++k) hz[k] += qp.g[k];
+  for (int s = 0; s < m; ++s) {
+    const int c = id[s];
+    const Scalar y = sg[s] * mu[s];
+    const int o = off_[c];
+    for (int k = 0; k < nnz_[c]; ++k) hz[idx_[o + k]] += y * val_[o + k];
+  }
+  Scalar dr = 0;
+  for (int k = 0; k < n; ++k) dr = std::fabs(hz[k]) > dr ? std::fabs(hz[k]) : dr;
+  res.dual_residual = dr;
+}
+
+// ───────────────────────────── solve ─────────────────────────────
+
+KEEL_QP_TPL
+Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, ResultType& res) {
+  iter_ = 0;
+  m_ = 0;
+  res.warm_started = false;
+  if (qp.n < 1 || qp.n > NMax || qp.n_eq < 0 || qp.n_eq > NEqMax || qp.n_in < 0 || qp.n_in > NInMax) {
+    n_ = 0;
+    clearResult(res);
+    return res.status = Status::kBadInput;
+  }
+  n_ = qp.n;
+  neq_ = qp.n_eq;
+  nin_ = qp.n_in;
+  nk_ = neq_ + nin_ + n_;
+  cap_ = settings.max_iter < 0 ? 0 : (settings.max_iter > IterMax ? IterMax : settings.max_iter);
+  const Scalar floor_tol = Scalar(64) * kEps;
+  tolp_ = Scalar(settings.tol_primal) > floor_tol ? Scalar(settings.tol_primal) : floor_tol;
+  tau_ = Scalar(4096) * kEps;
+  cert_tol_ = Scalar(1e-9) > Scalar(1024) * kEps ? Scalar(1e-9) : Scalar(1024) * kEps;
+  const Status st = setup(qp);
+  if (st != Status::kOptimal) {
+    clearResult(res);
+    warm_valid_ = false;
+    return res.status = st;
+  }
+  // Initial working set: the independent equalities as one block, then the warm-start guess.
+  for (int k = 0; k < nk_; ++k) inW_[k] = -1;
+  for (int s = 0; s < NMax; ++s) phys_[s] = static_cast<std::int16_t>(s);
+  for (int i = 0; i < neq_; ++i) addInitial(i, Scalar(1), true);
+  if (settings.warm_start && warm_valid_ && wn_ == n_ && wneq_ == neq_ && wnin_ == nin_) {
+    res.warm_started = true;
+    for (int s = 0; s < wm_; ++s) {
+      const int id = wid_[s];
+      if (id < neq_ || inW_[id] >= 0) continue;
+      const Scalar sg = wsg_[s];
+      if (sg > 0 ? !(hi_[id] < kInf) : !(lo_[id] > -kInf)) continue;
+      addInitial(id, sg, false);
+    }
+  }
+  resolve();
+  bool refined = true;
+  int steps_total = 0;
+  bworst_ = kInf;
+  bm_ = -1;
+  Status status = Status::kOptimal;
+  bool use_best = false;
+  bool done = false;
+  // Each pass does ≥ 1 iteration or a refinement (never two refinements in a row): bounded.
+  for (int guard = 0; guard < 2 * (IterMax + NMax) + 4 && !done; ++guard) {
+    done = true;
+    int p;
+    Scalar psg = 1, pviol = 0;
+    const Scalar worst = evaluate(p, psg, pviol);
+    if (!(worst < kInf)) {
+      status = Status::kNumericalFailure;
+      break;
+    }
+    if (worst < bworst_) saveBest(worst);
+    if (p < 0) {
+      // When the whole solve took at most four GI steps (the warm-start case), the incremental
+      // iterate is as good as a fresh solve if its working rows hold to three orders below
+      // tolerance and the signs are right. Otherwise (drift may have accumulated, and on
+      // ill-conditioned problems a small KKT residual does not mean a small error in z) re-solve
+      // (1) and look again.
+      if (!refined && !(steps_total <= 4 && workingSetClean())) {
+        resolve();
+        refined = true;
+        done = false;
+        continue;
+      }
+      status = Status::kOptimal;
+      break;
+    }
+    if (iter_ >= cap_) {
+      status = Status::kIterationLimit;
+      use_best = true;
+      break;
+    }
+    const Step step = giStep(p, psg, pviol, res);
+    refined = false;
+    ++steps_total;
+    if (step == Step::kInfeasible) {
+      status = Status::kInfeasible;
+      break;
+    }
+    if (step == Step::kNumerical) {
+      status = Status::kNumericalFailure;
+      break;
+    }
+    if (step == Step::kCap) {
+      status = Status::kIterationLimit;
+      use_best = true;
+      break;
+    }
+    done = false;
+  }
+  if (!done) {
+    status = Status::kIterationLimit;
+    use_best = true;
+  }
+  if (status == Status::kInfeasible) {
+    // y holds the certificate (set by giStep); z is the last iterate.
+    res.iterations = iter_;
+    res.working_set_size = m_;
+    res.z.setZero();
+    for (int k = 0; k < n_; ++k) res.z[k] = z_[k];
+    res.primal_residual = 0;
+    for (int i = 0; i < (NInMax > 0 ? NInMax : 1); ++i) res.active_in[i] = ActiveSide::kInactive;
+    for (int i = 0; i < NMax; ++i) res.active_bnd[i] = ActiveSide::kInactive;
+    res.dual_residual = 0;
+    res.objective = 0;
+    warm_valid_ = false;
+    return res.status = status;
+  }
+  if (use_best && bm_ >= 0) {
+    projectBestOntoEqualities();
+    finalize(qp, bz_, bm_, bid_, bsg_, bmu_, Scalar(-1), res);
+  } else {
+    // optimal: the last evaluate() was at this very z
+    finalize(qp, z_, m_, sid_, ssg_, mu_, status == Status::kOptimal ? last_viol_ : Scalar(-1), res);
+  }
+  // Remember the working set for the next call.
+  const int m = use_best && bm_ >= 0 ? bm_ : m_;
+  const std::int16_t* id = use_best && bm_ >= 0 ? bid_ : sid_;
+  const Scalar* sg = use_best && bm_ >= 0 ? bsg_ : ssg_;
+  wm_ = m;
+  for (int s = 0; s < m; ++s) {
+    wid_[s] = id[s];
+    wsg_[s] = sg[s];
+  }
+  wn_ = n_;
+  wneq_ = neq_;
+  wnin_ = nin_;
+  warm_valid_ = status == Status::kOptimal || status == Status::kIterationLimit;
+  res.iterations = iter_;
+  return res.status = status;
+}
+
+#undef KEEL_QP_TPL
+#undef KEEL_QP_CLS
+
+}  // namespace keel::qp
