@@ -3,7 +3,9 @@
 #   codegen/       keel-codegen (host only, urdfdom)
 #   generated/     committed generated dynamics for the G1 and the TRON1
 #   firmware_lib/  the controller runtime: QP solver, WBC, loop (no heap, no exceptions)
-#   host_tests/    GoogleTest + Simbody reference + benchmarks (host only)
+#   host_tests/    GoogleTest + Simbody reference + benchmarks (host; the Simbody-free part also
+#                  builds for cross targets, see KEEL_BUILD_TARGET_TESTS)
+#   firmware/      firmware images (replay harness) for host, aarch64 and Cortex-M7; no-heap proof
 cmake_minimum_required(VERSION 3.22)
 project(keel VERSION 0.1.0 LANGUAGES C CXX)
 
@@ -27,10 +29,24 @@ get_filename_component(KEEL_QP_FIXTURES_DIR "${KEEL_QP_FIXTURES_DIR}" ABSOLUTE)
 
 option(KEEL_BUILD_CODEGEN "Build keel-codegen (needs urdfdom; host only)" ON)
 option(KEEL_BUILD_TESTS "Build host tests and benchmarks (needs Simbody, GoogleTest, Google Benchmark)" ON)
+# Cross builds (cmake/toolchains/*.cmake): the toolchain files turn KEEL_BUILD_TESTS and
+# KEEL_BUILD_CODEGEN off and set the options below. See README "Cross-compiling for robot firmware".
+option(KEEL_BUILD_TARGET_TESTS
+  "Build the Simbody-free host_tests for a cross target (GoogleTest from source, run under CMAKE_CROSSCOMPILING_EMULATOR)" OFF)
+option(KEEL_BUILD_FIRMWARE "Build the firmware replay images and their checks (firmware/)" ON)
+option(KEEL_FIRMWARE_COMPARE_WITH_HOST "Cross builds: build the host reference of the images and compare bitwise" ON)
+set(KEEL_TARGET_PLATFORM host CACHE STRING "Platform port of firmware images: host, linux (cross), cortex_m7")
+set(KEEL_HOST_C_COMPILER cc CACHE STRING "Host C compiler for the host reference of a cross build")
+set(KEEL_HOST_CXX_COMPILER c++ CACHE STRING "Host C++ compiler for the host reference of a cross build")
+set(KEEL_HOST_REFERENCE_JOBS "" CACHE STRING "Parallel jobs for the host reference sub-build (empty: default)")
 
 include(KeelFlags)
 
-find_package(Eigen3 3.4 CONFIG REQUIRED)
+if(KEEL_EIGEN3_HOST_DIR)  # set by the cross toolchain files: Eigen is header-only, use the host's
+  find_package(Eigen3 3.4 CONFIG REQUIRED PATHS ${KEEL_EIGEN3_HOST_DIR} NO_CMAKE_FIND_ROOT_PATH)
+else()
+  find_package(Eigen3 3.4 CONFIG REQUIRED)
+endif()
 
 add_subdirectory(firmware_lib)
 if(KEEL_BUILD_CODEGEN)
@@ -38,7 +54,11 @@ if(KEEL_BUILD_CODEGEN)
 endif()
 include(KeelRobot)
 add_subdirectory(generated)
-if(KEEL_BUILD_TESTS)
+if(KEEL_BUILD_TESTS OR KEEL_BUILD_TARGET_TESTS)
   enable_testing()
   add_subdirectory(host_tests)
+endif()
+if(KEEL_BUILD_FIRMWARE)
+  enable_testing()
+  add_subdirectory(firmware)
 endif()

@@ -1,6 +1,26 @@
-# Host tests (GoogleTest + CTest), Simbody reference, benchmarks. Host only.
-find_package(GTest CONFIG REQUIRED)
-find_package(benchmark CONFIG REQUIRED)
+# Host tests (GoogleTest + CTest), Simbody reference, benchmarks.
+#
+# Cross targets (KEEL_BUILD_TARGET_TESTS, KEEL_BUILD_TESTS off): GoogleTest is compiled for the
+# target from KEEL_GTEST_SOURCE_DIR, there is no Simbody and no Google Benchmark, and only the
+# folders in KEEL_TARGET_TEST_DIRS are added. Such a folder must not need Simbody or benchmark;
+# it can test KEEL_TARGET_TESTS_ONLY to skip a host-only part. CTest runs the binaries under
+# CMAKE_CROSSCOMPILING_EMULATOR (gtest_discover_tests uses it too).
+if(KEEL_BUILD_TESTS)
+  set(KEEL_TARGET_TESTS_ONLY FALSE)
+  find_package(GTest CONFIG REQUIRED)
+  find_package(benchmark CONFIG REQUIRED)
+else()
+  set(KEEL_TARGET_TESTS_ONLY TRUE)
+  set(KEEL_TARGET_TEST_DIRS "common;qp;dynamics;determinism" CACHE STRING
+      "host_tests/ folders built for a cross target (Simbody-free)")
+  set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
+  add_subdirectory(${KEEL_GTEST_SOURCE_DIR} ${CMAKE_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)
+  foreach(t gtest gtest_main gmock gmock_main)  # googletest >= 1.11 defines these itself
+    if(NOT TARGET GTest::${t})
+      add_library(GTest::${t} ALIAS ${t})
+    endif()
+  endforeach()
+endif()
 find_package(Threads REQUIRED)
 include(GoogleTest)
 
@@ -26,7 +46,11 @@ endfunction()
 set(KEEL_HOST_TESTS_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
 # One folder per concern; each has its own CMakeLists.txt.
-foreach(sub common codegen simbody qp wbc sim bench timing)
+set(_keel_test_dirs common codegen simbody qp wbc sim bench timing)
+if(KEEL_TARGET_TESTS_ONLY)
+  set(_keel_test_dirs ${KEEL_TARGET_TEST_DIRS})
+endif()
+foreach(sub ${_keel_test_dirs})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

@@ -1,0 +1,88 @@
+# firmware/ — Keel firmware images: a replay harness + a compiled-in workload per image, built
+# for the host, aarch64 Linux and bare-metal Cortex-M7 from the same sources.
+#
+# Per image <name> (target keel-replay-<name>):
+#   keel.firmware.<name>.run       runs it (natively, under qemu-aarch64, or qemu-system-arm) and
+#                                  requires `status 0` and exit status 0
+#   keel.firmware.<name>.symbols   no exception / unwinder / typeinfo / allocator symbol (nm)
+#   keel.firmware.<name>.vs_host   (cross builds) the `value` and `hash` lines equal the host's
+# plus the negative tests that show the no-heap link and the symbol check can fail.
+include(KeelFirmware)
+
+if(KEEL_TARGET_PLATFORM STREQUAL "cortex_m7")
+  set(_keel_platform_dir cortex_m7)
+else()
+  set(_keel_platform_dir hosted)
+endif()
+add_subdirectory(${PROJECT_SOURCE_DIR}/firmware_lib/platform/${_keel_platform_dir}
+                 ${CMAKE_CURRENT_BINARY_DIR}/platform)
+set(KEEL_PLATFORM_LABEL "${KEEL_TARGET_PLATFORM}-${CMAKE_SYSTEM_PROCESSOR}")
+
+add_library(keel_replay_harness STATIC harness/replay.cpp harness/format.cpp)
+target_include_directories(keel_replay_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/harness)
+target_compile_definitions(keel_replay_harness PRIVATE KEEL_PLATFORM_NAME="${KEEL_PLATFORM_LABEL}")
+target_link_libraries(keel_replay_harness PUBLIC keel::firmware keel::firmware_flags keel::platform)
+
+# The host build of the same images, the reference for the cross-target comparison.
+if(CMAKE_CROSSCOMPILING AND KEEL_FIRMWARE_COMPARE_WITH_HOST)
+  include(ExternalProject)
+  set(_ref_jobs)
+  if(KEEL_HOST_REFERENCE_JOBS)
+    set(_ref_jobs --parallel ${KEEL_HOST_REFERENCE_JOBS})
+  endif()
+  set(KEEL_HOST_REFERENCE_DIR ${CMAKE_BINARY_DIR}/host-reference)
+  ExternalProject_Add(keel_host_reference
+    SOURCE_DIR ${PROJECT_SOURCE_DIR}
+    BINARY_DIR ${KEEL_HOST_REFERENCE_DIR}
+    CMAKE_ARGS -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}
+               -DCMAKE_C_COMPILER=${KEEL_HOST_C_COMPILER} -DCMAKE_CXX_COMPILER=${KEEL_HOST_CXX_COMPILER}
+               -DKEEL_BUILD_CODEGEN=OFF -DKEEL_BUILD_TESTS=OFF -DKEEL_BUILD_TARGET_TESTS=OFF
+               -DKEEL_MODELS_DIR=${KEEL_MODELS_DIR} -DKEEL_QP_FIXTURES_DIR=${KEEL_QP_FIXTURES_DIR}
+    BUILD_COMMAND ${CMAKE_COMMAND} --build <BINARY_DIR> --target keel_firmware_images ${_ref_jobs}
+    INSTALL_COMMAND ""
+    BUILD_ALWAYS ON)
+endif()
+
+add_custom_target(keel_firmware_images)
+set(KEEL_FIRMWARE_IMAGES "" CACHE INTERNAL "")
+
+# keel_add_replay_image(<name> SOURCES <workload.cpp>... [LIBS <targets>...])
+function(keel_add_replay_image name)
+  cmake_parse_arguments(I "" "" "SOURCES;LIBS" ${ARGN})
+  set(exe keel-replay-${name})
+  add_executable(${exe} harness/main.cpp ${I_SOURCES})
+  target_compile_definitions(${exe} PRIVATE KEEL_REPLAY_IMAGE="${name}")
+  target_link_libraries(${exe} PRIVATE keel_replay_harness ${I_LIBS})
+  keel_forbid_heap(${exe})
+  if(KEEL_TARGET_PLATFORM STREQUAL "cortex_m7")
+    target_link_options(${exe} PRIVATE LINKER:-Map=$<TARGET_FILE:${exe}>.map)
+  endif()
+  add_dependencies(keel_firmware_images ${exe})
+  set(KEEL_FIRMWARE_IMAGES ${KEEL_FIRMWARE_IMAGES} ${exe} CACHE INTERNAL "")
+
+  add_test(NAME keel.firmware.${name}.run COMMAND ${exe})
+  set_tests_properties(keel.firmware.${name}.run PROPERTIES
+    LABELS "firmware" PASS_REGULAR_EXPRESSION "\nstatus 0\n" TIMEOUT 600)
+  keel_add_symbol_check(keel.firmware.${name}.symbols FILES $<TARGET_FILE:${exe}>)
+
+  if(TARGET keel_host_reference)
+    add_dependencies(${exe} keel_host_reference)
+    get_target_property(_emu ${exe} CROSSCOMPILING_EMULATOR)
+    if(NOT _emu)
+      set(_emu ${CMAKE_CROSSCOMPILING_EMULATOR})
+    endif()
+    add_test(NAME keel.firmware.${name}.vs_host
+      COMMAND ${CMAKE_COMMAND} "-DTARGET_CMD=${_emu};$<TARGET_FILE:${exe}>"
+              -DHOST_CMD=${KEEL_HOST_REFERENCE_DIR}/firmware/${exe}
+              -P ${KEEL_CMAKE_SCRIPTS_DIR}/compare_replay.cmake)
+    set_tests_properties(keel.firmware.${name}.vs_host PROPERTIES LABELS "firmware" TIMEOUT 900)
+  endif()
+endfunction()
+
+keel_add_replay_image(smoke SOURCES workloads/smoke.cpp)
+
+# Robot images: the generated dynamics and the QP solver, when their code is in the tree.
+include(${CMAKE_CURRENT_SOURCE_DIR}/workloads/robots.cmake OPTIONAL)
+
+add_subdirectory(negative)
+
