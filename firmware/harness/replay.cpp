@@ -31,19 +31,22 @@ Replay::Replay(const char* image_name) : name_(image_name), channels_{} {
   put(" " KEEL_PLATFORM_NAME "\n");
 }
 
-Replay::Channel* Replay::channel(const char* name) {
+Replay::Channel* Replay::channel(const char* name, bool compared) {
   for (int i = 0; i < num_channels_; ++i)
     if (std::strcmp(channels_[i].name, name) == 0) return &channels_[i];
   if (num_channels_ == kMaxChannels) {
     overflow_ = true;
     return nullptr;
   }
-  channels_[num_channels_] = Channel{name, kFnvOffset, 0u};
+  channels_[num_channels_] = Channel{name, kFnvOffset, 0u, compared};
   return &channels_[num_channels_++];
 }
 
-void Replay::hash(const char* name, const double* x, int n) {
-  Channel* c = channel(name);
+void Replay::hash(const char* name, const double* x, int n) { mix(channel(name, true), x, n); }
+
+void Replay::info(const char* name, const double* x, int n) { mix(channel(name, false), x, n); }
+
+void Replay::mix(Channel* c, const double* x, int n) {
   if (c == nullptr) return;
   for (int k = 0; k < n; ++k) {
     std::uint64_t b = doubleBits(x[k]);
@@ -56,9 +59,13 @@ void Replay::hash(const char* name, const double* x, int n) {
   c->count += static_cast<std::uint32_t>(n);
 }
 
-void Replay::value(const char* label, double x) {
+void Replay::value(const char* label, double x) { print("value ", label, x); }
+
+void Replay::near(const char* label, double x) { print("near ", label, x); }
+
+void Replay::print(const char* kind, const char* label, double x) {
   char b[kF64Chars];
-  put("value ");
+  put(kind);
   put(label);
   put(" ");
   formatHex64(b, doubleBits(x));
@@ -86,7 +93,7 @@ void Replay::tickEnd() {
 int Replay::finish(int status) {
   char b[kHex64Chars];
   for (int i = 0; i < num_channels_; ++i) {
-    put("hash ");
+    put(channels_[i].compared ? "hash " : "info ");
     put(channels_[i].name);
     put(" ");
     formatHex64(b, channels_[i].h);

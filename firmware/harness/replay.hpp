@@ -5,8 +5,12 @@
 //
 // Output (one record per line, space separated):
 //   replay <image> <platform>
-//   value <label> <ieee-bits-hex> <decimal>          compared across targets
-//   hash <channel> <fnv1a64-hex> <doubles-hashed>     compared across targets
+//   value <label> <ieee-bits-hex> <decimal>          compared across targets: bitwise
+//   hash <channel> <fnv1a64-hex> <doubles-hashed>     compared across targets: bitwise
+//   near <label> <ieee-bits-hex> <decimal>           compared within a few ulps (values that go
+//                                                    through libm's sin/cos/atan2: newlib and glibc
+//                                                    differ by 1 ulp on a few % of arguments)
+//   info <channel> <fnv1a64-hex> <doubles-hashed>     printed, not compared (same reason)
 //   cost <ticks> total=<n> max=<n> min=<n> unit=<instructions|ns>   per measured tick
 //   cycles total=<n>                                  DWT CYCCNT (0 under QEMU)
 //   stack <bytes>                                     painted-stack high-water mark (M7)
@@ -38,8 +42,12 @@ class Replay {
         hash(channel, &x, 1);
       }
   }
-  /// Print one labelled value (bit pattern and decimal).
+  /// Print one labelled value (bit pattern and decimal), compared bitwise across targets.
   void value(const char* label, double x);
+  /// Print one labelled value compared across targets within a few ulps.
+  void near(const char* label, double x);
+  /// Like hash(), for a channel that is reported but not compared (libm-dependent outputs).
+  void info(const char* channel, const double* x, int n);
 
   /// Bracket one measured tick (the counter reads are outside the hashed outputs).
   void tickBegin();
@@ -53,8 +61,11 @@ class Replay {
     const char* name;
     std::uint64_t h;
     std::uint32_t count;
+    bool compared;
   };
-  Channel* channel(const char* name);
+  Channel* channel(const char* name, bool compared);
+  void mix(Channel* c, const double* x, int n);
+  void print(const char* kind, const char* label, double x);
 
   const char* name_;
   Channel channels_[kMaxChannels];

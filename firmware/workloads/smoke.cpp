@@ -10,8 +10,11 @@
 // fixed-size matrices, `A * B` (matrix-matrix) and LLT go through Eigen's blocked GEMM/TRSM
 // kernels, whose workspace macro has a malloc branch (not taken for fixed sizes at run time, but
 // linked). `A.lazyProduct(B)`, matrix-vector products and LDLT<Ref> link without any allocator.
-//   libm    sin, cos, sqrt, atan2, exp on 64 angles in [-pi, pi] per tick: newlib (M7) and
-//           glibc (host, aarch64) must agree bit for bit for the cross-target hash to hold.
+//   sqrt    sqrt on 64 values per tick: IEEE-754 requires correct rounding, so it is bitwise.
+//   libm    sin, cos, atan2, exp on 64 angles in [-pi, pi] per tick: reported, not compared
+//           (`info`), with a few `near` values. Measured on 20000 angles: newlib (M7) and glibc
+//           (x86-64, aarch64) differ by 1 ulp for 2.8 % (sin), 3.4 % (cos), 24 % (atan2) of them;
+//           exp agreed on all. Code that must be bitwise across targets cannot call them.
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cmath>
@@ -57,14 +60,14 @@ int runWorkload(Replay& r) {
     M.diagonal().array() += double(kN);
     Eigen::LDLT<Eigen::Ref<Eigen::Matrix<double, kN, kN>>> llt(M);  // factors M in place
     y = llt.solve(b);
-    double fm[5 * kAngles];
+    double fm[4 * kAngles], sq[kAngles];
     for (int k = 0; k < kAngles; ++k) {
       const double a = angles[k];
-      fm[5 * k + 0] = std::sin(a);
-      fm[5 * k + 1] = std::cos(a);
-      fm[5 * k + 2] = std::sqrt(a + 4.0);
-      fm[5 * k + 3] = std::atan2(a, 1.0 - a);
-      fm[5 * k + 4] = std::exp(a);
+      fm[4 * k + 0] = std::sin(a);
+      fm[4 * k + 1] = std::cos(a);
+      fm[4 * k + 2] = std::atan2(a, 1.0 - a);
+      fm[4 * k + 3] = std::exp(a);
+      sq[k] = std::sqrt(a + 4.0);
     }
     r.tickEnd();
 
@@ -76,11 +79,17 @@ int runWorkload(Replay& r) {
     const double rn = res.cwiseAbs().maxCoeff();
     if (rn > worst_residual) worst_residual = rn;
     r.hash("linalg", y);
-    r.hash("libm", fm, 5 * kAngles);
+    r.hash("sqrt", sq, kAngles);
+    r.info("libm", fm, 4 * kAngles);
     if (t == 0) {
       r.value("y0", y(0));
-      r.value("sin_a0", fm[0]);
-      r.value("exp_a0", fm[4]);
+      r.value("sqrt_a0", sq[0]);
+      for (int k = 0; k < 4; ++k) {
+        r.near("sin_a", fm[4 * k + 0]);
+        r.near("cos_a", fm[4 * k + 1]);
+        r.near("atan2_a", fm[4 * k + 2]);
+        r.near("exp_a", fm[4 * k + 3]);
+      }
     }
   }
   r.value("worst_residual", worst_residual);
