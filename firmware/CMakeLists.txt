@@ -86,3 +86,20 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/workloads/robots.cmake OPTIONAL)
 
 add_subdirectory(negative)
 
+
+# Size / stack / cost report of every image: `cmake --build <dir> --target keel_firmware_report`
+# (writes <dir>/firmware_report.txt; method in cmake/scripts/firmware_report.cmake).
+string(REGEX REPLACE "nm$" "size" KEEL_SIZE_TOOL "${CMAKE_NM}")
+set(_keel_image_files)
+foreach(exe IN LISTS KEEL_FIRMWARE_IMAGES)
+  list(APPEND _keel_image_files $<TARGET_FILE:${exe}>)
+endforeach()
+set(_keel_report_emulator)
+if(KEEL_TARGET_PLATFORM STREQUAL "cortex_m7")
+  string(REPLACE ";" "|" _keel_report_emulator "${CMAKE_CROSSCOMPILING_EMULATOR}")
+endif()
+add_custom_target(keel_firmware_report
+  COMMAND ${CMAKE_COMMAND} "-DIMAGES=${_keel_image_files}" -DNM=${CMAKE_NM} -DSIZE=${KEEL_SIZE_TOOL}
+          -DOBJDUMP=${CMAKE_OBJDUMP} -DCI_ROOT=${CMAKE_BINARY_DIR} -DEMULATOR=${_keel_report_emulator}
+          -DOUT=${CMAKE_BINARY_DIR}/firmware_report.txt -P ${KEEL_CMAKE_SCRIPTS_DIR}/firmware_report.cmake
+  DEPENDS keel_firmware_images VERBATIM)
