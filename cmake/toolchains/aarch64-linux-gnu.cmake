@@ -13,6 +13,11 @@ set(CMAKE_C_COMPILER   ${KEEL_CROSS_TRIPLE}-gcc)
 set(CMAKE_CXX_COMPILER ${KEEL_CROSS_TRIPLE}-g++)
 set(CMAKE_SYSROOT_DIR /usr/${KEEL_CROSS_TRIPLE})
 
+# Same section garbage collection as the Cortex-M7 build, so image sizes are comparable.
+set(CMAKE_C_FLAGS_INIT "-ffunction-sections -fdata-sections")
+set(CMAKE_CXX_FLAGS_INIT "-ffunction-sections -fdata-sections")
+set(CMAKE_EXE_LINKER_FLAGS_INIT "-Wl,--gc-sections")
+
 set(CMAKE_CROSSCOMPILING_EMULATOR "qemu-aarch64;-L;${CMAKE_SYSROOT_DIR}")
 
 # Libraries and headers come from the target tree only; programs (nm, qemu) from the host.
