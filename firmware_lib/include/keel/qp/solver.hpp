@@ -59,7 +59,8 @@
 // H must be positive definite. A Cholesky pivot (or diagonal entry of D) ≤ 100·ε·max_i H_ii
 // returns Status::kNumericalFailure before any iteration; no regularisation is added silently
 // (the controller owns its regularisation task, so the problem stays the one it asked for).
-// Only the lower triangle of H is read for the factorisation and H z (H is assumed symmetric).
+// Only the lower triangle of H is read, for the checks, the factorisation and H z (H is assumed
+// symmetric; the upper triangle is never touched, so it is not checked for NaN either).
 //
 // ── Tolerances (Settings) ───────────────────────────────────────────────────────────────────
 // A row i is violated when its violation exceeds tol_primal·(1 + |b_i|), b_i the bound on the
@@ -125,10 +126,11 @@ class Solver {
   // ---- setup ----
   Status setup(const ProblemType& qp);
   Status packRows(const ProblemType& qp);
-  void packBlock(const Scalar* M, int ld, int rows, int id0);
+  bool packBlock(const Scalar* M, int ld, int rows, int id0);
   // ---- linear algebra on the transformed rows v = L⁻¹a ----
   void computeV(int id, Scalar sg, Scalar* out) const;
   Scalar dotV(int s, const Scalar* vp, int idp) const;
+  Scalar dotVDense(int s, const Scalar* x) const;
   void axpyV(Scalar* dst, Scalar alpha, int s) const;
   void solveLt(const Scalar* w, Scalar* x) const;        // x = L⁻ᵀ w
   void solveS(const Scalar* e, Scalar* x);               // x = S⁻¹ e = R⁻¹R⁻ᵀe
@@ -146,6 +148,7 @@ class Solver {
   void resolve();                                        // (1) + refinement + sign repair
   Scalar evaluate(int& p, Scalar& psg, Scalar& pviol) const;
   void saveBest(Scalar worst);
+  void projectBestOntoEqualities();
   enum class Step : std::uint8_t { kDone, kInfeasible, kCap, kNumerical };
   Step giStep(int p, Scalar sg, Scalar viol, ResultType& res);
   void finalize(const ProblemType& qp, const Scalar* z, int m, const std::int16_t* id, const Scalar* sg,
@@ -155,7 +158,7 @@ class Solver {
   // sizes
   int n_ = 0, neq_ = 0, nin_ = 0, nd_ = 0, nk_ = 0, nchecked_ = 0;
   int iter_ = 0, cap_ = 0;
-  Scalar tolp_ = 0, tau_ = 0;
+  Scalar tolp_ = 0, tau_ = 0, cert_tol_ = 0;
   // H = blkdiag(L_d L_dᵀ, D): L_ column-major (ld NMax), Linv_[k] = 1/L_kk (k < n_d), 1/√D_k.
   Scalar L_[NMax * NMax];
   Scalar Linv_[NMax];

@@ -12,9 +12,9 @@ KEEL_QP_TPL
 Status KEEL_QP_CLS::setup(const ProblemType& qp) {
   const int n = n_;
   const Scalar* H = qp.H.data();
-  // Finite data in H and g.
+  // Finite data in H (lower triangle: the upper one is never read) and g.
   for (int j = 0; j < n; ++j)
-    if (!detail::allFinite(H + j * NMax, n)) return Status::kBadInput;
+    if (!detail::allFinite(H + j * NMax + j, n - j)) return Status::kBadInput;
   if (!detail::allFinite(qp.g.data(), n)) return Status::kBadInput;
   // Trailing diagonal block: rows i ≥ n_d have no entry left of the diagonal (lower triangle).
   int nd = n;
@@ -26,17 +26,17 @@ Status KEEL_QP_CLS::setup(const ProblemType& qp) {
     nd = i;
   }
   nd_ = nd;
-  Scalar maxdiag = 0;
-  for (int i = 0; i < n; ++i) maxdiag = H[i * NMax + i] > maxdiag ? H[i * NMax + i] : maxdiag;
-  if (!(maxdiag > 0)) return Status::kNumericalFailure;
-  const Scalar thr = Scalar(100) * kEps * maxdiag;
+  // Positive definiteness: a dense-block pivot must keep more than 100·ε of its original
+  // diagonal entry (less means cancellation: H_dd is semidefinite to working precision); a
+  // diagonal-block entry must be > 0 (its square root is exact to rounding).
+  const Scalar thr = Scalar(100) * kEps;
   // Right-looking Cholesky of H_dd on its lower triangle (column-major, axpy inner loops).
   for (int j = 0; j < nd; ++j)
     for (int i = j; i < nd; ++i) L_[j * NMax + i] = H[j * NMax + i];
   for (int k = 0; k < nd; ++k) {
     Scalar* Lk = L_ + k * NMax;
     const Scalar a = Lk[k];
-    if (!(a > thr)) return Status::kNumericalFailure;
+    if (!(a > thr * H[k * NMax + k])) return Status::kNumericalFailure;
     const Scalar lkk = std::sqrt(a);
     const Scalar inv = Scalar(1) / lkk;
     Lk[k] = lkk;
@@ -46,7 +46,7 @@ Status KEEL_QP_CLS::setup(const ProblemType& qp) {
   }
   for (int k = nd; k < n; ++k) {
     const Scalar a = H[k * NMax + k];
-    if (!(a > thr)) return Status::kNumericalFailure;
+    if (!(a > 0)) return Status::kNumericalFailure;
     Linv_[k] = Scalar(1) / std::sqrt(a);
   }
   // z₀ = −H⁻¹g.
@@ -62,46 +62,49 @@ Status KEEL_QP_CLS::setup(const ProblemType& qp) {
 }
 
 KEEL_QP_TPL
-void KEEL_QP_CLS::packBlock(const Scalar* M, int ld, int rows, int id0) {
-  // Column-major scan (contiguous reads); branch-free append of non-zeros to each row's segment.
-  for (int i = 0; i < rows; ++i) {
-    nnz_[id0 + i] = 0;
-    nrm_[id0 + i] = 0;
-  }
-  const int nd = nd_;
-  for (int j = 0; j < n_; ++j) {
-    if (j == nd)
-      for (int i = 0; i < rows; ++i) nnzd_[id0 + i] = nnz_[id0 + i];
-    const Scalar* col = M + j * ld;
-    for (int i = 0; i < rows; ++i) {
-      const int id = id0 + i;
-      const Scalar x = col[i];
-      const int o = off_[id] + nnz_[id];
-      val_[o] = x;
-      idx_[o] = static_cast<std::int16_t>(j);
-      nnz_[id] = static_cast<std::int16_t>(nnz_[id] + (x != Scalar(0)));
-      nrm_[id] += x * x;
-    }
-  }
-  if (nd == n_)
-    for (int i = 0; i < rows; ++i) nnzd_[id0 + i] = nnz_[id0 + i];
+bool KEEL_QP_CLS::packBlock(const Scalar* M, int ld, int rows, int id0) {
+  // Row by row over contiguous memory (A_eq and C are row-major), one pass per row: a
+  // branch-free append of the non-zeros with the counter in a register. Finiteness comes for
+  // free: NaN and ±∞ are non-zeros, so they are packed and make ‖row‖² non-finite (a row with
+  // entries beyond ~1e150 overflows ‖row‖² and is rejected as bad input too).
+  const int n = n_, nd = nd_;
+  bool ok = true;
   for (int i = 0; i < rows; ++i) {
     const int id = id0 + i;
-    first_[id] = static_cast<std::int16_t>(nnzd_[id] > 0 ? idx_[off_[id]] : nd);
-    nrm_[id] = nrm_[id] > 0 ? std::sqrt(nrm_[id]) : Scalar(1);
+    Scalar* __restrict val = val_ + off_[id];
+    std::int16_t* __restrict idx = idx_ + off_[id];
+    const Scalar* __restrict row = M + i * ld;
+    int cnt = 0;
+    for (int j = 0; j < nd; ++j) {
+      const Scalar x = row[j];
+      val[cnt] = x;
+      idx[cnt] = static_cast<std::int16_t>(j);
+      cnt += x != Scalar(0);
+    }
+    const int cntd = cnt;
+    for (int j = nd; j < n; ++j) {
+      const Scalar x = row[j];
+      val[cnt] = x;
+      idx[cnt] = static_cast<std::int16_t>(j);
+      cnt += x != Scalar(0);
+    }
+    nnz_[id] = static_cast<std::int16_t>(cnt);
+    nnzd_[id] = static_cast<std::int16_t>(cntd);
+    first_[id] = static_cast<std::int16_t>(cntd > 0 ? idx[0] : nd);
+    const Scalar nrm2 = detail::dot(val, val, cnt);
+    ok = ok && nrm2 < kInf;
+    nrm_[id] = nrm2 > 0 ? std::sqrt(nrm2) : Scalar(1);
   }
+  return ok;
 }
 
 KEEL_QP_TPL
 Status KEEL_QP_CLS::packRows(const ProblemType& qp) {
   const int n = n_, neq = neq_, nin = nin_;
-  for (int j = 0; j < n; ++j) {
-    if (neq > 0 && !detail::allFinite(qp.A_eq.data() + j * NEqMax, neq)) return Status::kBadInput;
-    if (nin > 0 && !detail::allFinite(qp.C.data() + j * NInMax, nin)) return Status::kBadInput;
-  }
   for (int id = 0; id < neq + nin; ++id) off_[id] = id * NMax;
-  if (neq > 0) packBlock(qp.A_eq.data(), NEqMax, neq, 0);
-  if (nin > 0) packBlock(qp.C.data(), NInMax, nin, neq);
+  static_assert(NMax > 1, "row-major A_eq and C need NMax > 1");
+  if (neq > 0 && !packBlock(qp.A_eq.data(), NMax, neq, 0)) return Status::kBadInput;
+  if (nin > 0 && !packBlock(qp.C.data(), NMax, nin, neq)) return Status::kBadInput;
   nchecked_ = 0;
   for (int i = 0; i < neq; ++i) {
     const Scalar b = qp.b_eq[i];
@@ -169,6 +172,17 @@ Scalar KEEL_QP_CLS::dotV(int s, const Scalar* vp, int idp) const {
     const int i = idx_[k];
     d += vs[i] * vp[i];
   }
+  return d;
+}
+
+KEEL_QP_TPL
+Scalar KEEL_QP_CLS::dotVDense(int s, const Scalar* x) const {
+  const Scalar* vs = V_ + phys_[s] * NMax;
+  const int id = sid_[s];
+  const int f = first_[id];
+  Scalar d = f < nd_ ? detail::dot(vs + f, x + f, nd_ - f) : Scalar(0);
+  const int o = off_[id] + nnzd_[id], e = off_[id] + nnz_[id];
+  for (int k = o; k < e; ++k) d += vs[idx_[k]] * x[idx_[k]];
   return d;
 }
 
@@ -339,6 +353,31 @@ void KEEL_QP_CLS::resolve() {
 }
 
 KEEL_QP_TPL
+void KEEL_QP_CLS::projectBestOntoEqualities() {
+  // The equality slots lead W and are never dropped, so the leading block of R is the factor
+  // of S_EE = A_E H⁻¹ A_Eᵀ for the best iterate too. Two steps of z ← z − H⁻¹A_Eᵀδ,
+  // δ = S_EE⁻¹(A_E z − b_E), with y_eq += δ (stationarity is unchanged), remove the drift that
+  // the incremental updates left in A_E z = b_E.
+  int ne = 0;
+  while (ne < m_ && ne < bm_ && seq_[ne] && sid_[ne] < neq_ && bid_[ne] == sid_[ne]) ++ne;
+  if (ne == 0) return;
+  const int m_save = m_;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int s = 0; s < ne; ++s) t2_[s] = ssg_[s] * rowDot(sid_[s], bz_) - signedRhs(sid_[s], ssg_[s]);
+    m_ = ne;
+    solveS(t2_, u_);
+    m_ = m_save;
+    for (int k = 0; k < n_; ++k) w_[k] = 0;
+    for (int s = 0; s < ne; ++s) {
+      axpyV(w_, u_[s], s);
+      bmu_[s] += u_[s];
+    }
+    solveLt(w_, t1_);
+    for (int k = 0; k < n_; ++k) bz_[k] -= t1_[k];
+  }
+}
+
+KEEL_QP_TPL
 Scalar KEEL_QP_CLS::evaluate(int& p, Scalar& psg, Scalar& pviol) const {
   // Returns the largest distance violation/‖a‖ over rows outside W (0 when feasible) and the
   // most violated row p beyond tolerance (−1 if none).
@@ -401,7 +440,23 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, Re
     backR(r_);                             // r = S⁻¹Vᵀv_p
     for (int k = 0; k < n; ++k) dz_[k] = -vp_[k];
     for (int s = 0; s < m; ++s) axpyV(dz_, r_[s], s);
-    const Scalar d2 = detail::dot(dz_, dz_, n);
+    Scalar d2 = detail::dot(dz_, dz_, n);
+    if (d2 < Scalar(1e-2) * vsq) {
+      // Re-orthogonalise ("twice is enough", Giraud et al. 2005): the projection residual lost
+      // digits to cancellation; project it once more and fold the correction into ρ and r.
+      for (int s = 0; s < m; ++s) u_[s] = dotVDense(s, dz_);
+      forwardRt(u_, t1_);
+      for (int s = 0; s < m; ++s) {
+        e_[s] -= t1_[s];
+        t2_[s] = t1_[s];
+      }
+      backR(t2_);
+      for (int s = 0; s < m; ++s) {
+        r_[s] -= t2_[s];
+        axpyV(dz_, -t2_[s], s);
+      }
+      d2 = detail::dot(dz_, dz_, n);
+    }
     const bool dependent = m >= n || !(d2 > tau_ * vsq);
     const Scalar t1 = dependent ? kInf : viol / d2;
     Scalar rmax = 0;
@@ -418,6 +473,9 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, Re
         }
       }
     if (dependent && k < 0) {
+      // Multipliers of inequalities within rtol of zero are not blocking: they are zero here.
+      for (int s = 0; s < m; ++s)
+        if (!seq_[s] && r_[s] > 0) r_[s] = 0;
       // Dual unbounded: w_p = 1, w_W = −r is a Farkas certificate, Σ w a = a_p − A_W r ≈ 0 and
       // σ = b_p − rᵀb_W = −violation < 0. Normalised to σ = −1, mapped to the y sign convention.
       Scalar sigma = signedRhs(p, sg);
@@ -433,8 +491,31 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, Re
       };
       put(p, sg * scale);
       for (int s = 0; s < m; ++s) put(sid_[s], -ssg_[s] * r_[s] * scale);
+      // Verify the certificate in z-space before claiming infeasibility: ‖Σ y_c a_c‖∞ must be
+      // small against Σ |y_c|·‖a_c‖₂ (rounding of the combination). Otherwise the dual direction
+      // is not trustworthy (ill-conditioned W) and the call reports a numerical failure.
+      for (int i = 0; i < n; ++i) t2_[i] = 0;
+      Scalar mag = 0;
+      auto acc = [&](int id, Scalar y) {
+        const int o = off_[id];
+        for (int q = 0; q < nnz_[id]; ++q) t2_[idx_[o + q]] += y * val_[o + q];
+        mag += std::fabs(y) * nrm_[id];
+      };
+      acc(p, sg * scale);
+      for (int s = 0; s < m; ++s) acc(sid_[s], -ssg_[s] * r_[s] * scale);
+      Scalar resid = 0;
+      for (int i = 0; i < n; ++i) resid = std::fabs(t2_[i]) > resid ? std::fabs(t2_[i]) : resid;
+#ifdef KEEL_QP_TRACE
+      KEEL_QP_TRACE("certificate sigma %.3e resid %.3e mag %.3e\n", double(sigma), double(resid), double(mag));
+#endif
+      if (!(sigma < 0) || !(resid <= cert_tol_ * (Scalar(1) + mag))) return Step::kNumerical;
       return Step::kInfeasible;
     }
+#ifdef KEEL_QP_TRACE
+    KEEL_QP_TRACE("it %d p %d sg %+.0f viol %.3e m %d d2/v %.3e dep %d t1 %.3e t2 %.3e k %d(%d) rmax %.3e\n", iter_, p,
+                  double(sg), double(viol), m, double(d2 / vsq), int(dependent), double(t1), double(t2), k,
+                  k >= 0 ? sid_[k] : -1, double(rmax));
+#endif
     const bool full = t1 <= t2;
     const Scalar t = full ? t1 : t2;
     for (int s = 0; s < m; ++s) mu_[s] -= t * r_[s];
@@ -554,6 +635,7 @@ Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, Resul
   const Scalar floor_tol = Scalar(64) * kEps;
   tolp_ = Scalar(settings.tol_primal) > floor_tol ? Scalar(settings.tol_primal) : floor_tol;
   tau_ = Scalar(4096) * kEps;
+  cert_tol_ = Scalar(1e-9) > Scalar(1024) * kEps ? Scalar(1e-9) : Scalar(1024) * kEps;
   const Status st = setup(qp);
   if (st != Status::kOptimal) {
     clearResult(res);
@@ -643,6 +725,7 @@ Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, Resul
     return res.status = status;
   }
   if (use_best && bm_ >= 0) {
+    projectBestOntoEqualities();
     finalize(qp, bz_, bm_, bid_, bsg_, bmu_, res);
   } else {
     finalize(qp, z_, m_, sid_, ssg_, mu_, res);
