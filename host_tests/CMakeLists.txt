@@ -11,7 +11,7 @@ if(KEEL_BUILD_TESTS)
   find_package(benchmark CONFIG REQUIRED)
 else()
   set(KEEL_TARGET_TESTS_ONLY TRUE)
-  set(KEEL_TARGET_TEST_DIRS "common;qp;dynamics;determinism" CACHE STRING
+  set(KEEL_TARGET_TEST_DIRS "common;math;qp;dynamics;determinism" CACHE STRING
       "host_tests/ folders built for a cross target (Simbody-free)")
   set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
   add_subdirectory(${KEEL_GTEST_SOURCE_DIR} ${CMAKE_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)
@@ -46,7 +46,7 @@ endfunction()
 set(KEEL_HOST_TESTS_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
 # One folder per concern; each has its own CMakeLists.txt.
-set(_keel_test_dirs common codegen simbody qp wbc sim bench timing)
+set(_keel_test_dirs common math codegen simbody qp wbc sim bench timing)
 if(KEEL_TARGET_TESTS_ONLY)
   set(_keel_test_dirs ${KEEL_TARGET_TEST_DIRS})
 endif()

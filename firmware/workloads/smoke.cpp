@@ -15,11 +15,13 @@
 //           (`info`), with a few `near` values. Measured on 20000 angles: newlib (M7) and glibc
 //           (x86-64, aarch64) differ by 1 ulp for 2.8 % (sin), 3.4 % (cos), 24 % (atan2) of them;
 //           exp agreed on all. Code that must be bitwise across targets cannot call them.
+//   keel_trig  keel::math::sincos on the same angles: basic operations only, so bitwise (hash).
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
 
+#include "keel/math/sincos.hpp"
 #include "replay.hpp"
 
 namespace keel::firmware {
@@ -60,7 +62,7 @@ int runWorkload(Replay& r) {
     M.diagonal().array() += double(kN);
     Eigen::LDLT<Eigen::Ref<Eigen::Matrix<double, kN, kN>>> llt(M);  // factors M in place
     y = llt.solve(b);
-    double fm[4 * kAngles], sq[kAngles];
+    double fm[4 * kAngles], sq[kAngles], kt[2 * kAngles];
     for (int k = 0; k < kAngles; ++k) {
       const double a = angles[k];
       fm[4 * k + 0] = std::sin(a);
@@ -68,6 +70,7 @@ int runWorkload(Replay& r) {
       fm[4 * k + 2] = std::atan2(a, 1.0 - a);
       fm[4 * k + 3] = std::exp(a);
       sq[k] = std::sqrt(a + 4.0);
+      keel::math::sincos(a, kt[2 * k], kt[2 * k + 1]);
     }
     r.tickEnd();
 
@@ -81,9 +84,11 @@ int runWorkload(Replay& r) {
     r.hash("linalg", y);
     r.hash("sqrt", sq, kAngles);
     r.info("libm", fm, 4 * kAngles);
+    r.hash("keel_trig", kt, 2 * kAngles);
     if (t == 0) {
       r.value("y0", y(0));
       r.value("sqrt_a0", sq[0]);
+      r.value("keel_sin_a0", kt[0]);
       for (int k = 0; k < 4; ++k) {
         r.near("sin_a", fm[4 * k + 0]);
         r.near("cos_a", fm[4 * k + 1]);
