@@ -76,6 +76,16 @@ function(keel_add_replay_image name)
               -DHOST_CMD=${KEEL_HOST_REFERENCE_DIR}/firmware/${exe}
               -P ${KEEL_CMAKE_SCRIPTS_DIR}/compare_replay.cmake)
     set_tests_properties(keel.firmware.${name}.vs_host PROPERTIES LABELS "firmware" TIMEOUT 900)
+    if(name STREQUAL "smoke" AND KEEL_TARGET_PLATFORM STREQUAL "cortex_m7")
+      # Negative test of the comparison itself: newlib's sin/cos/atan2 differ from glibc's by
+      # 1 ulp on a few of the 2048 libm outputs; compared strictly, that must be reported.
+      add_test(NAME keel.firmware.negative.vs_host_detects_one_ulp
+        COMMAND ${CMAKE_COMMAND} "-DTARGET_CMD=${_emu};$<TARGET_FILE:${exe}>"
+                -DHOST_CMD=${KEEL_HOST_REFERENCE_DIR}/firmware/${exe} -DSTRICT_INFO=ON
+                -P ${KEEL_CMAKE_SCRIPTS_DIR}/compare_replay.cmake)
+      set_tests_properties(keel.firmware.negative.vs_host_detects_one_ulp PROPERTIES
+        LABELS "firmware" TIMEOUT 900 PASS_REGULAR_EXPRESSION "DIFFERS\n  target: info libm")
+    endif()
   endif()
 endfunction()
 

@@ -7,7 +7,8 @@ cmake_minimum_required(VERSION 3.22)
 #   - the `value` and `hash` lines to be identical: they carry IEEE-754 bit patterns and FNV-1a
 #     hashes of bit patterns, so this is a bitwise comparison;
 #   - each `near` value to be within NEAR_ULPS units in the last place of the host's;
-# and reports whether the `info` hashes (not compared) agree.
+# and reports whether the `info` hashes (not compared) agree. -DSTRICT_INFO=ON compares them
+# like `hash` lines (used by a negative test: newlib's libm must then be caught differing).
 if(NOT DEFINED NEAR_ULPS)
   set(NEAR_ULPS 4)
 endif()
@@ -76,7 +77,7 @@ foreach(kind value hash near info)
         message("near: ${tl} differs by ${d} ulp (allowed ${NEAR_ULPS})")
       endif()
       math(EXPR compared "${compared} + 1")
-    elseif(kind STREQUAL "info")
+    elseif(kind STREQUAL "info" AND NOT STRICT_INFO)
       if(t STREQUAL h)
         message("info (not compared): ${t} equals the host's")
       else()
