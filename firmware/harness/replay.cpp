@@ -87,6 +87,7 @@ void Replay::tickEnd() {
   total_ += dt;
   if (dt > max_) max_ = dt;
   if (dt < min_) min_ = dt;
+  if (ticks_ < kMaxTickLog) tick_cost_[ticks_] = dt;
   ++ticks_;
 }
 
@@ -112,6 +113,12 @@ int Replay::finish(int status) {
   putU64(ticks_ > 0 ? min_ : 0u);
   put(" unit=");
   put(keel_port_counter_unit());
+  for (int k = 0; k < ticks_ && k < kMaxTickLog; ++k) {
+    put("\ntick ");
+    putU64(static_cast<std::uint64_t>(k));
+    put(" ");
+    putU64(tick_cost_[k]);
+  }
   put("\ncycles total=");
   putU64(cycles_);
   put("\nstack ");

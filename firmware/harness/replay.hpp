@@ -12,6 +12,7 @@
 //                                                    differ by 1 ulp on a few % of arguments)
 //   info <channel> <fnv1a64-hex> <doubles-hashed>     printed, not compared (same reason)
 //   cost <ticks> total=<n> max=<n> min=<n> unit=<instructions|ns>   per measured tick
+//   tick <k> <n>                                      cost of tick k (first kMaxTickLog ticks)
 //   cycles total=<n>                                  DWT CYCCNT (0 under QEMU)
 //   stack <bytes>                                     painted-stack high-water mark (M7)
 //   status <int>
@@ -26,6 +27,7 @@ namespace keel::firmware {
 class Replay {
  public:
   static constexpr int kMaxChannels = 6;
+  static constexpr int kMaxTickLog = 32;
 
   explicit Replay(const char* image_name);
 
@@ -74,6 +76,7 @@ class Replay {
   std::uint64_t t0_ = 0, total_ = 0, max_ = 0, min_ = ~std::uint64_t{0};
   std::uint32_t cyc0_ = 0, cycles_ = 0;
   int ticks_ = 0;
+  std::uint64_t tick_cost_[kMaxTickLog] = {};
 };
 
 /// The workload compiled into the image: runs the recorded ticks, feeds @p r, returns a status
