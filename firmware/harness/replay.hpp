@@ -10,6 +10,9 @@
 //   near <label> <ieee-bits-hex> <decimal>           compared within a few ulps (values that go
 //                                                    through libm's sin/cos/atan2: newlib and glibc
 //                                                    differ by 1 ulp on a few % of arguments)
+//   close <label> <ieee-bits-hex> <decimal>          compared within CLOSE_ULPS (default 4096 ulp,
+//                                                    9.1e-13 relative): sums over outputs of code
+//                                                    that calls libm (generated dynamics)
 //   info <channel> <fnv1a64-hex> <doubles-hashed>     printed, not compared (same reason)
 //   cost <ticks> total=<n> max=<n> min=<n> unit=<instructions|ns>   per measured tick
 //   tick <k> <n>                                      cost of tick k (first kMaxTickLog ticks)
@@ -48,8 +51,19 @@ class Replay {
   void value(const char* label, double x);
   /// Print one labelled value compared across targets within a few ulps.
   void near(const char* label, double x);
+  /// Print one labelled value compared across targets within a relative tolerance (CLOSE_ULPS).
+  void close(const char* label, double x);
   /// Like hash(), for a channel that is reported but not compared (libm-dependent outputs).
   void info(const char* channel, const double* x, int n);
+  template <typename Derived>
+  void info(const char* channel, const Eigen::MatrixBase<Derived>& m) {
+    static_assert(Derived::SizeAtCompileTime != Eigen::Dynamic, "fixed-size only");
+    for (Eigen::Index j = 0; j < m.cols(); ++j)
+      for (Eigen::Index i = 0; i < m.rows(); ++i) {
+        const double x = static_cast<double>(m.coeff(i, j));
+        info(channel, &x, 1);
+      }
+  }
 
   /// Bracket one measured tick (the counter reads are outside the hashed outputs).
   void tickBegin();

@@ -20,3 +20,12 @@ if(TARGET keel_qp AND EXISTS ${KEEL_QP_FIXTURES_DIR}/wbcA_traj.bin)
   keel_add_replay_image(qp SOURCES workloads/qp_image.cpp workloads/qp_fixtures.cpp ${wbcA_traj_SOURCE}
                         LIBS keel::qp)
 endif()
+
+# Robot images: generated dynamics (and, for the G1, the QP fixtures).
+if(TARGET keel_g1 AND TARGET keel_qp AND DEFINED wbcA_traj_SOURCE)
+  keel_add_replay_image(g1 SOURCES workloads/g1_image.cpp workloads/qp_fixtures.cpp ${wbcA_traj_SOURCE}
+                        LIBS keel::g1 keel::qp)
+endif()
+if(TARGET keel_tron1)
+  keel_add_replay_image(tron1 SOURCES workloads/tron1_image.cpp LIBS keel::tron1)
+endif()
