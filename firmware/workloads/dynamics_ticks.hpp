@@ -79,9 +79,12 @@ int runDynamicsTicks(Replay& r, typename Robot::Data& d, std::uint32_t seed) {
     const double dm = d.M(0, 0) - m;
     if (!((dm < 0 ? -dm : dm) <= 1e-12 * m)) status = 1;
     if (!(d.M - d.M.transpose()).isZero(1e-12 * d.M.cwiseAbs().maxCoeff())) status = 1;
-    Eigen::LDLT<Eigen::Ref<Eigen::Matrix<double, Robot::kNv, Robot::kNv>>> ldlt(d.M);  // overwrites M
+    // Factor a copy: update() does not rewrite the structural zeros of M, J and Ag (it relies on
+    // Data() having zeroed them), so the outputs in Data must never be modified in place.
+    static Eigen::Matrix<double, Robot::kNv, Robot::kNv> Mf;
+    Mf = d.M;
+    Eigen::LDLT<Eigen::Ref<Eigen::Matrix<double, Robot::kNv, Robot::kNv>>> ldlt(Mf);
     if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0.0)) status = 1;
-    Robot::update(d, q, v);  // restore M (deterministic: same outputs)
 
     r.info("dyn", d.M);
     r.info("dyn", d.nle);
