@@ -64,6 +64,12 @@ function(keel_add_replay_image name)
   set_tests_properties(keel.firmware.${name}.run PROPERTIES
     LABELS "firmware" PASS_REGULAR_EXPRESSION "\nstatus 0\n" TIMEOUT 600)
   keel_add_symbol_check(keel.firmware.${name}.symbols FILES $<TARGET_FILE:${exe}>)
+  if(KEEL_TARGET_PLATFORM STREQUAL "cortex_m7")
+    add_test(NAME keel.firmware.${name}.reset_handler_no_fp
+      COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${CMAKE_OBJDUMP} -DIMAGE=$<TARGET_FILE:${exe}>
+              -P ${KEEL_CMAKE_SCRIPTS_DIR}/check_reset_no_fp.cmake)
+    set_tests_properties(keel.firmware.${name}.reset_handler_no_fp PROPERTIES LABELS "firmware")
+  endif()
 
   if(TARGET keel_host_reference)
     add_dependencies(${exe} keel_host_reference)

@@ -1,0 +1,30 @@
+cmake_minimum_required(VERSION 3.22)
+# cmake -DOBJDUMP=<objdump> -DIMAGE=<elf> -P check_reset_no_fp.cmake
+# Cortex-M7 images: Reset_Handler runs before the FPU is enabled through CPACR, so it must contain
+# no floating-point instruction (a VMOV/VPUSH there would raise a NOCP UsageFault), and its CPACR
+# enable (dsb/isb) must come before its first call.
+execute_process(COMMAND ${OBJDUMP} -d --no-show-raw-insn --disassemble=Reset_Handler ${IMAGE}
+                OUTPUT_VARIABLE dis RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0 OR NOT dis MATCHES "<Reset_Handler>:")
+  message(FATAL_ERROR "no Reset_Handler in ${IMAGE}")
+endif()
+string(REGEX MATCHALL "\n +[0-9a-f]+:\t[a-z][a-z0-9.]*" ops "${dis}")
+set(seen_isb FALSE)
+set(n 0)
+foreach(o IN LISTS ops)
+  string(REGEX REPLACE ".*\t" "" op "${o}")
+  math(EXPR n "${n} + 1")
+  if(op MATCHES "^v")
+    message(FATAL_ERROR "floating-point instruction '${op}' in Reset_Handler")
+  endif()
+  if(op STREQUAL "isb")
+    set(seen_isb TRUE)
+  endif()
+  if(op MATCHES "^(bl|blx)$" AND NOT seen_isb)
+    message(FATAL_ERROR "Reset_Handler calls a function before enabling the FPU (dsb/isb)")
+  endif()
+endforeach()
+if(n LESS 5 OR NOT seen_isb)
+  message(FATAL_ERROR "Reset_Handler disassembly not understood (${n} instructions, isb: ${seen_isb})")
+endif()
+message(STATUS "Reset_Handler: ${n} instructions, no FP instruction, FPU enabled before any call")
