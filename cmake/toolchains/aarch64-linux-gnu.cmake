@@ -11,17 +11,17 @@ set(CMAKE_SYSTEM_PROCESSOR aarch64)
 set(KEEL_CROSS_TRIPLE aarch64-linux-gnu)
 set(CMAKE_C_COMPILER   ${KEEL_CROSS_TRIPLE}-gcc)
 set(CMAKE_CXX_COMPILER ${KEEL_CROSS_TRIPLE}-g++)
-set(CMAKE_SYSROOT_DIR /usr/${KEEL_CROSS_TRIPLE})
+set(KEEL_AARCH64_SYSROOT /usr/${KEEL_CROSS_TRIPLE})
 
 # Same section garbage collection as the Cortex-M7 build, so image sizes are comparable.
 set(CMAKE_C_FLAGS_INIT "-ffunction-sections -fdata-sections")
 set(CMAKE_CXX_FLAGS_INIT "-ffunction-sections -fdata-sections")
 set(CMAKE_EXE_LINKER_FLAGS_INIT "-Wl,--gc-sections")
 
-set(CMAKE_CROSSCOMPILING_EMULATOR "qemu-aarch64;-L;${CMAKE_SYSROOT_DIR}")
+set(CMAKE_CROSSCOMPILING_EMULATOR "qemu-aarch64;-L;${KEEL_AARCH64_SYSROOT}")
 
 # Libraries and headers come from the target tree only; programs (nm, qemu) from the host.
-set(CMAKE_FIND_ROOT_PATH ${CMAKE_SYSROOT_DIR})
+set(CMAKE_FIND_ROOT_PATH ${KEEL_AARCH64_SYSROOT})
 set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
 set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)
 set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE ONLY)
