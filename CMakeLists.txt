@@ -5,7 +5,7 @@
 #   firmware_lib/  the controller runtime: QP solver, WBC, loop (no heap, no exceptions)
 #   host_tests/    GoogleTest + Simbody reference + benchmarks (host; the Simbody-free part also
 #                  builds for cross targets, see KEEL_BUILD_TARGET_TESTS)
-#   firmware/      firmware images (replay harness) for host, aarch64 and Cortex-M7; no-heap proof
+#   host_tests/firmware/  firmware replay images for host, aarch64 and Cortex-M7; no-heap proof
 cmake_minimum_required(VERSION 3.22)
 project(keel VERSION 0.1.0 LANGUAGES C CXX)
 
@@ -33,7 +33,7 @@ option(KEEL_BUILD_TESTS "Build host tests and benchmarks (needs Simbody, GoogleT
 # KEEL_BUILD_CODEGEN off and set the options below. See README "Cross-compiling for robot firmware".
 option(KEEL_BUILD_TARGET_TESTS
   "Build the Simbody-free host_tests for a cross target (GoogleTest from source, run under CMAKE_CROSSCOMPILING_EMULATOR)" OFF)
-option(KEEL_BUILD_FIRMWARE "Build the firmware replay images and their checks (firmware/)" ON)
+option(KEEL_BUILD_FIRMWARE "Build the firmware replay images and their checks (host_tests/firmware/)" ON)
 option(KEEL_FIRMWARE_COMPARE_WITH_HOST "Cross builds: build the host reference of the images and compare bitwise" ON)
 set(KEEL_TARGET_PLATFORM host CACHE STRING "Platform port of firmware images: host, linux (cross), cortex_m7")
 set(KEEL_HOST_C_COMPILER cc CACHE STRING "Host C compiler for the host reference of a cross build")
@@ -61,5 +61,5 @@ if(KEEL_BUILD_TESTS OR KEEL_BUILD_TARGET_TESTS)
 endif()
 if(KEEL_BUILD_FIRMWARE)
   enable_testing()
-  add_subdirectory(firmware)
+  add_subdirectory(host_tests/firmware firmware)  # binary dir stays build/firmware
 endif()

@@ -1,4 +1,4 @@
-# Helpers for Keel firmware images (firmware/): link-time no-heap proof, exception/RTTI symbol
+# Helpers for Keel firmware images (host_tests/firmware/): link-time no-heap proof, exception/RTTI symbol
 # check, size and stack reports, and the cross-target replay comparison.
 include_guard(GLOBAL)
 

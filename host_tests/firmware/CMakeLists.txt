@@ -1,4 +1,4 @@
-# firmware/ — Keel firmware images: a replay harness + a compiled-in workload per image, built
+# host_tests/firmware/ — Keel firmware images: a replay harness + a compiled-in workload per image, built
 # for the host, aarch64 Linux and bare-metal Cortex-M7 from the same sources.
 #
 # Per image <name> (target keel-replay-<name>):
