@@ -1,0 +1,67 @@
+// Keel WBC: scalar helpers and the row blocks every task and constraint writes into.
+//
+// Decision variables (in "force space", before any force parameterisation):
+//   z_f = [ v̇ (NV) ; f_0 (3) ; ... ; f_{NC-1} (3) ]
+//   v̇   generalised acceleration in the coordinates of keel/conventions.hpp [m/s², rad/s²]
+//   f_c point-contact force acting on the robot at contact c, expressed in W [N]
+// A formulation maps the force columns to its own variables (e.g. f_c = U_c β_c for the m-edge
+// cone) — tasks and constraints never see that choice.
+//
+// Storage is fixed (template capacities); `rows` is the active row count set at run time.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <limits>
+
+namespace keel::wbc {
+
+/// +∞ of the scalar type (a missing side of a constraint row).
+template <typename S>
+constexpr S kInf = std::numeric_limits<S>::infinity();
+
+/// True when every coefficient of an Eigen expression is finite (no NaN, no ±∞).
+template <typename Derived>
+bool allFinite(const Eigen::MatrixBase<Derived>& x) {
+  for (int j = 0; j < x.cols(); ++j)
+    for (int i = 0; i < x.rows(); ++i)
+      if (!std::isfinite(x(i, j))) return false;
+  return true;
+}
+
+/// Rows A z_f with A = [A_v (rows×NV) | A_f (rows×NF)], NF = 3·NC.
+/// `uses_v` / `uses_f` let a formulation skip column blocks known to be zero.
+template <typename S, int RMax, int NV, int NF>
+struct LinearRows {
+  static constexpr int kRowsMax = RMax;
+  int rows = 0;          ///< active rows, 0 ≤ rows ≤ RMax
+  bool uses_v = true;    ///< A_v may be non-zero
+  bool uses_f = false;   ///< A_f may be non-zero
+  Eigen::Matrix<S, RMax, NV> A_v = Eigen::Matrix<S, RMax, NV>::Zero();
+  Eigen::Matrix<S, RMax, NF> A_f = Eigen::Matrix<S, RMax, NF>::Zero();
+};
+
+/// Task rows: minimise Σ_i w_i (A_i z_f − b_i)² (a least-squares objective; the formulation decides
+/// whether it becomes a weighted cost, a priority level, or a null-space projection).
+template <typename S, int RMax, int NV, int NF>
+struct TaskRows : LinearRows<S, RMax, NV, NF> {
+  Eigen::Matrix<S, RMax, 1> b = Eigen::Matrix<S, RMax, 1>::Zero();       ///< target [task units]
+  Eigen::Matrix<S, RMax, 1> weight = Eigen::Matrix<S, RMax, 1>::Ones();  ///< w_i ≥ 0 per row
+};
+
+/// Constraint rows: lower ≤ A z_f ≤ upper (lower = upper for an equality, ±∞ for a missing side).
+template <typename S, int RMax, int NV, int NF>
+struct ConstraintRows : LinearRows<S, RMax, NV, NF> {
+  Eigen::Matrix<S, RMax, 1> lower = Eigen::Matrix<S, RMax, 1>::Zero();
+  Eigen::Matrix<S, RMax, 1> upper = Eigen::Matrix<S, RMax, 1>::Zero();
+};
+
+/// Cross-product (skew) matrix [a]× with [a]× b = a × b.
+template <typename S>
+Eigen::Matrix<S, 3, 3> skew(const Eigen::Matrix<S, 3, 1>& a) {
+  Eigen::Matrix<S, 3, 3> m;
+  m << S(0), -a.z(), a.y(), a.z(), S(0), -a.x(), -a.y(), a.x(), S(0);
+  return m;
+}
+
+}  // namespace keel::wbc

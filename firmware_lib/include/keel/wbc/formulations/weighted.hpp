@@ -1,0 +1,154 @@
+// Weighted whole-body QP (one level; Abe, da Silva & Popović, "Multiobjective control with
+// frictional contacts", SCA 2007; Salini, Padois & Bidaud, "Synthesis of complex humanoid
+// whole-body behavior", ICRA 2011; the formulation of shared/qp/FORMAT.md §6.1):
+//
+//   minimise   Σ_k Σ_i w_ki (A_ki z_f − b_ki)²  +  w_v ‖v̇‖² + w_f ‖x_f‖²
+//   subject to the equality and inequality rows of the constraints,
+//
+// expanded to the keel::qp::Problem form ½ zᵀHz + gᵀz with H = 2 Σ Aᵀ W A + 2 diag(w),
+// g = −2 Σ Aᵀ W b (the constant term dropped).
+//
+// Variables z = [ v̇ (NV) ; x_f ], and the force model maps the force-space columns of every row:
+//   DirectForce:  x_f = f (3 per contact),                f = x_f
+//   EdgeCone<m>:  x_f = β (m per contact, lb = 0),        f_c = U_c β_c (friction_cone.hpp)
+// so tasks and constraints are written once in z_f = [v̇; f] (common.hpp) and never see the model.
+//
+// How another formulation plugs in: it consumes the same TaskRows / ConstraintRows through the
+// same calls (begin, addTask, addRegularisation, addEquality, addInequality). A hierarchical QP
+// (Kanoun et al. 2011; Escande, Mansard & Wieber 2014) keeps rows per priority level and solves one
+// QP per level with the previous optima as equalities; WBIC (Kim et al. 2019) projects the tasks
+// through null spaces before a small QP on the floating-base and reaction-force relaxation; a
+// momentum-based controller (Lee & Goswami 2012) solves for f from the momentum rows first. All
+// use the rows as written here.
+#pragma once
+
+#include <keel/qp/types.hpp>
+
+#include "keel/wbc/common.hpp"
+#include "keel/wbc/constraints/friction_cone.hpp"
+
+namespace keel::wbc {
+
+template <typename S, int NV, int NC, class ForceModel, int NEqMax, int NInMax>
+class WeightedFormulation {
+ public:
+  static constexpr int kNf = 3 * NC;                       ///< force-space columns
+  static constexpr int kK = ForceModel::kCoords;           ///< variables per contact
+  static constexpr int kNz = NV + kK * NC;                 ///< QP variables
+  using Problem = keel::qp::Problem<S, kNz, NEqMax, NInMax>;
+  using VecZ = Eigen::Matrix<S, kNz, 1>;
+  using MapU = Eigen::Matrix<S, 3, kK>;
+
+  /// Force model of contact c: U_c (3×K), f_c = U_c x_c. Identity for DirectForce. Call when μ or
+  /// the contact frame changes (setConeEdges).
+  MapU U[NC];
+
+  WeightedFormulation() {
+    for (int c = 0; c < NC; ++c) {
+      U[c].setZero();
+      if (ForceModel::kDirect) U[c].template leftCols<3>().setIdentity();
+    }
+  }
+  /// EdgeCone only: U_c = R_WC [u_1 … u_m] from μ_c and the contact frame (friction_cone.hpp).
+  void setConeEdges(int c, S mu, const Eigen::Matrix<S, 3, 3>& R_WC) {
+    if (!ForceModel::kDirect) U[c] = frictionConeEdges<S, kK>(mu, R_WC);
+  }
+
+  /// Start assembling a problem: zero cost, no rows, bounds ±∞ (β ≥ 0 for the cone).
+  void begin(Problem& p) const {
+    p.n = kNz;
+    p.n_eq = 0;
+    p.n_in = 0;
+    p.H.setZero();
+    p.g.setZero();
+    p.lb.setConstant(-kInf<S>);
+    p.ub.setConstant(kInf<S>);
+    if (!ForceModel::kDirect) p.lb.template tail<kK * NC>().setZero();
+  }
+
+  /// Add Σ_i w_i (A_i z_f − b_i)² to the cost.
+  template <int R>
+  void addTask(const TaskRows<S, R, NV, kNf>& t, Problem& p) const {
+    const int r = t.rows;
+    if (r == 0) return;
+    // WA = diag(w) A, with the force columns mapped to x_f.
+    const auto w = t.weight.head(r);
+    if (!t.uses_f) {
+      Eigen::Matrix<S, R, NV> WA;
+      WA.topRows(r) = w.asDiagonal() * t.A_v.topRows(r);
+      p.H.template topLeftCorner<NV, NV>().noalias() +=
+          S(2) * t.A_v.topRows(r).transpose() * WA.topRows(r);
+      p.g.template head<NV>().noalias() -= S(2) * WA.topRows(r).transpose() * t.b.head(r);
+      return;
+    }
+    Eigen::Matrix<S, R, kNz> A;
+    mapRows(t, A);
+    Eigen::Matrix<S, R, kNz> WA;
+    WA.topRows(r) = w.asDiagonal() * A.topRows(r);
+    p.H.noalias() += S(2) * A.topRows(r).transpose() * WA.topRows(r);
+    p.g.noalias() -= S(2) * WA.topRows(r).transpose() * t.b.head(r);
+  }
+
+  /// Add w_v ‖v̇‖² + w_f ‖x_f‖² (diagonal).
+  void addRegularisation(S w_v, S w_f, Problem& p) const {
+    for (int i = 0; i < NV; ++i) p.H(i, i) += S(2) * w_v;
+    for (int i = NV; i < kNz; ++i) p.H(i, i) += S(2) * w_f;
+  }
+
+  /// Append rows as equalities A z = lower (lower = upper). False if capacity is exceeded.
+  template <int R>
+  bool addEquality(const ConstraintRows<S, R, NV, kNf>& c, Problem& p) const {
+    const int r = c.rows;
+    if (p.n_eq + r > NEqMax) return false;
+    if (r == 0) return true;
+    Eigen::Matrix<S, R, kNz> A;
+    mapRows(c, A);
+    p.A_eq.block(p.n_eq, 0, r, kNz) = A.topRows(r);
+    p.b_eq.segment(p.n_eq, r) = c.lower.head(r);
+    p.n_eq += r;
+    return true;
+  }
+
+  /// Append rows as inequalities lower ≤ A z ≤ upper. False if capacity is exceeded.
+  template <int R>
+  bool addInequality(const ConstraintRows<S, R, NV, kNf>& c, Problem& p) const {
+    const int r = c.rows;
+    if (p.n_in + r > NInMax) return false;
+    if (r == 0) return true;
+    Eigen::Matrix<S, R, kNz> A;
+    mapRows(c, A);
+    p.C.block(p.n_in, 0, r, kNz) = A.topRows(r);
+    p.l.segment(p.n_in, r) = c.lower.head(r);
+    p.u.segment(p.n_in, r) = c.upper.head(r);
+    p.n_in += r;
+    return true;
+  }
+
+  /// Split a solution: v̇ (NV) and the world-frame point forces f (3·NC).
+  template <class VecVd, class VecF>
+  void split(const VecZ& z, VecVd& vdot, VecF& f) const {
+    vdot = z.template head<NV>();
+    for (int c = 0; c < NC; ++c) f.template segment<3>(3 * c) = U[c] * z.template segment<kK>(NV + kK * c);
+  }
+
+ private:
+  /// A = [A_v | A_f U] for the active rows (the rest of A is left untouched).
+  template <class Rows, int R>
+  void mapRows(const Rows& in, Eigen::Matrix<S, R, kNz>& A) const {
+    const int r = in.rows;
+    if (in.uses_v)
+      A.topLeftCorner(r, NV) = in.A_v.topRows(r);
+    else
+      A.topLeftCorner(r, NV).setZero();
+    for (int c = 0; c < NC; ++c) {
+      if (!in.uses_f)
+        A.block(0, NV + kK * c, r, kK).setZero();
+      else if (ForceModel::kDirect)
+        A.block(0, NV + 3 * c, r, 3) = in.A_f.block(0, 3 * c, r, 3);
+      else
+        A.block(0, NV + kK * c, r, kK).noalias() = in.A_f.block(0, 3 * c, r, 3) * U[c];
+    }
+  }
+};
+
+}  // namespace keel::wbc

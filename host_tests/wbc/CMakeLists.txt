@@ -1,0 +1,19 @@
+# WBC host tests (firmware_lib/include/keel/wbc).
+keel_add_gtest(keel_wbc_geometry_test
+  SOURCES convex_hull_test.cpp cop_test.cpp friction_test.cpp so3_test.cpp
+  LIBS keel::firmware keel::deterministic
+  LABELS wbc)
+keel_add_gtest(keel_wbc_contact_test
+  SOURCES contact_ramp_test.cpp
+  LIBS keel::firmware keel::deterministic
+  LABELS wbc)
+keel_add_gtest(keel_wbc_controller_mock_test
+  SOURCES controller_mock_test.cpp
+  LIBS keel::firmware keel::deterministic
+  LABELS wbc
+  ALLOC_COUNTER)
+
+# The controller headers must compile under the firmware flags (-fno-exceptions -fno-rtti -Werror).
+add_library(keel_wbc_firmware_compile_check STATIC firmware_compile_check.cpp)
+target_link_libraries(keel_wbc_firmware_compile_check PRIVATE keel::firmware keel::firmware_flags)
+target_include_directories(keel_wbc_firmware_compile_check PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
