@@ -17,3 +17,12 @@ keel_add_gtest(keel_wbc_controller_mock_test
 add_library(keel_wbc_firmware_compile_check STATIC firmware_compile_check.cpp)
 target_link_libraries(keel_wbc_firmware_compile_check PRIVATE keel::firmware keel::firmware_flags)
 target_include_directories(keel_wbc_firmware_compile_check PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# With the generated G1 dynamics and the QP solver: full controller ticks.
+if(TARGET keel_g1 AND TARGET keel_qp)
+  keel_add_gtest(keel_wbc_g1_test
+    SOURCES g1_stance_test.cpp
+    LIBS keel::g1 keel::qp
+    LABELS wbc
+    ALLOC_COUNTER)
+endif()

@@ -161,6 +161,17 @@ class Controller {
     return tau;
   }
 
+  /// Lift-off of contact group g, each point's ramp starting from its last solved normal force
+  /// (so the cap binds at once and the load decreases linearly over ramp_time); after a fallback
+  /// tick the ramps start from F0 instead (contact_point.hpp).
+  void liftOffGroup(int g) {
+    for (int c = 0; c < kNc; ++c) {
+      if (contacts.group_of[c] != g) continue;
+      const S fn = contacts.contact[c].params.R_WC.col(2).dot(out_.f.template segment<3>(3 * c));
+      contacts.contact[c].liftOff(out_.fallback ? S(-1) : (fn > S(0) ? fn : S(0)));
+    }
+  }
+
   /// Reset the fallback's decaying torque (e.g. after the robot was lifted).
   void resetFallback(const JointVector& tau = JointVector::Zero()) { tau_decay_ = tau; }
 

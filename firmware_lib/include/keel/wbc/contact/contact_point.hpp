@@ -54,13 +54,22 @@ class ContactPoint {
 
   /// Immediate switch, no ramp (initialisation, or a contact known at start-up).
   void setInContact(bool in_contact) {
+    down_force_ = S(-1);
     phase_ = in_contact ? ContactPhase::kActive : ContactPhase::kInactive;
     s_ = in_contact ? S(1) : S(0);
   }
   /// Request a lift-off: ramp the normal-force cap to zero over ramp_time, then deactivate.
-  void liftOff() {
-    if (phase_ == ContactPhase::kActive || phase_ == ContactPhase::kRampUp)
+  /// f_start ≥ 0 [N] (optional): start the ramp from this force (e.g. the contact's current
+  /// normal force) instead of F0, so the cap binds from the first tick and the force decreases
+  /// linearly; the ramp-down then follows f_hi = f_start·s.
+  void liftOff(S f_start = S(-1)) {
+    if (phase_ == ContactPhase::kActive || phase_ == ContactPhase::kRampUp) {
+      if (f_start >= S(0) && phase_ == ContactPhase::kActive) {
+        down_force_ = f_start;
+        s_ = S(1);
+      }
       phase_ = ContactPhase::kRampDown;
+    }
   }
   /// Report a touch-down: contact constrained at once, cap ramping up from zero.
   void touchDown() {
@@ -68,6 +77,10 @@ class ContactPoint {
       s_ = S(0);
       phase_ = ContactPhase::kRampUp;
     } else if (phase_ == ContactPhase::kRampDown) {
+      const S f0 = rampForce();
+      s_ = f0 > S(0) ? normalUpper() / f0 : S(1);  // continue from the current cap
+      if (s_ > S(1)) s_ = S(1);
+      down_force_ = S(-1);
       phase_ = ContactPhase::kRampUp;
     }
   }
@@ -79,6 +92,7 @@ class ContactPoint {
         if (s_ <= S(0)) {  // the tick with f_hi = 0 has been used: release
           phase_ = ContactPhase::kInactive;
           s_ = S(0);
+          down_force_ = S(-1);
         } else {
           s_ -= ds;
           if (s_ < S(1e-9)) s_ = S(0);  // absorb round-off of repeated subtraction
@@ -101,8 +115,8 @@ class ContactPoint {
   S normalUpper() const {
     switch (phase_) {
       case ContactPhase::kActive: return params.f_max;
-      case ContactPhase::kRampUp:
-      case ContactPhase::kRampDown: return rampForce() * s_;
+      case ContactPhase::kRampUp: return rampForce() * s_;
+      case ContactPhase::kRampDown: return (down_force_ >= S(0) ? down_force_ : rampForce()) * s_;
       default: return kInf<S>;
     }
   }
@@ -116,6 +130,7 @@ class ContactPoint {
  private:
   ContactPhase phase_ = ContactPhase::kInactive;
   S s_ = S(0);
+  S down_force_ = S(-1);  ///< f_start of the current ramp-down, < 0: F0
 };
 
 }  // namespace keel::wbc

@@ -1,0 +1,381 @@
+// G1 whole-body controller ticks with the generated dynamics and Keel's QP solver.
+// Every solution is checked independently of the QP and of the controller's own algebra:
+//   dynamics  M v̇ + h = Sᵀτ + J_cᵀ f through the generated RNEA (a different algorithm from the
+//             CRBA M and nle the QP was built from), to 1e-8;
+//   contact   J_c v̇ + J̇_c v = 0 for the 8 sole points;
+//   friction  |f_x|, |f_y| ≤ μ/√2 f_z, f_z ≥ f_min, swing forces zero;
+//   CoP       computed from the contact moments, inside the hull of the loaded points;
+//   torques   within the URDF effort limits, never clamped;
+//   momentum  Σ f = m (c̈ − g) with c̈ = J_com v̇ + J̇_com v; Σ f_z ≈ m g at rest.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <keel/qp/solver.hpp>
+#include <keel/wbc/controller.hpp>
+#include <keel/wbc/robots/g1.hpp>
+#include <memory>
+
+#include "alloc_counter.hpp"
+
+namespace {
+
+using keel::wbc::ControllerStatus;
+using keel::wbc::G1Robot;
+namespace g1 = keel::g1;
+using OpFrame = g1::OpFrame;
+constexpr int kNj = g1::kNj, kNv = g1::kNv, kNq = g1::kNq;
+using ConfigVector = Eigen::Matrix<double, kNq, 1>;
+using TangentVector = Eigen::Matrix<double, kNv, 1>;
+
+template <typename S, int N, int NEq, int NIn>
+using QpSolver = keel::qp::Solver<S, N, NEq, NIn>;
+using Ctrl = keel::wbc::Controller<G1Robot, QpSolver>;
+using CtrlCone = keel::wbc::Controller<G1Robot, QpSolver, keel::wbc::EdgeCone<4>>;
+
+/// FORMAT.md §6.1 nominal stance, pelvis placed so that the mean sole-point height is exactly 0.
+ConfigVector nominalStance() {
+  ConfigVector q = ConfigVector::Zero();
+  q[2] = 0.7567;
+  q[6] = 1.0;  // quaternion (x, y, z, w)
+  double* j = q.data() + 7;
+  j[0] = j[6] = -0.312;   // hip pitch
+  j[3] = j[9] = 0.669;    // knee
+  j[4] = j[10] = -0.357;  // ankle pitch
+  j[15] = j[22] = 0.2;    // shoulder pitch
+  j[16] = 0.2;
+  j[23] = -0.2;           // shoulder roll
+  j[18] = j[25] = 0.6;    // elbow
+  auto d = std::make_unique<g1::Data<double>>();
+  g1::update(*d, q, TangentVector::Zero().eval());
+  double z = 0;
+  for (int c = 0; c < 8; ++c) z += d->p_WF[OpFrame::left_contact_0 + c].z();
+  q[2] -= z / 8;
+  return q;
+}
+
+/// Leg joint rates solved from J_sole v = 0 for both feet (12 equations, 12 leg joints), so the
+/// state is consistent with the contacts (FORMAT.md §6.3).
+void projectOntoContacts(const ConfigVector& q, TangentVector& v) {
+  auto d = std::make_unique<g1::Data<double>>();
+  g1::update(*d, q, v);
+  Eigen::Matrix<double, 12, 12> A;
+  Eigen::Matrix<double, 12, 1> b;
+  for (int s = 0; s < 2; ++s) {
+    const auto& J = d->J[OpFrame::left_sole + s];
+    A.middleRows<6>(6 * s) = J.middleCols<12>(6);
+    TangentVector vo = v;
+    vo.segment<12>(6).setZero();
+    b.segment<6>(6 * s) = -J * vo;
+  }
+  v.segment<12>(6) = A.fullPivLu().solve(b);
+}
+
+template <class C>
+void configure(C& c, const ConfigVector& q) {
+  auto d = std::make_unique<g1::Data<double>>();
+  g1::update(*d, q, TangentVector::Zero().eval());
+  for (int k = 0; k < 8; ++k) {
+    c.contacts.contact[k].params.mu = 0.7;
+    c.contacts.contact[k].params.f_min = 0.0;
+  }
+  c.com.c_ref = d->com;               // at rest, at the reference
+  c.com.weight.setConstant(100);
+  c.frames[0].enabled = true;         // pelvis orientation, upright (FORMAT.md §6.1)
+  c.frames[0].frame = OpFrame::pelvis;
+  c.frames[0].mode = keel::wbc::FrameTaskMode::kOrientation;
+  c.frames[0].weight_orientation = 10;
+  c.posture.q_ref = q.tail<kNj>();
+  c.regularisation.weight_vdot = 1e-4;
+  c.regularisation.weight_force = 1e-4;
+}
+
+struct CheckTolerances {
+  double dynamics = 1e-8, contact = 1e-8, cone = 1e-8, torque = 1e-8;
+};
+
+/// Independent checks of the controller's last (successful) solution.
+template <class C>
+void checkSolution(const C& ctrl, const ConfigVector& q, const TangentVector& v, const double* caps,
+                   CheckTolerances tol = {}) {
+  const auto& out = ctrl.output();
+  ASSERT_EQ(out.status, ControllerStatus::kOk) << keel::wbc::toString(out.status)
+                                               << " qp=" << int(out.qp_status);
+  auto d = std::make_unique<g1::Data<double>>();
+  ConfigVector qn = q;
+  qn.segment<4>(3).normalize();
+  g1::update(*d, qn, v);
+  // dynamics through RNEA (on its own Data: rnea may reuse the kinematic workspace)
+  TangentVector tau_full;
+  auto d_rnea = std::make_unique<g1::Data<double>>();
+  g1::rnea(*d_rnea, qn, v, out.vdot, tau_full);
+  TangentVector rhs = TangentVector::Zero();
+  rhs.tail<kNj>() = out.tau;
+  for (int c = 0; c < 8; ++c)
+    rhs += d->J[OpFrame::left_contact_0 + c].topRows<3>().transpose() * out.f.template segment<3>(3 * c);
+  EXPECT_LT((tau_full - rhs).cwiseAbs().maxCoeff(), tol.dynamics);
+  // contacts, friction
+  const double mup = 0.7 / std::sqrt(2.0);
+  Eigen::Vector3d F = Eigen::Vector3d::Zero();
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d f = out.f.template segment<3>(3 * c);
+    F += f;
+    const auto& ct = ctrl.contacts.contact[c];
+    if (!ctrl.contacts.groupInContact(c / 4)) {
+      EXPECT_LT(f.norm(), tol.cone) << c;
+      continue;
+    }
+    const int fr = OpFrame::left_contact_0 + c;
+    const Eigen::Vector3d acc = d->J[fr].topRows<3>() * out.vdot + d->Jdot_v[fr].head<3>();
+    EXPECT_LT(acc.cwiseAbs().maxCoeff(), tol.contact) << c;
+    EXPECT_LE(std::abs(f.x()), mup * f.z() + tol.cone) << c;
+    EXPECT_LE(std::abs(f.y()), mup * f.z() + tol.cone) << c;
+    EXPECT_GE(f.z(), ct.params.f_min - tol.cone) << c;
+    EXPECT_LE(f.z(), caps[c] + tol.cone) << c;
+  }
+  // torques
+  EXPECT_FALSE(out.torque_clamped);
+  for (int j = 0; j < kNj; ++j) EXPECT_LE(std::abs(out.tau[j]), g1::kEffortLimit[j] + tol.torque) << j;
+  // Newton: Σ f + m g_vec = m c̈
+  const double m = g1::kTotalMass;
+  const Eigen::Vector3d cdd = d->Jcom * out.vdot + d->Jcom_dot_v;
+  EXPECT_LT((F + m * Eigen::Vector3d(0, 0, -9.81) - m * cdd).cwiseAbs().maxCoeff(), 1e-7);
+  // CoP from the contact moments about the ground point o: horizontal moment zero.
+  if (F.z() > 1) {
+    auto moment = [&](double ox, double oy) {
+      Eigen::Vector3d n = Eigen::Vector3d::Zero();
+      for (int c = 0; c < 8; ++c)
+        n += (d->p_WF[OpFrame::left_contact_0 + c] - Eigen::Vector3d(ox, oy, 0))
+                 .cross(Eigen::Vector3d(out.f.template segment<3>(3 * c)));
+      return Eigen::Vector2d(n.x(), n.y());
+    };
+    const Eigen::Vector2d n0 = moment(0, 0);
+    Eigen::Matrix2d A;
+    A.col(0) = moment(1, 0) - n0;
+    A.col(1) = moment(0, 1) - n0;
+    const Eigen::Vector2d o = A.inverse() * (-n0);
+    const auto& hull = ctrl.cop.hull;
+    ASSERT_GE(hull.size, 3);
+    for (int e = 0; e < hull.size; ++e) {
+      const Eigen::Vector2d a = hull.vertex[e], b = hull.vertex[(e + 1) % hull.size];
+      const double dist = keel::wbc::cross2(a, b, o) / (b - a).norm();
+      EXPECT_GE(dist, ctrl.cop.margin - 1e-9) << "edge " << e;
+    }
+  }
+}
+
+/// Tick and check, with the normal-force caps in force during that tick.
+template <class C>
+void tickAndCheck(C& ctrl, const ConfigVector& q, const TangentVector& v) {
+  double caps[8];
+  for (int c = 0; c < 8; ++c) caps[c] = ctrl.contacts.normalUpper(c);
+  ctrl.tick(q, v);
+  checkSolution(ctrl, q, v, caps);
+}
+
+TEST(G1Stance, StaticStanceTick) {
+  const ConfigVector q = nominalStance();
+  const TangentVector v = TangentVector::Zero();
+  auto c = std::make_unique<Ctrl>();
+  configure(*c, q);
+  tickAndCheck(*c, q, v);
+  const auto& out = c->output();
+  EXPECT_EQ(c->problem.n, 35 + 24);
+  EXPECT_EQ(c->problem.n_eq, 18);
+  EXPECT_EQ(c->problem.n_in, 40 + 29 + 4);  // 4 hull edges in double support
+  double Fz = 0;
+  for (int k = 0; k < 8; ++k) Fz += out.f[3 * k + 2];
+  const double mg = g1::kTotalMass * 9.81;
+  EXPECT_NEAR(Fz, mg, 1e-3 * mg);
+  EXPECT_LT(out.vdot.cwiseAbs().maxCoeff(), 1e-2);
+  // both feet carry weight
+  double left = 0;
+  for (int k = 0; k < 4; ++k) left += out.f[3 * k + 2];
+  EXPECT_GT(left, 0.3 * mg);
+  EXPECT_LT(left, 0.7 * mg);
+}
+
+TEST(G1Stance, PerturbedTicksSatisfyEveryConstraint) {
+  // Moving state and references, CoP margin, both force models, over consecutive ticks.
+  const ConfigVector q0 = nominalStance();
+  auto c = std::make_unique<Ctrl>();
+  auto cc = std::make_unique<CtrlCone>();
+  configure(*c, q0);
+  configure(*cc, q0);
+  c->cop.margin = cc->cop.margin = 0.01;
+  std::srand(3);
+  auto u = [] { return 2.0 * std::rand() / RAND_MAX - 1.0; };
+  for (int k = 0; k < 20; ++k) {
+    ConfigVector q = q0;
+    TangentVector v = TangentVector::Zero();
+    for (int i = 0; i < 3; ++i) v[i] = 0.05 * u();
+    for (int i = 3; i < 6; ++i) v[i] = 0.1 * u();
+    for (int j = 12; j < kNj; ++j) {  // waist and arms move; legs stay at the stance
+      q[7 + j] += 0.1 * u();
+      v[6 + j] = 0.5 * u();
+    }
+    projectOntoContacts(q, v);
+    const Eigen::Vector3d dc(0.03 * u(), 0.03 * u(), 0.02 * u());
+    c->com.c_ref = cc->com.c_ref = Eigen::Vector3d(0.0306, 0.0001, 0.6691) + dc;
+    tickAndCheck(*c, q, v);
+    tickAndCheck(*cc, q, v);
+  }
+}
+
+TEST(G1Stance, SingleSupportSwingForcesAreZero) {
+  // Right foot in swing (zero-wrench rows), CoM reference over the left sole.
+  const ConfigVector q = nominalStance();
+  auto c = std::make_unique<Ctrl>();
+  configure(*c, q);
+  c->contacts.setGroupInContact(1, false);
+  auto d = std::make_unique<g1::Data<double>>();
+  g1::update(*d, q, TangentVector::Zero().eval());
+  c->com.c_ref = d->p_WF[OpFrame::left_sole];
+  c->com.c_ref.z() = d->com.z();
+  c->frames[1].enabled = true;  // swing foot held in place (6-D)
+  c->frames[1].frame = OpFrame::right_sole;
+  c->frames[1].p_ref = d->p_WF[OpFrame::right_sole];
+  c->frames[1].R_ref = d->R_WF[OpFrame::right_sole];
+  const TangentVector v = TangentVector::Zero();
+  tickAndCheck(*c, q, v);
+  EXPECT_EQ(c->problem.n_eq, 18);   // same dimensions as double support
+  EXPECT_EQ(c->problem.n_in, 40 + 29 + 4);  // hull of the left foot: 4 edges
+}
+
+TEST(G1Stance, RampDownReachesZeroWithoutJumps) {
+  // 49 ms ramp-down of the right foot at rest, starting from its current load: the right normal
+  // force follows the cap linearly to 0, every tick satisfies every constraint, and the largest
+  // per-tick torque change is a small fraction of what an instant switch produces.
+  const ConfigVector q = nominalStance();
+  const TangentVector v = TangentVector::Zero();
+  auto c = std::make_unique<Ctrl>();
+  configure(*c, q);
+  for (int k = 0; k < 8; ++k) c->contacts.contact[k].params.ramp_time = 0.049;
+  tickAndCheck(*c, q, v);
+  double right0 = 0;
+  for (int i = 4; i < 8; ++i) right0 += c->output().f[3 * i + 2];
+  const Eigen::Matrix<double, kNj, 1> tau_double = c->output().tau;
+  c->liftOffGroup(1);
+  Eigen::Matrix<double, kNj, 1> prev = tau_double;
+  double max_jump = 0;
+  for (int k = 0; k <= 50; ++k) {
+    tickAndCheck(*c, q, v);
+    double right = 0;
+    for (int i = 4; i < 8; ++i) right += c->output().f[3 * i + 2];
+    if (k <= 49) {
+      EXPECT_NEAR(right, right0 * (49 - k) / 49.0, 1e-6 * right0) << k;
+    }
+    // The ramp ticks (k ≤ 49). The release tick k = 50 swaps the no-slip rows for zero-wrench
+    // rows; in this static test the CoM stays between the feet, so the now single-support robot
+    // must accelerate and that tick's change (2.7 N·m here) is not a ramp property.
+    if (k <= 49) max_jump = std::max(max_jump, (c->output().tau - prev).cwiseAbs().maxCoeff());
+    prev = c->output().tau;
+  }
+  EXPECT_FALSE(c->contacts.groupInContact(1));
+  // Instant switch from the same double-support solution.
+  auto s = std::make_unique<Ctrl>();
+  configure(*s, q);
+  s->tick(q, v);
+  s->contacts.setGroupInContact(1, false);
+  tickAndCheck(*s, q, v);
+  const double instant_jump = (s->output().tau - tau_double).cwiseAbs().maxCoeff();
+  EXPECT_GT(instant_jump, 10.0);
+  EXPECT_LT(max_jump, 0.1 * instant_jump) << max_jump << " vs " << instant_jump;
+}
+
+TEST(G1Stance, QpFallbackOnIterationCapAndInfeasibility) {
+  const ConfigVector q = nominalStance();
+  const TangentVector v = TangentVector::Zero();
+  // (1) iteration cap 1 on a cold start whose CoP saturates (CoM reference 15 cm ahead, stiff).
+  {
+    auto c = std::make_unique<Ctrl>();
+    configure(*c, q);
+    c->tick(q, v);
+    ASSERT_EQ(c->output().status, ControllerStatus::kOk);
+    const Eigen::Matrix<double, kNj, 1> tau0 = c->output().tau;
+    c->com.c_ref.x() += 0.15;
+    c->com.kp.setConstant(400);
+    c->qp_settings.max_iter = 1;
+    c->qp_settings.warm_start = false;
+    c->solver.resetWarmStart();
+    const auto& out = c->tick(q, v);
+    EXPECT_EQ(out.status, ControllerStatus::kQpFailed);
+    EXPECT_EQ(out.qp_status, keel::qp::Status::kIterationLimit);
+    EXPECT_TRUE(out.fallback);
+    const double alpha = std::exp(-c->dt / c->fallback_decay_time);
+    for (int j = 0; j < kNj; ++j) {
+      EXPECT_TRUE(std::isfinite(out.tau[j]));
+      EXPECT_LE(std::abs(out.tau[j]), g1::kEffortLimit[j]);
+      EXPECT_NEAR(out.tau[j], alpha * tau0[j], 1e-12);  // v = 0: no damping term
+    }
+  }
+  // (2) infeasible: no friction and torque limits at 0.5 %, and f_min beyond what the
+  //     legs can push.
+  for (int variant = 0; variant < 2; ++variant) {
+    auto c = std::make_unique<Ctrl>();
+    configure(*c, q);
+    c->tick(q, v);
+    const Eigen::Matrix<double, kNj, 1> tau0 = c->output().tau;
+    if (variant == 0) {  // μ = 0 and torques at 0.5 % (FORMAT.md §6.7 `mu0`: feasible from 2–5 %)
+      c->torque_limits.scale = 0.005;
+      for (int k = 0; k < 8; ++k) c->contacts.contact[k].params.mu = 0.0;
+    } else {
+      for (int k = 0; k < 8; ++k) c->contacts.contact[k].params.f_min = 2000;
+    }
+    TangentVector vm = TangentVector::Zero();
+    vm.tail<kNj>().setConstant(0.3);
+    for (int k = 1; k <= 3; ++k) {
+      const auto& out = c->tick(q, vm);
+      ASSERT_EQ(out.status, ControllerStatus::kQpFailed) << variant;
+      EXPECT_EQ(out.qp_status, keel::qp::Status::kInfeasible) << variant;
+      const double alpha = std::exp(-c->dt / c->fallback_decay_time);
+      for (int j = 0; j < kNj; ++j) {
+        double expect = std::pow(alpha, k) * tau0[j] - c->fallback_damping[j] * 0.3;
+        expect = std::max(-g1::kEffortLimit[j], std::min(g1::kEffortLimit[j], expect));
+        EXPECT_NEAR(out.tau[j], expect, 1e-12);
+      }
+    }
+  }
+}
+
+TEST(G1Stance, BadInputGivesStatusAndFiniteTorques) {
+  const ConfigVector q = nominalStance();
+  auto c = std::make_unique<Ctrl>();
+  configure(*c, q);
+  c->tick(q, TangentVector::Zero());
+  ConfigVector qb = q;
+  qb[7 + 3] = g1::kPosUpper[3] + 0.1;
+  EXPECT_EQ(c->tick(qb, TangentVector::Zero()).status, ControllerStatus::kJointOutOfLimits);
+  qb = q;
+  qb.segment<4>(3) *= 1.1;
+  EXPECT_EQ(c->tick(qb, TangentVector::Zero()).status, ControllerStatus::kBadQuaternion);
+  qb = q;
+  qb[0] = std::numeric_limits<double>::quiet_NaN();
+  const auto& out = c->tick(qb, TangentVector::Zero());
+  EXPECT_EQ(out.status, ControllerStatus::kNonFiniteInput);
+  for (int j = 0; j < kNj; ++j) {
+    EXPECT_TRUE(std::isfinite(out.tau[j]));
+    EXPECT_LE(std::abs(out.tau[j]), g1::kEffortLimit[j]);
+  }
+  EXPECT_EQ(c->tick(q, TangentVector::Zero()).status, ControllerStatus::kOk);
+}
+
+TEST(G1Stance, TickDoesNotAllocate) {
+  ASSERT_TRUE(keel::test::allocCounterLinked());
+  const ConfigVector q0 = nominalStance();
+  auto c = std::make_unique<Ctrl>();
+  configure(*c, q0);
+  c->tick(q0, TangentVector::Zero());
+  keel::test::AllocationGuard guard;
+  for (int k = 0; k < 50; ++k) {
+    ConfigVector q = q0;
+    q[7 + 15] += 0.002 * k;
+    TangentVector v = TangentVector::Zero();
+    v[6 + 15] = 0.1;
+    c->tick(q, v);
+  }
+  EXPECT_EQ(guard.count(), 0u);
+  EXPECT_EQ(c->output().status, ControllerStatus::kOk);
+}
+
+}  // namespace
