@@ -26,3 +26,15 @@ if(TARGET keel_g1 AND TARGET keel_qp)
     LABELS wbc
     ALLOC_COUNTER)
 endif()
+
+if(TARGET keel_g1 AND TARGET keel_qp)
+  add_executable(keel_wbc_tick_timing tick_timing.cpp)
+  target_link_libraries(keel_wbc_tick_timing PRIVATE keel::g1 keel::qp keel::firmware)
+endif()
+
+if(TARGET keel_tron1 AND TARGET keel_qp)
+  keel_add_gtest(keel_wbc_tron1_test
+    SOURCES tron1_stance_test.cpp
+    LIBS keel::tron1 keel::qp
+    LABELS wbc)
+endif()

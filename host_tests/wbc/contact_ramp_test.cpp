@@ -90,3 +90,25 @@ TEST(ContactRamp, FiniteCapRampsToCapAndGroupRules) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(ContactRamp, LiftOffFromCurrentLoad) {
+  // f_start given: the cap starts at the current load and reaches 0 after ramp_time, linearly.
+  ContactPoint<double> c;
+  c.params.ramp_time = 0.02;
+  c.params.f_ramp = 500;
+  c.setInContact(true);
+  c.liftOff(80.0);
+  for (int k = 0; k <= 20; ++k) {
+    EXPECT_NEAR(c.normalUpper(), 80.0 * (20 - k) / 20.0, 1e-9) << k;
+    c.advance(1e-3);
+  }
+  EXPECT_FALSE(c.inContact());
+  // a touch-down after it uses F0 again
+  c.touchDown();
+  c.advance(1e-3);
+  EXPECT_NEAR(c.normalUpper(), 500.0 / 20.0, 1e-9);
+}
+
+}  // namespace
