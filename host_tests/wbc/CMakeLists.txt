@@ -1,6 +1,6 @@
 # WBC host tests (firmware_lib/include/keel/wbc).
 keel_add_gtest(keel_wbc_geometry_test
-  SOURCES convex_hull_test.cpp cop_test.cpp friction_test.cpp so3_test.cpp
+  SOURCES convex_hull_test.cpp cop_test.cpp friction_test.cpp so3_test.cpp formulation_test.cpp
   LIBS keel::firmware keel::deterministic
   LABELS wbc)
 keel_add_gtest(keel_wbc_contact_test
@@ -37,4 +37,10 @@ if(TARGET keel_tron1 AND TARGET keel_qp)
     SOURCES tron1_stance_test.cpp
     LIBS keel::tron1 keel::qp
     LABELS wbc)
+endif()
+
+if(TARGET keel_g1 AND TARGET keel_qp)
+  add_library(keel_wbc_firmware_compile_check_g1 STATIC firmware_compile_check_g1.cpp)
+  target_link_libraries(keel_wbc_firmware_compile_check_g1 PRIVATE keel::g1 keel::qp keel::firmware_flags)
+  target_compile_options(keel_wbc_firmware_compile_check_g1 PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fstack-usage>)
 endif()

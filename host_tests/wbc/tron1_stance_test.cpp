@@ -3,6 +3,7 @@
 // contact-point accelerations, friction pyramid, torque limits, Newton's law for the CoM.
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
 #include <keel/qp/solver.hpp>
 #include <keel/wbc/controller.hpp>
 #include <keel/wbc/robots/tron1.hpp>

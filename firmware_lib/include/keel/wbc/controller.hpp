@@ -242,6 +242,7 @@ class Controller {
     for (int c = 0; c < kNc; ++c) p_WC[c] = data.p_WF[contacts.contact_frame[c]];
     cop.write(contacts, p_WC, rows_cop_);
     ok = ok && formulation.addInequality(rows_cop_, P);
+    formulation.finish(P);
     return ok ? ControllerStatus::kOk : ControllerStatus::kAssemblyOverflow;
   }
 

@@ -14,7 +14,7 @@
 // so tasks and constraints are written once in z_f = [v̇; f] (common.hpp) and never see the model.
 //
 // How another formulation plugs in: it consumes the same TaskRows / ConstraintRows through the
-// same calls (begin, addTask, addRegularisation, addEquality, addInequality). A hierarchical QP
+// same calls (begin, addTask, addRegularisation, addEquality, addInequality, finish). A hierarchical QP
 // (Kanoun et al. 2011; Escande, Mansard & Wieber 2014) keeps rows per priority level and solves one
 // QP per level with the previous optima as equalities; WBIC (Kim et al. 2019) projects the tasks
 // through null spaces before a small QP on the floating-base and reaction-force relaxation; a
@@ -66,27 +66,47 @@ class WeightedFormulation {
     if (!ForceModel::kDirect) p.lb.template tail<kK * NC>().setZero();
   }
 
-  /// Add Σ_i w_i (A_i z_f − b_i)² to the cost.
+  /// Add Σ_i w_i (A_i z_f − b_i)² to the cost: per row, the mapped row a = [A_v | A_f U] is
+  /// gathered with its non-zero pattern and H += 2 w a aᵀ (lower triangle only; finish()
+  /// mirrors it), g −= 2 w b a. Cost O(nnz²) per row (a posture row has one non-zero), stack
+  /// O(kNz), no temporaries.
   template <int R>
   void addTask(const TaskRows<S, R, NV, kNf>& t, Problem& p) const {
-    const int r = t.rows;
-    if (r == 0) return;
-    // WA = diag(w) A, with the force columns mapped to x_f.
-    const auto w = t.weight.head(r);
-    if (!t.uses_f) {
-      Eigen::Matrix<S, R, NV> WA;
-      WA.topRows(r) = w.asDiagonal() * t.A_v.topRows(r);
-      p.H.template topLeftCorner<NV, NV>().noalias() +=
-          S(2) * t.A_v.topRows(r).transpose() * WA.topRows(r);
-      p.g.template head<NV>().noalias() -= S(2) * WA.topRows(r).transpose() * t.b.head(r);
-      return;
+    S a[kNz];
+    int idx[kNz];
+    for (int i = 0; i < t.rows; ++i) {
+      const S w = t.weight[i];
+      if (!(w > S(0))) continue;
+      int nnz = 0;
+      if (t.uses_v)
+        for (int k = 0; k < NV; ++k)
+          if (t.A_v(i, k) != S(0)) {
+            a[nnz] = t.A_v(i, k);
+            idx[nnz++] = k;
+          }
+      if (t.uses_f)
+        for (int c = 0; c < NC; ++c)
+          for (int e = 0; e < kK; ++e) {
+            const S val = ForceModel::kDirect ? t.A_f(i, 3 * c + e)
+                                              : (t.A_f.template block<1, 3>(i, 3 * c) * U[c].col(e)).value();
+            if (val != S(0)) {
+              a[nnz] = val;
+              idx[nnz++] = NV + kK * c + e;
+            }
+          }
+      const S tw = S(2) * w;
+      for (int x = 0; x < nnz; ++x) {
+        const S ax = tw * a[x];
+        p.g[idx[x]] -= ax * t.b[i];
+        for (int y = 0; y <= x; ++y) p.H(idx[x], idx[y]) += ax * a[y];  // idx increasing: lower
+      }
     }
-    Eigen::Matrix<S, R, kNz> A;
-    mapRows(t, A);
-    Eigen::Matrix<S, R, kNz> WA;
-    WA.topRows(r) = w.asDiagonal() * A.topRows(r);
-    p.H.noalias() += S(2) * A.topRows(r).transpose() * WA.topRows(r);
-    p.g.noalias() -= S(2) * WA.topRows(r).transpose() * t.b.head(r);
+  }
+
+  /// Complete the cost: copy H's lower triangle to its upper triangle (H exactly symmetric).
+  void finish(Problem& p) const {
+    for (int i = 0; i < kNz; ++i)
+      for (int j = i + 1; j < kNz; ++j) p.H(i, j) = p.H(j, i);
   }
 
   /// Add w_v ‖v̇‖² + w_f ‖x_f‖² (diagonal).
@@ -101,9 +121,7 @@ class WeightedFormulation {
     const int r = c.rows;
     if (p.n_eq + r > NEqMax) return false;
     if (r == 0) return true;
-    Eigen::Matrix<S, R, kNz> A;
-    mapRows(c, A);
-    p.A_eq.block(p.n_eq, 0, r, kNz) = A.topRows(r);
+    mapRows(c, p.A_eq, p.n_eq);  // written in place: no row-block copy on the stack
     p.b_eq.segment(p.n_eq, r) = c.lower.head(r);
     p.n_eq += r;
     return true;
@@ -115,9 +133,7 @@ class WeightedFormulation {
     const int r = c.rows;
     if (p.n_in + r > NInMax) return false;
     if (r == 0) return true;
-    Eigen::Matrix<S, R, kNz> A;
-    mapRows(c, A);
-    p.C.block(p.n_in, 0, r, kNz) = A.topRows(r);
+    mapRows(c, p.C, p.n_in);
     p.l.segment(p.n_in, r) = c.lower.head(r);
     p.u.segment(p.n_in, r) = c.upper.head(r);
     p.n_in += r;
@@ -132,21 +148,22 @@ class WeightedFormulation {
   }
 
  private:
-  /// A = [A_v | A_f U] for the active rows (the rest of A is left untouched).
-  template <class Rows, int R>
-  void mapRows(const Rows& in, Eigen::Matrix<S, R, kNz>& A) const {
+  /// Rows row0 … row0 + rows − 1 of A (any fixed-size matrix with kNz columns) become
+  /// [A_v | A_f U] (the other rows of A are left untouched).
+  template <class Rows, class Mat>
+  void mapRows(const Rows& in, Mat& A, int row0) const {
     const int r = in.rows;
     if (in.uses_v)
-      A.topLeftCorner(r, NV) = in.A_v.topRows(r);
+      A.block(row0, 0, r, NV) = in.A_v.topRows(r);
     else
-      A.topLeftCorner(r, NV).setZero();
+      A.block(row0, 0, r, NV).setZero();
     for (int c = 0; c < NC; ++c) {
       if (!in.uses_f)
-        A.block(0, NV + kK * c, r, kK).setZero();
+        A.block(row0, NV + kK * c, r, kK).setZero();
       else if (ForceModel::kDirect)
-        A.block(0, NV + 3 * c, r, 3) = in.A_f.block(0, 3 * c, r, 3);
+        A.block(row0, NV + 3 * c, r, 3) = in.A_f.block(0, 3 * c, r, 3);
       else
-        A.block(0, NV + kK * c, r, kK).noalias() = in.A_f.block(0, 3 * c, r, 3) * U[c];
+        A.block(row0, NV + kK * c, r, kK).noalias() = in.A_f.block(0, 3 * c, r, 3) * U[c];
     }
   }
 };

@@ -1,0 +1,91 @@
+// The weighted formulation against a dense reference: H = 2 Σ Aᵀ W A + 2 diag(w), g = −2 Σ Aᵀ W b,
+// with the force columns mapped by U (identity or the cone edges), and the constraint rows.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <keel/wbc/formulations/weighted.hpp>
+#include <random>
+
+namespace {
+
+constexpr int kNv = 7, kNc = 3, kNf = 3 * kNc;
+
+template <class Model>
+void check(std::mt19937& rng) {
+  using F = keel::wbc::WeightedFormulation<double, kNv, kNc, Model, 10, 10>;
+  constexpr int kNz = F::kNz, kK = Model::kCoords;
+  std::uniform_real_distribution<double> u(-1, 1);
+  F form;
+  Eigen::Matrix<double, kNf, kNz - kNv> U = Eigen::Matrix<double, kNf, kNz - kNv>::Zero();
+  for (int c = 0; c < kNc; ++c) {
+    const Eigen::Matrix3d R = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
+    form.setConeEdges(c, 0.5 + 0.1 * c, R);
+    U.template block<3, kK>(3 * c, kK * c) = form.U[c];
+  }
+  Eigen::Matrix<double, kNz, kNz> T = Eigen::Matrix<double, kNz, kNz>::Zero();  // z_f = T z
+  T.template topLeftCorner<kNv, kNv>().setIdentity();
+  T.template bottomRightCorner<kNf, kNz - kNv>() = U;
+  (void)T;
+  auto P = std::make_unique<typename F::Problem>();
+  form.begin(*P);
+  Eigen::Matrix<double, kNz, kNz> H = Eigen::Matrix<double, kNz, kNz>::Zero();
+  Eigen::Matrix<double, kNz, 1> g = Eigen::Matrix<double, kNz, 1>::Zero();
+  for (int task = 0; task < 3; ++task) {
+    keel::wbc::TaskRows<double, 4, kNv, kNf> t;
+    t.rows = 2 + task % 3;
+    t.uses_f = task != 1;
+    for (int i = 0; i < t.rows; ++i) {
+      for (int k = 0; k < kNv; ++k) t.A_v(i, k) = (k + i) % 3 ? u(rng) : 0.0;  // some exact zeros
+      for (int k = 0; k < kNf; ++k) t.A_f(i, k) = t.uses_f ? u(rng) : 0.0;
+      t.b[i] = u(rng);
+      t.weight[i] = i == 1 ? 0.0 : 1 + u(rng);
+    }
+    form.addTask(t, *P);
+    Eigen::Matrix<double, 4, kNz> A = Eigen::Matrix<double, 4, kNz>::Zero();
+    A.template leftCols<kNv>() = t.A_v;
+    A.template rightCols<kNz - kNv>() = t.A_f * U;
+    for (int i = 0; i < t.rows; ++i) {
+      H += 2 * t.weight[i] * A.row(i).transpose() * A.row(i);
+      g -= 2 * t.weight[i] * t.b[i] * A.row(i).transpose();
+    }
+  }
+  form.addRegularisation(1e-3, 2e-3, *P);
+  for (int i = 0; i < kNz; ++i) H(i, i) += 2 * (i < kNv ? 1e-3 : 2e-3);
+  keel::wbc::ConstraintRows<double, 5, kNv, kNf> c;
+  c.rows = 5;
+  c.uses_f = true;
+  for (int i = 0; i < 5; ++i) {
+    for (int k = 0; k < kNv; ++k) c.A_v(i, k) = u(rng);
+    for (int k = 0; k < kNf; ++k) c.A_f(i, k) = u(rng);
+    c.lower[i] = -1 - i;
+    c.upper[i] = 1 + i;
+  }
+  ASSERT_TRUE(form.addEquality(c, *P));
+  ASSERT_TRUE(form.addInequality(c, *P));
+  ASSERT_TRUE(form.addInequality(c, *P));
+  EXPECT_FALSE(form.addInequality(c, *P)) << "capacity 10 exceeded";
+  form.finish(*P);
+  EXPECT_LT((P->H - H).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((P->g - g).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(P->n_eq, 5);
+  EXPECT_EQ(P->n_in, 10);
+  Eigen::Matrix<double, 5, kNz> A;
+  A.template leftCols<kNv>() = c.A_v;
+  A.template rightCols<kNz - kNv>() = c.A_f * U;
+  EXPECT_LT((P->A_eq.template topRows<5>() - A).cwiseAbs().maxCoeff(), 1e-14);
+  EXPECT_LT((P->C.template middleRows<5>(5) - A).cwiseAbs().maxCoeff(), 1e-14);
+  EXPECT_EQ(P->u[7], 3.0);
+  EXPECT_EQ(P->b_eq[4], -5.0);
+  for (int i = kNv; i < kNz; ++i) EXPECT_EQ(P->lb[i], Model::kDirect ? -keel::wbc::kInf<double> : 0.0);
+}
+
+TEST(WeightedFormulation, MatchesDenseReference) {
+  std::mt19937 rng(2);
+  for (int k = 0; k < 20; ++k) {
+    check<keel::wbc::DirectForce>(rng);
+    check<keel::wbc::EdgeCone<4>>(rng);
+    check<keel::wbc::EdgeCone<6>>(rng);
+  }
+}
+
+}  // namespace
