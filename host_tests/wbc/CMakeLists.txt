@@ -1,0 +1,46 @@
+# WBC host tests (firmware_lib/include/keel/wbc).
+keel_add_gtest(keel_wbc_geometry_test
+  SOURCES convex_hull_test.cpp cop_test.cpp friction_test.cpp so3_test.cpp formulation_test.cpp
+  LIBS keel::firmware keel::deterministic
+  LABELS wbc)
+keel_add_gtest(keel_wbc_contact_test
+  SOURCES contact_ramp_test.cpp
+  LIBS keel::firmware keel::deterministic
+  LABELS wbc)
+keel_add_gtest(keel_wbc_controller_mock_test
+  SOURCES controller_mock_test.cpp
+  LIBS keel::firmware keel::deterministic
+  LABELS wbc
+  ALLOC_COUNTER)
+
+# The controller headers must compile under the firmware flags (-fno-exceptions -fno-rtti -Werror).
+add_library(keel_wbc_firmware_compile_check STATIC firmware_compile_check.cpp)
+target_link_libraries(keel_wbc_firmware_compile_check PRIVATE keel::firmware keel::firmware_flags)
+target_include_directories(keel_wbc_firmware_compile_check PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# With the generated G1 dynamics and the QP solver: full controller ticks.
+if(TARGET keel_g1 AND TARGET keel_qp)
+  keel_add_gtest(keel_wbc_g1_test
+    SOURCES g1_stance_test.cpp
+    LIBS keel::g1 keel::qp
+    LABELS wbc
+    ALLOC_COUNTER)
+endif()
+
+if(TARGET keel_g1 AND TARGET keel_qp)
+  add_executable(keel_wbc_tick_timing tick_timing.cpp)
+  target_link_libraries(keel_wbc_tick_timing PRIVATE keel::g1 keel::qp keel::firmware)
+endif()
+
+if(TARGET keel_tron1 AND TARGET keel_qp)
+  keel_add_gtest(keel_wbc_tron1_test
+    SOURCES tron1_stance_test.cpp
+    LIBS keel::tron1 keel::qp
+    LABELS wbc)
+endif()
+
+if(TARGET keel_g1 AND TARGET keel_qp)
+  add_library(keel_wbc_firmware_compile_check_g1 STATIC firmware_compile_check_g1.cpp)
+  target_link_libraries(keel_wbc_firmware_compile_check_g1 PRIVATE keel::g1 keel::qp keel::firmware_flags)
+  target_compile_options(keel_wbc_firmware_compile_check_g1 PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fstack-usage>)
+endif()
