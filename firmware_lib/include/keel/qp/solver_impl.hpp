@@ -85,6 +85,39 @@ Status KEEL_QP_CLS::setup(const ProblemType& qp) {
 }
 
 KEEL_QP_TPL
+int KEEL_QP_CLS::appendNonZeros(const Scalar* __restrict row, int j0, int j1, Scalar* __restrict val,
+                                std::int16_t* __restrict idx, int cnt) {
+  // Appends the non-zeros of row[j0:j1] (value and column) at val/idx[cnt...], returns the new
+  // count. Four columns at a time: a quad of zeros (most of a friction or bound row) costs four
+  // compares and one branch; a quad with a non-zero takes the branch-free append (store always,
+  // advance the counter only on a non-zero). The packed output does not depend on the grouping.
+  int j = j0;
+  for (; j + 4 <= j1; j += 4) {
+    const Scalar x0 = row[j], x1 = row[j + 1], x2 = row[j + 2], x3 = row[j + 3];
+    if (!((x0 != Scalar(0)) | (x1 != Scalar(0)) | (x2 != Scalar(0)) | (x3 != Scalar(0)))) continue;
+    val[cnt] = x0;
+    idx[cnt] = static_cast<std::int16_t>(j);
+    cnt += x0 != Scalar(0);
+    val[cnt] = x1;
+    idx[cnt] = static_cast<std::int16_t>(j + 1);
+    cnt += x1 != Scalar(0);
+    val[cnt] = x2;
+    idx[cnt] = static_cast<std::int16_t>(j + 2);
+    cnt += x2 != Scalar(0);
+    val[cnt] = x3;
+    idx[cnt] = static_cast<std::int16_t>(j + 3);
+    cnt += x3 != Scalar(0);
+  }
+  for (; j < j1; ++j) {
+    const Scalar x = row[j];
+    val[cnt] = x;
+    idx[cnt] = static_cast<std::int16_t>(j);
+    cnt += x != Scalar(0);
+  }
+  return cnt;
+}
+
+KEEL_QP_TPL
 bool KEEL_QP_CLS::packBlock(const Scalar* M, int ld, int rows, int id0) {
   // Row by row over contiguous memory (A_eq and C are row-major), one pass per row: a
   // branch-free append of the non-zeros with the counter in a register. Finiteness comes for
@@ -97,20 +130,8 @@ bool KEEL_QP_CLS::packBlock(const Scalar* M, int ld, int rows, int id0) {
     Scalar* __restrict val = val_ + off_[id];
     std::int16_t* __restrict idx = idx_ + off_[id];
     const Scalar* __restrict row = M + i * ld;
-    int cnt = 0;
-    for (int j = 0; j < nd; ++j) {
-      const Scalar x = row[j];
-      val[cnt] = x;
-      idx[cnt] = static_cast<std::int16_t>(j);
-      cnt += x != Scalar(0);
-    }
-    const int cntd = cnt;
-    for (int j = nd; j < n; ++j) {
-      const Scalar x = row[j];
-      val[cnt] = x;
-      idx[cnt] = static_cast<std::int16_t>(j);
-      cnt += x != Scalar(0);
-    }
+    const int cntd = appendNonZeros(row, 0, nd, val, idx, 0);
+    const int cnt = appendNonZeros(row, nd, n, val, idx, cntd);
     nnz_[id] = static_cast<std::int16_t>(cnt);
     dense_[id] = 2 * cnt >= n ? row : nullptr;
     nnzd_[id] = static_cast<std::int16_t>(cntd);
