@@ -139,6 +139,7 @@ bool KEEL_QP_CLS::packBlock(const Scalar* M, int ld, int rows, int id0) {
     const Scalar nrm2 = detail::dot(val, val, cnt);
     ok = ok && nrm2 < kInf;
     nrm_[id] = nrm2 > 0 ? std::sqrt(nrm2) : Scalar(1);
+    hnrm_[id] = Scalar(-1);
   }
   return ok;
 }
@@ -177,6 +178,7 @@ Status KEEL_QP_CLS::packRows(const ProblemType& qp) {
     nnzd_[id] = static_cast<std::int16_t>(j < nd_ ? 1 : 0);
     first_[id] = static_cast<std::int16_t>(j < nd_ ? j : nd_);
     nrm_[id] = Scalar(1);
+    hnrm_[id] = Scalar(-1);
     lo_[id] = l;
     hi_[id] = u;
     if (l > -kInf || u < kInf) checked_[nchecked_++] = static_cast<std::int16_t>(id);
@@ -517,22 +519,26 @@ Scalar KEEL_QP_CLS::evaluate(int& p, Scalar& psg, Scalar& pviol) {
     maxviol = vl > maxviol ? vl : maxviol;
     const Scalar inv = Scalar(1) / nrm_[id];
     if (vh > 0) {
-      const Scalar d = vh * inv;
-      worst = d > worst ? d : worst;
-      if (vh > tolp_ * (Scalar(1) + std::fabs(hi_[id])) && d > best) {
-        best = d;
-        p = id;
-        psg = 1;
-        pviol = vh;
+      worst = vh * inv > worst ? vh * inv : worst;
+      if (vh > tolp_ * (Scalar(1) + std::fabs(hi_[id]))) {
+        const Scalar d = vh / hNorm(id);
+        if (d > best) {
+          best = d;
+          p = id;
+          psg = 1;
+          pviol = vh;
+        }
       }
     } else if (vl > 0) {
-      const Scalar d = vl * inv;
-      worst = d > worst ? d : worst;
-      if (vl > tolp_ * (Scalar(1) + std::fabs(lo_[id])) && d > best) {
-        best = d;
-        p = id;
-        psg = -1;
-        pviol = vl;
+      worst = vl * inv > worst ? vl * inv : worst;
+      if (vl > tolp_ * (Scalar(1) + std::fabs(lo_[id]))) {
+        const Scalar d = vl / hNorm(id);
+        if (d > best) {
+          best = d;
+          p = id;
+          psg = -1;
+          pviol = vl;
+        }
       }
     } else if (!(vh <= 0 || vl <= 0)) {
       worst = kInf;  // NaN in z
@@ -540,6 +546,19 @@ Scalar KEEL_QP_CLS::evaluate(int& p, Scalar& psg, Scalar& pviol) {
   }
   last_viol_ = maxviol;
   return worst;
+}
+
+KEEL_QP_TPL
+Scalar KEEL_QP_CLS::hNorm(int id) {
+  // ‖v_id‖ = ‖L⁻¹a_id‖ = √(a_idᵀH⁻¹a_id), computed the first time row id is a candidate in this
+  // solve and cached (a friction row costs O(nnz): its first non-zero is in the diagonal block).
+  if (hnrm_[id] < 0) {
+    computeV(id, Scalar(1), dz_);  // dz_ is giStep scratch, free between steps
+    const int f = first_[id];
+    const Scalar q = detail::dot(dz_ + f, dz_ + f, n_ - f);
+    hnrm_[id] = q > 0 ? std::sqrt(q) : Scalar(1);
+  }
+  return hnrm_[id];
 }
 
 KEEL_QP_TPL
