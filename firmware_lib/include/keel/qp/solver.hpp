@@ -160,7 +160,7 @@ class Solver {
   // ---- working set ----
   bool addInitial(int id, Scalar sg, bool eq);
   void appendSlot(int id, Scalar sg, bool eq, Scalar mu, Scalar diag);
-  void dropSlot(int k);
+  void dropSlot(int k, Scalar* rho = nullptr);  // rho (length m, optional): rotated along
   Scalar signedRhs(int id, Scalar sg) const { return sg > 0 ? hi_[id] : -lo_[id]; }
   Scalar rowDot(int id, const Scalar* x) const {
     // rows with ≥ n/2 non-zeros: a contiguous dot on the caller's row-major row (no gather)

@@ -389,7 +389,7 @@ bool KEEL_QP_CLS::addInitial(int id, Scalar sg, bool eq) {
 }
 
 KEEL_QP_TPL
-void KEEL_QP_CLS::dropSlot(int k) {
+void KEEL_QP_CLS::dropSlot(int k, Scalar* rho) {
   // Remove slot k: shift the later slots (and their factor columns) left, then return the
   // upper-Hessenberg part to triangular form with Givens rotations (Golub & Van Loan §6.5.2).
   const int m = m_;
@@ -417,6 +417,11 @@ void KEEL_QP_CLS::dropSlot(int k) {
     const Scalar c = a / h, s = b / h;
     Rj[j] = h;
     Rj[j + 1] = 0;
+    if (rho) {
+      const Scalar x = rho[j], y = rho[j + 1];
+      rho[j] = c * x + s * y;
+      rho[j + 1] = c * y - s * x;
+    }
     for (int col = j + 1; col + 1 < m; ++col) {
       Scalar* Rc = R_ + col * NMax;
       const Scalar x = Rc[j], y = Rc[j + 1];
@@ -592,10 +597,17 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, Re
   Scalar mup = 0;
   // Each pass either adds p (and leaves) or drops one row of W: at most NMax + 1 passes.
   bool added = false;
+  bool rotated = false;  // t1_ holds ρ carried through the last drop
   for (int pass = 0; pass <= NMax && !added; ++pass) {
     const int m = m_;
-    for (int s = 0; s < m; ++s) u_[s] = dotV(s, vp_, p);
-    forwardRt(u_, e_);                     // e_ = ρ = R⁻ᵀVᵀv_p (new factor column)
+    if (rotated) {
+      // After a drop, Rᵀρ = Vᵀv_p still holds with the Givens rotations that re-triangularised
+      // R applied to ρ (its last entry falls out): O(m) instead of Vᵀv_p and a solve with Rᵀ.
+      for (int s = 0; s < m; ++s) e_[s] = t1_[s];
+    } else {
+      for (int s = 0; s < m; ++s) u_[s] = dotV(s, vp_, p);
+      forwardRt(u_, e_);                   // e_ = ρ = R⁻ᵀVᵀv_p (new factor column)
+    }
     for (int s = 0; s < m; ++s) r_[s] = e_[s];
     backR(r_);                             // r = S⁻¹Vᵀv_p
     for (int k = 0; k < n; ++k) dz_[k] = -vp_[k];
@@ -685,7 +697,9 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, Re
       continue;
     }
     mu_[k] = 0;
-    dropSlot(k);
+    for (int s = 0; s < m; ++s) t1_[s] = e_[s];
+    dropSlot(k, t1_);
+    rotated = true;
     if (iter_ >= cap_) return Step::kCap;
   }
   if (!added) return Step::kNumerical;
