@@ -30,7 +30,9 @@
 // step t₁ = violation / |dζ|², partial step t₂ = min_{r_j>0} μ_j / r_j. We keep the Cholesky
 // factor S = RᵀR and update it: adding p appends the column [R⁻ᵀVᵀv_p; |dζ|] (O(m²)),
 // dropping j deletes a column and restores the triangle with Givens rotations (O(m²)); no
-// refactorisation is ever done inside the iteration.
+// refactorisation is ever done inside the iteration. After a partial step the same rotations
+// are applied to ρ = R⁻ᵀVᵀv_p (Rᵀρ = Vᵀv_p is preserved, the last entry falls out), so the
+// next pass does not recompute Vᵀv_p nor solve with Rᵀ.
 //
 // ── Structure exploited (detected at every solve, never assumed) ────────────────────────────
 // (1) H = blkdiag(H_dd, D) with D diagonal: the largest trailing block of rows with no
@@ -94,8 +96,9 @@
 // No heap, no exceptions, no recursion, no virtual calls. Every loop is bounded by a capacity.
 // The object holds all workspace (about 8·(3·NMax² + (NEqMax+NInMax+1)·NMax) bytes for double,
 // ≈ 150 kB for <double, 59, 18, 69>): keep it in static storage, not on the stack. solve()
-// itself uses at most 656 bytes of stack on x86-64 (GCC 12 -O3, -fstack-usage; deepest chain
-// solve 192 → giStep 208 → accumulateV 256; see host_tests/qp/README.md).
+// itself uses at most 696 bytes of stack on x86-64 (GCC 12 -O3, -fstack-usage; deepest chain
+// solve 192 → setup 240 → packRows 64 → packBlock 144 → appendNonZeros 56; see
+// host_tests/qp/README.md).
 // Cost per call (G1 WBC, 59 variables): one 35×35 Cholesky, one pass over the rows, the block
 // factorisation of the equalities and the warm working set, then O(m² + nnz) per GI step.
 #pragma once
