@@ -87,7 +87,7 @@ Status KEEL_QP_CLS::setup(const ProblemType& qp) {
 KEEL_QP_TPL
 int KEEL_QP_CLS::appendNonZeros(const Scalar* __restrict row, int j0, int j1, Scalar* __restrict val,
                                 std::int16_t* __restrict idx, int cnt) {
-  // Appends the non-zeros of row[j0:j1] (value and column) at val/idx[cnt...], returns the new
+  // Appends the non-zeros of row[j0:j1] (value and column) at val/idx[cnt...], returns the updated
   // count. Four columns at a time: a quad of zeros (most of a friction or bound row) costs four
   // compares and one branch; a quad with a non-zero takes the branch-free append (store always,
   // advance the counter only on a non-zero). The packed output does not depend on the grouping.
@@ -606,7 +606,7 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, Re
       for (int s = 0; s < m; ++s) e_[s] = t1_[s];
     } else {
       for (int s = 0; s < m; ++s) u_[s] = dotV(s, vp_, p);
-      forwardRt(u_, e_);                   // e_ = ρ = R⁻ᵀVᵀv_p (new factor column)
+      forwardRt(u_, e_);                   // e_ = ρ = R⁻ᵀVᵀv_p (the factor column p would get)
     }
     for (int s = 0; s < m; ++s) r_[s] = e_[s];
     backR(r_);                             // r = S⁻¹Vᵀv_p
