@@ -30,9 +30,7 @@
 // step t₁ = violation / |dζ|², partial step t₂ = min_{r_j>0} μ_j / r_j. We keep the Cholesky
 // factor S = RᵀR and update it: adding p appends the column [R⁻ᵀVᵀv_p; |dζ|] (O(m²)),
 // dropping j deletes a column and restores the triangle with Givens rotations (O(m²)); no
-// refactorisation is ever done inside the iteration. After a partial step the same rotations
-// are applied to ρ = R⁻ᵀVᵀv_p (Rᵀρ = Vᵀv_p is preserved, the last entry falls out), so the
-// next pass does not recompute Vᵀv_p nor solve with Rᵀ.
+// refactorisation is ever done inside the iteration.
 //
 // ── Structure exploited (detected at every solve, never assumed) ────────────────────────────
 // (1) H = blkdiag(H_dd, D) with D diagonal: the largest trailing block of rows with no
@@ -75,13 +73,8 @@
 //
 // ── Tolerances (Settings) ───────────────────────────────────────────────────────────────────
 // A row i is violated when its violation exceeds tol_primal·(1 + |b_i|), b_i the bound on the
-// violated side. Among violated rows the one with the largest violation / ‖L⁻¹a_i‖₂ enters:
-// the distance to the hyperplane in the H-norm, whose square is twice the GI dual increase
-// ½·viol²/|v_i|² of a full step from an empty working set. ‖L⁻¹a_i‖ is computed the first time
-// row i is a candidate in a solve (O(nnz) for a row on the diagonal block of H, one forward
-// substitution otherwise). On `hard` this takes the iterations from 83 to 69 on average (122 →
-// 101 max); on `switch` cold it costs 2 more (14.7 → 16.7). p is linearly dependent on W when
-// |dζ|² ≤ τ|v_p|², τ = 4096·ε.
+// violated side. Among violated rows the one with the largest violation / ‖a_i‖₂ (distance to
+// the hyperplane) enters. p is linearly dependent on W when |dζ|² ≤ τ|v_p|², τ = 4096·ε.
 // For float, tolerances below 64·ε are raised to 64·ε.
 //
 // ── Iteration cap ───────────────────────────────────────────────────────────────────────────
@@ -96,9 +89,8 @@
 // No heap, no exceptions, no recursion, no virtual calls. Every loop is bounded by a capacity.
 // The object holds all workspace (about 8·(3·NMax² + (NEqMax+NInMax+1)·NMax) bytes for double,
 // ≈ 150 kB for <double, 59, 18, 69>): keep it in static storage, not on the stack. solve()
-// itself uses at most 696 bytes of stack on x86-64 (GCC 12 -O3, -fstack-usage; deepest chain
-// solve 192 → setup 240 → packRows 64 → packBlock 144 → appendNonZeros 56; see
-// host_tests/qp/README.md).
+// itself uses at most 656 bytes of stack on x86-64 (GCC 12 -O3, -fstack-usage; deepest chain
+// solve 192 → giStep 208 → accumulateV 256; see host_tests/qp/README.md).
 // Cost per call (G1 WBC, 59 variables): one 35×35 Cholesky, one pass over the rows, the block
 // factorisation of the equalities and the warm working set, then O(m² + nnz) per GI step.
 #pragma once
@@ -147,8 +139,6 @@ class Solver {
   Status setup(const ProblemType& qp);
   Status packRows(const ProblemType& qp);
   bool packBlock(const Scalar* M, int ld, int rows, int id0);
-  static int appendNonZeros(const Scalar* __restrict row, int j0, int j1, Scalar* __restrict val,
-                            std::int16_t* __restrict idx, int cnt);
   // ---- linear algebra on the transformed rows v = L⁻¹a ----
   void forwardL(Scalar* x, int first) const;            // x ← L_dd⁻¹x on [first, n_d)
   void computeV(int id, Scalar sg, Scalar* out) const;
@@ -163,7 +153,7 @@ class Solver {
   // ---- working set ----
   bool addInitial(int id, Scalar sg, bool eq);
   void appendSlot(int id, Scalar sg, bool eq, Scalar mu, Scalar diag);
-  void dropSlot(int k, Scalar* rho = nullptr);  // rho (length m, optional): rotated along
+  void dropSlot(int k);
   Scalar signedRhs(int id, Scalar sg) const { return sg > 0 ? hi_[id] : -lo_[id]; }
   Scalar rowDot(int id, const Scalar* x) const {
     // rows with ≥ n/2 non-zeros: a contiguous dot on the caller's row-major row (no gather)
@@ -174,7 +164,6 @@ class Solver {
   void resolve();                                        // (1) + refinement + sign repair
   Scalar evaluate(int& p, Scalar& psg, Scalar& pviol);
   void saveBest(Scalar worst);
-  Scalar hNorm(int id);
   bool workingSetClean() const;
   void projectBestOntoEqualities();
   enum class Step : std::uint8_t { kDone, kInfeasible, kCap, kNumerical };
@@ -199,7 +188,6 @@ class Solver {
   const Scalar* dense_[kK];  // the caller's row (valid during solve()) when it is dense, else null
   std::int16_t nnz_[kK], nnzd_[kK], first_[kK], inW_[kK], checked_[kK];
   Scalar lo_[kK], hi_[kK], nrm_[kK];
-  Scalar hnrm_[kK];  // ‖L⁻¹a_i‖, −1 until first needed in this solve (hNorm)
   // working set: slot s < m_ holds constraint sid_[s] on side ssg_[s] (+1 upper, −1 lower),
   // multiplier mu_[s] ≥ 0 (any sign for equalities), v in V_ column phys_[s]; S = RᵀR.
   int m_ = 0;

@@ -85,39 +85,6 @@ Status KEEL_QP_CLS::setup(const ProblemType& qp) {
 }
 
 KEEL_QP_TPL
-int KEEL_QP_CLS::appendNonZeros(const Scalar* __restrict row, int j0, int j1, Scalar* __restrict val,
-                                std::int16_t* __restrict idx, int cnt) {
-  // Appends the non-zeros of row[j0:j1] (value and column) at val/idx[cnt...], returns the updated
-  // count. Four columns at a time: a quad of zeros (most of a friction or bound row) costs four
-  // compares and one branch; a quad with a non-zero takes the branch-free append (store always,
-  // advance the counter only on a non-zero). The packed output does not depend on the grouping.
-  int j = j0;
-  for (; j + 4 <= j1; j += 4) {
-    const Scalar x0 = row[j], x1 = row[j + 1], x2 = row[j + 2], x3 = row[j + 3];
-    if (!((x0 != Scalar(0)) | (x1 != Scalar(0)) | (x2 != Scalar(0)) | (x3 != Scalar(0)))) continue;
-    val[cnt] = x0;
-    idx[cnt] = static_cast<std::int16_t>(j);
-    cnt += x0 != Scalar(0);
-    val[cnt] = x1;
-    idx[cnt] = static_cast<std::int16_t>(j + 1);
-    cnt += x1 != Scalar(0);
-    val[cnt] = x2;
-    idx[cnt] = static_cast<std::int16_t>(j + 2);
-    cnt += x2 != Scalar(0);
-    val[cnt] = x3;
-    idx[cnt] = static_cast<std::int16_t>(j + 3);
-    cnt += x3 != Scalar(0);
-  }
-  for (; j < j1; ++j) {
-    const Scalar x = row[j];
-    val[cnt] = x;
-    idx[cnt] = static_cast<std::int16_t>(j);
-    cnt += x != Scalar(0);
-  }
-  return cnt;
-}
-
-KEEL_QP_TPL
 bool KEEL_QP_CLS::packBlock(const Scalar* M, int ld, int rows, int id0) {
   // Row by row over contiguous memory (A_eq and C are row-major), one pass per row: a
   // branch-free append of the non-zeros with the counter in a register. Finiteness comes for
@@ -130,8 +97,20 @@ bool KEEL_QP_CLS::packBlock(const Scalar* M, int ld, int rows, int id0) {
     Scalar* __restrict val = val_ + off_[id];
     std::int16_t* __restrict idx = idx_ + off_[id];
     const Scalar* __restrict row = M + i * ld;
-    const int cntd = appendNonZeros(row, 0, nd, val, idx, 0);
-    const int cnt = appendNonZeros(row, nd, n, val, idx, cntd);
+    int cnt = 0;
+    for (int j = 0; j < nd; ++j) {
+      const Scalar x = row[j];
+      val[cnt] = x;
+      idx[cnt] = static_cast<std::int16_t>(j);
+      cnt += x != Scalar(0);
+    }
+    const int cntd = cnt;
+    for (int j = nd; j < n; ++j) {
+      const Scalar x = row[j];
+      val[cnt] = x;
+      idx[cnt] = static_cast<std::int16_t>(j);
+      cnt += x != Scalar(0);
+    }
     nnz_[id] = static_cast<std::int16_t>(cnt);
     dense_[id] = 2 * cnt >= n ? row : nullptr;
     nnzd_[id] = static_cast<std::int16_t>(cntd);
@@ -139,7 +118,6 @@ bool KEEL_QP_CLS::packBlock(const Scalar* M, int ld, int rows, int id0) {
     const Scalar nrm2 = detail::dot(val, val, cnt);
     ok = ok && nrm2 < kInf;
     nrm_[id] = nrm2 > 0 ? std::sqrt(nrm2) : Scalar(1);
-    hnrm_[id] = Scalar(-1);
   }
   return ok;
 }
@@ -178,7 +156,6 @@ Status KEEL_QP_CLS::packRows(const ProblemType& qp) {
     nnzd_[id] = static_cast<std::int16_t>(j < nd_ ? 1 : 0);
     first_[id] = static_cast<std::int16_t>(j < nd_ ? j : nd_);
     nrm_[id] = Scalar(1);
-    hnrm_[id] = Scalar(-1);
     lo_[id] = l;
     hi_[id] = u;
     if (l > -kInf || u < kInf) checked_[nchecked_++] = static_cast<std::int16_t>(id);
@@ -389,7 +366,7 @@ bool KEEL_QP_CLS::addInitial(int id, Scalar sg, bool eq) {
 }
 
 KEEL_QP_TPL
-void KEEL_QP_CLS::dropSlot(int k, Scalar* rho) {
+void KEEL_QP_CLS::dropSlot(int k) {
   // Remove slot k: shift the later slots (and their factor columns) left, then return the
   // upper-Hessenberg part to triangular form with Givens rotations (Golub & Van Loan §6.5.2).
   const int m = m_;
@@ -417,11 +394,6 @@ void KEEL_QP_CLS::dropSlot(int k, Scalar* rho) {
     const Scalar c = a / h, s = b / h;
     Rj[j] = h;
     Rj[j + 1] = 0;
-    if (rho) {
-      const Scalar x = rho[j], y = rho[j + 1];
-      rho[j] = c * x + s * y;
-      rho[j + 1] = c * y - s * x;
-    }
     for (int col = j + 1; col + 1 < m; ++col) {
       Scalar* Rc = R_ + col * NMax;
       const Scalar x = Rc[j], y = Rc[j + 1];
@@ -524,26 +496,22 @@ Scalar KEEL_QP_CLS::evaluate(int& p, Scalar& psg, Scalar& pviol) {
     maxviol = vl > maxviol ? vl : maxviol;
     const Scalar inv = Scalar(1) / nrm_[id];
     if (vh > 0) {
-      worst = vh * inv > worst ? vh * inv : worst;
-      if (vh > tolp_ * (Scalar(1) + std::fabs(hi_[id]))) {
-        const Scalar d = vh / hNorm(id);
-        if (d > best) {
-          best = d;
-          p = id;
-          psg = 1;
-          pviol = vh;
-        }
+      const Scalar d = vh * inv;
+      worst = d > worst ? d : worst;
+      if (vh > tolp_ * (Scalar(1) + std::fabs(hi_[id])) && d > best) {
+        best = d;
+        p = id;
+        psg = 1;
+        pviol = vh;
       }
     } else if (vl > 0) {
-      worst = vl * inv > worst ? vl * inv : worst;
-      if (vl > tolp_ * (Scalar(1) + std::fabs(lo_[id]))) {
-        const Scalar d = vl / hNorm(id);
-        if (d > best) {
-          best = d;
-          p = id;
-          psg = -1;
-          pviol = vl;
-        }
+      const Scalar d = vl * inv;
+      worst = d > worst ? d : worst;
+      if (vl > tolp_ * (Scalar(1) + std::fabs(lo_[id])) && d > best) {
+        best = d;
+        p = id;
+        psg = -1;
+        pviol = vl;
       }
     } else if (!(vh <= 0 || vl <= 0)) {
       worst = kInf;  // NaN in z
@@ -551,19 +519,6 @@ Scalar KEEL_QP_CLS::evaluate(int& p, Scalar& psg, Scalar& pviol) {
   }
   last_viol_ = maxviol;
   return worst;
-}
-
-KEEL_QP_TPL
-Scalar KEEL_QP_CLS::hNorm(int id) {
-  // ‖v_id‖ = ‖L⁻¹a_id‖ = √(a_idᵀH⁻¹a_id), computed the first time row id is a candidate in this
-  // solve and cached (a friction row costs O(nnz): its first non-zero is in the diagonal block).
-  if (hnrm_[id] < 0) {
-    computeV(id, Scalar(1), dz_);  // dz_ is giStep scratch, free between steps
-    const int f = first_[id];
-    const Scalar q = detail::dot(dz_ + f, dz_ + f, n_ - f);
-    hnrm_[id] = q > 0 ? std::sqrt(q) : Scalar(1);
-  }
-  return hnrm_[id];
 }
 
 KEEL_QP_TPL
@@ -597,17 +552,10 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, Re
   Scalar mup = 0;
   // Each pass either adds p (and leaves) or drops one row of W: at most NMax + 1 passes.
   bool added = false;
-  bool rotated = false;  // t1_ holds ρ carried through the last drop
   for (int pass = 0; pass <= NMax && !added; ++pass) {
     const int m = m_;
-    if (rotated) {
-      // After a drop, Rᵀρ = Vᵀv_p still holds with the Givens rotations that re-triangularised
-      // R applied to ρ (its last entry falls out): O(m) instead of Vᵀv_p and a solve with Rᵀ.
-      for (int s = 0; s < m; ++s) e_[s] = t1_[s];
-    } else {
-      for (int s = 0; s < m; ++s) u_[s] = dotV(s, vp_, p);
-      forwardRt(u_, e_);                   // e_ = ρ = R⁻ᵀVᵀv_p (the factor column p would get)
-    }
+    for (int s = 0; s < m; ++s) u_[s] = dotV(s, vp_, p);
+    forwardRt(u_, e_);                     // e_ = ρ = R⁻ᵀVᵀv_p (new factor column)
     for (int s = 0; s < m; ++s) r_[s] = e_[s];
     backR(r_);                             // r = S⁻¹Vᵀv_p
     for (int k = 0; k < n; ++k) dz_[k] = -vp_[k];
@@ -697,9 +645,7 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, Re
       continue;
     }
     mu_[k] = 0;
-    for (int s = 0; s < m; ++s) t1_[s] = e_[s];
-    dropSlot(k, t1_);
-    rotated = true;
+    dropSlot(k);
     if (iter_ >= cap_) return Step::kCap;
   }
   if (!added) return Step::kNumerical;
