@@ -13,6 +13,7 @@ add_executable(keel-codegen
   src/emit_crba.cpp
   src/emit_rnea.cpp
   src/emit_centroidal.cpp
+  src/emit_local.cpp
   src/emit_dynamics.cpp
   src/output.cpp)
 target_include_directories(keel-codegen SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS} ${KEEL_TINYXML_INCLUDE_DIR})

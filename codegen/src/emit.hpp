@@ -86,6 +86,13 @@ void emitBackwardPass(Code& c, bool angular);      ///< fc_, nc_
 void emitJointForces(Code& c, const std::string& out, bool add_armature_times_a);  ///< out = S^T fc
 void emitGravity(Code& c);                         ///< d.g from composite first moments
 
+// --- local-frame (body coordinates) recursions (emit_local.cpp) ---
+enum class LocalRneaMode { Full, Nle };
+/// out = S^T f by RNEA in body coordinates (Full: tau = M a + nle with armature; Nle: a = 0).
+void emitLocalRnea(Code& c, LocalRneaMode mode, const std::string& out);
+/// d.M by CRBA in body coordinates (armature on the joint diagonal).
+void emitLocalCrba(Code& c);
+
 // --- centroidal family (emit_centroidal.cpp) ---
 void emitCenterOfMass(Code& c);                    ///< d.com, local cG (CoM rel. origin)
 void emitComJacobian(Code& c);                     ///< d.Jcom (needs Ff_)

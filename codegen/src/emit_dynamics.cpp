@@ -133,36 +133,12 @@ std::vector<Fn> functions(const Model& m) {
         emitFrameDrifts(c, false);
       });
   add("crba", "M (kNv x kNv, full symmetric, armature on the joint diagonal) by CRBA.", kQ, [](Code& c) {
-    c.line("//@@pass kinematics");
-    emitKinematics(c);
-    c.line("//@@pass motionSubspaces");
-    emitMotionSubspaces(c);
-    c.line("//@@pass bodyInertias");
-    emitBodyInertias(c, true);
-    c.line("//@@pass compositeInertias");
-    emitComposites(c, true);
-    c.line("//@@pass crbaForces");
-    emitCrbaForces(c, true);
-    c.line("//@@pass massMatrix");
-    emitMassMatrix(c);
+    c.line("//@@pass crbaLocal");
+    emitLocalCrba(c);
   });
   add("nonLinearEffects", "nle = C(q, v) v + g(q) by RNEA at a = 0.", std::string(kQ) + kV, [](Code& c) {
-    c.line("//@@pass kinematics");
-    emitKinematics(c);
-    c.line("//@@pass motionSubspaces");
-    emitMotionSubspaces(c);
-    c.line("//@@pass velocities");
-    emitVelocities(c);
-    c.line("//@@pass biasAccelerationsWithGravity");
-    emitAccelerations(c, AccelMode::BiasWithGravity);
-    c.line("//@@pass bodyInertias");
-    emitBodyInertias(c, true);
-    c.line("//@@pass bodyForces");
-    emitBodyForces(c, true);
-    c.line("//@@pass backwardPass");
-    emitBackwardPass(c, true);
-    c.line("//@@pass jointForcesNle");
-    emitJointForces(c, "d.nle", false);
+    c.line("//@@pass nleLocal");
+    emitLocalRnea(c, LocalRneaMode::Nle, "d.nle");
   });
   add("gravity", "g(q), the generalised gravity force.", kQ, [](Code& c) {
     c.line("//@@pass kinematics");
@@ -178,22 +154,8 @@ std::vector<Fn> functions(const Model& m) {
   });
   add("rnea", "tau = M(q) a + C(q, v) v + g(q), armature included (RNEA).",
       std::string(kQ) + kV + ", const TangentVector<S>& a, TangentVector<S>& tau", [](Code& c) {
-        c.line("//@@pass kinematics");
-        emitKinematics(c);
-        c.line("//@@pass motionSubspaces");
-        emitMotionSubspaces(c);
-        c.line("//@@pass velocities");
-        emitVelocities(c);
-        c.line("//@@pass accelerations");
-        emitAccelerations(c, AccelMode::Full);
-        c.line("//@@pass bodyInertias");
-        emitBodyInertias(c, true);
-        c.line("//@@pass bodyForces");
-        emitBodyForces(c, true);
-        c.line("//@@pass backwardPass");
-        emitBackwardPass(c, true);
-        c.line("//@@pass jointForcesTau");
-        emitJointForces(c, "tau", true);
+        c.line("//@@pass rneaLocal");
+        emitLocalRnea(c, LocalRneaMode::Full, "tau");
       });
   add("centerOfMass", "com (World) and Jcom (3 x kNv).", kQ, [](Code& c) {
     c.line("//@@pass kinematics");

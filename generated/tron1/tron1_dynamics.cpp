@@ -296,6 +296,559 @@ template <typename S>
 }
 
 template <typename S>
+[[gnu::noinline]] void crbaLocal(Data<S>& d, const ConfigVector<S>& q) {
+  using std::cos;
+  using std::sin;
+  // ---- CRBA in body coordinates (RBDA table 6.2), armature on the joint diagonal
+  const S Lc_abad_L_Joint = cos(q[7]);
+  const S Ls_abad_L_Joint = sin(q[7]);
+  const S Lc_hip_L_Joint = cos(q[8]);
+  const S Ls_hip_L_Joint = sin(q[8]);
+  const S Lc_knee_L_Joint = cos(q[9]);
+  const S Ls_knee_L_Joint = sin(q[9]);
+  const S Lc_abad_R_Joint = cos(q[10]);
+  const S Ls_abad_R_Joint = sin(q[10]);
+  const S Lc_hip_R_Joint = cos(q[11]);
+  const S Ls_hip_R_Joint = sin(q[11]);
+  const S Lc_knee_R_Joint = cos(q[12]);
+  const S Ls_knee_R_Joint = sin(q[12]);
+  // composite inertias (subtree mass: a literal; first moment hc, inertia Ic about the body origin)
+  const S Lhr_knee_R_Link_x = S(0.055191949935371) * Lc_knee_R_Joint - (S(0.090557690616399983) * Ls_knee_R_Joint);
+  const S Lhr_knee_R_Link_z = S(0.055191949935371) * -Ls_knee_R_Joint - (S(0.090557690616399983) * Lc_knee_R_Joint);
+  const S LIr_knee_R_LinkT_00 = S(0.018324630158894926) * Lc_knee_R_Joint + S(0.01095456210767775) * Ls_knee_R_Joint;
+  const S LIr_knee_R_LinkT_01 = S(5.0836793807531344e-05) * Lc_knee_R_Joint - (S(7.6789830120719925e-05) * Ls_knee_R_Joint);
+  const S LIr_knee_R_LinkT_02 = S(0.01095456210767775) * Lc_knee_R_Joint + S(0.0068557650776184635) * Ls_knee_R_Joint;
+  const S LIr_knee_R_LinkT_20 = S(0.018324630158894926) * -Ls_knee_R_Joint + S(0.01095456210767775) * Lc_knee_R_Joint;
+  const S LIr_knee_R_LinkT_22 = S(0.01095456210767775) * -Ls_knee_R_Joint + S(0.0068557650776184635) * Lc_knee_R_Joint;
+  const S LIr_knee_R_Link_xx = LIr_knee_R_LinkT_00 * Lc_knee_R_Joint + LIr_knee_R_LinkT_02 * Ls_knee_R_Joint;
+  const S LIr_knee_R_Link_zz = LIr_knee_R_LinkT_20 * -Ls_knee_R_Joint + LIr_knee_R_LinkT_22 * Lc_knee_R_Joint;
+  const S LIr_knee_R_Link_xz = LIr_knee_R_LinkT_00 * -Ls_knee_R_Joint + LIr_knee_R_LinkT_02 * Lc_knee_R_Joint;
+  const S LIr_knee_R_Link_yz = S(5.0836793807531344e-05) * -Ls_knee_R_Joint - (S(7.6789830120719925e-05) * Lc_knee_R_Joint);
+  const S Lhc_hip_R_Link_x = S(-0.06598699999999999) + Lhr_knee_R_Link_x + S(-0.10950015);
+  const S Lhc_hip_R_Link_z = S(-0.091815999999999981) + Lhr_knee_R_Link_z + S(-0.18966155980999999);
+  const S LIc_hip_R_Link_xx = S(0.025835741719999999) + LIr_knee_R_Link_xx + S(2.0) * (S(-1.7101098879880007e-05) - (S(0.25980999999999999) * Lhr_knee_R_Link_z)) + S(0.049582752774486087);
+  const S LIc_hip_R_Link_yy = S(0.02841174175) + S(0.025025313759507419) + S(2.0) * (-(S(0.25980999999999999) * Lhr_knee_R_Link_z) - (S(0.14999999999999999) * Lhr_knee_R_Link_x)) + S(0.065700992354236099);
+  const S LIc_hip_R_Link_zz = S(0.01646052403) + LIr_knee_R_Link_zz + S(2.0) * (-(S(0.14999999999999999) * Lhr_knee_R_Link_x) + S(-1.7101098879880007e-05)) + S(0.01673180542025);
+  const S LIc_hip_R_Link_xy = S(0.0015005498999999991) + LIr_knee_R_LinkT_01 - (S(0.020500000000000001) * Lhr_knee_R_Link_x + S(0.00012512999180400004) + S(-0.0022447530750000001));
+  const S LIc_hip_R_Link_xz = S(-0.011866731039999998) + LIr_knee_R_Link_xz - (-(S(0.14999999999999999) * Lhr_knee_R_Link_z) - (S(0.25980999999999999) * Lhr_knee_R_Link_x) + S(0.028449233971499999));
+  const S LIc_hip_R_Link_yz = S(0.002177223199999999) + LIr_knee_R_Link_yz - (S(0.00021673348780398166) + S(0.020500000000000001) * Lhr_knee_R_Link_z + S(-0.0038880619761050002));
+  const S Lhr_hip_R_Link_x = Lc_hip_R_Joint * Lhc_hip_R_Link_x - Ls_hip_R_Joint * Lhc_hip_R_Link_z;
+  const S Lhr_hip_R_Link_z = Ls_hip_R_Joint * Lhc_hip_R_Link_x + Lc_hip_R_Joint * Lhc_hip_R_Link_z;
+  const S LIr_hip_R_LinkT_00 = Lc_hip_R_Joint * LIc_hip_R_Link_xx - Ls_hip_R_Joint * LIc_hip_R_Link_xz;
+  const S LIr_hip_R_LinkT_01 = Lc_hip_R_Joint * LIc_hip_R_Link_xy - Ls_hip_R_Joint * LIc_hip_R_Link_yz;
+  const S LIr_hip_R_LinkT_02 = Lc_hip_R_Joint * LIc_hip_R_Link_xz - Ls_hip_R_Joint * LIc_hip_R_Link_zz;
+  const S LIr_hip_R_LinkT_20 = Ls_hip_R_Joint * LIc_hip_R_Link_xx + Lc_hip_R_Joint * LIc_hip_R_Link_xz;
+  const S LIr_hip_R_LinkT_22 = Ls_hip_R_Joint * LIc_hip_R_Link_xz + Lc_hip_R_Joint * LIc_hip_R_Link_zz;
+  const S LIr_hip_R_Link_xx = LIr_hip_R_LinkT_00 * Lc_hip_R_Joint + LIr_hip_R_LinkT_02 * -Ls_hip_R_Joint;
+  const S LIr_hip_R_Link_zz = LIr_hip_R_LinkT_20 * Ls_hip_R_Joint + LIr_hip_R_LinkT_22 * Lc_hip_R_Joint;
+  const S LIr_hip_R_Link_xz = LIr_hip_R_LinkT_00 * Ls_hip_R_Joint + LIr_hip_R_LinkT_02 * Lc_hip_R_Joint;
+  const S LIr_hip_R_Link_yz = LIc_hip_R_Link_xy * Ls_hip_R_Joint + LIc_hip_R_Link_yz * Lc_hip_R_Joint;
+  const S Lhc_abad_R_Link_x = S(-0.10249213) + Lhr_hip_R_Link_x + S(-0.233310077);
+  const S Lhc_abad_R_Link_z = S(0.00083733000000000006) + Lhr_hip_R_Link_z;
+  const S LIc_abad_R_Link_xx = S(0.0045028869610000011) + LIr_hip_R_Link_xx + S(-0.0038041157224902402);
+  const S LIc_abad_R_Link_yy = S(0.0095106031882000001) + LIc_hip_R_Link_yy + S(2.0) * (-(S(0.076999999999999999) * Lhr_hip_R_Link_x)) + S(0.017964875929);
+  const S LIc_abad_R_Link_zz = S(0.012178821593000001) + LIr_hip_R_Link_zz + S(2.0) * (-(S(0.076999999999999999) * Lhr_hip_R_Link_x) + S(-0.0025387368213701201)) + S(0.019238233849250001);
+  const S LIc_abad_R_Link_xy = S(-0.0049884025027) + LIr_hip_R_LinkT_01 - (-(S(0.020500000000000001) * Lhr_hip_R_Link_x) + S(-0.0095357431827072792) + S(0.0047828565784999999));
+  const S LIc_abad_R_Link_xz = S(4.5320514099999997e-05) + LIr_hip_R_Link_xz + (S(0.076999999999999999) * Lhr_hip_R_Link_z);
+  const S LIc_abad_R_Link_yz = S(3.8484010700000001e-05) + LIr_hip_R_Link_yz + (S(0.020500000000000001) * Lhr_hip_R_Link_z);
+  const S Lhr_knee_L_Link_x = S(0.055191949935371) * Lc_knee_L_Joint - (S(0.090557690616399983) * -Ls_knee_L_Joint);
+  const S Lhr_knee_L_Link_z = S(0.055191949935371) * Ls_knee_L_Joint - (S(0.090557690616399983) * Lc_knee_L_Joint);
+  const S LIr_knee_L_LinkT_00 = S(0.018324630158894926) * Lc_knee_L_Joint + S(0.01095456210767775) * -Ls_knee_L_Joint;
+  const S LIr_knee_L_LinkT_01 = -(S(5.0836810192468683e-05) * Lc_knee_L_Joint) + S(7.6789861879280116e-05) * -Ls_knee_L_Joint;
+  const S LIr_knee_L_LinkT_02 = S(0.01095456210767775) * Lc_knee_L_Joint + S(0.0068557650776184618) * -Ls_knee_L_Joint;
+  const S LIr_knee_L_LinkT_20 = S(0.018324630158894926) * Ls_knee_L_Joint + S(0.01095456210767775) * Lc_knee_L_Joint;
+  const S LIr_knee_L_LinkT_22 = S(0.01095456210767775) * Ls_knee_L_Joint + S(0.0068557650776184618) * Lc_knee_L_Joint;
+  const S LIr_knee_L_Link_xx = LIr_knee_L_LinkT_00 * Lc_knee_L_Joint + LIr_knee_L_LinkT_02 * -Ls_knee_L_Joint;
+  const S LIr_knee_L_Link_zz = LIr_knee_L_LinkT_20 * Ls_knee_L_Joint + LIr_knee_L_LinkT_22 * Lc_knee_L_Joint;
+  const S LIr_knee_L_Link_xz = LIr_knee_L_LinkT_00 * Ls_knee_L_Joint + LIr_knee_L_LinkT_02 * Lc_knee_L_Joint;
+  const S LIr_knee_L_Link_yz = -(S(5.0836810192468683e-05) * Ls_knee_L_Joint) + S(7.6789861879280116e-05) * Lc_knee_L_Joint;
+  const S Lhc_hip_L_Link_x = S(-0.06598699999999999) + Lhr_knee_L_Link_x + S(-0.10950015);
+  const S Lhc_hip_L_Link_z = S(-0.091815999999999981) + Lhr_knee_L_Link_z + S(-0.18966155980999999);
+  const S LIc_hip_L_Link_xx = S(0.025835741719999999) + LIr_knee_L_Link_xx + S(2.0) * (S(-1.7101101120120003e-05) - (S(0.25980999999999999) * Lhr_knee_L_Link_z)) + S(0.049582752774486087);
+  const S LIc_hip_L_Link_yy = S(0.02841174175) + S(0.025025313759507416) + S(2.0) * (-(S(0.25980999999999999) * Lhr_knee_L_Link_z) - (S(0.14999999999999999) * Lhr_knee_L_Link_x)) + S(0.065700992354236099);
+  const S LIc_hip_L_Link_zz = S(0.01646052403) + LIr_knee_L_Link_zz + S(2.0) * (-(S(0.14999999999999999) * Lhr_knee_L_Link_x) + S(-1.7101101120120003e-05)) + S(0.01673180542025);
+  const S LIc_hip_L_Link_xy = S(-0.0015005498999999991) + LIr_knee_L_LinkT_01 - (-(S(0.020500000000000001) * Lhr_knee_L_Link_x) + S(-0.00012513000819600002) + S(0.0022447530750000001));
+  const S LIc_hip_L_Link_xz = S(-0.011866731039999998) + LIr_knee_L_Link_xz - (-(S(0.14999999999999999) * Lhr_knee_L_Link_z) - (S(0.25980999999999999) * Lhr_knee_L_Link_x) + S(0.028449233971499999));
+  const S LIc_hip_L_Link_yz = S(-0.002177223199999999) + LIr_knee_L_Link_yz - (S(-0.00021673351619601842) - (S(0.020500000000000001) * Lhr_knee_L_Link_z) + S(0.0038880619761050002));
+  const S Lhr_hip_L_Link_x = Lc_hip_L_Joint * Lhc_hip_L_Link_x + Ls_hip_L_Joint * Lhc_hip_L_Link_z;
+  const S Lhr_hip_L_Link_z = -Ls_hip_L_Joint * Lhc_hip_L_Link_x + Lc_hip_L_Joint * Lhc_hip_L_Link_z;
+  const S LIr_hip_L_LinkT_00 = Lc_hip_L_Joint * LIc_hip_L_Link_xx + Ls_hip_L_Joint * LIc_hip_L_Link_xz;
+  const S LIr_hip_L_LinkT_01 = Lc_hip_L_Joint * LIc_hip_L_Link_xy + Ls_hip_L_Joint * LIc_hip_L_Link_yz;
+  const S LIr_hip_L_LinkT_02 = Lc_hip_L_Joint * LIc_hip_L_Link_xz + Ls_hip_L_Joint * LIc_hip_L_Link_zz;
+  const S LIr_hip_L_LinkT_20 = -Ls_hip_L_Joint * LIc_hip_L_Link_xx + Lc_hip_L_Joint * LIc_hip_L_Link_xz;
+  const S LIr_hip_L_LinkT_22 = -Ls_hip_L_Joint * LIc_hip_L_Link_xz + Lc_hip_L_Joint * LIc_hip_L_Link_zz;
+  const S LIr_hip_L_Link_xx = LIr_hip_L_LinkT_00 * Lc_hip_L_Joint + LIr_hip_L_LinkT_02 * Ls_hip_L_Joint;
+  const S LIr_hip_L_Link_zz = LIr_hip_L_LinkT_20 * -Ls_hip_L_Joint + LIr_hip_L_LinkT_22 * Lc_hip_L_Joint;
+  const S LIr_hip_L_Link_xz = LIr_hip_L_LinkT_00 * -Ls_hip_L_Joint + LIr_hip_L_LinkT_02 * Lc_hip_L_Joint;
+  const S LIr_hip_L_Link_yz = LIc_hip_L_Link_xy * -Ls_hip_L_Joint + LIc_hip_L_Link_yz * Lc_hip_L_Joint;
+  const S Lhc_abad_L_Link_x = S(-0.10249213) + Lhr_hip_L_Link_x + S(-0.233310077);
+  const S Lhc_abad_L_Link_z = S(0.00083733000000000006) + Lhr_hip_L_Link_z;
+  const S LIc_abad_L_Link_xx = S(0.0045028869610000011) + LIr_hip_L_Link_xx + S(-0.00380411571800976);
+  const S LIc_abad_L_Link_yy = S(0.0095106031882000001) + LIc_hip_L_Link_yy + S(2.0) * (-(S(0.076999999999999999) * Lhr_hip_L_Link_x)) + S(0.017964875929);
+  const S LIc_abad_L_Link_zz = S(0.012178821593000001) + LIr_hip_L_Link_zz + S(2.0) * (-(S(0.076999999999999999) * Lhr_hip_L_Link_x) + S(-0.00253873681912988)) + S(0.019238233849250001);
+  const S LIc_abad_L_Link_xy = S(0.0049884025027) + LIr_hip_L_LinkT_01 - (S(0.020500000000000001) * Lhr_hip_L_Link_x + S(0.0095357431742927184) + S(-0.0047828565784999999));
+  const S LIc_abad_L_Link_xz = S(4.5320514099999997e-05) + LIr_hip_L_Link_xz + (S(0.076999999999999999) * Lhr_hip_L_Link_z);
+  const S LIc_abad_L_Link_yz = S(-3.8484010700000001e-05) + LIr_hip_L_Link_yz - (S(0.020500000000000001) * Lhr_hip_L_Link_z);
+  const S Lhr_abad_L_Link_y = S(0.004070710054640013) * Lc_abad_L_Joint - Ls_abad_L_Joint * Lhc_abad_L_Link_z;
+  const S Lhr_abad_L_Link_z = S(0.004070710054640013) * Ls_abad_L_Joint + Lc_abad_L_Joint * Lhc_abad_L_Link_z;
+  const S LIr_abad_L_LinkT_11 = Lc_abad_L_Joint * LIc_abad_L_Link_yy - Ls_abad_L_Joint * LIc_abad_L_Link_yz;
+  const S LIr_abad_L_LinkT_12 = Lc_abad_L_Joint * LIc_abad_L_Link_yz - Ls_abad_L_Joint * LIc_abad_L_Link_zz;
+  const S LIr_abad_L_LinkT_21 = Ls_abad_L_Joint * LIc_abad_L_Link_yy + Lc_abad_L_Joint * LIc_abad_L_Link_yz;
+  const S LIr_abad_L_LinkT_22 = Ls_abad_L_Joint * LIc_abad_L_Link_yz + Lc_abad_L_Joint * LIc_abad_L_Link_zz;
+  const S LIr_abad_L_Link_yy = LIr_abad_L_LinkT_11 * Lc_abad_L_Joint + LIr_abad_L_LinkT_12 * -Ls_abad_L_Joint;
+  const S LIr_abad_L_Link_zz = LIr_abad_L_LinkT_21 * Ls_abad_L_Joint + LIr_abad_L_LinkT_22 * Lc_abad_L_Joint;
+  const S LIr_abad_L_Link_xy = LIc_abad_L_Link_xy * Lc_abad_L_Joint + LIc_abad_L_Link_xz * -Ls_abad_L_Joint;
+  const S LIr_abad_L_Link_xz = LIc_abad_L_Link_xy * Ls_abad_L_Joint + LIc_abad_L_Link_xz * Lc_abad_L_Joint;
+  const S LIr_abad_L_Link_yz = LIr_abad_L_LinkT_11 * Ls_abad_L_Joint + LIr_abad_L_LinkT_12 * Lc_abad_L_Joint;
+  const S Lhr_abad_R_Link_y = -(S(0.0040707099453600112) * Lc_abad_R_Joint) - Ls_abad_R_Joint * Lhc_abad_R_Link_z;
+  const S Lhr_abad_R_Link_z = -(S(0.0040707099453600112) * Ls_abad_R_Joint) + Lc_abad_R_Joint * Lhc_abad_R_Link_z;
+  const S LIr_abad_R_LinkT_11 = Lc_abad_R_Joint * LIc_abad_R_Link_yy - Ls_abad_R_Joint * LIc_abad_R_Link_yz;
+  const S LIr_abad_R_LinkT_12 = Lc_abad_R_Joint * LIc_abad_R_Link_yz - Ls_abad_R_Joint * LIc_abad_R_Link_zz;
+  const S LIr_abad_R_LinkT_21 = Ls_abad_R_Joint * LIc_abad_R_Link_yy + Lc_abad_R_Joint * LIc_abad_R_Link_yz;
+  const S LIr_abad_R_LinkT_22 = Ls_abad_R_Joint * LIc_abad_R_Link_yz + Lc_abad_R_Joint * LIc_abad_R_Link_zz;
+  const S LIr_abad_R_Link_yy = LIr_abad_R_LinkT_11 * Lc_abad_R_Joint + LIr_abad_R_LinkT_12 * -Ls_abad_R_Joint;
+  const S LIr_abad_R_Link_zz = LIr_abad_R_LinkT_21 * Ls_abad_R_Joint + LIr_abad_R_LinkT_22 * Lc_abad_R_Joint;
+  const S LIr_abad_R_Link_xy = LIc_abad_R_Link_xy * Lc_abad_R_Joint + LIc_abad_R_Link_xz * -Ls_abad_R_Joint;
+  const S LIr_abad_R_Link_xz = LIc_abad_R_Link_xy * Ls_abad_R_Joint + LIc_abad_R_Link_xz * Lc_abad_R_Joint;
+  const S LIr_abad_R_Link_yz = LIr_abad_R_LinkT_11 * Ls_abad_R_Joint + LIr_abad_R_LinkT_12 * Lc_abad_R_Joint;
+  const S Lhc_base_Link_x = S(0.4386096000000001) + Lhc_abad_L_Link_x + S(0.24996449555999997) + Lhc_abad_R_Link_x + S(0.24996449555999997);
+  const S Lhc_base_Link_y = S(0.0013419) + Lhr_abad_L_Link_y + S(0.47239510499999998) + Lhr_abad_R_Link_y + S(-0.47239510499999998);
+  const S Lhc_base_Link_z = S(-1.5717483000000001) + Lhr_abad_L_Link_z + S(-1.1706400602) + Lhr_abad_R_Link_z + S(-1.1706400602);
+  const S LIc_base_Link_xx = S(0.39784695309999996) + LIc_abad_L_Link_xx + S(2.0) * (S(0.105) * Lhr_abad_L_Link_y - (S(0.26019999999999999) * Lhr_abad_L_Link_z)) + S(0.35420202968903991) + LIc_abad_R_Link_xx + S(2.0) * (-(S(0.105) * Lhr_abad_R_Link_y) - (S(0.26019999999999999) * Lhr_abad_R_Link_z)) + S(0.35420202968903991);
+  const S LIc_base_Link_yy = S(0.38844851052999996) + LIr_abad_L_Link_yy + S(2.0) * (-(S(0.26019999999999999) * Lhr_abad_L_Link_z) + S(0.055559999999999998) * Lhc_abad_L_Link_x) + S(0.31848857103735356) + LIr_abad_R_Link_yy + S(2.0) * (-(S(0.26019999999999999) * Lhr_abad_R_Link_z) + S(0.055559999999999998) * Lhc_abad_R_Link_x) + S(0.31848857103735356);
+  const S LIc_base_Link_zz = S(0.11901650516199999) + LIr_abad_L_Link_zz + S(2.0) * (S(0.055559999999999998) * Lhc_abad_L_Link_x + S(0.105) * Lhr_abad_L_Link_y) + S(0.063489513398313588) + LIr_abad_R_Link_zz + S(2.0) * (S(0.055559999999999998) * Lhc_abad_R_Link_x - (S(0.105) * Lhr_abad_R_Link_y)) + S(0.063489513398313588);
+  const S LIc_base_Link_xy = S(0.00047353365600000003) + LIr_abad_L_Link_xy - (S(0.105) * Lhc_abad_L_Link_x + S(0.055559999999999998) * Lhr_abad_L_Link_y + S(0.026246272033799995)) + LIr_abad_R_Link_xy - (-(S(0.105) * Lhc_abad_R_Link_x) + S(0.055559999999999998) * Lhr_abad_R_Link_y + S(-0.026246272033799995));
+  const S LIc_base_Link_xz = S(0.10010731820800001) + LIr_abad_L_Link_xz - (S(0.055559999999999998) * Lhr_abad_L_Link_z - (S(0.26019999999999999) * Lhc_abad_L_Link_x) + S(-0.065040761744711989)) + LIr_abad_R_Link_xz - (S(0.055559999999999998) * Lhr_abad_R_Link_z - (S(0.26019999999999999) * Lhc_abad_R_Link_x) + S(-0.065040761744711989));
+  const S LIc_base_Link_yz = S(0.00019276676200000002) + LIr_abad_L_Link_yz - (-(S(0.26019999999999999) * Lhr_abad_L_Link_y) + S(0.105) * Lhr_abad_L_Link_z + S(-0.12291720632099999)) + LIr_abad_R_Link_yz - (-(S(0.26019999999999999) * Lhr_abad_R_Link_y) - (S(0.105) * Lhr_abad_R_Link_z) + S(0.12291720632099999));
+  // M columns: F = Ic_i S_i carried to the root (F = X^T F), M_ji = S_j^T F
+  d.M(6, 6) = LIc_abad_L_Link_xx + S(0.01);
+  const S LF_abad_L_Link_0_y = Lc_abad_L_Joint * -Lhc_abad_L_Link_z + S(0.004070710054640013) * -Ls_abad_L_Joint;
+  const S LF_abad_L_Link_0_z = Ls_abad_L_Joint * -Lhc_abad_L_Link_z + S(0.004070710054640013) * Lc_abad_L_Joint;
+  const S LNq_abad_L_Link_0_y = Lc_abad_L_Joint * LIc_abad_L_Link_xy - Ls_abad_L_Joint * LIc_abad_L_Link_xz;
+  const S LNq_abad_L_Link_0_z = Ls_abad_L_Joint * LIc_abad_L_Link_xy + Lc_abad_L_Joint * LIc_abad_L_Link_xz;
+  const S LN_abad_L_Link_0_x = LIc_abad_L_Link_xx + S(0.105) * LF_abad_L_Link_0_z + (S(0.26019999999999999) * LF_abad_L_Link_0_y);
+  const S LN_abad_L_Link_0_y = LNq_abad_L_Link_0_y - (S(0.055559999999999998) * LF_abad_L_Link_0_z);
+  const S LN_abad_L_Link_0_z = LNq_abad_L_Link_0_z + S(0.055559999999999998) * LF_abad_L_Link_0_y;
+  d.M(0, 6) = d.M(6, 0) = S(0.0);
+  d.M(3, 6) = d.M(6, 3) = LN_abad_L_Link_0_x;
+  d.M(1, 6) = d.M(6, 1) = LF_abad_L_Link_0_y;
+  d.M(4, 6) = d.M(6, 4) = LN_abad_L_Link_0_y;
+  d.M(2, 6) = d.M(6, 2) = LF_abad_L_Link_0_z;
+  d.M(5, 6) = d.M(6, 5) = LN_abad_L_Link_0_z;
+  d.M(7, 7) = LIc_hip_L_Link_yy + S(0.01);
+  const S LF_hip_L_Link_1_x = Lc_hip_L_Joint * Lhc_hip_L_Link_z + Ls_hip_L_Joint * -Lhc_hip_L_Link_x;
+  const S LF_hip_L_Link_1_z = -Ls_hip_L_Joint * Lhc_hip_L_Link_z + Lc_hip_L_Joint * -Lhc_hip_L_Link_x;
+  const S LNq_hip_L_Link_1_x = Lc_hip_L_Joint * LIc_hip_L_Link_xy + Ls_hip_L_Joint * LIc_hip_L_Link_yz;
+  const S LNq_hip_L_Link_1_z = -Ls_hip_L_Joint * LIc_hip_L_Link_xy + Lc_hip_L_Joint * LIc_hip_L_Link_yz;
+  const S LN_hip_L_Link_1_x = LNq_hip_L_Link_1_x + S(0.020500000000000001) * LF_hip_L_Link_1_z;
+  const S LN_hip_L_Link_1_y = LIc_hip_L_Link_yy + (S(0.076999999999999999) * LF_hip_L_Link_1_z);
+  const S LN_hip_L_Link_1_z = LNq_hip_L_Link_1_z - (S(0.020500000000000001) * LF_hip_L_Link_1_x);
+  d.M(6, 7) = d.M(7, 6) = LN_hip_L_Link_1_x;
+  const S LF_hip_L_Link_0_y = -Ls_abad_L_Joint * LF_hip_L_Link_1_z;
+  const S LF_hip_L_Link_0_z = Lc_abad_L_Joint * LF_hip_L_Link_1_z;
+  const S LNq_hip_L_Link_0_y = Lc_abad_L_Joint * LN_hip_L_Link_1_y - Ls_abad_L_Joint * LN_hip_L_Link_1_z;
+  const S LNq_hip_L_Link_0_z = Ls_abad_L_Joint * LN_hip_L_Link_1_y + Lc_abad_L_Joint * LN_hip_L_Link_1_z;
+  const S LN_hip_L_Link_0_x = LN_hip_L_Link_1_x + S(0.105) * LF_hip_L_Link_0_z + (S(0.26019999999999999) * LF_hip_L_Link_0_y);
+  const S LN_hip_L_Link_0_y = LNq_hip_L_Link_0_y - (S(0.26019999999999999) * LF_hip_L_Link_1_x) - (S(0.055559999999999998) * LF_hip_L_Link_0_z);
+  const S LN_hip_L_Link_0_z = LNq_hip_L_Link_0_z + S(0.055559999999999998) * LF_hip_L_Link_0_y - (S(0.105) * LF_hip_L_Link_1_x);
+  d.M(0, 7) = d.M(7, 0) = LF_hip_L_Link_1_x;
+  d.M(3, 7) = d.M(7, 3) = LN_hip_L_Link_0_x;
+  d.M(1, 7) = d.M(7, 1) = LF_hip_L_Link_0_y;
+  d.M(4, 7) = d.M(7, 4) = LN_hip_L_Link_0_y;
+  d.M(2, 7) = d.M(7, 2) = LF_hip_L_Link_0_z;
+  d.M(5, 7) = d.M(7, 5) = LN_hip_L_Link_0_z;
+  d.M(8, 8) = S(0.035025313759507418);
+  const S LF_knee_L_Link_2_x = S(0.090557690616399983) * Lc_knee_L_Joint + S(0.055191949935371) * -Ls_knee_L_Joint;
+  const S LF_knee_L_Link_2_z = S(0.090557690616399983) * Ls_knee_L_Joint + S(0.055191949935371) * Lc_knee_L_Joint;
+  const S LNq_knee_L_Link_2_x = S(5.0836810192468683e-05) * Lc_knee_L_Joint - (S(7.6789861879280116e-05) * -Ls_knee_L_Joint);
+  const S LNq_knee_L_Link_2_z = S(5.0836810192468683e-05) * Ls_knee_L_Joint - (S(7.6789861879280116e-05) * Lc_knee_L_Joint);
+  const S LN_knee_L_Link_2_x = LNq_knee_L_Link_2_x - (S(0.020500000000000001) * LF_knee_L_Link_2_z);
+  const S LN_knee_L_Link_2_y = S(-0.025025313759507416) - (S(0.25980999999999999) * LF_knee_L_Link_2_x) + (S(0.14999999999999999) * LF_knee_L_Link_2_z);
+  const S LN_knee_L_Link_2_z = LNq_knee_L_Link_2_z + (S(0.020500000000000001) * LF_knee_L_Link_2_x);
+  d.M(7, 8) = d.M(8, 7) = LN_knee_L_Link_2_y;
+  const S LF_knee_L_Link_1_x = Lc_hip_L_Joint * LF_knee_L_Link_2_x + Ls_hip_L_Joint * LF_knee_L_Link_2_z;
+  const S LF_knee_L_Link_1_z = -Ls_hip_L_Joint * LF_knee_L_Link_2_x + Lc_hip_L_Joint * LF_knee_L_Link_2_z;
+  const S LNq_knee_L_Link_1_x = Lc_hip_L_Joint * LN_knee_L_Link_2_x + Ls_hip_L_Joint * LN_knee_L_Link_2_z;
+  const S LNq_knee_L_Link_1_z = -Ls_hip_L_Joint * LN_knee_L_Link_2_x + Lc_hip_L_Joint * LN_knee_L_Link_2_z;
+  const S LN_knee_L_Link_1_x = LNq_knee_L_Link_1_x + S(0.020500000000000001) * LF_knee_L_Link_1_z;
+  const S LN_knee_L_Link_1_y = LN_knee_L_Link_2_y + (S(0.076999999999999999) * LF_knee_L_Link_1_z);
+  const S LN_knee_L_Link_1_z = LNq_knee_L_Link_1_z - (S(0.020500000000000001) * LF_knee_L_Link_1_x);
+  d.M(6, 8) = d.M(8, 6) = LN_knee_L_Link_1_x;
+  const S LF_knee_L_Link_0_y = -Ls_abad_L_Joint * LF_knee_L_Link_1_z;
+  const S LF_knee_L_Link_0_z = Lc_abad_L_Joint * LF_knee_L_Link_1_z;
+  const S LNq_knee_L_Link_0_y = Lc_abad_L_Joint * LN_knee_L_Link_1_y - Ls_abad_L_Joint * LN_knee_L_Link_1_z;
+  const S LNq_knee_L_Link_0_z = Ls_abad_L_Joint * LN_knee_L_Link_1_y + Lc_abad_L_Joint * LN_knee_L_Link_1_z;
+  const S LN_knee_L_Link_0_x = LN_knee_L_Link_1_x + S(0.105) * LF_knee_L_Link_0_z + (S(0.26019999999999999) * LF_knee_L_Link_0_y);
+  const S LN_knee_L_Link_0_y = LNq_knee_L_Link_0_y - (S(0.26019999999999999) * LF_knee_L_Link_1_x) - (S(0.055559999999999998) * LF_knee_L_Link_0_z);
+  const S LN_knee_L_Link_0_z = LNq_knee_L_Link_0_z + S(0.055559999999999998) * LF_knee_L_Link_0_y - (S(0.105) * LF_knee_L_Link_1_x);
+  d.M(0, 8) = d.M(8, 0) = LF_knee_L_Link_1_x;
+  d.M(3, 8) = d.M(8, 3) = LN_knee_L_Link_0_x;
+  d.M(1, 8) = d.M(8, 1) = LF_knee_L_Link_0_y;
+  d.M(4, 8) = d.M(8, 4) = LN_knee_L_Link_0_y;
+  d.M(2, 8) = d.M(8, 2) = LF_knee_L_Link_0_z;
+  d.M(5, 8) = d.M(8, 5) = LN_knee_L_Link_0_z;
+  d.M(9, 9) = LIc_abad_R_Link_xx + S(0.01);
+  const S LF_abad_R_Link_0_y = Lc_abad_R_Joint * -Lhc_abad_R_Link_z - (S(0.0040707099453600112) * -Ls_abad_R_Joint);
+  const S LF_abad_R_Link_0_z = Ls_abad_R_Joint * -Lhc_abad_R_Link_z - (S(0.0040707099453600112) * Lc_abad_R_Joint);
+  const S LNq_abad_R_Link_0_y = Lc_abad_R_Joint * LIc_abad_R_Link_xy - Ls_abad_R_Joint * LIc_abad_R_Link_xz;
+  const S LNq_abad_R_Link_0_z = Ls_abad_R_Joint * LIc_abad_R_Link_xy + Lc_abad_R_Joint * LIc_abad_R_Link_xz;
+  const S LN_abad_R_Link_0_x = LIc_abad_R_Link_xx - (S(0.105) * LF_abad_R_Link_0_z) + (S(0.26019999999999999) * LF_abad_R_Link_0_y);
+  const S LN_abad_R_Link_0_y = LNq_abad_R_Link_0_y - (S(0.055559999999999998) * LF_abad_R_Link_0_z);
+  const S LN_abad_R_Link_0_z = LNq_abad_R_Link_0_z + S(0.055559999999999998) * LF_abad_R_Link_0_y;
+  d.M(0, 9) = d.M(9, 0) = S(0.0);
+  d.M(3, 9) = d.M(9, 3) = LN_abad_R_Link_0_x;
+  d.M(1, 9) = d.M(9, 1) = LF_abad_R_Link_0_y;
+  d.M(4, 9) = d.M(9, 4) = LN_abad_R_Link_0_y;
+  d.M(2, 9) = d.M(9, 2) = LF_abad_R_Link_0_z;
+  d.M(5, 9) = d.M(9, 5) = LN_abad_R_Link_0_z;
+  d.M(10, 10) = LIc_hip_R_Link_yy + S(0.01);
+  const S LF_hip_R_Link_4_x = Lc_hip_R_Joint * -Lhc_hip_R_Link_z - Ls_hip_R_Joint * Lhc_hip_R_Link_x;
+  const S LF_hip_R_Link_4_z = Ls_hip_R_Joint * -Lhc_hip_R_Link_z + Lc_hip_R_Joint * Lhc_hip_R_Link_x;
+  const S LNq_hip_R_Link_4_x = Lc_hip_R_Joint * -LIc_hip_R_Link_xy - Ls_hip_R_Joint * -LIc_hip_R_Link_yz;
+  const S LNq_hip_R_Link_4_z = Ls_hip_R_Joint * -LIc_hip_R_Link_xy + Lc_hip_R_Joint * -LIc_hip_R_Link_yz;
+  const S LN_hip_R_Link_4_x = LNq_hip_R_Link_4_x - (S(0.020500000000000001) * LF_hip_R_Link_4_z);
+  const S LN_hip_R_Link_4_y = -LIc_hip_R_Link_yy + (S(0.076999999999999999) * LF_hip_R_Link_4_z);
+  const S LN_hip_R_Link_4_z = LNq_hip_R_Link_4_z + (S(0.020500000000000001) * LF_hip_R_Link_4_x);
+  d.M(9, 10) = d.M(10, 9) = LN_hip_R_Link_4_x;
+  const S LF_hip_R_Link_0_y = -Ls_abad_R_Joint * LF_hip_R_Link_4_z;
+  const S LF_hip_R_Link_0_z = Lc_abad_R_Joint * LF_hip_R_Link_4_z;
+  const S LNq_hip_R_Link_0_y = Lc_abad_R_Joint * LN_hip_R_Link_4_y - Ls_abad_R_Joint * LN_hip_R_Link_4_z;
+  const S LNq_hip_R_Link_0_z = Ls_abad_R_Joint * LN_hip_R_Link_4_y + Lc_abad_R_Joint * LN_hip_R_Link_4_z;
+  const S LN_hip_R_Link_0_x = LN_hip_R_Link_4_x - (S(0.105) * LF_hip_R_Link_0_z) + (S(0.26019999999999999) * LF_hip_R_Link_0_y);
+  const S LN_hip_R_Link_0_y = LNq_hip_R_Link_0_y - (S(0.26019999999999999) * LF_hip_R_Link_4_x) - (S(0.055559999999999998) * LF_hip_R_Link_0_z);
+  const S LN_hip_R_Link_0_z = LNq_hip_R_Link_0_z + S(0.055559999999999998) * LF_hip_R_Link_0_y + (S(0.105) * LF_hip_R_Link_4_x);
+  d.M(0, 10) = d.M(10, 0) = LF_hip_R_Link_4_x;
+  d.M(3, 10) = d.M(10, 3) = LN_hip_R_Link_0_x;
+  d.M(1, 10) = d.M(10, 1) = LF_hip_R_Link_0_y;
+  d.M(4, 10) = d.M(10, 4) = LN_hip_R_Link_0_y;
+  d.M(2, 10) = d.M(10, 2) = LF_hip_R_Link_0_z;
+  d.M(5, 10) = d.M(10, 5) = LN_hip_R_Link_0_z;
+  d.M(11, 11) = S(0.035025313759507418);
+  const S LF_knee_R_Link_5_x = -(S(0.090557690616399983) * Lc_knee_R_Joint) - (S(0.055191949935371) * Ls_knee_R_Joint);
+  const S LF_knee_R_Link_5_z = -(S(0.090557690616399983) * -Ls_knee_R_Joint) - (S(0.055191949935371) * Lc_knee_R_Joint);
+  const S LNq_knee_R_Link_5_x = S(5.0836793807531344e-05) * Lc_knee_R_Joint - (S(7.6789830120719925e-05) * Ls_knee_R_Joint);
+  const S LNq_knee_R_Link_5_z = S(5.0836793807531344e-05) * -Ls_knee_R_Joint - (S(7.6789830120719925e-05) * Lc_knee_R_Joint);
+  const S LN_knee_R_Link_5_x = LNq_knee_R_Link_5_x + S(0.020500000000000001) * LF_knee_R_Link_5_z;
+  const S LN_knee_R_Link_5_y = S(0.025025313759507419) - (S(0.25980999999999999) * LF_knee_R_Link_5_x) + (S(0.14999999999999999) * LF_knee_R_Link_5_z);
+  const S LN_knee_R_Link_5_z = LNq_knee_R_Link_5_z - (S(0.020500000000000001) * LF_knee_R_Link_5_x);
+  d.M(10, 11) = d.M(11, 10) = -LN_knee_R_Link_5_y;
+  const S LF_knee_R_Link_4_x = Lc_hip_R_Joint * LF_knee_R_Link_5_x - Ls_hip_R_Joint * LF_knee_R_Link_5_z;
+  const S LF_knee_R_Link_4_z = Ls_hip_R_Joint * LF_knee_R_Link_5_x + Lc_hip_R_Joint * LF_knee_R_Link_5_z;
+  const S LNq_knee_R_Link_4_x = Lc_hip_R_Joint * LN_knee_R_Link_5_x - Ls_hip_R_Joint * LN_knee_R_Link_5_z;
+  const S LNq_knee_R_Link_4_z = Ls_hip_R_Joint * LN_knee_R_Link_5_x + Lc_hip_R_Joint * LN_knee_R_Link_5_z;
+  const S LN_knee_R_Link_4_x = LNq_knee_R_Link_4_x - (S(0.020500000000000001) * LF_knee_R_Link_4_z);
+  const S LN_knee_R_Link_4_y = LN_knee_R_Link_5_y + (S(0.076999999999999999) * LF_knee_R_Link_4_z);
+  const S LN_knee_R_Link_4_z = LNq_knee_R_Link_4_z + (S(0.020500000000000001) * LF_knee_R_Link_4_x);
+  d.M(9, 11) = d.M(11, 9) = LN_knee_R_Link_4_x;
+  const S LF_knee_R_Link_0_y = -Ls_abad_R_Joint * LF_knee_R_Link_4_z;
+  const S LF_knee_R_Link_0_z = Lc_abad_R_Joint * LF_knee_R_Link_4_z;
+  const S LNq_knee_R_Link_0_y = Lc_abad_R_Joint * LN_knee_R_Link_4_y - Ls_abad_R_Joint * LN_knee_R_Link_4_z;
+  const S LNq_knee_R_Link_0_z = Ls_abad_R_Joint * LN_knee_R_Link_4_y + Lc_abad_R_Joint * LN_knee_R_Link_4_z;
+  const S LN_knee_R_Link_0_x = LN_knee_R_Link_4_x - (S(0.105) * LF_knee_R_Link_0_z) + (S(0.26019999999999999) * LF_knee_R_Link_0_y);
+  const S LN_knee_R_Link_0_y = LNq_knee_R_Link_0_y - (S(0.26019999999999999) * LF_knee_R_Link_4_x) - (S(0.055559999999999998) * LF_knee_R_Link_0_z);
+  const S LN_knee_R_Link_0_z = LNq_knee_R_Link_0_z + S(0.055559999999999998) * LF_knee_R_Link_0_y + (S(0.105) * LF_knee_R_Link_4_x);
+  d.M(0, 11) = d.M(11, 0) = LF_knee_R_Link_4_x;
+  d.M(3, 11) = d.M(11, 3) = LN_knee_R_Link_0_x;
+  d.M(1, 11) = d.M(11, 1) = LF_knee_R_Link_0_y;
+  d.M(4, 11) = d.M(11, 4) = LN_knee_R_Link_0_y;
+  d.M(2, 11) = d.M(11, 2) = LF_knee_R_Link_0_z;
+  d.M(5, 11) = d.M(11, 5) = LN_knee_R_Link_0_z;
+  // base block: the whole robot's composite inertia about the base origin, base axes
+  d.M(0, 0) = d.M(1, 1) = d.M(2, 2) = S(18.593002000000002);
+  d.M(0, 1) = d.M(0, 2) = d.M(1, 0) = d.M(1, 2) = d.M(2, 0) = d.M(2, 1) = S(0);
+  d.M(0, 3) = d.M(3, 0) = S(0.0);
+  d.M(1, 4) = d.M(4, 1) = S(0.0);
+  d.M(2, 5) = d.M(5, 2) = S(0.0);
+  d.M(0, 4) = d.M(4, 0) = Lhc_base_Link_z;
+  d.M(0, 5) = d.M(5, 0) = -Lhc_base_Link_y;
+  d.M(1, 3) = d.M(3, 1) = -Lhc_base_Link_z;
+  d.M(1, 5) = d.M(5, 1) = Lhc_base_Link_x;
+  d.M(2, 3) = d.M(3, 2) = Lhc_base_Link_y;
+  d.M(2, 4) = d.M(4, 2) = -Lhc_base_Link_x;
+  d.M(3, 3) = d.M(3, 3) = LIc_base_Link_xx;
+  d.M(3, 4) = d.M(4, 3) = LIc_base_Link_xy;
+  d.M(3, 5) = d.M(5, 3) = LIc_base_Link_xz;
+  d.M(4, 4) = d.M(4, 4) = LIc_base_Link_yy;
+  d.M(4, 5) = d.M(5, 4) = LIc_base_Link_yz;
+  d.M(5, 5) = d.M(5, 5) = LIc_base_Link_zz;
+}
+
+template <typename S>
+[[gnu::noinline]] void nleLocal(Data<S>& d, const ConfigVector<S>& q, const TangentVector<S>& v) {
+  using std::cos;
+  using std::sin;
+  // ---- RNEA in body coordinates (RBDA table 5.1): nle = C v + g (a = 0)
+  const S Lgz_x = S(19.620000000000001) * (q[3] * q[5] - q[6] * q[4]);
+  const S Lgz_y = S(19.620000000000001) * (q[4] * q[5] + q[6] * q[3]);
+  const S Lgz_z = S(9.8100000000000005) - S(19.620000000000001) * (q[3] * q[3] + q[4] * q[4]);
+  const S Ll_base_Link_x = S(9.5950000000000006) * v[0] - (S(0.0013419) * v[5] + (S(1.5717483000000001) * v[4]));
+  const S Ll_base_Link_y = S(9.5950000000000006) * v[1] - (-(S(1.5717483000000001) * v[3]) - (S(0.4386096000000001) * v[5]));
+  const S Ll_base_Link_z = S(9.5950000000000006) * v[2] - (S(0.4386096000000001) * v[4] - (S(0.0013419) * v[3]));
+  const S Lk_base_Link_x = S(0.0013419) * v[2] + (S(1.5717483000000001) * v[1]) + S(0.39784695309999996) * v[3] + S(0.00047353365600000003) * v[4] + S(0.10010731820800001) * v[5];
+  const S Lk_base_Link_y = -(S(1.5717483000000001) * v[0]) - (S(0.4386096000000001) * v[2]) + S(0.00047353365600000003) * v[3] + S(0.38844851052999996) * v[4] + S(0.00019276676200000002) * v[5];
+  const S Lk_base_Link_z = S(0.4386096000000001) * v[1] - (S(0.0013419) * v[0]) + S(0.10010731820800001) * v[3] + S(0.00019276676200000002) * v[4] + S(0.11901650516199999) * v[5];
+  const S Lf_base_Link_x = S(9.5950000000000006) * Lgz_x + v[4] * Ll_base_Link_z - (v[5] * Ll_base_Link_y);
+  const S Lf_base_Link_y = S(9.5950000000000006) * Lgz_y + v[5] * Ll_base_Link_x - (v[3] * Ll_base_Link_z);
+  const S Lf_base_Link_z = S(9.5950000000000006) * Lgz_z + v[3] * Ll_base_Link_y - (v[4] * Ll_base_Link_x);
+  const S Ln_base_Link_x = S(0.0013419) * Lgz_z + (S(1.5717483000000001) * Lgz_y) + v[4] * Lk_base_Link_z - (v[5] * Lk_base_Link_y) + v[1] * Ll_base_Link_z - (v[2] * Ll_base_Link_y);
+  const S Ln_base_Link_y = -(S(1.5717483000000001) * Lgz_x) - (S(0.4386096000000001) * Lgz_z) + v[5] * Lk_base_Link_x - (v[3] * Lk_base_Link_z) + v[2] * Ll_base_Link_x - (v[0] * Ll_base_Link_z);
+  const S Ln_base_Link_z = S(0.4386096000000001) * Lgz_y - (S(0.0013419) * Lgz_x) + v[3] * Lk_base_Link_y - (v[4] * Lk_base_Link_x) + v[0] * Ll_base_Link_y - (v[1] * Ll_base_Link_x);
+  const S Lc_abad_L_Joint = cos(q[7]);
+  const S Ls_abad_L_Joint = sin(q[7]);
+  const S Lwp_abad_L_Link_y = Lc_abad_L_Joint * v[4] + Ls_abad_L_Joint * v[5];
+  const S Lwp_abad_L_Link_z = -Ls_abad_L_Joint * v[4] + Lc_abad_L_Joint * v[5];
+  const S Lvp_abad_L_Link_x = v[0] - (S(0.26019999999999999) * v[4]) - (S(0.105) * v[5]);
+  const S Lvp_abad_L_Link_y = Lc_abad_L_Joint * (v[1] + S(0.055559999999999998) * v[5] + (S(0.26019999999999999) * v[3])) + Ls_abad_L_Joint * (v[2] + S(0.105) * v[3] - (S(0.055559999999999998) * v[4]));
+  const S Lvp_abad_L_Link_z = -Ls_abad_L_Joint * (v[1] + S(0.055559999999999998) * v[5] + (S(0.26019999999999999) * v[3])) + Lc_abad_L_Joint * (v[2] + S(0.105) * v[3] - (S(0.055559999999999998) * v[4]));
+  const S Lw_abad_L_Link_x = v[3] + v[6];
+  const S Lap_abad_L_Link_y = Lc_abad_L_Joint * Lgz_y + Ls_abad_L_Joint * Lgz_z;
+  const S Lap_abad_L_Link_z = -Ls_abad_L_Joint * Lgz_y + Lc_abad_L_Joint * Lgz_z;
+  const S Lal_abad_L_Link_y = Lwp_abad_L_Link_z * v[6];
+  const S Lal_abad_L_Link_z = -Lwp_abad_L_Link_y * v[6];
+  const S La_abad_L_Link_y = Lap_abad_L_Link_y + Lvp_abad_L_Link_z * v[6];
+  const S La_abad_L_Link_z = Lap_abad_L_Link_z - Lvp_abad_L_Link_y * v[6];
+  const S Ll_abad_L_Link_x = S(1.4690000000000001) * Lvp_abad_L_Link_x - (S(0.065796510000000002) * Lwp_abad_L_Link_z - (S(0.00083733000000000006) * Lwp_abad_L_Link_y));
+  const S Ll_abad_L_Link_y = S(1.4690000000000001) * Lvp_abad_L_Link_y - (S(0.00083733000000000006) * Lw_abad_L_Link_x + (S(0.10249213) * Lwp_abad_L_Link_z));
+  const S Ll_abad_L_Link_z = S(1.4690000000000001) * Lvp_abad_L_Link_z - (-(S(0.10249213) * Lwp_abad_L_Link_y) - (S(0.065796510000000002) * Lw_abad_L_Link_x));
+  const S Lk_abad_L_Link_x = S(0.065796510000000002) * Lvp_abad_L_Link_z - (S(0.00083733000000000006) * Lvp_abad_L_Link_y) + S(0.0045028869610000011) * Lw_abad_L_Link_x + S(0.0049884025027) * Lwp_abad_L_Link_y + S(4.5320514099999997e-05) * Lwp_abad_L_Link_z;
+  const S Lk_abad_L_Link_y = S(0.00083733000000000006) * Lvp_abad_L_Link_x + (S(0.10249213) * Lvp_abad_L_Link_z) + S(0.0049884025027) * Lw_abad_L_Link_x + S(0.0095106031882000001) * Lwp_abad_L_Link_y - (S(3.8484010700000001e-05) * Lwp_abad_L_Link_z);
+  const S Lk_abad_L_Link_z = -(S(0.10249213) * Lvp_abad_L_Link_y) - (S(0.065796510000000002) * Lvp_abad_L_Link_x) + S(4.5320514099999997e-05) * Lw_abad_L_Link_x - (S(3.8484010700000001e-05) * Lwp_abad_L_Link_y) + S(0.012178821593000001) * Lwp_abad_L_Link_z;
+  const S Lf_abad_L_Link_x = S(1.4690000000000001) * Lgz_x - (S(0.065796510000000002) * Lal_abad_L_Link_z - (S(0.00083733000000000006) * Lal_abad_L_Link_y)) + Lwp_abad_L_Link_y * Ll_abad_L_Link_z - (Lwp_abad_L_Link_z * Ll_abad_L_Link_y);
+  const S Lf_abad_L_Link_y = S(1.4690000000000001) * La_abad_L_Link_y - ((S(0.10249213) * Lal_abad_L_Link_z)) + Lwp_abad_L_Link_z * Ll_abad_L_Link_x - (Lw_abad_L_Link_x * Ll_abad_L_Link_z);
+  const S Lf_abad_L_Link_z = S(1.4690000000000001) * La_abad_L_Link_z + (S(0.10249213) * Lal_abad_L_Link_y) + Lw_abad_L_Link_x * Ll_abad_L_Link_y - (Lwp_abad_L_Link_y * Ll_abad_L_Link_x);
+  const S Ln_abad_L_Link_x = S(0.065796510000000002) * La_abad_L_Link_z - (S(0.00083733000000000006) * La_abad_L_Link_y) + S(0.0049884025027) * Lal_abad_L_Link_y + S(4.5320514099999997e-05) * Lal_abad_L_Link_z + Lwp_abad_L_Link_y * Lk_abad_L_Link_z - (Lwp_abad_L_Link_z * Lk_abad_L_Link_y) + Lvp_abad_L_Link_y * Ll_abad_L_Link_z - (Lvp_abad_L_Link_z * Ll_abad_L_Link_y);
+  const S Ln_abad_L_Link_y = S(0.00083733000000000006) * Lgz_x + (S(0.10249213) * La_abad_L_Link_z) + S(0.0095106031882000001) * Lal_abad_L_Link_y - (S(3.8484010700000001e-05) * Lal_abad_L_Link_z) + Lwp_abad_L_Link_z * Lk_abad_L_Link_x - (Lw_abad_L_Link_x * Lk_abad_L_Link_z) + Lvp_abad_L_Link_z * Ll_abad_L_Link_x - (Lvp_abad_L_Link_x * Ll_abad_L_Link_z);
+  const S Ln_abad_L_Link_z = -(S(0.10249213) * La_abad_L_Link_y) - (S(0.065796510000000002) * Lgz_x) - (S(3.8484010700000001e-05) * Lal_abad_L_Link_y) + S(0.012178821593000001) * Lal_abad_L_Link_z + Lw_abad_L_Link_x * Lk_abad_L_Link_y - (Lwp_abad_L_Link_y * Lk_abad_L_Link_x) + Lvp_abad_L_Link_x * Ll_abad_L_Link_y - (Lvp_abad_L_Link_y * Ll_abad_L_Link_x);
+  const S Lc_hip_L_Joint = cos(q[8]);
+  const S Ls_hip_L_Joint = sin(q[8]);
+  const S Lwp_hip_L_Link_x = Lc_hip_L_Joint * Lw_abad_L_Link_x - Ls_hip_L_Joint * Lwp_abad_L_Link_z;
+  const S Lwp_hip_L_Link_z = Ls_hip_L_Joint * Lw_abad_L_Link_x + Lc_hip_L_Joint * Lwp_abad_L_Link_z;
+  const S Lvp_hip_L_Link_x = Lc_hip_L_Joint * (Lvp_abad_L_Link_x - (S(0.020500000000000001) * Lwp_abad_L_Link_z)) - Ls_hip_L_Joint * (Lvp_abad_L_Link_z + S(0.020500000000000001) * Lw_abad_L_Link_x + (S(0.076999999999999999) * Lwp_abad_L_Link_y));
+  const S Lvp_hip_L_Link_y = Lvp_abad_L_Link_y - (S(0.076999999999999999) * Lwp_abad_L_Link_z);
+  const S Lvp_hip_L_Link_z = Ls_hip_L_Joint * (Lvp_abad_L_Link_x - (S(0.020500000000000001) * Lwp_abad_L_Link_z)) + Lc_hip_L_Joint * (Lvp_abad_L_Link_z + S(0.020500000000000001) * Lw_abad_L_Link_x + (S(0.076999999999999999) * Lwp_abad_L_Link_y));
+  const S Lw_hip_L_Link_y = Lwp_abad_L_Link_y + v[7];
+  const S Lalp_hip_L_Link_x = -Ls_hip_L_Joint * Lal_abad_L_Link_z;
+  const S Lalp_hip_L_Link_z = Lc_hip_L_Joint * Lal_abad_L_Link_z;
+  const S Lap_hip_L_Link_x = Lc_hip_L_Joint * (Lgz_x - (S(0.020500000000000001) * Lal_abad_L_Link_z)) - Ls_hip_L_Joint * (La_abad_L_Link_z + (S(0.076999999999999999) * Lal_abad_L_Link_y));
+  const S Lap_hip_L_Link_y = La_abad_L_Link_y - (S(0.076999999999999999) * Lal_abad_L_Link_z);
+  const S Lap_hip_L_Link_z = Ls_hip_L_Joint * (Lgz_x - (S(0.020500000000000001) * Lal_abad_L_Link_z)) + Lc_hip_L_Joint * (La_abad_L_Link_z + (S(0.076999999999999999) * Lal_abad_L_Link_y));
+  const S Lal_hip_L_Link_x = Lalp_hip_L_Link_x - Lwp_hip_L_Link_z * v[7];
+  const S Lal_hip_L_Link_z = Lalp_hip_L_Link_z + Lwp_hip_L_Link_x * v[7];
+  const S La_hip_L_Link_x = Lap_hip_L_Link_x - Lvp_hip_L_Link_z * v[7];
+  const S La_hip_L_Link_z = Lap_hip_L_Link_z + Lvp_hip_L_Link_x * v[7];
+  const S Ll_hip_L_Link_x = S(2.2999999999999998) * Lvp_hip_L_Link_x - (-(S(0.10970999999999999) * Lwp_hip_L_Link_z) + (S(0.091815999999999981) * Lw_hip_L_Link_y));
+  const S Ll_hip_L_Link_y = S(2.2999999999999998) * Lvp_hip_L_Link_y - (-(S(0.091815999999999981) * Lwp_hip_L_Link_x) + (S(0.06598699999999999) * Lwp_hip_L_Link_z));
+  const S Ll_hip_L_Link_z = S(2.2999999999999998) * Lvp_hip_L_Link_z - (-(S(0.06598699999999999) * Lw_hip_L_Link_y) + (S(0.10970999999999999) * Lwp_hip_L_Link_x));
+  const S Lk_hip_L_Link_x = -(S(0.10970999999999999) * Lvp_hip_L_Link_z) + (S(0.091815999999999981) * Lvp_hip_L_Link_y) + S(0.025835741719999999) * Lwp_hip_L_Link_x - (S(0.0015005498999999991) * Lw_hip_L_Link_y) - (S(0.011866731039999998) * Lwp_hip_L_Link_z);
+  const S Lk_hip_L_Link_y = -(S(0.091815999999999981) * Lvp_hip_L_Link_x) + (S(0.06598699999999999) * Lvp_hip_L_Link_z) - (S(0.0015005498999999991) * Lwp_hip_L_Link_x) + S(0.02841174175) * Lw_hip_L_Link_y - (S(0.002177223199999999) * Lwp_hip_L_Link_z);
+  const S Lk_hip_L_Link_z = -(S(0.06598699999999999) * Lvp_hip_L_Link_y) + (S(0.10970999999999999) * Lvp_hip_L_Link_x) - (S(0.011866731039999998) * Lwp_hip_L_Link_x) - (S(0.002177223199999999) * Lw_hip_L_Link_y) + S(0.01646052403) * Lwp_hip_L_Link_z;
+  const S Lf_hip_L_Link_x = S(2.2999999999999998) * La_hip_L_Link_x - (-(S(0.10970999999999999) * Lal_hip_L_Link_z) + (S(0.091815999999999981) * Lal_abad_L_Link_y)) + Lw_hip_L_Link_y * Ll_hip_L_Link_z - (Lwp_hip_L_Link_z * Ll_hip_L_Link_y);
+  const S Lf_hip_L_Link_y = S(2.2999999999999998) * Lap_hip_L_Link_y - (-(S(0.091815999999999981) * Lal_hip_L_Link_x) + (S(0.06598699999999999) * Lal_hip_L_Link_z)) + Lwp_hip_L_Link_z * Ll_hip_L_Link_x - (Lwp_hip_L_Link_x * Ll_hip_L_Link_z);
+  const S Lf_hip_L_Link_z = S(2.2999999999999998) * La_hip_L_Link_z - (-(S(0.06598699999999999) * Lal_abad_L_Link_y) + (S(0.10970999999999999) * Lal_hip_L_Link_x)) + Lwp_hip_L_Link_x * Ll_hip_L_Link_y - (Lw_hip_L_Link_y * Ll_hip_L_Link_x);
+  const S Ln_hip_L_Link_x = -(S(0.10970999999999999) * La_hip_L_Link_z) + (S(0.091815999999999981) * Lap_hip_L_Link_y) + S(0.025835741719999999) * Lal_hip_L_Link_x - (S(0.0015005498999999991) * Lal_abad_L_Link_y) - (S(0.011866731039999998) * Lal_hip_L_Link_z) + Lw_hip_L_Link_y * Lk_hip_L_Link_z - (Lwp_hip_L_Link_z * Lk_hip_L_Link_y) + Lvp_hip_L_Link_y * Ll_hip_L_Link_z - (Lvp_hip_L_Link_z * Ll_hip_L_Link_y);
+  const S Ln_hip_L_Link_y = -(S(0.091815999999999981) * La_hip_L_Link_x) + (S(0.06598699999999999) * La_hip_L_Link_z) - (S(0.0015005498999999991) * Lal_hip_L_Link_x) + S(0.02841174175) * Lal_abad_L_Link_y - (S(0.002177223199999999) * Lal_hip_L_Link_z) + Lwp_hip_L_Link_z * Lk_hip_L_Link_x - (Lwp_hip_L_Link_x * Lk_hip_L_Link_z) + Lvp_hip_L_Link_z * Ll_hip_L_Link_x - (Lvp_hip_L_Link_x * Ll_hip_L_Link_z);
+  const S Ln_hip_L_Link_z = -(S(0.06598699999999999) * Lap_hip_L_Link_y) + (S(0.10970999999999999) * La_hip_L_Link_x) - (S(0.011866731039999998) * Lal_hip_L_Link_x) - (S(0.002177223199999999) * Lal_abad_L_Link_y) + S(0.01646052403) * Lal_hip_L_Link_z + Lwp_hip_L_Link_x * Lk_hip_L_Link_y - (Lw_hip_L_Link_y * Lk_hip_L_Link_x) + Lvp_hip_L_Link_x * Ll_hip_L_Link_y - (Lvp_hip_L_Link_y * Ll_hip_L_Link_x);
+  const S Lc_knee_L_Joint = cos(q[9]);
+  const S Ls_knee_L_Joint = sin(q[9]);
+  const S Lwp_knee_L_Link_x = Lc_knee_L_Joint * Lwp_hip_L_Link_x + Ls_knee_L_Joint * Lwp_hip_L_Link_z;
+  const S Lwp_knee_L_Link_z = -Ls_knee_L_Joint * Lwp_hip_L_Link_x + Lc_knee_L_Joint * Lwp_hip_L_Link_z;
+  const S Lvp_knee_L_Link_x = Lc_knee_L_Joint * (Lvp_hip_L_Link_x - (S(0.25980999999999999) * Lw_hip_L_Link_y) + (S(0.020500000000000001) * Lwp_hip_L_Link_z)) + Ls_knee_L_Joint * (Lvp_hip_L_Link_z - (S(0.020500000000000001) * Lwp_hip_L_Link_x) + (S(0.14999999999999999) * Lw_hip_L_Link_y));
+  const S Lvp_knee_L_Link_y = Lvp_hip_L_Link_y - (S(0.14999999999999999) * Lwp_hip_L_Link_z) + (S(0.25980999999999999) * Lwp_hip_L_Link_x);
+  const S Lvp_knee_L_Link_z = -Ls_knee_L_Joint * (Lvp_hip_L_Link_x - (S(0.25980999999999999) * Lw_hip_L_Link_y) + (S(0.020500000000000001) * Lwp_hip_L_Link_z)) + Lc_knee_L_Joint * (Lvp_hip_L_Link_z - (S(0.020500000000000001) * Lwp_hip_L_Link_x) + (S(0.14999999999999999) * Lw_hip_L_Link_y));
+  const S Lw_knee_L_Link_y = Lw_hip_L_Link_y - v[8];
+  const S Lalp_knee_L_Link_x = Lc_knee_L_Joint * Lal_hip_L_Link_x + Ls_knee_L_Joint * Lal_hip_L_Link_z;
+  const S Lalp_knee_L_Link_z = -Ls_knee_L_Joint * Lal_hip_L_Link_x + Lc_knee_L_Joint * Lal_hip_L_Link_z;
+  const S Lap_knee_L_Link_x = Lc_knee_L_Joint * (La_hip_L_Link_x - (S(0.25980999999999999) * Lal_abad_L_Link_y) + (S(0.020500000000000001) * Lal_hip_L_Link_z)) + Ls_knee_L_Joint * (La_hip_L_Link_z - (S(0.020500000000000001) * Lal_hip_L_Link_x) + (S(0.14999999999999999) * Lal_abad_L_Link_y));
+  const S Lap_knee_L_Link_y = Lap_hip_L_Link_y - (S(0.14999999999999999) * Lal_hip_L_Link_z) + (S(0.25980999999999999) * Lal_hip_L_Link_x);
+  const S Lap_knee_L_Link_z = -Ls_knee_L_Joint * (La_hip_L_Link_x - (S(0.25980999999999999) * Lal_abad_L_Link_y) + (S(0.020500000000000001) * Lal_hip_L_Link_z)) + Lc_knee_L_Joint * (La_hip_L_Link_z - (S(0.020500000000000001) * Lal_hip_L_Link_x) + (S(0.14999999999999999) * Lal_abad_L_Link_y));
+  const S Lal_knee_L_Link_x = Lalp_knee_L_Link_x + Lwp_knee_L_Link_z * v[8];
+  const S Lal_knee_L_Link_z = Lalp_knee_L_Link_z - Lwp_knee_L_Link_x * v[8];
+  const S La_knee_L_Link_x = Lap_knee_L_Link_x + Lvp_knee_L_Link_z * v[8];
+  const S La_knee_L_Link_z = Lap_knee_L_Link_z - Lvp_knee_L_Link_x * v[8];
+  const S Ll_knee_L_Link_x = S(0.73000100000000001) * Lvp_knee_L_Link_x - (S(0.0008342000546400001) * Lwp_knee_L_Link_z + (S(0.090557690616399983) * Lw_knee_L_Link_y));
+  const S Ll_knee_L_Link_y = S(0.73000100000000001) * Lvp_knee_L_Link_y - (-(S(0.090557690616399983) * Lwp_knee_L_Link_x) - (S(0.055191949935371) * Lwp_knee_L_Link_z));
+  const S Ll_knee_L_Link_z = S(0.73000100000000001) * Lvp_knee_L_Link_z - (S(0.055191949935371) * Lw_knee_L_Link_y - (S(0.0008342000546400001) * Lwp_knee_L_Link_x));
+  const S Lk_knee_L_Link_x = S(0.0008342000546400001) * Lvp_knee_L_Link_z + (S(0.090557690616399983) * Lvp_knee_L_Link_y) + S(0.018324630158894926) * Lwp_knee_L_Link_x - (S(5.0836810192468683e-05) * Lw_knee_L_Link_y) + S(0.01095456210767775) * Lwp_knee_L_Link_z;
+  const S Lk_knee_L_Link_y = -(S(0.090557690616399983) * Lvp_knee_L_Link_x) - (S(0.055191949935371) * Lvp_knee_L_Link_z) - (S(5.0836810192468683e-05) * Lwp_knee_L_Link_x) + S(0.025025313759507416) * Lw_knee_L_Link_y + S(7.6789861879280116e-05) * Lwp_knee_L_Link_z;
+  const S Lk_knee_L_Link_z = S(0.055191949935371) * Lvp_knee_L_Link_y - (S(0.0008342000546400001) * Lvp_knee_L_Link_x) + S(0.01095456210767775) * Lwp_knee_L_Link_x + S(7.6789861879280116e-05) * Lw_knee_L_Link_y + S(0.0068557650776184618) * Lwp_knee_L_Link_z;
+  const S Lf_knee_L_Link_x = S(0.73000100000000001) * La_knee_L_Link_x - (S(0.0008342000546400001) * Lal_knee_L_Link_z + (S(0.090557690616399983) * Lal_abad_L_Link_y)) + Lw_knee_L_Link_y * Ll_knee_L_Link_z - (Lwp_knee_L_Link_z * Ll_knee_L_Link_y);
+  const S Lf_knee_L_Link_y = S(0.73000100000000001) * Lap_knee_L_Link_y - (-(S(0.090557690616399983) * Lal_knee_L_Link_x) - (S(0.055191949935371) * Lal_knee_L_Link_z)) + Lwp_knee_L_Link_z * Ll_knee_L_Link_x - (Lwp_knee_L_Link_x * Ll_knee_L_Link_z);
+  const S Lf_knee_L_Link_z = S(0.73000100000000001) * La_knee_L_Link_z - (S(0.055191949935371) * Lal_abad_L_Link_y - (S(0.0008342000546400001) * Lal_knee_L_Link_x)) + Lwp_knee_L_Link_x * Ll_knee_L_Link_y - (Lw_knee_L_Link_y * Ll_knee_L_Link_x);
+  const S Ln_knee_L_Link_x = S(0.0008342000546400001) * La_knee_L_Link_z + (S(0.090557690616399983) * Lap_knee_L_Link_y) + S(0.018324630158894926) * Lal_knee_L_Link_x - (S(5.0836810192468683e-05) * Lal_abad_L_Link_y) + S(0.01095456210767775) * Lal_knee_L_Link_z + Lw_knee_L_Link_y * Lk_knee_L_Link_z - (Lwp_knee_L_Link_z * Lk_knee_L_Link_y) + Lvp_knee_L_Link_y * Ll_knee_L_Link_z - (Lvp_knee_L_Link_z * Ll_knee_L_Link_y);
+  const S Ln_knee_L_Link_y = -(S(0.090557690616399983) * La_knee_L_Link_x) - (S(0.055191949935371) * La_knee_L_Link_z) - (S(5.0836810192468683e-05) * Lal_knee_L_Link_x) + S(0.025025313759507416) * Lal_abad_L_Link_y + S(7.6789861879280116e-05) * Lal_knee_L_Link_z + Lwp_knee_L_Link_z * Lk_knee_L_Link_x - (Lwp_knee_L_Link_x * Lk_knee_L_Link_z) + Lvp_knee_L_Link_z * Ll_knee_L_Link_x - (Lvp_knee_L_Link_x * Ll_knee_L_Link_z);
+  const S Ln_knee_L_Link_z = S(0.055191949935371) * Lap_knee_L_Link_y - (S(0.0008342000546400001) * La_knee_L_Link_x) + S(0.01095456210767775) * Lal_knee_L_Link_x + S(7.6789861879280116e-05) * Lal_abad_L_Link_y + S(0.0068557650776184618) * Lal_knee_L_Link_z + Lwp_knee_L_Link_x * Lk_knee_L_Link_y - (Lw_knee_L_Link_y * Lk_knee_L_Link_x) + Lvp_knee_L_Link_x * Ll_knee_L_Link_y - (Lvp_knee_L_Link_y * Ll_knee_L_Link_x);
+  const S Lc_abad_R_Joint = cos(q[10]);
+  const S Ls_abad_R_Joint = sin(q[10]);
+  const S Lwp_abad_R_Link_y = Lc_abad_R_Joint * v[4] + Ls_abad_R_Joint * v[5];
+  const S Lwp_abad_R_Link_z = -Ls_abad_R_Joint * v[4] + Lc_abad_R_Joint * v[5];
+  const S Lvp_abad_R_Link_x = v[0] - (S(0.26019999999999999) * v[4]) + (S(0.105) * v[5]);
+  const S Lvp_abad_R_Link_y = Lc_abad_R_Joint * (v[1] + S(0.055559999999999998) * v[5] + (S(0.26019999999999999) * v[3])) + Ls_abad_R_Joint * (v[2] - (S(0.105) * v[3]) - (S(0.055559999999999998) * v[4]));
+  const S Lvp_abad_R_Link_z = -Ls_abad_R_Joint * (v[1] + S(0.055559999999999998) * v[5] + (S(0.26019999999999999) * v[3])) + Lc_abad_R_Joint * (v[2] - (S(0.105) * v[3]) - (S(0.055559999999999998) * v[4]));
+  const S Lw_abad_R_Link_x = v[3] + v[9];
+  const S Lap_abad_R_Link_y = Lc_abad_R_Joint * Lgz_y + Ls_abad_R_Joint * Lgz_z;
+  const S Lap_abad_R_Link_z = -Ls_abad_R_Joint * Lgz_y + Lc_abad_R_Joint * Lgz_z;
+  const S Lal_abad_R_Link_y = Lwp_abad_R_Link_z * v[9];
+  const S Lal_abad_R_Link_z = -Lwp_abad_R_Link_y * v[9];
+  const S La_abad_R_Link_y = Lap_abad_R_Link_y + Lvp_abad_R_Link_z * v[9];
+  const S La_abad_R_Link_z = Lap_abad_R_Link_z - Lvp_abad_R_Link_y * v[9];
+  const S Ll_abad_R_Link_x = S(1.4690000000000001) * Lvp_abad_R_Link_x - (-(S(0.065796510000000002) * Lwp_abad_R_Link_z) - (S(0.00083733000000000006) * Lwp_abad_R_Link_y));
+  const S Ll_abad_R_Link_y = S(1.4690000000000001) * Lvp_abad_R_Link_y - (S(0.00083733000000000006) * Lw_abad_R_Link_x + (S(0.10249213) * Lwp_abad_R_Link_z));
+  const S Ll_abad_R_Link_z = S(1.4690000000000001) * Lvp_abad_R_Link_z - (-(S(0.10249213) * Lwp_abad_R_Link_y) + (S(0.065796510000000002) * Lw_abad_R_Link_x));
+  const S Lk_abad_R_Link_x = -(S(0.065796510000000002) * Lvp_abad_R_Link_z) - (S(0.00083733000000000006) * Lvp_abad_R_Link_y) + S(0.0045028869610000011) * Lw_abad_R_Link_x - (S(0.0049884025027) * Lwp_abad_R_Link_y) + S(4.5320514099999997e-05) * Lwp_abad_R_Link_z;
+  const S Lk_abad_R_Link_y = S(0.00083733000000000006) * Lvp_abad_R_Link_x + (S(0.10249213) * Lvp_abad_R_Link_z) - (S(0.0049884025027) * Lw_abad_R_Link_x) + S(0.0095106031882000001) * Lwp_abad_R_Link_y + S(3.8484010700000001e-05) * Lwp_abad_R_Link_z;
+  const S Lk_abad_R_Link_z = -(S(0.10249213) * Lvp_abad_R_Link_y) + (S(0.065796510000000002) * Lvp_abad_R_Link_x) + S(4.5320514099999997e-05) * Lw_abad_R_Link_x + S(3.8484010700000001e-05) * Lwp_abad_R_Link_y + S(0.012178821593000001) * Lwp_abad_R_Link_z;
+  const S Lf_abad_R_Link_x = S(1.4690000000000001) * Lgz_x - (-(S(0.065796510000000002) * Lal_abad_R_Link_z) - (S(0.00083733000000000006) * Lal_abad_R_Link_y)) + Lwp_abad_R_Link_y * Ll_abad_R_Link_z - (Lwp_abad_R_Link_z * Ll_abad_R_Link_y);
+  const S Lf_abad_R_Link_y = S(1.4690000000000001) * La_abad_R_Link_y - ((S(0.10249213) * Lal_abad_R_Link_z)) + Lwp_abad_R_Link_z * Ll_abad_R_Link_x - (Lw_abad_R_Link_x * Ll_abad_R_Link_z);
+  const S Lf_abad_R_Link_z = S(1.4690000000000001) * La_abad_R_Link_z + (S(0.10249213) * Lal_abad_R_Link_y) + Lw_abad_R_Link_x * Ll_abad_R_Link_y - (Lwp_abad_R_Link_y * Ll_abad_R_Link_x);
+  const S Ln_abad_R_Link_x = -(S(0.065796510000000002) * La_abad_R_Link_z) - (S(0.00083733000000000006) * La_abad_R_Link_y) - (S(0.0049884025027) * Lal_abad_R_Link_y) + S(4.5320514099999997e-05) * Lal_abad_R_Link_z + Lwp_abad_R_Link_y * Lk_abad_R_Link_z - (Lwp_abad_R_Link_z * Lk_abad_R_Link_y) + Lvp_abad_R_Link_y * Ll_abad_R_Link_z - (Lvp_abad_R_Link_z * Ll_abad_R_Link_y);
+  const S Ln_abad_R_Link_y = S(0.00083733000000000006) * Lgz_x + (S(0.10249213) * La_abad_R_Link_z) + S(0.0095106031882000001) * Lal_abad_R_Link_y + S(3.8484010700000001e-05) * Lal_abad_R_Link_z + Lwp_abad_R_Link_z * Lk_abad_R_Link_x - (Lw_abad_R_Link_x * Lk_abad_R_Link_z) + Lvp_abad_R_Link_z * Ll_abad_R_Link_x - (Lvp_abad_R_Link_x * Ll_abad_R_Link_z);
+  const S Ln_abad_R_Link_z = -(S(0.10249213) * La_abad_R_Link_y) + (S(0.065796510000000002) * Lgz_x) + S(3.8484010700000001e-05) * Lal_abad_R_Link_y + S(0.012178821593000001) * Lal_abad_R_Link_z + Lw_abad_R_Link_x * Lk_abad_R_Link_y - (Lwp_abad_R_Link_y * Lk_abad_R_Link_x) + Lvp_abad_R_Link_x * Ll_abad_R_Link_y - (Lvp_abad_R_Link_y * Ll_abad_R_Link_x);
+  const S Lc_hip_R_Joint = cos(q[11]);
+  const S Ls_hip_R_Joint = sin(q[11]);
+  const S Lwp_hip_R_Link_x = Lc_hip_R_Joint * Lw_abad_R_Link_x + Ls_hip_R_Joint * Lwp_abad_R_Link_z;
+  const S Lwp_hip_R_Link_z = -Ls_hip_R_Joint * Lw_abad_R_Link_x + Lc_hip_R_Joint * Lwp_abad_R_Link_z;
+  const S Lvp_hip_R_Link_x = Lc_hip_R_Joint * (Lvp_abad_R_Link_x + (S(0.020500000000000001) * Lwp_abad_R_Link_z)) + Ls_hip_R_Joint * (Lvp_abad_R_Link_z - (S(0.020500000000000001) * Lw_abad_R_Link_x) + (S(0.076999999999999999) * Lwp_abad_R_Link_y));
+  const S Lvp_hip_R_Link_y = Lvp_abad_R_Link_y - (S(0.076999999999999999) * Lwp_abad_R_Link_z);
+  const S Lvp_hip_R_Link_z = -Ls_hip_R_Joint * (Lvp_abad_R_Link_x + (S(0.020500000000000001) * Lwp_abad_R_Link_z)) + Lc_hip_R_Joint * (Lvp_abad_R_Link_z - (S(0.020500000000000001) * Lw_abad_R_Link_x) + (S(0.076999999999999999) * Lwp_abad_R_Link_y));
+  const S Lw_hip_R_Link_y = Lwp_abad_R_Link_y - v[10];
+  const S Lalp_hip_R_Link_x = Ls_hip_R_Joint * Lal_abad_R_Link_z;
+  const S Lalp_hip_R_Link_z = Lc_hip_R_Joint * Lal_abad_R_Link_z;
+  const S Lap_hip_R_Link_x = Lc_hip_R_Joint * (Lgz_x + (S(0.020500000000000001) * Lal_abad_R_Link_z)) + Ls_hip_R_Joint * (La_abad_R_Link_z + (S(0.076999999999999999) * Lal_abad_R_Link_y));
+  const S Lap_hip_R_Link_y = La_abad_R_Link_y - (S(0.076999999999999999) * Lal_abad_R_Link_z);
+  const S Lap_hip_R_Link_z = -Ls_hip_R_Joint * (Lgz_x + (S(0.020500000000000001) * Lal_abad_R_Link_z)) + Lc_hip_R_Joint * (La_abad_R_Link_z + (S(0.076999999999999999) * Lal_abad_R_Link_y));
+  const S Lal_hip_R_Link_x = Lalp_hip_R_Link_x + Lwp_hip_R_Link_z * v[10];
+  const S Lal_hip_R_Link_z = Lalp_hip_R_Link_z - Lwp_hip_R_Link_x * v[10];
+  const S La_hip_R_Link_x = Lap_hip_R_Link_x + Lvp_hip_R_Link_z * v[10];
+  const S La_hip_R_Link_z = Lap_hip_R_Link_z - Lvp_hip_R_Link_x * v[10];
+  const S Ll_hip_R_Link_x = S(2.2999999999999998) * Lvp_hip_R_Link_x - (S(0.10970999999999999) * Lwp_hip_R_Link_z + (S(0.091815999999999981) * Lw_hip_R_Link_y));
+  const S Ll_hip_R_Link_y = S(2.2999999999999998) * Lvp_hip_R_Link_y - (-(S(0.091815999999999981) * Lwp_hip_R_Link_x) + (S(0.06598699999999999) * Lwp_hip_R_Link_z));
+  const S Ll_hip_R_Link_z = S(2.2999999999999998) * Lvp_hip_R_Link_z - (-(S(0.06598699999999999) * Lw_hip_R_Link_y) - (S(0.10970999999999999) * Lwp_hip_R_Link_x));
+  const S Lk_hip_R_Link_x = S(0.10970999999999999) * Lvp_hip_R_Link_z + (S(0.091815999999999981) * Lvp_hip_R_Link_y) + S(0.025835741719999999) * Lwp_hip_R_Link_x + S(0.0015005498999999991) * Lw_hip_R_Link_y - (S(0.011866731039999998) * Lwp_hip_R_Link_z);
+  const S Lk_hip_R_Link_y = -(S(0.091815999999999981) * Lvp_hip_R_Link_x) + (S(0.06598699999999999) * Lvp_hip_R_Link_z) + S(0.0015005498999999991) * Lwp_hip_R_Link_x + S(0.02841174175) * Lw_hip_R_Link_y + S(0.002177223199999999) * Lwp_hip_R_Link_z;
+  const S Lk_hip_R_Link_z = -(S(0.06598699999999999) * Lvp_hip_R_Link_y) - (S(0.10970999999999999) * Lvp_hip_R_Link_x) - (S(0.011866731039999998) * Lwp_hip_R_Link_x) + S(0.002177223199999999) * Lw_hip_R_Link_y + S(0.01646052403) * Lwp_hip_R_Link_z;
+  const S Lf_hip_R_Link_x = S(2.2999999999999998) * La_hip_R_Link_x - (S(0.10970999999999999) * Lal_hip_R_Link_z + (S(0.091815999999999981) * Lal_abad_R_Link_y)) + Lw_hip_R_Link_y * Ll_hip_R_Link_z - (Lwp_hip_R_Link_z * Ll_hip_R_Link_y);
+  const S Lf_hip_R_Link_y = S(2.2999999999999998) * Lap_hip_R_Link_y - (-(S(0.091815999999999981) * Lal_hip_R_Link_x) + (S(0.06598699999999999) * Lal_hip_R_Link_z)) + Lwp_hip_R_Link_z * Ll_hip_R_Link_x - (Lwp_hip_R_Link_x * Ll_hip_R_Link_z);
+  const S Lf_hip_R_Link_z = S(2.2999999999999998) * La_hip_R_Link_z - (-(S(0.06598699999999999) * Lal_abad_R_Link_y) - (S(0.10970999999999999) * Lal_hip_R_Link_x)) + Lwp_hip_R_Link_x * Ll_hip_R_Link_y - (Lw_hip_R_Link_y * Ll_hip_R_Link_x);
+  const S Ln_hip_R_Link_x = S(0.10970999999999999) * La_hip_R_Link_z + (S(0.091815999999999981) * Lap_hip_R_Link_y) + S(0.025835741719999999) * Lal_hip_R_Link_x + S(0.0015005498999999991) * Lal_abad_R_Link_y - (S(0.011866731039999998) * Lal_hip_R_Link_z) + Lw_hip_R_Link_y * Lk_hip_R_Link_z - (Lwp_hip_R_Link_z * Lk_hip_R_Link_y) + Lvp_hip_R_Link_y * Ll_hip_R_Link_z - (Lvp_hip_R_Link_z * Ll_hip_R_Link_y);
+  const S Ln_hip_R_Link_y = -(S(0.091815999999999981) * La_hip_R_Link_x) + (S(0.06598699999999999) * La_hip_R_Link_z) + S(0.0015005498999999991) * Lal_hip_R_Link_x + S(0.02841174175) * Lal_abad_R_Link_y + S(0.002177223199999999) * Lal_hip_R_Link_z + Lwp_hip_R_Link_z * Lk_hip_R_Link_x - (Lwp_hip_R_Link_x * Lk_hip_R_Link_z) + Lvp_hip_R_Link_z * Ll_hip_R_Link_x - (Lvp_hip_R_Link_x * Ll_hip_R_Link_z);
+  const S Ln_hip_R_Link_z = -(S(0.06598699999999999) * Lap_hip_R_Link_y) - (S(0.10970999999999999) * La_hip_R_Link_x) - (S(0.011866731039999998) * Lal_hip_R_Link_x) + S(0.002177223199999999) * Lal_abad_R_Link_y + S(0.01646052403) * Lal_hip_R_Link_z + Lwp_hip_R_Link_x * Lk_hip_R_Link_y - (Lw_hip_R_Link_y * Lk_hip_R_Link_x) + Lvp_hip_R_Link_x * Ll_hip_R_Link_y - (Lvp_hip_R_Link_y * Ll_hip_R_Link_x);
+  const S Lc_knee_R_Joint = cos(q[12]);
+  const S Ls_knee_R_Joint = sin(q[12]);
+  const S Lwp_knee_R_Link_x = Lc_knee_R_Joint * Lwp_hip_R_Link_x - Ls_knee_R_Joint * Lwp_hip_R_Link_z;
+  const S Lwp_knee_R_Link_z = Ls_knee_R_Joint * Lwp_hip_R_Link_x + Lc_knee_R_Joint * Lwp_hip_R_Link_z;
+  const S Lvp_knee_R_Link_x = Lc_knee_R_Joint * (Lvp_hip_R_Link_x - (S(0.25980999999999999) * Lw_hip_R_Link_y) - (S(0.020500000000000001) * Lwp_hip_R_Link_z)) - Ls_knee_R_Joint * (Lvp_hip_R_Link_z + S(0.020500000000000001) * Lwp_hip_R_Link_x + (S(0.14999999999999999) * Lw_hip_R_Link_y));
+  const S Lvp_knee_R_Link_y = Lvp_hip_R_Link_y - (S(0.14999999999999999) * Lwp_hip_R_Link_z) + (S(0.25980999999999999) * Lwp_hip_R_Link_x);
+  const S Lvp_knee_R_Link_z = Ls_knee_R_Joint * (Lvp_hip_R_Link_x - (S(0.25980999999999999) * Lw_hip_R_Link_y) - (S(0.020500000000000001) * Lwp_hip_R_Link_z)) + Lc_knee_R_Joint * (Lvp_hip_R_Link_z + S(0.020500000000000001) * Lwp_hip_R_Link_x + (S(0.14999999999999999) * Lw_hip_R_Link_y));
+  const S Lw_knee_R_Link_y = Lw_hip_R_Link_y + v[11];
+  const S Lalp_knee_R_Link_x = Lc_knee_R_Joint * Lal_hip_R_Link_x - Ls_knee_R_Joint * Lal_hip_R_Link_z;
+  const S Lalp_knee_R_Link_z = Ls_knee_R_Joint * Lal_hip_R_Link_x + Lc_knee_R_Joint * Lal_hip_R_Link_z;
+  const S Lap_knee_R_Link_x = Lc_knee_R_Joint * (La_hip_R_Link_x - (S(0.25980999999999999) * Lal_abad_R_Link_y) - (S(0.020500000000000001) * Lal_hip_R_Link_z)) - Ls_knee_R_Joint * (La_hip_R_Link_z + S(0.020500000000000001) * Lal_hip_R_Link_x + (S(0.14999999999999999) * Lal_abad_R_Link_y));
+  const S Lap_knee_R_Link_y = Lap_hip_R_Link_y - (S(0.14999999999999999) * Lal_hip_R_Link_z) + (S(0.25980999999999999) * Lal_hip_R_Link_x);
+  const S Lap_knee_R_Link_z = Ls_knee_R_Joint * (La_hip_R_Link_x - (S(0.25980999999999999) * Lal_abad_R_Link_y) - (S(0.020500000000000001) * Lal_hip_R_Link_z)) + Lc_knee_R_Joint * (La_hip_R_Link_z + S(0.020500000000000001) * Lal_hip_R_Link_x + (S(0.14999999999999999) * Lal_abad_R_Link_y));
+  const S Lal_knee_R_Link_x = Lalp_knee_R_Link_x - Lwp_knee_R_Link_z * v[11];
+  const S Lal_knee_R_Link_z = Lalp_knee_R_Link_z + Lwp_knee_R_Link_x * v[11];
+  const S La_knee_R_Link_x = Lap_knee_R_Link_x - Lvp_knee_R_Link_z * v[11];
+  const S La_knee_R_Link_z = Lap_knee_R_Link_z + Lvp_knee_R_Link_x * v[11];
+  const S Ll_knee_R_Link_x = S(0.73000100000000001) * Lvp_knee_R_Link_x - (-(S(0.00083419994536000023) * Lwp_knee_R_Link_z) + (S(0.090557690616399983) * Lw_knee_R_Link_y));
+  const S Ll_knee_R_Link_y = S(0.73000100000000001) * Lvp_knee_R_Link_y - (-(S(0.090557690616399983) * Lwp_knee_R_Link_x) - (S(0.055191949935371) * Lwp_knee_R_Link_z));
+  const S Ll_knee_R_Link_z = S(0.73000100000000001) * Lvp_knee_R_Link_z - (S(0.055191949935371) * Lw_knee_R_Link_y + (S(0.00083419994536000023) * Lwp_knee_R_Link_x));
+  const S Lk_knee_R_Link_x = -(S(0.00083419994536000023) * Lvp_knee_R_Link_z) + (S(0.090557690616399983) * Lvp_knee_R_Link_y) + S(0.018324630158894926) * Lwp_knee_R_Link_x + S(5.0836793807531344e-05) * Lw_knee_R_Link_y + S(0.01095456210767775) * Lwp_knee_R_Link_z;
+  const S Lk_knee_R_Link_y = -(S(0.090557690616399983) * Lvp_knee_R_Link_x) - (S(0.055191949935371) * Lvp_knee_R_Link_z) + S(5.0836793807531344e-05) * Lwp_knee_R_Link_x + S(0.025025313759507419) * Lw_knee_R_Link_y - (S(7.6789830120719925e-05) * Lwp_knee_R_Link_z);
+  const S Lk_knee_R_Link_z = S(0.055191949935371) * Lvp_knee_R_Link_y + (S(0.00083419994536000023) * Lvp_knee_R_Link_x) + S(0.01095456210767775) * Lwp_knee_R_Link_x - (S(7.6789830120719925e-05) * Lw_knee_R_Link_y) + S(0.0068557650776184635) * Lwp_knee_R_Link_z;
+  const S Lf_knee_R_Link_x = S(0.73000100000000001) * La_knee_R_Link_x - (-(S(0.00083419994536000023) * Lal_knee_R_Link_z) + (S(0.090557690616399983) * Lal_abad_R_Link_y)) + Lw_knee_R_Link_y * Ll_knee_R_Link_z - (Lwp_knee_R_Link_z * Ll_knee_R_Link_y);
+  const S Lf_knee_R_Link_y = S(0.73000100000000001) * Lap_knee_R_Link_y - (-(S(0.090557690616399983) * Lal_knee_R_Link_x) - (S(0.055191949935371) * Lal_knee_R_Link_z)) + Lwp_knee_R_Link_z * Ll_knee_R_Link_x - (Lwp_knee_R_Link_x * Ll_knee_R_Link_z);
+  const S Lf_knee_R_Link_z = S(0.73000100000000001) * La_knee_R_Link_z - (S(0.055191949935371) * Lal_abad_R_Link_y + (S(0.00083419994536000023) * Lal_knee_R_Link_x)) + Lwp_knee_R_Link_x * Ll_knee_R_Link_y - (Lw_knee_R_Link_y * Ll_knee_R_Link_x);
+  const S Ln_knee_R_Link_x = -(S(0.00083419994536000023) * La_knee_R_Link_z) + (S(0.090557690616399983) * Lap_knee_R_Link_y) + S(0.018324630158894926) * Lal_knee_R_Link_x + S(5.0836793807531344e-05) * Lal_abad_R_Link_y + S(0.01095456210767775) * Lal_knee_R_Link_z + Lw_knee_R_Link_y * Lk_knee_R_Link_z - (Lwp_knee_R_Link_z * Lk_knee_R_Link_y) + Lvp_knee_R_Link_y * Ll_knee_R_Link_z - (Lvp_knee_R_Link_z * Ll_knee_R_Link_y);
+  const S Ln_knee_R_Link_y = -(S(0.090557690616399983) * La_knee_R_Link_x) - (S(0.055191949935371) * La_knee_R_Link_z) + S(5.0836793807531344e-05) * Lal_knee_R_Link_x + S(0.025025313759507419) * Lal_abad_R_Link_y - (S(7.6789830120719925e-05) * Lal_knee_R_Link_z) + Lwp_knee_R_Link_z * Lk_knee_R_Link_x - (Lwp_knee_R_Link_x * Lk_knee_R_Link_z) + Lvp_knee_R_Link_z * Ll_knee_R_Link_x - (Lvp_knee_R_Link_x * Ll_knee_R_Link_z);
+  const S Ln_knee_R_Link_z = S(0.055191949935371) * Lap_knee_R_Link_y + (S(0.00083419994536000023) * La_knee_R_Link_x) + S(0.01095456210767775) * Lal_knee_R_Link_x - (S(7.6789830120719925e-05) * Lal_abad_R_Link_y) + S(0.0068557650776184635) * Lal_knee_R_Link_z + Lwp_knee_R_Link_x * Lk_knee_R_Link_y - (Lw_knee_R_Link_y * Lk_knee_R_Link_x) + Lvp_knee_R_Link_x * Ll_knee_R_Link_y - (Lvp_knee_R_Link_y * Ll_knee_R_Link_x);
+  // backward pass: f_p += X^T f (child axes -> parent axes, shifted to the parent origin)
+  d.nle[11] = Ln_knee_R_Link_y;
+  const S Lfr_knee_R_Link_x = Lc_knee_R_Joint * Lf_knee_R_Link_x + Ls_knee_R_Joint * Lf_knee_R_Link_z;
+  const S Lfr_knee_R_Link_z = -Ls_knee_R_Joint * Lf_knee_R_Link_x + Lc_knee_R_Joint * Lf_knee_R_Link_z;
+  const S Lnq_knee_R_Link_x = Lc_knee_R_Joint * Ln_knee_R_Link_x + Ls_knee_R_Joint * Ln_knee_R_Link_z;
+  const S Lnq_knee_R_Link_z = -Ls_knee_R_Joint * Ln_knee_R_Link_x + Lc_knee_R_Joint * Ln_knee_R_Link_z;
+  const S Lnr_knee_R_Link_x = Lnq_knee_R_Link_x + S(0.020500000000000001) * Lfr_knee_R_Link_z + (S(0.25980999999999999) * Lf_knee_R_Link_y);
+  const S Lnr_knee_R_Link_y = Ln_knee_R_Link_y - (S(0.25980999999999999) * Lfr_knee_R_Link_x) + (S(0.14999999999999999) * Lfr_knee_R_Link_z);
+  const S Lnr_knee_R_Link_z = Lnq_knee_R_Link_z - (S(0.14999999999999999) * Lf_knee_R_Link_y) - (S(0.020500000000000001) * Lfr_knee_R_Link_x);
+  const S Lfc_hip_R_Link_x = Lf_hip_R_Link_x + Lfr_knee_R_Link_x;
+  const S Lfc_hip_R_Link_y = Lf_hip_R_Link_y + Lf_knee_R_Link_y;
+  const S Lfc_hip_R_Link_z = Lf_hip_R_Link_z + Lfr_knee_R_Link_z;
+  const S Lnc_hip_R_Link_x = Ln_hip_R_Link_x + Lnr_knee_R_Link_x;
+  const S Lnc_hip_R_Link_y = Ln_hip_R_Link_y + Lnr_knee_R_Link_y;
+  const S Lnc_hip_R_Link_z = Ln_hip_R_Link_z + Lnr_knee_R_Link_z;
+  d.nle[10] = -Lnc_hip_R_Link_y;
+  const S Lfr_hip_R_Link_x = Lc_hip_R_Joint * Lfc_hip_R_Link_x - Ls_hip_R_Joint * Lfc_hip_R_Link_z;
+  const S Lfr_hip_R_Link_z = Ls_hip_R_Joint * Lfc_hip_R_Link_x + Lc_hip_R_Joint * Lfc_hip_R_Link_z;
+  const S Lnq_hip_R_Link_x = Lc_hip_R_Joint * Lnc_hip_R_Link_x - Ls_hip_R_Joint * Lnc_hip_R_Link_z;
+  const S Lnq_hip_R_Link_z = Ls_hip_R_Joint * Lnc_hip_R_Link_x + Lc_hip_R_Joint * Lnc_hip_R_Link_z;
+  const S Lnr_hip_R_Link_x = Lnq_hip_R_Link_x - (S(0.020500000000000001) * Lfr_hip_R_Link_z);
+  const S Lnr_hip_R_Link_y = Lnc_hip_R_Link_y + (S(0.076999999999999999) * Lfr_hip_R_Link_z);
+  const S Lnr_hip_R_Link_z = Lnq_hip_R_Link_z - (S(0.076999999999999999) * Lfc_hip_R_Link_y) + (S(0.020500000000000001) * Lfr_hip_R_Link_x);
+  const S Lfc_abad_R_Link_x = Lf_abad_R_Link_x + Lfr_hip_R_Link_x;
+  const S Lfc_abad_R_Link_y = Lf_abad_R_Link_y + Lfc_hip_R_Link_y;
+  const S Lfc_abad_R_Link_z = Lf_abad_R_Link_z + Lfr_hip_R_Link_z;
+  const S Lnc_abad_R_Link_x = Ln_abad_R_Link_x + Lnr_hip_R_Link_x;
+  const S Lnc_abad_R_Link_y = Ln_abad_R_Link_y + Lnr_hip_R_Link_y;
+  const S Lnc_abad_R_Link_z = Ln_abad_R_Link_z + Lnr_hip_R_Link_z;
+  d.nle[9] = Lnc_abad_R_Link_x;
+  d.nle[8] = -Ln_knee_L_Link_y;
+  const S Lfr_knee_L_Link_x = Lc_knee_L_Joint * Lf_knee_L_Link_x - Ls_knee_L_Joint * Lf_knee_L_Link_z;
+  const S Lfr_knee_L_Link_z = Ls_knee_L_Joint * Lf_knee_L_Link_x + Lc_knee_L_Joint * Lf_knee_L_Link_z;
+  const S Lnq_knee_L_Link_x = Lc_knee_L_Joint * Ln_knee_L_Link_x - Ls_knee_L_Joint * Ln_knee_L_Link_z;
+  const S Lnq_knee_L_Link_z = Ls_knee_L_Joint * Ln_knee_L_Link_x + Lc_knee_L_Joint * Ln_knee_L_Link_z;
+  const S Lnr_knee_L_Link_x = Lnq_knee_L_Link_x - (S(0.020500000000000001) * Lfr_knee_L_Link_z) + (S(0.25980999999999999) * Lf_knee_L_Link_y);
+  const S Lnr_knee_L_Link_y = Ln_knee_L_Link_y - (S(0.25980999999999999) * Lfr_knee_L_Link_x) + (S(0.14999999999999999) * Lfr_knee_L_Link_z);
+  const S Lnr_knee_L_Link_z = Lnq_knee_L_Link_z - (S(0.14999999999999999) * Lf_knee_L_Link_y) + (S(0.020500000000000001) * Lfr_knee_L_Link_x);
+  const S Lfc_hip_L_Link_x = Lf_hip_L_Link_x + Lfr_knee_L_Link_x;
+  const S Lfc_hip_L_Link_y = Lf_hip_L_Link_y + Lf_knee_L_Link_y;
+  const S Lfc_hip_L_Link_z = Lf_hip_L_Link_z + Lfr_knee_L_Link_z;
+  const S Lnc_hip_L_Link_x = Ln_hip_L_Link_x + Lnr_knee_L_Link_x;
+  const S Lnc_hip_L_Link_y = Ln_hip_L_Link_y + Lnr_knee_L_Link_y;
+  const S Lnc_hip_L_Link_z = Ln_hip_L_Link_z + Lnr_knee_L_Link_z;
+  d.nle[7] = Lnc_hip_L_Link_y;
+  const S Lfr_hip_L_Link_x = Lc_hip_L_Joint * Lfc_hip_L_Link_x + Ls_hip_L_Joint * Lfc_hip_L_Link_z;
+  const S Lfr_hip_L_Link_z = -Ls_hip_L_Joint * Lfc_hip_L_Link_x + Lc_hip_L_Joint * Lfc_hip_L_Link_z;
+  const S Lnq_hip_L_Link_x = Lc_hip_L_Joint * Lnc_hip_L_Link_x + Ls_hip_L_Joint * Lnc_hip_L_Link_z;
+  const S Lnq_hip_L_Link_z = -Ls_hip_L_Joint * Lnc_hip_L_Link_x + Lc_hip_L_Joint * Lnc_hip_L_Link_z;
+  const S Lnr_hip_L_Link_x = Lnq_hip_L_Link_x + S(0.020500000000000001) * Lfr_hip_L_Link_z;
+  const S Lnr_hip_L_Link_y = Lnc_hip_L_Link_y + (S(0.076999999999999999) * Lfr_hip_L_Link_z);
+  const S Lnr_hip_L_Link_z = Lnq_hip_L_Link_z - (S(0.076999999999999999) * Lfc_hip_L_Link_y) - (S(0.020500000000000001) * Lfr_hip_L_Link_x);
+  const S Lfc_abad_L_Link_x = Lf_abad_L_Link_x + Lfr_hip_L_Link_x;
+  const S Lfc_abad_L_Link_y = Lf_abad_L_Link_y + Lfc_hip_L_Link_y;
+  const S Lfc_abad_L_Link_z = Lf_abad_L_Link_z + Lfr_hip_L_Link_z;
+  const S Lnc_abad_L_Link_x = Ln_abad_L_Link_x + Lnr_hip_L_Link_x;
+  const S Lnc_abad_L_Link_y = Ln_abad_L_Link_y + Lnr_hip_L_Link_y;
+  const S Lnc_abad_L_Link_z = Ln_abad_L_Link_z + Lnr_hip_L_Link_z;
+  d.nle[6] = Lnc_abad_L_Link_x;
+  const S Lfr_abad_L_Link_y = Lc_abad_L_Joint * Lfc_abad_L_Link_y - Ls_abad_L_Joint * Lfc_abad_L_Link_z;
+  const S Lfr_abad_L_Link_z = Ls_abad_L_Joint * Lfc_abad_L_Link_y + Lc_abad_L_Joint * Lfc_abad_L_Link_z;
+  const S Lnq_abad_L_Link_y = Lc_abad_L_Joint * Lnc_abad_L_Link_y - Ls_abad_L_Joint * Lnc_abad_L_Link_z;
+  const S Lnq_abad_L_Link_z = Ls_abad_L_Joint * Lnc_abad_L_Link_y + Lc_abad_L_Joint * Lnc_abad_L_Link_z;
+  const S Lnr_abad_L_Link_x = Lnc_abad_L_Link_x + S(0.105) * Lfr_abad_L_Link_z + (S(0.26019999999999999) * Lfr_abad_L_Link_y);
+  const S Lnr_abad_L_Link_y = Lnq_abad_L_Link_y - (S(0.26019999999999999) * Lfc_abad_L_Link_x) - (S(0.055559999999999998) * Lfr_abad_L_Link_z);
+  const S Lnr_abad_L_Link_z = Lnq_abad_L_Link_z + S(0.055559999999999998) * Lfr_abad_L_Link_y - (S(0.105) * Lfc_abad_L_Link_x);
+  const S Lfr_abad_R_Link_y = Lc_abad_R_Joint * Lfc_abad_R_Link_y - Ls_abad_R_Joint * Lfc_abad_R_Link_z;
+  const S Lfr_abad_R_Link_z = Ls_abad_R_Joint * Lfc_abad_R_Link_y + Lc_abad_R_Joint * Lfc_abad_R_Link_z;
+  const S Lnq_abad_R_Link_y = Lc_abad_R_Joint * Lnc_abad_R_Link_y - Ls_abad_R_Joint * Lnc_abad_R_Link_z;
+  const S Lnq_abad_R_Link_z = Ls_abad_R_Joint * Lnc_abad_R_Link_y + Lc_abad_R_Joint * Lnc_abad_R_Link_z;
+  const S Lnr_abad_R_Link_x = Lnc_abad_R_Link_x - (S(0.105) * Lfr_abad_R_Link_z) + (S(0.26019999999999999) * Lfr_abad_R_Link_y);
+  const S Lnr_abad_R_Link_y = Lnq_abad_R_Link_y - (S(0.26019999999999999) * Lfc_abad_R_Link_x) - (S(0.055559999999999998) * Lfr_abad_R_Link_z);
+  const S Lnr_abad_R_Link_z = Lnq_abad_R_Link_z + S(0.055559999999999998) * Lfr_abad_R_Link_y + (S(0.105) * Lfc_abad_R_Link_x);
+  const S Lfc_base_Link_x = Lf_base_Link_x + Lfc_abad_L_Link_x + Lfc_abad_R_Link_x;
+  const S Lfc_base_Link_y = Lf_base_Link_y + Lfr_abad_L_Link_y + Lfr_abad_R_Link_y;
+  const S Lfc_base_Link_z = Lf_base_Link_z + Lfr_abad_L_Link_z + Lfr_abad_R_Link_z;
+  const S Lnc_base_Link_x = Ln_base_Link_x + Lnr_abad_L_Link_x + Lnr_abad_R_Link_x;
+  const S Lnc_base_Link_y = Ln_base_Link_y + Lnr_abad_L_Link_y + Lnr_abad_R_Link_y;
+  const S Lnc_base_Link_z = Ln_base_Link_z + Lnr_abad_L_Link_z + Lnr_abad_R_Link_z;
+  d.nle[0] = Lfc_base_Link_x;
+  d.nle[3] = Lnc_base_Link_x;
+  d.nle[1] = Lfc_base_Link_y;
+  d.nle[4] = Lnc_base_Link_y;
+  d.nle[2] = Lfc_base_Link_z;
+  d.nle[5] = Lnc_base_Link_z;
+}
+
+template <typename S>
 [[gnu::noinline]] void kinematics2(detail::Work<S>& w, const ConfigVector<S>& q) {
   using std::cos;
   using std::sin;
@@ -346,201 +899,6 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void bodyInertias(detail::Work<S>& w) {
-  // ---- body inertias: CoM c, first moment h = m c, inertia I about the base origin (World axes)
-  const Vec3<S> c_base_Link = (w.R_base_Link.col(0) * S(0.0457123084940073) + w.R_base_Link.col(1) * S(0.00013985409067222512) + w.R_base_Link.col(2) * S(-0.16380909848879624));
-  w.h_base_Link = c_base_Link * S(9.5950000000000006);
-  w.I_base_Link = keel::spatial::shiftFromCom(keel::spatial::rotate(w.R_base_Link, Sym3<S>{S(0.14038009335549767), S(0.11093198111206878), S(0.098966460148162586), S(0.00053487500276810842), S(0.028259075043468473), S(-2.7048667262115684e-05)}), c_base_Link, w.h_base_Link);
-  const Vec3<S> c_abad_L_Link = w.p_abad_L_Link + (w.R_abad_L_Link.col(0) * S(-0.069769999999999999) + w.R_abad_L_Link.col(1) * S(0.044789999999999996) + w.R_abad_L_Link.col(2) * S(0.00056999999999999998));
-  w.h_abad_L_Link = c_abad_L_Link * S(1.4690000000000001);
-  w.I_abad_L_Link = keel::spatial::shiftFromCom(keel::spatial::rotate(w.R_abad_L_Link, Sym3<S>{S(0.0015553839999999999), S(0.0023592499999999998), S(0.00208092), S(0.00039777999999999998), S(-1.31e-05), S(-9.7999999999999993e-07)}), c_abad_L_Link, w.h_abad_L_Link);
-  const Vec3<S> c_hip_L_Link = w.p_hip_L_Link + (w.R_hip_L_Link.col(0) * S(-0.028689999999999997) + w.R_hip_L_Link.col(1) * S(-0.047699999999999999) + w.R_hip_L_Link.col(2) * S(-0.039919999999999997));
-  w.h_hip_L_Link = c_hip_L_Link * S(2.2999999999999998);
-  w.I_hip_L_Link = keel::spatial::shiftFromCom(keel::spatial::rotate(w.R_hip_L_Link, Sym3<S>{S(0.016937279999999999), S(0.02285328), S(0.0093341899999999992), S(0.0016470300000000001), S(-0.0092325299999999992), S(0.0022024000000000002)}), c_hip_L_Link, w.h_hip_L_Link);
-  const Vec3<S> c_knee_L_Link = w.p_knee_L_Link + (w.R_knee_L_Link.col(0) * S(0.07560530730145712) + w.R_knee_L_Link.col(1) * S(0.0011427382354818694) + w.R_knee_L_Link.col(2) * S(-0.12405146104786155));
-  w.h_knee_L_Link = c_knee_L_Link * S(0.73000100000000001);
-  w.I_knee_L_Link = keel::spatial::shiftFromCom(keel::spatial::rotate(w.R_knee_L_Link, Sym3<S>{S(0.0070898630565118092), S(0.0096186955939924178), S(0.0026820074698896226), S(1.223314128948085e-05), S(0.0041079200801145497), S(-2.6693873705017856e-05)}), c_knee_L_Link, w.h_knee_L_Link);
-  const Vec3<S> c_abad_R_Link = w.p_abad_R_Link + (w.R_abad_R_Link.col(0) * S(-0.069769999999999999) + w.R_abad_R_Link.col(1) * S(-0.044789999999999996) + w.R_abad_R_Link.col(2) * S(0.00056999999999999998));
-  w.h_abad_R_Link = c_abad_R_Link * S(1.4690000000000001);
-  w.I_abad_R_Link = keel::spatial::shiftFromCom(keel::spatial::rotate(w.R_abad_R_Link, Sym3<S>{S(0.0015553839999999999), S(0.0023592499999999998), S(0.00208092), S(-0.00039777999999999998), S(-1.31e-05), S(9.7999999999999993e-07)}), c_abad_R_Link, w.h_abad_R_Link);
-  const Vec3<S> c_hip_R_Link = w.p_hip_R_Link + (w.R_hip_R_Link.col(0) * S(-0.028689999999999997) + w.R_hip_R_Link.col(1) * S(0.047699999999999999) + w.R_hip_R_Link.col(2) * S(-0.039919999999999997));
-  w.h_hip_R_Link = c_hip_R_Link * S(2.2999999999999998);
-  w.I_hip_R_Link = keel::spatial::shiftFromCom(keel::spatial::rotate(w.R_hip_R_Link, Sym3<S>{S(0.016937279999999999), S(0.02285328), S(0.0093341899999999992), S(-0.0016470300000000001), S(-0.0092325299999999992), S(-0.0022024000000000002)}), c_hip_R_Link, w.h_hip_R_Link);
-  const Vec3<S> c_knee_R_Link = w.p_knee_R_Link + (w.R_knee_R_Link.col(0) * S(0.07560530730145712) + w.R_knee_R_Link.col(1) * S(-0.0011427380857834445) + w.R_knee_R_Link.col(2) * S(-0.12405146104786155));
-  w.h_knee_R_Link = c_knee_R_Link * S(0.73000100000000001);
-  w.I_knee_R_Link = keel::spatial::shiftFromCom(keel::spatial::rotate(w.R_knee_R_Link, Sym3<S>{S(0.007089863056761566), S(0.0096186955939924178), S(0.0026820074701393794), S(-1.2233149412270213e-05), S(0.0041079200801145497), S(2.6693891907234388e-05)}), c_knee_R_Link, w.h_knee_R_Link);
-}
-
-template <typename S>
-[[gnu::noinline]] void compositeInertias(detail::Work<S>& w) {
-  // ---- composite (subtree) first moments hc and inertias Ic; subtree masses are constants
-  w.hc_knee_R_Link = w.h_knee_R_Link;
-  w.Ic_knee_R_Link = w.I_knee_R_Link;
-  w.hc_hip_R_Link = w.h_hip_R_Link + w.hc_knee_R_Link;
-  w.Ic_hip_R_Link = w.I_hip_R_Link + w.Ic_knee_R_Link;
-  w.hc_abad_R_Link = w.h_abad_R_Link + w.hc_hip_R_Link;
-  w.Ic_abad_R_Link = w.I_abad_R_Link + w.Ic_hip_R_Link;
-  w.hc_knee_L_Link = w.h_knee_L_Link;
-  w.Ic_knee_L_Link = w.I_knee_L_Link;
-  w.hc_hip_L_Link = w.h_hip_L_Link + w.hc_knee_L_Link;
-  w.Ic_hip_L_Link = w.I_hip_L_Link + w.Ic_knee_L_Link;
-  w.hc_abad_L_Link = w.h_abad_L_Link + w.hc_hip_L_Link;
-  w.Ic_abad_L_Link = w.I_abad_L_Link + w.Ic_hip_L_Link;
-  w.hc_base_Link = w.h_base_Link + w.hc_abad_L_Link + w.hc_abad_R_Link;
-  w.Ic_base_Link = w.I_base_Link + w.Ic_abad_L_Link + w.Ic_abad_R_Link;
-}
-
-template <typename S>
-[[gnu::noinline]] void crbaForces(detail::Work<S>& w) {
-  // ---- F = Ic S per joint: [Ff; Fn] = [mc Sv - hc x Sw; hc x Sv + Ic Sw]
-  w.Ff_abad_L_Link = w.Sv_abad_L_Link * S(4.4990009999999998) - w.hc_abad_L_Link.cross(w.Sw_abad_L_Link);
-  w.Fn_abad_L_Link = w.hc_abad_L_Link.cross(w.Sv_abad_L_Link) + w.Ic_abad_L_Link * w.Sw_abad_L_Link;
-  w.Ff_hip_L_Link = w.Sv_hip_L_Link * S(3.0300009999999999) - w.hc_hip_L_Link.cross(w.Sw_hip_L_Link);
-  w.Fn_hip_L_Link = w.hc_hip_L_Link.cross(w.Sv_hip_L_Link) + w.Ic_hip_L_Link * w.Sw_hip_L_Link;
-  w.Ff_knee_L_Link = w.Sv_knee_L_Link * S(0.73000100000000001) - w.hc_knee_L_Link.cross(w.Sw_knee_L_Link);
-  w.Fn_knee_L_Link = w.hc_knee_L_Link.cross(w.Sv_knee_L_Link) + w.Ic_knee_L_Link * w.Sw_knee_L_Link;
-  w.Ff_abad_R_Link = w.Sv_abad_R_Link * S(4.4990009999999998) - w.hc_abad_R_Link.cross(w.Sw_abad_R_Link);
-  w.Fn_abad_R_Link = w.hc_abad_R_Link.cross(w.Sv_abad_R_Link) + w.Ic_abad_R_Link * w.Sw_abad_R_Link;
-  w.Ff_hip_R_Link = w.Sv_hip_R_Link * S(3.0300009999999999) - w.hc_hip_R_Link.cross(w.Sw_hip_R_Link);
-  w.Fn_hip_R_Link = w.hc_hip_R_Link.cross(w.Sv_hip_R_Link) + w.Ic_hip_R_Link * w.Sw_hip_R_Link;
-  w.Ff_knee_R_Link = w.Sv_knee_R_Link * S(0.73000100000000001) - w.hc_knee_R_Link.cross(w.Sw_knee_R_Link);
-  w.Fn_knee_R_Link = w.hc_knee_R_Link.cross(w.Sv_knee_R_Link) + w.Ic_knee_R_Link * w.Sw_knee_R_Link;
-}
-
-template <typename S>
-[[gnu::noinline]] void massMatrix(Data<S>& d, detail::Work<S>& w) {
-  // ---- mass matrix M (CRBA), armature on the joint diagonal
-  d.M(6, 6) = w.Sv_abad_L_Link.dot(w.Ff_abad_L_Link) + w.Sw_abad_L_Link.dot(w.Fn_abad_L_Link) + S(0.01);
-  keel::spatial::storeCol(d.M, 0, 6, keel::spatial::tmul(w.R_base_Link, w.Ff_abad_L_Link));
-  keel::spatial::storeCol(d.M, 3, 6, keel::spatial::tmul(w.R_base_Link, w.Fn_abad_L_Link));
-  d.M.template block<1, 6>(6, 0) = d.M.template block<6, 1>(0, 6).transpose();
-  d.M(7, 7) = w.Sv_hip_L_Link.dot(w.Ff_hip_L_Link) + w.Sw_hip_L_Link.dot(w.Fn_hip_L_Link) + S(0.01);
-  d.M(6, 7) = w.Sv_abad_L_Link.dot(w.Ff_hip_L_Link) + w.Sw_abad_L_Link.dot(w.Fn_hip_L_Link);
-  d.M(7, 6) = d.M(6, 7);
-  keel::spatial::storeCol(d.M, 0, 7, keel::spatial::tmul(w.R_base_Link, w.Ff_hip_L_Link));
-  keel::spatial::storeCol(d.M, 3, 7, keel::spatial::tmul(w.R_base_Link, w.Fn_hip_L_Link));
-  d.M.template block<1, 6>(7, 0) = d.M.template block<6, 1>(0, 7).transpose();
-  d.M(8, 8) = w.Sv_knee_L_Link.dot(w.Ff_knee_L_Link) + w.Sw_knee_L_Link.dot(w.Fn_knee_L_Link) + S(0.01);
-  d.M(7, 8) = w.Sv_hip_L_Link.dot(w.Ff_knee_L_Link) + w.Sw_hip_L_Link.dot(w.Fn_knee_L_Link);
-  d.M(8, 7) = d.M(7, 8);
-  d.M(6, 8) = w.Sv_abad_L_Link.dot(w.Ff_knee_L_Link) + w.Sw_abad_L_Link.dot(w.Fn_knee_L_Link);
-  d.M(8, 6) = d.M(6, 8);
-  keel::spatial::storeCol(d.M, 0, 8, keel::spatial::tmul(w.R_base_Link, w.Ff_knee_L_Link));
-  keel::spatial::storeCol(d.M, 3, 8, keel::spatial::tmul(w.R_base_Link, w.Fn_knee_L_Link));
-  d.M.template block<1, 6>(8, 0) = d.M.template block<6, 1>(0, 8).transpose();
-  d.M(9, 9) = w.Sv_abad_R_Link.dot(w.Ff_abad_R_Link) + w.Sw_abad_R_Link.dot(w.Fn_abad_R_Link) + S(0.01);
-  keel::spatial::storeCol(d.M, 0, 9, keel::spatial::tmul(w.R_base_Link, w.Ff_abad_R_Link));
-  keel::spatial::storeCol(d.M, 3, 9, keel::spatial::tmul(w.R_base_Link, w.Fn_abad_R_Link));
-  d.M.template block<1, 6>(9, 0) = d.M.template block<6, 1>(0, 9).transpose();
-  d.M(10, 10) = w.Sv_hip_R_Link.dot(w.Ff_hip_R_Link) + w.Sw_hip_R_Link.dot(w.Fn_hip_R_Link) + S(0.01);
-  d.M(9, 10) = w.Sv_abad_R_Link.dot(w.Ff_hip_R_Link) + w.Sw_abad_R_Link.dot(w.Fn_hip_R_Link);
-  d.M(10, 9) = d.M(9, 10);
-  keel::spatial::storeCol(d.M, 0, 10, keel::spatial::tmul(w.R_base_Link, w.Ff_hip_R_Link));
-  keel::spatial::storeCol(d.M, 3, 10, keel::spatial::tmul(w.R_base_Link, w.Fn_hip_R_Link));
-  d.M.template block<1, 6>(10, 0) = d.M.template block<6, 1>(0, 10).transpose();
-  d.M(11, 11) = w.Sv_knee_R_Link.dot(w.Ff_knee_R_Link) + w.Sw_knee_R_Link.dot(w.Fn_knee_R_Link) + S(0.01);
-  d.M(10, 11) = w.Sv_hip_R_Link.dot(w.Ff_knee_R_Link) + w.Sw_hip_R_Link.dot(w.Fn_knee_R_Link);
-  d.M(11, 10) = d.M(10, 11);
-  d.M(9, 11) = w.Sv_abad_R_Link.dot(w.Ff_knee_R_Link) + w.Sw_abad_R_Link.dot(w.Fn_knee_R_Link);
-  d.M(11, 9) = d.M(9, 11);
-  keel::spatial::storeCol(d.M, 0, 11, keel::spatial::tmul(w.R_base_Link, w.Ff_knee_R_Link));
-  keel::spatial::storeCol(d.M, 3, 11, keel::spatial::tmul(w.R_base_Link, w.Fn_knee_R_Link));
-  d.M.template block<1, 6>(11, 0) = d.M.template block<6, 1>(0, 11).transpose();
-  // base block: the whole robot's composite inertia about the base origin, in base axes
-  {
-  const Vec3<S> hB = keel::spatial::tmul(w.R_base_Link, w.hc_base_Link);
-  const Sym3<S> IB = keel::spatial::rotateTranspose(w.R_base_Link, w.Ic_base_Link);
-  d.M(0, 0) = d.M(1, 1) = d.M(2, 2) = S(18.593002000000002);
-  keel::spatial::storeBlock(d.M, 0, 3, keel::spatial::skew3(-hB));
-  keel::spatial::storeBlock(d.M, 3, 0, keel::spatial::skew3(hB));
-  keel::spatial::storeBlock(d.M, 3, 3, IB.matrix());
-  }
-}
-
-template <typename S>
-[[gnu::noinline]] void biasAccelerationsWithGravity(detail::Work<S>& w) {
-  // ---- bias accelerations with the gravity offset a_0 = -g (a = 0)
-  w.a_base_Link = Vec3<S>{{S(0), S(0), S(keel::kGravity)}};
-  w.a_abad_L_Link = w.a_base_Link + w.w_base_Link.cross(w.vJ_abad_L_Link) + w.v_base_Link.cross(w.wJ_abad_L_Link);
-  w.al_abad_L_Link = w.w_base_Link.cross(w.wJ_abad_L_Link);
-  w.a_hip_L_Link = w.a_abad_L_Link + w.w_abad_L_Link.cross(w.vJ_hip_L_Link) + w.v_abad_L_Link.cross(w.wJ_hip_L_Link);
-  w.al_hip_L_Link = w.al_abad_L_Link + w.w_abad_L_Link.cross(w.wJ_hip_L_Link);
-  w.a_knee_L_Link = w.a_hip_L_Link + w.w_hip_L_Link.cross(w.vJ_knee_L_Link) + w.v_hip_L_Link.cross(w.wJ_knee_L_Link);
-  w.al_knee_L_Link = w.al_hip_L_Link + w.w_hip_L_Link.cross(w.wJ_knee_L_Link);
-  w.a_abad_R_Link = w.a_base_Link + w.w_base_Link.cross(w.vJ_abad_R_Link) + w.v_base_Link.cross(w.wJ_abad_R_Link);
-  w.al_abad_R_Link = w.w_base_Link.cross(w.wJ_abad_R_Link);
-  w.a_hip_R_Link = w.a_abad_R_Link + w.w_abad_R_Link.cross(w.vJ_hip_R_Link) + w.v_abad_R_Link.cross(w.wJ_hip_R_Link);
-  w.al_hip_R_Link = w.al_abad_R_Link + w.w_abad_R_Link.cross(w.wJ_hip_R_Link);
-  w.a_knee_R_Link = w.a_hip_R_Link + w.w_hip_R_Link.cross(w.vJ_knee_R_Link) + w.v_hip_R_Link.cross(w.wJ_knee_R_Link);
-  w.al_knee_R_Link = w.al_hip_R_Link + w.w_hip_R_Link.cross(w.wJ_knee_R_Link);
-}
-
-template <typename S>
-[[gnu::noinline]] void bodyForces(detail::Work<S>& w) {
-  // ---- body momenta [l; k] = I v and forces [f; n] = I a + v x* (I v)
-  w.l_base_Link = w.v_base_Link * S(9.5950000000000006) - w.h_base_Link.cross(w.w_base_Link);
-  w.f_base_Link = w.a_base_Link * S(9.5950000000000006) + w.w_base_Link.cross(w.l_base_Link);
-  w.k_base_Link = w.h_base_Link.cross(w.v_base_Link) + w.I_base_Link * w.w_base_Link;
-  w.n_base_Link = w.h_base_Link.cross(w.a_base_Link) + w.w_base_Link.cross(w.k_base_Link) + w.v_base_Link.cross(w.l_base_Link);
-  w.l_abad_L_Link = w.v_abad_L_Link * S(1.4690000000000001) - w.h_abad_L_Link.cross(w.w_abad_L_Link);
-  w.f_abad_L_Link = w.a_abad_L_Link * S(1.4690000000000001) - w.h_abad_L_Link.cross(w.al_abad_L_Link) + w.w_abad_L_Link.cross(w.l_abad_L_Link);
-  w.k_abad_L_Link = w.h_abad_L_Link.cross(w.v_abad_L_Link) + w.I_abad_L_Link * w.w_abad_L_Link;
-  w.n_abad_L_Link = w.h_abad_L_Link.cross(w.a_abad_L_Link) + w.I_abad_L_Link * w.al_abad_L_Link + w.w_abad_L_Link.cross(w.k_abad_L_Link) + w.v_abad_L_Link.cross(w.l_abad_L_Link);
-  w.l_hip_L_Link = w.v_hip_L_Link * S(2.2999999999999998) - w.h_hip_L_Link.cross(w.w_hip_L_Link);
-  w.f_hip_L_Link = w.a_hip_L_Link * S(2.2999999999999998) - w.h_hip_L_Link.cross(w.al_hip_L_Link) + w.w_hip_L_Link.cross(w.l_hip_L_Link);
-  w.k_hip_L_Link = w.h_hip_L_Link.cross(w.v_hip_L_Link) + w.I_hip_L_Link * w.w_hip_L_Link;
-  w.n_hip_L_Link = w.h_hip_L_Link.cross(w.a_hip_L_Link) + w.I_hip_L_Link * w.al_hip_L_Link + w.w_hip_L_Link.cross(w.k_hip_L_Link) + w.v_hip_L_Link.cross(w.l_hip_L_Link);
-  w.l_knee_L_Link = w.v_knee_L_Link * S(0.73000100000000001) - w.h_knee_L_Link.cross(w.w_knee_L_Link);
-  w.f_knee_L_Link = w.a_knee_L_Link * S(0.73000100000000001) - w.h_knee_L_Link.cross(w.al_knee_L_Link) + w.w_knee_L_Link.cross(w.l_knee_L_Link);
-  w.k_knee_L_Link = w.h_knee_L_Link.cross(w.v_knee_L_Link) + w.I_knee_L_Link * w.w_knee_L_Link;
-  w.n_knee_L_Link = w.h_knee_L_Link.cross(w.a_knee_L_Link) + w.I_knee_L_Link * w.al_knee_L_Link + w.w_knee_L_Link.cross(w.k_knee_L_Link) + w.v_knee_L_Link.cross(w.l_knee_L_Link);
-  w.l_abad_R_Link = w.v_abad_R_Link * S(1.4690000000000001) - w.h_abad_R_Link.cross(w.w_abad_R_Link);
-  w.f_abad_R_Link = w.a_abad_R_Link * S(1.4690000000000001) - w.h_abad_R_Link.cross(w.al_abad_R_Link) + w.w_abad_R_Link.cross(w.l_abad_R_Link);
-  w.k_abad_R_Link = w.h_abad_R_Link.cross(w.v_abad_R_Link) + w.I_abad_R_Link * w.w_abad_R_Link;
-  w.n_abad_R_Link = w.h_abad_R_Link.cross(w.a_abad_R_Link) + w.I_abad_R_Link * w.al_abad_R_Link + w.w_abad_R_Link.cross(w.k_abad_R_Link) + w.v_abad_R_Link.cross(w.l_abad_R_Link);
-  w.l_hip_R_Link = w.v_hip_R_Link * S(2.2999999999999998) - w.h_hip_R_Link.cross(w.w_hip_R_Link);
-  w.f_hip_R_Link = w.a_hip_R_Link * S(2.2999999999999998) - w.h_hip_R_Link.cross(w.al_hip_R_Link) + w.w_hip_R_Link.cross(w.l_hip_R_Link);
-  w.k_hip_R_Link = w.h_hip_R_Link.cross(w.v_hip_R_Link) + w.I_hip_R_Link * w.w_hip_R_Link;
-  w.n_hip_R_Link = w.h_hip_R_Link.cross(w.a_hip_R_Link) + w.I_hip_R_Link * w.al_hip_R_Link + w.w_hip_R_Link.cross(w.k_hip_R_Link) + w.v_hip_R_Link.cross(w.l_hip_R_Link);
-  w.l_knee_R_Link = w.v_knee_R_Link * S(0.73000100000000001) - w.h_knee_R_Link.cross(w.w_knee_R_Link);
-  w.f_knee_R_Link = w.a_knee_R_Link * S(0.73000100000000001) - w.h_knee_R_Link.cross(w.al_knee_R_Link) + w.w_knee_R_Link.cross(w.l_knee_R_Link);
-  w.k_knee_R_Link = w.h_knee_R_Link.cross(w.v_knee_R_Link) + w.I_knee_R_Link * w.w_knee_R_Link;
-  w.n_knee_R_Link = w.h_knee_R_Link.cross(w.a_knee_R_Link) + w.I_knee_R_Link * w.al_knee_R_Link + w.w_knee_R_Link.cross(w.k_knee_R_Link) + w.v_knee_R_Link.cross(w.l_knee_R_Link);
-}
-
-template <typename S>
-[[gnu::noinline]] void backwardPass(detail::Work<S>& w) {
-  // ---- backward pass: subtree forces
-  w.fc_knee_R_Link = w.f_knee_R_Link;
-  w.nc_knee_R_Link = w.n_knee_R_Link;
-  w.fc_hip_R_Link = w.f_hip_R_Link + w.fc_knee_R_Link;
-  w.nc_hip_R_Link = w.n_hip_R_Link + w.nc_knee_R_Link;
-  w.fc_abad_R_Link = w.f_abad_R_Link + w.fc_hip_R_Link;
-  w.nc_abad_R_Link = w.n_abad_R_Link + w.nc_hip_R_Link;
-  w.fc_knee_L_Link = w.f_knee_L_Link;
-  w.nc_knee_L_Link = w.n_knee_L_Link;
-  w.fc_hip_L_Link = w.f_hip_L_Link + w.fc_knee_L_Link;
-  w.nc_hip_L_Link = w.n_hip_L_Link + w.nc_knee_L_Link;
-  w.fc_abad_L_Link = w.f_abad_L_Link + w.fc_hip_L_Link;
-  w.nc_abad_L_Link = w.n_abad_L_Link + w.nc_hip_L_Link;
-  w.fc_base_Link = w.f_base_Link + w.fc_abad_L_Link + w.fc_abad_R_Link;
-  w.nc_base_Link = w.n_base_Link + w.nc_abad_L_Link + w.nc_abad_R_Link;
-}
-
-template <typename S>
-[[gnu::noinline]] void jointForcesNle(Data<S>& d, detail::Work<S>& w) {
-  // ---- generalised forces d.nle = S^T fc
-  keel::spatial::storeSeg(d.nle, 0, keel::spatial::tmul(w.R_base_Link, w.fc_base_Link));
-  keel::spatial::storeSeg(d.nle, 3, keel::spatial::tmul(w.R_base_Link, w.nc_base_Link));
-  d.nle[6] = w.Sv_abad_L_Link.dot(w.fc_abad_L_Link) + w.Sw_abad_L_Link.dot(w.nc_abad_L_Link);
-  d.nle[7] = w.Sv_hip_L_Link.dot(w.fc_hip_L_Link) + w.Sw_hip_L_Link.dot(w.nc_hip_L_Link);
-  d.nle[8] = w.Sv_knee_L_Link.dot(w.fc_knee_L_Link) + w.Sw_knee_L_Link.dot(w.nc_knee_L_Link);
-  d.nle[9] = w.Sv_abad_R_Link.dot(w.fc_abad_R_Link) + w.Sw_abad_R_Link.dot(w.nc_abad_R_Link);
-  d.nle[10] = w.Sv_hip_R_Link.dot(w.fc_hip_R_Link) + w.Sw_hip_R_Link.dot(w.nc_hip_R_Link);
-  d.nle[11] = w.Sv_knee_R_Link.dot(w.fc_knee_R_Link) + w.Sw_knee_R_Link.dot(w.nc_knee_R_Link);
-}
-
-template <typename S>
 [[gnu::noinline]] void bodyFirstMoments(detail::Work<S>& w) {
   // ---- body CoMs c and first moments h = m c (World axes, base origin)
   const Vec3<S> c_base_Link = (w.R_base_Link.col(0) * S(0.0457123084940073) + w.R_base_Link.col(1) * S(0.00013985409067222512) + w.R_base_Link.col(2) * S(-0.16380909848879624));
@@ -585,75 +943,293 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void accelerations(detail::Work<S>& w, const TangentVector<S>& a) {
-  // ---- spatial accelerations (a_0 = -gravity + base acceleration)
-  w.a_base_Link = w.R_base_Link * Vec3<S>{{a[0], a[1], a[2]}};
-  w.a_base_Link.z() += S(keel::kGravity);
-  w.al_base_Link = w.R_base_Link * Vec3<S>{{a[3], a[4], a[5]}};
-  w.qdd_abad_L_Joint = a[6];
-  w.a_abad_L_Link = w.a_base_Link + w.Sv_abad_L_Link * w.qdd_abad_L_Joint + w.w_base_Link.cross(w.vJ_abad_L_Link) + w.v_base_Link.cross(w.wJ_abad_L_Link);
-  w.al_abad_L_Link = w.al_base_Link + w.Sw_abad_L_Link * w.qdd_abad_L_Joint + w.w_base_Link.cross(w.wJ_abad_L_Link);
-  w.qdd_hip_L_Joint = a[7];
-  w.a_hip_L_Link = w.a_abad_L_Link + w.Sv_hip_L_Link * w.qdd_hip_L_Joint + w.w_abad_L_Link.cross(w.vJ_hip_L_Link) + w.v_abad_L_Link.cross(w.wJ_hip_L_Link);
-  w.al_hip_L_Link = w.al_abad_L_Link + w.Sw_hip_L_Link * w.qdd_hip_L_Joint + w.w_abad_L_Link.cross(w.wJ_hip_L_Link);
-  w.qdd_knee_L_Joint = a[8];
-  w.a_knee_L_Link = w.a_hip_L_Link + w.Sv_knee_L_Link * w.qdd_knee_L_Joint + w.w_hip_L_Link.cross(w.vJ_knee_L_Link) + w.v_hip_L_Link.cross(w.wJ_knee_L_Link);
-  w.al_knee_L_Link = w.al_hip_L_Link + w.Sw_knee_L_Link * w.qdd_knee_L_Joint + w.w_hip_L_Link.cross(w.wJ_knee_L_Link);
-  w.qdd_abad_R_Joint = a[9];
-  w.a_abad_R_Link = w.a_base_Link + w.Sv_abad_R_Link * w.qdd_abad_R_Joint + w.w_base_Link.cross(w.vJ_abad_R_Link) + w.v_base_Link.cross(w.wJ_abad_R_Link);
-  w.al_abad_R_Link = w.al_base_Link + w.Sw_abad_R_Link * w.qdd_abad_R_Joint + w.w_base_Link.cross(w.wJ_abad_R_Link);
-  w.qdd_hip_R_Joint = a[10];
-  w.a_hip_R_Link = w.a_abad_R_Link + w.Sv_hip_R_Link * w.qdd_hip_R_Joint + w.w_abad_R_Link.cross(w.vJ_hip_R_Link) + w.v_abad_R_Link.cross(w.wJ_hip_R_Link);
-  w.al_hip_R_Link = w.al_abad_R_Link + w.Sw_hip_R_Link * w.qdd_hip_R_Joint + w.w_abad_R_Link.cross(w.wJ_hip_R_Link);
-  w.qdd_knee_R_Joint = a[11];
-  w.a_knee_R_Link = w.a_hip_R_Link + w.Sv_knee_R_Link * w.qdd_knee_R_Joint + w.w_hip_R_Link.cross(w.vJ_knee_R_Link) + w.v_hip_R_Link.cross(w.wJ_knee_R_Link);
-  w.al_knee_R_Link = w.al_hip_R_Link + w.Sw_knee_R_Link * w.qdd_knee_R_Joint + w.w_hip_R_Link.cross(w.wJ_knee_R_Link);
-}
-
-template <typename S>
-[[gnu::noinline]] void bodyForces2(detail::Work<S>& w) {
-  // ---- body momenta [l; k] = I v and forces [f; n] = I a + v x* (I v)
-  w.l_base_Link = w.v_base_Link * S(9.5950000000000006) - w.h_base_Link.cross(w.w_base_Link);
-  w.f_base_Link = w.a_base_Link * S(9.5950000000000006) - w.h_base_Link.cross(w.al_base_Link) + w.w_base_Link.cross(w.l_base_Link);
-  w.k_base_Link = w.h_base_Link.cross(w.v_base_Link) + w.I_base_Link * w.w_base_Link;
-  w.n_base_Link = w.h_base_Link.cross(w.a_base_Link) + w.I_base_Link * w.al_base_Link + w.w_base_Link.cross(w.k_base_Link) + w.v_base_Link.cross(w.l_base_Link);
-  w.l_abad_L_Link = w.v_abad_L_Link * S(1.4690000000000001) - w.h_abad_L_Link.cross(w.w_abad_L_Link);
-  w.f_abad_L_Link = w.a_abad_L_Link * S(1.4690000000000001) - w.h_abad_L_Link.cross(w.al_abad_L_Link) + w.w_abad_L_Link.cross(w.l_abad_L_Link);
-  w.k_abad_L_Link = w.h_abad_L_Link.cross(w.v_abad_L_Link) + w.I_abad_L_Link * w.w_abad_L_Link;
-  w.n_abad_L_Link = w.h_abad_L_Link.cross(w.a_abad_L_Link) + w.I_abad_L_Link * w.al_abad_L_Link + w.w_abad_L_Link.cross(w.k_abad_L_Link) + w.v_abad_L_Link.cross(w.l_abad_L_Link);
-  w.l_hip_L_Link = w.v_hip_L_Link * S(2.2999999999999998) - w.h_hip_L_Link.cross(w.w_hip_L_Link);
-  w.f_hip_L_Link = w.a_hip_L_Link * S(2.2999999999999998) - w.h_hip_L_Link.cross(w.al_hip_L_Link) + w.w_hip_L_Link.cross(w.l_hip_L_Link);
-  w.k_hip_L_Link = w.h_hip_L_Link.cross(w.v_hip_L_Link) + w.I_hip_L_Link * w.w_hip_L_Link;
-  w.n_hip_L_Link = w.h_hip_L_Link.cross(w.a_hip_L_Link) + w.I_hip_L_Link * w.al_hip_L_Link + w.w_hip_L_Link.cross(w.k_hip_L_Link) + w.v_hip_L_Link.cross(w.l_hip_L_Link);
-  w.l_knee_L_Link = w.v_knee_L_Link * S(0.73000100000000001) - w.h_knee_L_Link.cross(w.w_knee_L_Link);
-  w.f_knee_L_Link = w.a_knee_L_Link * S(0.73000100000000001) - w.h_knee_L_Link.cross(w.al_knee_L_Link) + w.w_knee_L_Link.cross(w.l_knee_L_Link);
-  w.k_knee_L_Link = w.h_knee_L_Link.cross(w.v_knee_L_Link) + w.I_knee_L_Link * w.w_knee_L_Link;
-  w.n_knee_L_Link = w.h_knee_L_Link.cross(w.a_knee_L_Link) + w.I_knee_L_Link * w.al_knee_L_Link + w.w_knee_L_Link.cross(w.k_knee_L_Link) + w.v_knee_L_Link.cross(w.l_knee_L_Link);
-  w.l_abad_R_Link = w.v_abad_R_Link * S(1.4690000000000001) - w.h_abad_R_Link.cross(w.w_abad_R_Link);
-  w.f_abad_R_Link = w.a_abad_R_Link * S(1.4690000000000001) - w.h_abad_R_Link.cross(w.al_abad_R_Link) + w.w_abad_R_Link.cross(w.l_abad_R_Link);
-  w.k_abad_R_Link = w.h_abad_R_Link.cross(w.v_abad_R_Link) + w.I_abad_R_Link * w.w_abad_R_Link;
-  w.n_abad_R_Link = w.h_abad_R_Link.cross(w.a_abad_R_Link) + w.I_abad_R_Link * w.al_abad_R_Link + w.w_abad_R_Link.cross(w.k_abad_R_Link) + w.v_abad_R_Link.cross(w.l_abad_R_Link);
-  w.l_hip_R_Link = w.v_hip_R_Link * S(2.2999999999999998) - w.h_hip_R_Link.cross(w.w_hip_R_Link);
-  w.f_hip_R_Link = w.a_hip_R_Link * S(2.2999999999999998) - w.h_hip_R_Link.cross(w.al_hip_R_Link) + w.w_hip_R_Link.cross(w.l_hip_R_Link);
-  w.k_hip_R_Link = w.h_hip_R_Link.cross(w.v_hip_R_Link) + w.I_hip_R_Link * w.w_hip_R_Link;
-  w.n_hip_R_Link = w.h_hip_R_Link.cross(w.a_hip_R_Link) + w.I_hip_R_Link * w.al_hip_R_Link + w.w_hip_R_Link.cross(w.k_hip_R_Link) + w.v_hip_R_Link.cross(w.l_hip_R_Link);
-  w.l_knee_R_Link = w.v_knee_R_Link * S(0.73000100000000001) - w.h_knee_R_Link.cross(w.w_knee_R_Link);
-  w.f_knee_R_Link = w.a_knee_R_Link * S(0.73000100000000001) - w.h_knee_R_Link.cross(w.al_knee_R_Link) + w.w_knee_R_Link.cross(w.l_knee_R_Link);
-  w.k_knee_R_Link = w.h_knee_R_Link.cross(w.v_knee_R_Link) + w.I_knee_R_Link * w.w_knee_R_Link;
-  w.n_knee_R_Link = w.h_knee_R_Link.cross(w.a_knee_R_Link) + w.I_knee_R_Link * w.al_knee_R_Link + w.w_knee_R_Link.cross(w.k_knee_R_Link) + w.v_knee_R_Link.cross(w.l_knee_R_Link);
-}
-
-template <typename S>
-[[gnu::noinline]] void jointForcesTau(detail::Work<S>& w, TangentVector<S>& tau) {
-  // ---- generalised forces tau = S^T fc
-  keel::spatial::storeSeg(tau, 0, keel::spatial::tmul(w.R_base_Link, w.fc_base_Link));
-  keel::spatial::storeSeg(tau, 3, keel::spatial::tmul(w.R_base_Link, w.nc_base_Link));
-  tau[6] = w.Sv_abad_L_Link.dot(w.fc_abad_L_Link) + w.Sw_abad_L_Link.dot(w.nc_abad_L_Link) + S(0.01) * w.qdd_abad_L_Joint;
-  tau[7] = w.Sv_hip_L_Link.dot(w.fc_hip_L_Link) + w.Sw_hip_L_Link.dot(w.nc_hip_L_Link) + S(0.01) * w.qdd_hip_L_Joint;
-  tau[8] = w.Sv_knee_L_Link.dot(w.fc_knee_L_Link) + w.Sw_knee_L_Link.dot(w.nc_knee_L_Link) + S(0.01) * w.qdd_knee_L_Joint;
-  tau[9] = w.Sv_abad_R_Link.dot(w.fc_abad_R_Link) + w.Sw_abad_R_Link.dot(w.nc_abad_R_Link) + S(0.01) * w.qdd_abad_R_Joint;
-  tau[10] = w.Sv_hip_R_Link.dot(w.fc_hip_R_Link) + w.Sw_hip_R_Link.dot(w.nc_hip_R_Link) + S(0.01) * w.qdd_hip_R_Joint;
-  tau[11] = w.Sv_knee_R_Link.dot(w.fc_knee_R_Link) + w.Sw_knee_R_Link.dot(w.nc_knee_R_Link) + S(0.01) * w.qdd_knee_R_Joint;
+[[gnu::noinline]] void rneaLocal(const ConfigVector<S>& q, const TangentVector<S>& v, const TangentVector<S>& a, TangentVector<S>& tau) {
+  using std::cos;
+  using std::sin;
+  // ---- RNEA in body coordinates (RBDA table 5.1): tau = M a + C v + g
+  const S Lgz_x = S(19.620000000000001) * (q[3] * q[5] - q[6] * q[4]);
+  const S Lgz_y = S(19.620000000000001) * (q[4] * q[5] + q[6] * q[3]);
+  const S Lgz_z = S(9.8100000000000005) - S(19.620000000000001) * (q[3] * q[3] + q[4] * q[4]);
+  const S La_base_Link_x = a[0] + Lgz_x;
+  const S La_base_Link_y = a[1] + Lgz_y;
+  const S La_base_Link_z = a[2] + Lgz_z;
+  const S Ll_base_Link_x = S(9.5950000000000006) * v[0] - (S(0.0013419) * v[5] + (S(1.5717483000000001) * v[4]));
+  const S Ll_base_Link_y = S(9.5950000000000006) * v[1] - (-(S(1.5717483000000001) * v[3]) - (S(0.4386096000000001) * v[5]));
+  const S Ll_base_Link_z = S(9.5950000000000006) * v[2] - (S(0.4386096000000001) * v[4] - (S(0.0013419) * v[3]));
+  const S Lk_base_Link_x = S(0.0013419) * v[2] + (S(1.5717483000000001) * v[1]) + S(0.39784695309999996) * v[3] + S(0.00047353365600000003) * v[4] + S(0.10010731820800001) * v[5];
+  const S Lk_base_Link_y = -(S(1.5717483000000001) * v[0]) - (S(0.4386096000000001) * v[2]) + S(0.00047353365600000003) * v[3] + S(0.38844851052999996) * v[4] + S(0.00019276676200000002) * v[5];
+  const S Lk_base_Link_z = S(0.4386096000000001) * v[1] - (S(0.0013419) * v[0]) + S(0.10010731820800001) * v[3] + S(0.00019276676200000002) * v[4] + S(0.11901650516199999) * v[5];
+  const S Lf_base_Link_x = S(9.5950000000000006) * La_base_Link_x - (S(0.0013419) * a[5] + (S(1.5717483000000001) * a[4])) + v[4] * Ll_base_Link_z - (v[5] * Ll_base_Link_y);
+  const S Lf_base_Link_y = S(9.5950000000000006) * La_base_Link_y - (-(S(1.5717483000000001) * a[3]) - (S(0.4386096000000001) * a[5])) + v[5] * Ll_base_Link_x - (v[3] * Ll_base_Link_z);
+  const S Lf_base_Link_z = S(9.5950000000000006) * La_base_Link_z - (S(0.4386096000000001) * a[4] - (S(0.0013419) * a[3])) + v[3] * Ll_base_Link_y - (v[4] * Ll_base_Link_x);
+  const S Ln_base_Link_x = S(0.0013419) * La_base_Link_z + (S(1.5717483000000001) * La_base_Link_y) + S(0.39784695309999996) * a[3] + S(0.00047353365600000003) * a[4] + S(0.10010731820800001) * a[5] + v[4] * Lk_base_Link_z - (v[5] * Lk_base_Link_y) + v[1] * Ll_base_Link_z - (v[2] * Ll_base_Link_y);
+  const S Ln_base_Link_y = -(S(1.5717483000000001) * La_base_Link_x) - (S(0.4386096000000001) * La_base_Link_z) + S(0.00047353365600000003) * a[3] + S(0.38844851052999996) * a[4] + S(0.00019276676200000002) * a[5] + v[5] * Lk_base_Link_x - (v[3] * Lk_base_Link_z) + v[2] * Ll_base_Link_x - (v[0] * Ll_base_Link_z);
+  const S Ln_base_Link_z = S(0.4386096000000001) * La_base_Link_y - (S(0.0013419) * La_base_Link_x) + S(0.10010731820800001) * a[3] + S(0.00019276676200000002) * a[4] + S(0.11901650516199999) * a[5] + v[3] * Lk_base_Link_y - (v[4] * Lk_base_Link_x) + v[0] * Ll_base_Link_y - (v[1] * Ll_base_Link_x);
+  const S Lc_abad_L_Joint = cos(q[7]);
+  const S Ls_abad_L_Joint = sin(q[7]);
+  const S Lwp_abad_L_Link_y = Lc_abad_L_Joint * v[4] + Ls_abad_L_Joint * v[5];
+  const S Lwp_abad_L_Link_z = -Ls_abad_L_Joint * v[4] + Lc_abad_L_Joint * v[5];
+  const S Lvp_abad_L_Link_x = v[0] - (S(0.26019999999999999) * v[4]) - (S(0.105) * v[5]);
+  const S Lvp_abad_L_Link_y = Lc_abad_L_Joint * (v[1] + S(0.055559999999999998) * v[5] + (S(0.26019999999999999) * v[3])) + Ls_abad_L_Joint * (v[2] + S(0.105) * v[3] - (S(0.055559999999999998) * v[4]));
+  const S Lvp_abad_L_Link_z = -Ls_abad_L_Joint * (v[1] + S(0.055559999999999998) * v[5] + (S(0.26019999999999999) * v[3])) + Lc_abad_L_Joint * (v[2] + S(0.105) * v[3] - (S(0.055559999999999998) * v[4]));
+  const S Lw_abad_L_Link_x = v[3] + v[6];
+  const S Lalp_abad_L_Link_y = Lc_abad_L_Joint * a[4] + Ls_abad_L_Joint * a[5];
+  const S Lalp_abad_L_Link_z = -Ls_abad_L_Joint * a[4] + Lc_abad_L_Joint * a[5];
+  const S Lap_abad_L_Link_x = La_base_Link_x - (S(0.26019999999999999) * a[4]) - (S(0.105) * a[5]);
+  const S Lap_abad_L_Link_y = Lc_abad_L_Joint * (La_base_Link_y + S(0.055559999999999998) * a[5] + (S(0.26019999999999999) * a[3])) + Ls_abad_L_Joint * (La_base_Link_z + S(0.105) * a[3] - (S(0.055559999999999998) * a[4]));
+  const S Lap_abad_L_Link_z = -Ls_abad_L_Joint * (La_base_Link_y + S(0.055559999999999998) * a[5] + (S(0.26019999999999999) * a[3])) + Lc_abad_L_Joint * (La_base_Link_z + S(0.105) * a[3] - (S(0.055559999999999998) * a[4]));
+  const S Lal_abad_L_Link_x = a[3] + a[6];
+  const S Lal_abad_L_Link_y = Lalp_abad_L_Link_y + Lwp_abad_L_Link_z * v[6];
+  const S Lal_abad_L_Link_z = Lalp_abad_L_Link_z - Lwp_abad_L_Link_y * v[6];
+  const S La_abad_L_Link_y = Lap_abad_L_Link_y + Lvp_abad_L_Link_z * v[6];
+  const S La_abad_L_Link_z = Lap_abad_L_Link_z - Lvp_abad_L_Link_y * v[6];
+  const S Ll_abad_L_Link_x = S(1.4690000000000001) * Lvp_abad_L_Link_x - (S(0.065796510000000002) * Lwp_abad_L_Link_z - (S(0.00083733000000000006) * Lwp_abad_L_Link_y));
+  const S Ll_abad_L_Link_y = S(1.4690000000000001) * Lvp_abad_L_Link_y - (S(0.00083733000000000006) * Lw_abad_L_Link_x + (S(0.10249213) * Lwp_abad_L_Link_z));
+  const S Ll_abad_L_Link_z = S(1.4690000000000001) * Lvp_abad_L_Link_z - (-(S(0.10249213) * Lwp_abad_L_Link_y) - (S(0.065796510000000002) * Lw_abad_L_Link_x));
+  const S Lk_abad_L_Link_x = S(0.065796510000000002) * Lvp_abad_L_Link_z - (S(0.00083733000000000006) * Lvp_abad_L_Link_y) + S(0.0045028869610000011) * Lw_abad_L_Link_x + S(0.0049884025027) * Lwp_abad_L_Link_y + S(4.5320514099999997e-05) * Lwp_abad_L_Link_z;
+  const S Lk_abad_L_Link_y = S(0.00083733000000000006) * Lvp_abad_L_Link_x + (S(0.10249213) * Lvp_abad_L_Link_z) + S(0.0049884025027) * Lw_abad_L_Link_x + S(0.0095106031882000001) * Lwp_abad_L_Link_y - (S(3.8484010700000001e-05) * Lwp_abad_L_Link_z);
+  const S Lk_abad_L_Link_z = -(S(0.10249213) * Lvp_abad_L_Link_y) - (S(0.065796510000000002) * Lvp_abad_L_Link_x) + S(4.5320514099999997e-05) * Lw_abad_L_Link_x - (S(3.8484010700000001e-05) * Lwp_abad_L_Link_y) + S(0.012178821593000001) * Lwp_abad_L_Link_z;
+  const S Lf_abad_L_Link_x = S(1.4690000000000001) * Lap_abad_L_Link_x - (S(0.065796510000000002) * Lal_abad_L_Link_z - (S(0.00083733000000000006) * Lal_abad_L_Link_y)) + Lwp_abad_L_Link_y * Ll_abad_L_Link_z - (Lwp_abad_L_Link_z * Ll_abad_L_Link_y);
+  const S Lf_abad_L_Link_y = S(1.4690000000000001) * La_abad_L_Link_y - (S(0.00083733000000000006) * Lal_abad_L_Link_x + (S(0.10249213) * Lal_abad_L_Link_z)) + Lwp_abad_L_Link_z * Ll_abad_L_Link_x - (Lw_abad_L_Link_x * Ll_abad_L_Link_z);
+  const S Lf_abad_L_Link_z = S(1.4690000000000001) * La_abad_L_Link_z - (-(S(0.10249213) * Lal_abad_L_Link_y) - (S(0.065796510000000002) * Lal_abad_L_Link_x)) + Lw_abad_L_Link_x * Ll_abad_L_Link_y - (Lwp_abad_L_Link_y * Ll_abad_L_Link_x);
+  const S Ln_abad_L_Link_x = S(0.065796510000000002) * La_abad_L_Link_z - (S(0.00083733000000000006) * La_abad_L_Link_y) + S(0.0045028869610000011) * Lal_abad_L_Link_x + S(0.0049884025027) * Lal_abad_L_Link_y + S(4.5320514099999997e-05) * Lal_abad_L_Link_z + Lwp_abad_L_Link_y * Lk_abad_L_Link_z - (Lwp_abad_L_Link_z * Lk_abad_L_Link_y) + Lvp_abad_L_Link_y * Ll_abad_L_Link_z - (Lvp_abad_L_Link_z * Ll_abad_L_Link_y);
+  const S Ln_abad_L_Link_y = S(0.00083733000000000006) * Lap_abad_L_Link_x + (S(0.10249213) * La_abad_L_Link_z) + S(0.0049884025027) * Lal_abad_L_Link_x + S(0.0095106031882000001) * Lal_abad_L_Link_y - (S(3.8484010700000001e-05) * Lal_abad_L_Link_z) + Lwp_abad_L_Link_z * Lk_abad_L_Link_x - (Lw_abad_L_Link_x * Lk_abad_L_Link_z) + Lvp_abad_L_Link_z * Ll_abad_L_Link_x - (Lvp_abad_L_Link_x * Ll_abad_L_Link_z);
+  const S Ln_abad_L_Link_z = -(S(0.10249213) * La_abad_L_Link_y) - (S(0.065796510000000002) * Lap_abad_L_Link_x) + S(4.5320514099999997e-05) * Lal_abad_L_Link_x - (S(3.8484010700000001e-05) * Lal_abad_L_Link_y) + S(0.012178821593000001) * Lal_abad_L_Link_z + Lw_abad_L_Link_x * Lk_abad_L_Link_y - (Lwp_abad_L_Link_y * Lk_abad_L_Link_x) + Lvp_abad_L_Link_x * Ll_abad_L_Link_y - (Lvp_abad_L_Link_y * Ll_abad_L_Link_x);
+  const S Lc_hip_L_Joint = cos(q[8]);
+  const S Ls_hip_L_Joint = sin(q[8]);
+  const S Lwp_hip_L_Link_x = Lc_hip_L_Joint * Lw_abad_L_Link_x - Ls_hip_L_Joint * Lwp_abad_L_Link_z;
+  const S Lwp_hip_L_Link_z = Ls_hip_L_Joint * Lw_abad_L_Link_x + Lc_hip_L_Joint * Lwp_abad_L_Link_z;
+  const S Lvp_hip_L_Link_x = Lc_hip_L_Joint * (Lvp_abad_L_Link_x - (S(0.020500000000000001) * Lwp_abad_L_Link_z)) - Ls_hip_L_Joint * (Lvp_abad_L_Link_z + S(0.020500000000000001) * Lw_abad_L_Link_x + (S(0.076999999999999999) * Lwp_abad_L_Link_y));
+  const S Lvp_hip_L_Link_y = Lvp_abad_L_Link_y - (S(0.076999999999999999) * Lwp_abad_L_Link_z);
+  const S Lvp_hip_L_Link_z = Ls_hip_L_Joint * (Lvp_abad_L_Link_x - (S(0.020500000000000001) * Lwp_abad_L_Link_z)) + Lc_hip_L_Joint * (Lvp_abad_L_Link_z + S(0.020500000000000001) * Lw_abad_L_Link_x + (S(0.076999999999999999) * Lwp_abad_L_Link_y));
+  const S Lw_hip_L_Link_y = Lwp_abad_L_Link_y + v[7];
+  const S Lalp_hip_L_Link_x = Lc_hip_L_Joint * Lal_abad_L_Link_x - Ls_hip_L_Joint * Lal_abad_L_Link_z;
+  const S Lalp_hip_L_Link_z = Ls_hip_L_Joint * Lal_abad_L_Link_x + Lc_hip_L_Joint * Lal_abad_L_Link_z;
+  const S Lap_hip_L_Link_x = Lc_hip_L_Joint * (Lap_abad_L_Link_x - (S(0.020500000000000001) * Lal_abad_L_Link_z)) - Ls_hip_L_Joint * (La_abad_L_Link_z + S(0.020500000000000001) * Lal_abad_L_Link_x + (S(0.076999999999999999) * Lal_abad_L_Link_y));
+  const S Lap_hip_L_Link_y = La_abad_L_Link_y - (S(0.076999999999999999) * Lal_abad_L_Link_z);
+  const S Lap_hip_L_Link_z = Ls_hip_L_Joint * (Lap_abad_L_Link_x - (S(0.020500000000000001) * Lal_abad_L_Link_z)) + Lc_hip_L_Joint * (La_abad_L_Link_z + S(0.020500000000000001) * Lal_abad_L_Link_x + (S(0.076999999999999999) * Lal_abad_L_Link_y));
+  const S Lal_hip_L_Link_x = Lalp_hip_L_Link_x - Lwp_hip_L_Link_z * v[7];
+  const S Lal_hip_L_Link_y = Lal_abad_L_Link_y + a[7];
+  const S Lal_hip_L_Link_z = Lalp_hip_L_Link_z + Lwp_hip_L_Link_x * v[7];
+  const S La_hip_L_Link_x = Lap_hip_L_Link_x - Lvp_hip_L_Link_z * v[7];
+  const S La_hip_L_Link_z = Lap_hip_L_Link_z + Lvp_hip_L_Link_x * v[7];
+  const S Ll_hip_L_Link_x = S(2.2999999999999998) * Lvp_hip_L_Link_x - (-(S(0.10970999999999999) * Lwp_hip_L_Link_z) + (S(0.091815999999999981) * Lw_hip_L_Link_y));
+  const S Ll_hip_L_Link_y = S(2.2999999999999998) * Lvp_hip_L_Link_y - (-(S(0.091815999999999981) * Lwp_hip_L_Link_x) + (S(0.06598699999999999) * Lwp_hip_L_Link_z));
+  const S Ll_hip_L_Link_z = S(2.2999999999999998) * Lvp_hip_L_Link_z - (-(S(0.06598699999999999) * Lw_hip_L_Link_y) + (S(0.10970999999999999) * Lwp_hip_L_Link_x));
+  const S Lk_hip_L_Link_x = -(S(0.10970999999999999) * Lvp_hip_L_Link_z) + (S(0.091815999999999981) * Lvp_hip_L_Link_y) + S(0.025835741719999999) * Lwp_hip_L_Link_x - (S(0.0015005498999999991) * Lw_hip_L_Link_y) - (S(0.011866731039999998) * Lwp_hip_L_Link_z);
+  const S Lk_hip_L_Link_y = -(S(0.091815999999999981) * Lvp_hip_L_Link_x) + (S(0.06598699999999999) * Lvp_hip_L_Link_z) - (S(0.0015005498999999991) * Lwp_hip_L_Link_x) + S(0.02841174175) * Lw_hip_L_Link_y - (S(0.002177223199999999) * Lwp_hip_L_Link_z);
+  const S Lk_hip_L_Link_z = -(S(0.06598699999999999) * Lvp_hip_L_Link_y) + (S(0.10970999999999999) * Lvp_hip_L_Link_x) - (S(0.011866731039999998) * Lwp_hip_L_Link_x) - (S(0.002177223199999999) * Lw_hip_L_Link_y) + S(0.01646052403) * Lwp_hip_L_Link_z;
+  const S Lf_hip_L_Link_x = S(2.2999999999999998) * La_hip_L_Link_x - (-(S(0.10970999999999999) * Lal_hip_L_Link_z) + (S(0.091815999999999981) * Lal_hip_L_Link_y)) + Lw_hip_L_Link_y * Ll_hip_L_Link_z - (Lwp_hip_L_Link_z * Ll_hip_L_Link_y);
+  const S Lf_hip_L_Link_y = S(2.2999999999999998) * Lap_hip_L_Link_y - (-(S(0.091815999999999981) * Lal_hip_L_Link_x) + (S(0.06598699999999999) * Lal_hip_L_Link_z)) + Lwp_hip_L_Link_z * Ll_hip_L_Link_x - (Lwp_hip_L_Link_x * Ll_hip_L_Link_z);
+  const S Lf_hip_L_Link_z = S(2.2999999999999998) * La_hip_L_Link_z - (-(S(0.06598699999999999) * Lal_hip_L_Link_y) + (S(0.10970999999999999) * Lal_hip_L_Link_x)) + Lwp_hip_L_Link_x * Ll_hip_L_Link_y - (Lw_hip_L_Link_y * Ll_hip_L_Link_x);
+  const S Ln_hip_L_Link_x = -(S(0.10970999999999999) * La_hip_L_Link_z) + (S(0.091815999999999981) * Lap_hip_L_Link_y) + S(0.025835741719999999) * Lal_hip_L_Link_x - (S(0.0015005498999999991) * Lal_hip_L_Link_y) - (S(0.011866731039999998) * Lal_hip_L_Link_z) + Lw_hip_L_Link_y * Lk_hip_L_Link_z - (Lwp_hip_L_Link_z * Lk_hip_L_Link_y) + Lvp_hip_L_Link_y * Ll_hip_L_Link_z - (Lvp_hip_L_Link_z * Ll_hip_L_Link_y);
+  const S Ln_hip_L_Link_y = -(S(0.091815999999999981) * La_hip_L_Link_x) + (S(0.06598699999999999) * La_hip_L_Link_z) - (S(0.0015005498999999991) * Lal_hip_L_Link_x) + S(0.02841174175) * Lal_hip_L_Link_y - (S(0.002177223199999999) * Lal_hip_L_Link_z) + Lwp_hip_L_Link_z * Lk_hip_L_Link_x - (Lwp_hip_L_Link_x * Lk_hip_L_Link_z) + Lvp_hip_L_Link_z * Ll_hip_L_Link_x - (Lvp_hip_L_Link_x * Ll_hip_L_Link_z);
+  const S Ln_hip_L_Link_z = -(S(0.06598699999999999) * Lap_hip_L_Link_y) + (S(0.10970999999999999) * La_hip_L_Link_x) - (S(0.011866731039999998) * Lal_hip_L_Link_x) - (S(0.002177223199999999) * Lal_hip_L_Link_y) + S(0.01646052403) * Lal_hip_L_Link_z + Lwp_hip_L_Link_x * Lk_hip_L_Link_y - (Lw_hip_L_Link_y * Lk_hip_L_Link_x) + Lvp_hip_L_Link_x * Ll_hip_L_Link_y - (Lvp_hip_L_Link_y * Ll_hip_L_Link_x);
+  const S Lc_knee_L_Joint = cos(q[9]);
+  const S Ls_knee_L_Joint = sin(q[9]);
+  const S Lwp_knee_L_Link_x = Lc_knee_L_Joint * Lwp_hip_L_Link_x + Ls_knee_L_Joint * Lwp_hip_L_Link_z;
+  const S Lwp_knee_L_Link_z = -Ls_knee_L_Joint * Lwp_hip_L_Link_x + Lc_knee_L_Joint * Lwp_hip_L_Link_z;
+  const S Lvp_knee_L_Link_x = Lc_knee_L_Joint * (Lvp_hip_L_Link_x - (S(0.25980999999999999) * Lw_hip_L_Link_y) + (S(0.020500000000000001) * Lwp_hip_L_Link_z)) + Ls_knee_L_Joint * (Lvp_hip_L_Link_z - (S(0.020500000000000001) * Lwp_hip_L_Link_x) + (S(0.14999999999999999) * Lw_hip_L_Link_y));
+  const S Lvp_knee_L_Link_y = Lvp_hip_L_Link_y - (S(0.14999999999999999) * Lwp_hip_L_Link_z) + (S(0.25980999999999999) * Lwp_hip_L_Link_x);
+  const S Lvp_knee_L_Link_z = -Ls_knee_L_Joint * (Lvp_hip_L_Link_x - (S(0.25980999999999999) * Lw_hip_L_Link_y) + (S(0.020500000000000001) * Lwp_hip_L_Link_z)) + Lc_knee_L_Joint * (Lvp_hip_L_Link_z - (S(0.020500000000000001) * Lwp_hip_L_Link_x) + (S(0.14999999999999999) * Lw_hip_L_Link_y));
+  const S Lw_knee_L_Link_y = Lw_hip_L_Link_y - v[8];
+  const S Lalp_knee_L_Link_x = Lc_knee_L_Joint * Lal_hip_L_Link_x + Ls_knee_L_Joint * Lal_hip_L_Link_z;
+  const S Lalp_knee_L_Link_z = -Ls_knee_L_Joint * Lal_hip_L_Link_x + Lc_knee_L_Joint * Lal_hip_L_Link_z;
+  const S Lap_knee_L_Link_x = Lc_knee_L_Joint * (La_hip_L_Link_x - (S(0.25980999999999999) * Lal_hip_L_Link_y) + (S(0.020500000000000001) * Lal_hip_L_Link_z)) + Ls_knee_L_Joint * (La_hip_L_Link_z - (S(0.020500000000000001) * Lal_hip_L_Link_x) + (S(0.14999999999999999) * Lal_hip_L_Link_y));
+  const S Lap_knee_L_Link_y = Lap_hip_L_Link_y - (S(0.14999999999999999) * Lal_hip_L_Link_z) + (S(0.25980999999999999) * Lal_hip_L_Link_x);
+  const S Lap_knee_L_Link_z = -Ls_knee_L_Joint * (La_hip_L_Link_x - (S(0.25980999999999999) * Lal_hip_L_Link_y) + (S(0.020500000000000001) * Lal_hip_L_Link_z)) + Lc_knee_L_Joint * (La_hip_L_Link_z - (S(0.020500000000000001) * Lal_hip_L_Link_x) + (S(0.14999999999999999) * Lal_hip_L_Link_y));
+  const S Lal_knee_L_Link_x = Lalp_knee_L_Link_x + Lwp_knee_L_Link_z * v[8];
+  const S Lal_knee_L_Link_y = Lal_hip_L_Link_y - a[8];
+  const S Lal_knee_L_Link_z = Lalp_knee_L_Link_z - Lwp_knee_L_Link_x * v[8];
+  const S La_knee_L_Link_x = Lap_knee_L_Link_x + Lvp_knee_L_Link_z * v[8];
+  const S La_knee_L_Link_z = Lap_knee_L_Link_z - Lvp_knee_L_Link_x * v[8];
+  const S Ll_knee_L_Link_x = S(0.73000100000000001) * Lvp_knee_L_Link_x - (S(0.0008342000546400001) * Lwp_knee_L_Link_z + (S(0.090557690616399983) * Lw_knee_L_Link_y));
+  const S Ll_knee_L_Link_y = S(0.73000100000000001) * Lvp_knee_L_Link_y - (-(S(0.090557690616399983) * Lwp_knee_L_Link_x) - (S(0.055191949935371) * Lwp_knee_L_Link_z));
+  const S Ll_knee_L_Link_z = S(0.73000100000000001) * Lvp_knee_L_Link_z - (S(0.055191949935371) * Lw_knee_L_Link_y - (S(0.0008342000546400001) * Lwp_knee_L_Link_x));
+  const S Lk_knee_L_Link_x = S(0.0008342000546400001) * Lvp_knee_L_Link_z + (S(0.090557690616399983) * Lvp_knee_L_Link_y) + S(0.018324630158894926) * Lwp_knee_L_Link_x - (S(5.0836810192468683e-05) * Lw_knee_L_Link_y) + S(0.01095456210767775) * Lwp_knee_L_Link_z;
+  const S Lk_knee_L_Link_y = -(S(0.090557690616399983) * Lvp_knee_L_Link_x) - (S(0.055191949935371) * Lvp_knee_L_Link_z) - (S(5.0836810192468683e-05) * Lwp_knee_L_Link_x) + S(0.025025313759507416) * Lw_knee_L_Link_y + S(7.6789861879280116e-05) * Lwp_knee_L_Link_z;
+  const S Lk_knee_L_Link_z = S(0.055191949935371) * Lvp_knee_L_Link_y - (S(0.0008342000546400001) * Lvp_knee_L_Link_x) + S(0.01095456210767775) * Lwp_knee_L_Link_x + S(7.6789861879280116e-05) * Lw_knee_L_Link_y + S(0.0068557650776184618) * Lwp_knee_L_Link_z;
+  const S Lf_knee_L_Link_x = S(0.73000100000000001) * La_knee_L_Link_x - (S(0.0008342000546400001) * Lal_knee_L_Link_z + (S(0.090557690616399983) * Lal_knee_L_Link_y)) + Lw_knee_L_Link_y * Ll_knee_L_Link_z - (Lwp_knee_L_Link_z * Ll_knee_L_Link_y);
+  const S Lf_knee_L_Link_y = S(0.73000100000000001) * Lap_knee_L_Link_y - (-(S(0.090557690616399983) * Lal_knee_L_Link_x) - (S(0.055191949935371) * Lal_knee_L_Link_z)) + Lwp_knee_L_Link_z * Ll_knee_L_Link_x - (Lwp_knee_L_Link_x * Ll_knee_L_Link_z);
+  const S Lf_knee_L_Link_z = S(0.73000100000000001) * La_knee_L_Link_z - (S(0.055191949935371) * Lal_knee_L_Link_y - (S(0.0008342000546400001) * Lal_knee_L_Link_x)) + Lwp_knee_L_Link_x * Ll_knee_L_Link_y - (Lw_knee_L_Link_y * Ll_knee_L_Link_x);
+  const S Ln_knee_L_Link_x = S(0.0008342000546400001) * La_knee_L_Link_z + (S(0.090557690616399983) * Lap_knee_L_Link_y) + S(0.018324630158894926) * Lal_knee_L_Link_x - (S(5.0836810192468683e-05) * Lal_knee_L_Link_y) + S(0.01095456210767775) * Lal_knee_L_Link_z + Lw_knee_L_Link_y * Lk_knee_L_Link_z - (Lwp_knee_L_Link_z * Lk_knee_L_Link_y) + Lvp_knee_L_Link_y * Ll_knee_L_Link_z - (Lvp_knee_L_Link_z * Ll_knee_L_Link_y);
+  const S Ln_knee_L_Link_y = -(S(0.090557690616399983) * La_knee_L_Link_x) - (S(0.055191949935371) * La_knee_L_Link_z) - (S(5.0836810192468683e-05) * Lal_knee_L_Link_x) + S(0.025025313759507416) * Lal_knee_L_Link_y + S(7.6789861879280116e-05) * Lal_knee_L_Link_z + Lwp_knee_L_Link_z * Lk_knee_L_Link_x - (Lwp_knee_L_Link_x * Lk_knee_L_Link_z) + Lvp_knee_L_Link_z * Ll_knee_L_Link_x - (Lvp_knee_L_Link_x * Ll_knee_L_Link_z);
+  const S Ln_knee_L_Link_z = S(0.055191949935371) * Lap_knee_L_Link_y - (S(0.0008342000546400001) * La_knee_L_Link_x) + S(0.01095456210767775) * Lal_knee_L_Link_x + S(7.6789861879280116e-05) * Lal_knee_L_Link_y + S(0.0068557650776184618) * Lal_knee_L_Link_z + Lwp_knee_L_Link_x * Lk_knee_L_Link_y - (Lw_knee_L_Link_y * Lk_knee_L_Link_x) + Lvp_knee_L_Link_x * Ll_knee_L_Link_y - (Lvp_knee_L_Link_y * Ll_knee_L_Link_x);
+  const S Lc_abad_R_Joint = cos(q[10]);
+  const S Ls_abad_R_Joint = sin(q[10]);
+  const S Lwp_abad_R_Link_y = Lc_abad_R_Joint * v[4] + Ls_abad_R_Joint * v[5];
+  const S Lwp_abad_R_Link_z = -Ls_abad_R_Joint * v[4] + Lc_abad_R_Joint * v[5];
+  const S Lvp_abad_R_Link_x = v[0] - (S(0.26019999999999999) * v[4]) + (S(0.105) * v[5]);
+  const S Lvp_abad_R_Link_y = Lc_abad_R_Joint * (v[1] + S(0.055559999999999998) * v[5] + (S(0.26019999999999999) * v[3])) + Ls_abad_R_Joint * (v[2] - (S(0.105) * v[3]) - (S(0.055559999999999998) * v[4]));
+  const S Lvp_abad_R_Link_z = -Ls_abad_R_Joint * (v[1] + S(0.055559999999999998) * v[5] + (S(0.26019999999999999) * v[3])) + Lc_abad_R_Joint * (v[2] - (S(0.105) * v[3]) - (S(0.055559999999999998) * v[4]));
+  const S Lw_abad_R_Link_x = v[3] + v[9];
+  const S Lalp_abad_R_Link_y = Lc_abad_R_Joint * a[4] + Ls_abad_R_Joint * a[5];
+  const S Lalp_abad_R_Link_z = -Ls_abad_R_Joint * a[4] + Lc_abad_R_Joint * a[5];
+  const S Lap_abad_R_Link_x = La_base_Link_x - (S(0.26019999999999999) * a[4]) + (S(0.105) * a[5]);
+  const S Lap_abad_R_Link_y = Lc_abad_R_Joint * (La_base_Link_y + S(0.055559999999999998) * a[5] + (S(0.26019999999999999) * a[3])) + Ls_abad_R_Joint * (La_base_Link_z - (S(0.105) * a[3]) - (S(0.055559999999999998) * a[4]));
+  const S Lap_abad_R_Link_z = -Ls_abad_R_Joint * (La_base_Link_y + S(0.055559999999999998) * a[5] + (S(0.26019999999999999) * a[3])) + Lc_abad_R_Joint * (La_base_Link_z - (S(0.105) * a[3]) - (S(0.055559999999999998) * a[4]));
+  const S Lal_abad_R_Link_x = a[3] + a[9];
+  const S Lal_abad_R_Link_y = Lalp_abad_R_Link_y + Lwp_abad_R_Link_z * v[9];
+  const S Lal_abad_R_Link_z = Lalp_abad_R_Link_z - Lwp_abad_R_Link_y * v[9];
+  const S La_abad_R_Link_y = Lap_abad_R_Link_y + Lvp_abad_R_Link_z * v[9];
+  const S La_abad_R_Link_z = Lap_abad_R_Link_z - Lvp_abad_R_Link_y * v[9];
+  const S Ll_abad_R_Link_x = S(1.4690000000000001) * Lvp_abad_R_Link_x - (-(S(0.065796510000000002) * Lwp_abad_R_Link_z) - (S(0.00083733000000000006) * Lwp_abad_R_Link_y));
+  const S Ll_abad_R_Link_y = S(1.4690000000000001) * Lvp_abad_R_Link_y - (S(0.00083733000000000006) * Lw_abad_R_Link_x + (S(0.10249213) * Lwp_abad_R_Link_z));
+  const S Ll_abad_R_Link_z = S(1.4690000000000001) * Lvp_abad_R_Link_z - (-(S(0.10249213) * Lwp_abad_R_Link_y) + (S(0.065796510000000002) * Lw_abad_R_Link_x));
+  const S Lk_abad_R_Link_x = -(S(0.065796510000000002) * Lvp_abad_R_Link_z) - (S(0.00083733000000000006) * Lvp_abad_R_Link_y) + S(0.0045028869610000011) * Lw_abad_R_Link_x - (S(0.0049884025027) * Lwp_abad_R_Link_y) + S(4.5320514099999997e-05) * Lwp_abad_R_Link_z;
+  const S Lk_abad_R_Link_y = S(0.00083733000000000006) * Lvp_abad_R_Link_x + (S(0.10249213) * Lvp_abad_R_Link_z) - (S(0.0049884025027) * Lw_abad_R_Link_x) + S(0.0095106031882000001) * Lwp_abad_R_Link_y + S(3.8484010700000001e-05) * Lwp_abad_R_Link_z;
+  const S Lk_abad_R_Link_z = -(S(0.10249213) * Lvp_abad_R_Link_y) + (S(0.065796510000000002) * Lvp_abad_R_Link_x) + S(4.5320514099999997e-05) * Lw_abad_R_Link_x + S(3.8484010700000001e-05) * Lwp_abad_R_Link_y + S(0.012178821593000001) * Lwp_abad_R_Link_z;
+  const S Lf_abad_R_Link_x = S(1.4690000000000001) * Lap_abad_R_Link_x - (-(S(0.065796510000000002) * Lal_abad_R_Link_z) - (S(0.00083733000000000006) * Lal_abad_R_Link_y)) + Lwp_abad_R_Link_y * Ll_abad_R_Link_z - (Lwp_abad_R_Link_z * Ll_abad_R_Link_y);
+  const S Lf_abad_R_Link_y = S(1.4690000000000001) * La_abad_R_Link_y - (S(0.00083733000000000006) * Lal_abad_R_Link_x + (S(0.10249213) * Lal_abad_R_Link_z)) + Lwp_abad_R_Link_z * Ll_abad_R_Link_x - (Lw_abad_R_Link_x * Ll_abad_R_Link_z);
+  const S Lf_abad_R_Link_z = S(1.4690000000000001) * La_abad_R_Link_z - (-(S(0.10249213) * Lal_abad_R_Link_y) + (S(0.065796510000000002) * Lal_abad_R_Link_x)) + Lw_abad_R_Link_x * Ll_abad_R_Link_y - (Lwp_abad_R_Link_y * Ll_abad_R_Link_x);
+  const S Ln_abad_R_Link_x = -(S(0.065796510000000002) * La_abad_R_Link_z) - (S(0.00083733000000000006) * La_abad_R_Link_y) + S(0.0045028869610000011) * Lal_abad_R_Link_x - (S(0.0049884025027) * Lal_abad_R_Link_y) + S(4.5320514099999997e-05) * Lal_abad_R_Link_z + Lwp_abad_R_Link_y * Lk_abad_R_Link_z - (Lwp_abad_R_Link_z * Lk_abad_R_Link_y) + Lvp_abad_R_Link_y * Ll_abad_R_Link_z - (Lvp_abad_R_Link_z * Ll_abad_R_Link_y);
+  const S Ln_abad_R_Link_y = S(0.00083733000000000006) * Lap_abad_R_Link_x + (S(0.10249213) * La_abad_R_Link_z) - (S(0.0049884025027) * Lal_abad_R_Link_x) + S(0.0095106031882000001) * Lal_abad_R_Link_y + S(3.8484010700000001e-05) * Lal_abad_R_Link_z + Lwp_abad_R_Link_z * Lk_abad_R_Link_x - (Lw_abad_R_Link_x * Lk_abad_R_Link_z) + Lvp_abad_R_Link_z * Ll_abad_R_Link_x - (Lvp_abad_R_Link_x * Ll_abad_R_Link_z);
+  const S Ln_abad_R_Link_z = -(S(0.10249213) * La_abad_R_Link_y) + (S(0.065796510000000002) * Lap_abad_R_Link_x) + S(4.5320514099999997e-05) * Lal_abad_R_Link_x + S(3.8484010700000001e-05) * Lal_abad_R_Link_y + S(0.012178821593000001) * Lal_abad_R_Link_z + Lw_abad_R_Link_x * Lk_abad_R_Link_y - (Lwp_abad_R_Link_y * Lk_abad_R_Link_x) + Lvp_abad_R_Link_x * Ll_abad_R_Link_y - (Lvp_abad_R_Link_y * Ll_abad_R_Link_x);
+  const S Lc_hip_R_Joint = cos(q[11]);
+  const S Ls_hip_R_Joint = sin(q[11]);
+  const S Lwp_hip_R_Link_x = Lc_hip_R_Joint * Lw_abad_R_Link_x + Ls_hip_R_Joint * Lwp_abad_R_Link_z;
+  const S Lwp_hip_R_Link_z = -Ls_hip_R_Joint * Lw_abad_R_Link_x + Lc_hip_R_Joint * Lwp_abad_R_Link_z;
+  const S Lvp_hip_R_Link_x = Lc_hip_R_Joint * (Lvp_abad_R_Link_x + (S(0.020500000000000001) * Lwp_abad_R_Link_z)) + Ls_hip_R_Joint * (Lvp_abad_R_Link_z - (S(0.020500000000000001) * Lw_abad_R_Link_x) + (S(0.076999999999999999) * Lwp_abad_R_Link_y));
+  const S Lvp_hip_R_Link_y = Lvp_abad_R_Link_y - (S(0.076999999999999999) * Lwp_abad_R_Link_z);
+  const S Lvp_hip_R_Link_z = -Ls_hip_R_Joint * (Lvp_abad_R_Link_x + (S(0.020500000000000001) * Lwp_abad_R_Link_z)) + Lc_hip_R_Joint * (Lvp_abad_R_Link_z - (S(0.020500000000000001) * Lw_abad_R_Link_x) + (S(0.076999999999999999) * Lwp_abad_R_Link_y));
+  const S Lw_hip_R_Link_y = Lwp_abad_R_Link_y - v[10];
+  const S Lalp_hip_R_Link_x = Lc_hip_R_Joint * Lal_abad_R_Link_x + Ls_hip_R_Joint * Lal_abad_R_Link_z;
+  const S Lalp_hip_R_Link_z = -Ls_hip_R_Joint * Lal_abad_R_Link_x + Lc_hip_R_Joint * Lal_abad_R_Link_z;
+  const S Lap_hip_R_Link_x = Lc_hip_R_Joint * (Lap_abad_R_Link_x + (S(0.020500000000000001) * Lal_abad_R_Link_z)) + Ls_hip_R_Joint * (La_abad_R_Link_z - (S(0.020500000000000001) * Lal_abad_R_Link_x) + (S(0.076999999999999999) * Lal_abad_R_Link_y));
+  const S Lap_hip_R_Link_y = La_abad_R_Link_y - (S(0.076999999999999999) * Lal_abad_R_Link_z);
+  const S Lap_hip_R_Link_z = -Ls_hip_R_Joint * (Lap_abad_R_Link_x + (S(0.020500000000000001) * Lal_abad_R_Link_z)) + Lc_hip_R_Joint * (La_abad_R_Link_z - (S(0.020500000000000001) * Lal_abad_R_Link_x) + (S(0.076999999999999999) * Lal_abad_R_Link_y));
+  const S Lal_hip_R_Link_x = Lalp_hip_R_Link_x + Lwp_hip_R_Link_z * v[10];
+  const S Lal_hip_R_Link_y = Lal_abad_R_Link_y - a[10];
+  const S Lal_hip_R_Link_z = Lalp_hip_R_Link_z - Lwp_hip_R_Link_x * v[10];
+  const S La_hip_R_Link_x = Lap_hip_R_Link_x + Lvp_hip_R_Link_z * v[10];
+  const S La_hip_R_Link_z = Lap_hip_R_Link_z - Lvp_hip_R_Link_x * v[10];
+  const S Ll_hip_R_Link_x = S(2.2999999999999998) * Lvp_hip_R_Link_x - (S(0.10970999999999999) * Lwp_hip_R_Link_z + (S(0.091815999999999981) * Lw_hip_R_Link_y));
+  const S Ll_hip_R_Link_y = S(2.2999999999999998) * Lvp_hip_R_Link_y - (-(S(0.091815999999999981) * Lwp_hip_R_Link_x) + (S(0.06598699999999999) * Lwp_hip_R_Link_z));
+  const S Ll_hip_R_Link_z = S(2.2999999999999998) * Lvp_hip_R_Link_z - (-(S(0.06598699999999999) * Lw_hip_R_Link_y) - (S(0.10970999999999999) * Lwp_hip_R_Link_x));
+  const S Lk_hip_R_Link_x = S(0.10970999999999999) * Lvp_hip_R_Link_z + (S(0.091815999999999981) * Lvp_hip_R_Link_y) + S(0.025835741719999999) * Lwp_hip_R_Link_x + S(0.0015005498999999991) * Lw_hip_R_Link_y - (S(0.011866731039999998) * Lwp_hip_R_Link_z);
+  const S Lk_hip_R_Link_y = -(S(0.091815999999999981) * Lvp_hip_R_Link_x) + (S(0.06598699999999999) * Lvp_hip_R_Link_z) + S(0.0015005498999999991) * Lwp_hip_R_Link_x + S(0.02841174175) * Lw_hip_R_Link_y + S(0.002177223199999999) * Lwp_hip_R_Link_z;
+  const S Lk_hip_R_Link_z = -(S(0.06598699999999999) * Lvp_hip_R_Link_y) - (S(0.10970999999999999) * Lvp_hip_R_Link_x) - (S(0.011866731039999998) * Lwp_hip_R_Link_x) + S(0.002177223199999999) * Lw_hip_R_Link_y + S(0.01646052403) * Lwp_hip_R_Link_z;
+  const S Lf_hip_R_Link_x = S(2.2999999999999998) * La_hip_R_Link_x - (S(0.10970999999999999) * Lal_hip_R_Link_z + (S(0.091815999999999981) * Lal_hip_R_Link_y)) + Lw_hip_R_Link_y * Ll_hip_R_Link_z - (Lwp_hip_R_Link_z * Ll_hip_R_Link_y);
+  const S Lf_hip_R_Link_y = S(2.2999999999999998) * Lap_hip_R_Link_y - (-(S(0.091815999999999981) * Lal_hip_R_Link_x) + (S(0.06598699999999999) * Lal_hip_R_Link_z)) + Lwp_hip_R_Link_z * Ll_hip_R_Link_x - (Lwp_hip_R_Link_x * Ll_hip_R_Link_z);
+  const S Lf_hip_R_Link_z = S(2.2999999999999998) * La_hip_R_Link_z - (-(S(0.06598699999999999) * Lal_hip_R_Link_y) - (S(0.10970999999999999) * Lal_hip_R_Link_x)) + Lwp_hip_R_Link_x * Ll_hip_R_Link_y - (Lw_hip_R_Link_y * Ll_hip_R_Link_x);
+  const S Ln_hip_R_Link_x = S(0.10970999999999999) * La_hip_R_Link_z + (S(0.091815999999999981) * Lap_hip_R_Link_y) + S(0.025835741719999999) * Lal_hip_R_Link_x + S(0.0015005498999999991) * Lal_hip_R_Link_y - (S(0.011866731039999998) * Lal_hip_R_Link_z) + Lw_hip_R_Link_y * Lk_hip_R_Link_z - (Lwp_hip_R_Link_z * Lk_hip_R_Link_y) + Lvp_hip_R_Link_y * Ll_hip_R_Link_z - (Lvp_hip_R_Link_z * Ll_hip_R_Link_y);
+  const S Ln_hip_R_Link_y = -(S(0.091815999999999981) * La_hip_R_Link_x) + (S(0.06598699999999999) * La_hip_R_Link_z) + S(0.0015005498999999991) * Lal_hip_R_Link_x + S(0.02841174175) * Lal_hip_R_Link_y + S(0.002177223199999999) * Lal_hip_R_Link_z + Lwp_hip_R_Link_z * Lk_hip_R_Link_x - (Lwp_hip_R_Link_x * Lk_hip_R_Link_z) + Lvp_hip_R_Link_z * Ll_hip_R_Link_x - (Lvp_hip_R_Link_x * Ll_hip_R_Link_z);
+  const S Ln_hip_R_Link_z = -(S(0.06598699999999999) * Lap_hip_R_Link_y) - (S(0.10970999999999999) * La_hip_R_Link_x) - (S(0.011866731039999998) * Lal_hip_R_Link_x) + S(0.002177223199999999) * Lal_hip_R_Link_y + S(0.01646052403) * Lal_hip_R_Link_z + Lwp_hip_R_Link_x * Lk_hip_R_Link_y - (Lw_hip_R_Link_y * Lk_hip_R_Link_x) + Lvp_hip_R_Link_x * Ll_hip_R_Link_y - (Lvp_hip_R_Link_y * Ll_hip_R_Link_x);
+  const S Lc_knee_R_Joint = cos(q[12]);
+  const S Ls_knee_R_Joint = sin(q[12]);
+  const S Lwp_knee_R_Link_x = Lc_knee_R_Joint * Lwp_hip_R_Link_x - Ls_knee_R_Joint * Lwp_hip_R_Link_z;
+  const S Lwp_knee_R_Link_z = Ls_knee_R_Joint * Lwp_hip_R_Link_x + Lc_knee_R_Joint * Lwp_hip_R_Link_z;
+  const S Lvp_knee_R_Link_x = Lc_knee_R_Joint * (Lvp_hip_R_Link_x - (S(0.25980999999999999) * Lw_hip_R_Link_y) - (S(0.020500000000000001) * Lwp_hip_R_Link_z)) - Ls_knee_R_Joint * (Lvp_hip_R_Link_z + S(0.020500000000000001) * Lwp_hip_R_Link_x + (S(0.14999999999999999) * Lw_hip_R_Link_y));
+  const S Lvp_knee_R_Link_y = Lvp_hip_R_Link_y - (S(0.14999999999999999) * Lwp_hip_R_Link_z) + (S(0.25980999999999999) * Lwp_hip_R_Link_x);
+  const S Lvp_knee_R_Link_z = Ls_knee_R_Joint * (Lvp_hip_R_Link_x - (S(0.25980999999999999) * Lw_hip_R_Link_y) - (S(0.020500000000000001) * Lwp_hip_R_Link_z)) + Lc_knee_R_Joint * (Lvp_hip_R_Link_z + S(0.020500000000000001) * Lwp_hip_R_Link_x + (S(0.14999999999999999) * Lw_hip_R_Link_y));
+  const S Lw_knee_R_Link_y = Lw_hip_R_Link_y + v[11];
+  const S Lalp_knee_R_Link_x = Lc_knee_R_Joint * Lal_hip_R_Link_x - Ls_knee_R_Joint * Lal_hip_R_Link_z;
+  const S Lalp_knee_R_Link_z = Ls_knee_R_Joint * Lal_hip_R_Link_x + Lc_knee_R_Joint * Lal_hip_R_Link_z;
+  const S Lap_knee_R_Link_x = Lc_knee_R_Joint * (La_hip_R_Link_x - (S(0.25980999999999999) * Lal_hip_R_Link_y) - (S(0.020500000000000001) * Lal_hip_R_Link_z)) - Ls_knee_R_Joint * (La_hip_R_Link_z + S(0.020500000000000001) * Lal_hip_R_Link_x + (S(0.14999999999999999) * Lal_hip_R_Link_y));
+  const S Lap_knee_R_Link_y = Lap_hip_R_Link_y - (S(0.14999999999999999) * Lal_hip_R_Link_z) + (S(0.25980999999999999) * Lal_hip_R_Link_x);
+  const S Lap_knee_R_Link_z = Ls_knee_R_Joint * (La_hip_R_Link_x - (S(0.25980999999999999) * Lal_hip_R_Link_y) - (S(0.020500000000000001) * Lal_hip_R_Link_z)) + Lc_knee_R_Joint * (La_hip_R_Link_z + S(0.020500000000000001) * Lal_hip_R_Link_x + (S(0.14999999999999999) * Lal_hip_R_Link_y));
+  const S Lal_knee_R_Link_x = Lalp_knee_R_Link_x - Lwp_knee_R_Link_z * v[11];
+  const S Lal_knee_R_Link_y = Lal_hip_R_Link_y + a[11];
+  const S Lal_knee_R_Link_z = Lalp_knee_R_Link_z + Lwp_knee_R_Link_x * v[11];
+  const S La_knee_R_Link_x = Lap_knee_R_Link_x - Lvp_knee_R_Link_z * v[11];
+  const S La_knee_R_Link_z = Lap_knee_R_Link_z + Lvp_knee_R_Link_x * v[11];
+  const S Ll_knee_R_Link_x = S(0.73000100000000001) * Lvp_knee_R_Link_x - (-(S(0.00083419994536000023) * Lwp_knee_R_Link_z) + (S(0.090557690616399983) * Lw_knee_R_Link_y));
+  const S Ll_knee_R_Link_y = S(0.73000100000000001) * Lvp_knee_R_Link_y - (-(S(0.090557690616399983) * Lwp_knee_R_Link_x) - (S(0.055191949935371) * Lwp_knee_R_Link_z));
+  const S Ll_knee_R_Link_z = S(0.73000100000000001) * Lvp_knee_R_Link_z - (S(0.055191949935371) * Lw_knee_R_Link_y + (S(0.00083419994536000023) * Lwp_knee_R_Link_x));
+  const S Lk_knee_R_Link_x = -(S(0.00083419994536000023) * Lvp_knee_R_Link_z) + (S(0.090557690616399983) * Lvp_knee_R_Link_y) + S(0.018324630158894926) * Lwp_knee_R_Link_x + S(5.0836793807531344e-05) * Lw_knee_R_Link_y + S(0.01095456210767775) * Lwp_knee_R_Link_z;
+  const S Lk_knee_R_Link_y = -(S(0.090557690616399983) * Lvp_knee_R_Link_x) - (S(0.055191949935371) * Lvp_knee_R_Link_z) + S(5.0836793807531344e-05) * Lwp_knee_R_Link_x + S(0.025025313759507419) * Lw_knee_R_Link_y - (S(7.6789830120719925e-05) * Lwp_knee_R_Link_z);
+  const S Lk_knee_R_Link_z = S(0.055191949935371) * Lvp_knee_R_Link_y + (S(0.00083419994536000023) * Lvp_knee_R_Link_x) + S(0.01095456210767775) * Lwp_knee_R_Link_x - (S(7.6789830120719925e-05) * Lw_knee_R_Link_y) + S(0.0068557650776184635) * Lwp_knee_R_Link_z;
+  const S Lf_knee_R_Link_x = S(0.73000100000000001) * La_knee_R_Link_x - (-(S(0.00083419994536000023) * Lal_knee_R_Link_z) + (S(0.090557690616399983) * Lal_knee_R_Link_y)) + Lw_knee_R_Link_y * Ll_knee_R_Link_z - (Lwp_knee_R_Link_z * Ll_knee_R_Link_y);
+  const S Lf_knee_R_Link_y = S(0.73000100000000001) * Lap_knee_R_Link_y - (-(S(0.090557690616399983) * Lal_knee_R_Link_x) - (S(0.055191949935371) * Lal_knee_R_Link_z)) + Lwp_knee_R_Link_z * Ll_knee_R_Link_x - (Lwp_knee_R_Link_x * Ll_knee_R_Link_z);
+  const S Lf_knee_R_Link_z = S(0.73000100000000001) * La_knee_R_Link_z - (S(0.055191949935371) * Lal_knee_R_Link_y + (S(0.00083419994536000023) * Lal_knee_R_Link_x)) + Lwp_knee_R_Link_x * Ll_knee_R_Link_y - (Lw_knee_R_Link_y * Ll_knee_R_Link_x);
+  const S Ln_knee_R_Link_x = -(S(0.00083419994536000023) * La_knee_R_Link_z) + (S(0.090557690616399983) * Lap_knee_R_Link_y) + S(0.018324630158894926) * Lal_knee_R_Link_x + S(5.0836793807531344e-05) * Lal_knee_R_Link_y + S(0.01095456210767775) * Lal_knee_R_Link_z + Lw_knee_R_Link_y * Lk_knee_R_Link_z - (Lwp_knee_R_Link_z * Lk_knee_R_Link_y) + Lvp_knee_R_Link_y * Ll_knee_R_Link_z - (Lvp_knee_R_Link_z * Ll_knee_R_Link_y);
+  const S Ln_knee_R_Link_y = -(S(0.090557690616399983) * La_knee_R_Link_x) - (S(0.055191949935371) * La_knee_R_Link_z) + S(5.0836793807531344e-05) * Lal_knee_R_Link_x + S(0.025025313759507419) * Lal_knee_R_Link_y - (S(7.6789830120719925e-05) * Lal_knee_R_Link_z) + Lwp_knee_R_Link_z * Lk_knee_R_Link_x - (Lwp_knee_R_Link_x * Lk_knee_R_Link_z) + Lvp_knee_R_Link_z * Ll_knee_R_Link_x - (Lvp_knee_R_Link_x * Ll_knee_R_Link_z);
+  const S Ln_knee_R_Link_z = S(0.055191949935371) * Lap_knee_R_Link_y + (S(0.00083419994536000023) * La_knee_R_Link_x) + S(0.01095456210767775) * Lal_knee_R_Link_x - (S(7.6789830120719925e-05) * Lal_knee_R_Link_y) + S(0.0068557650776184635) * Lal_knee_R_Link_z + Lwp_knee_R_Link_x * Lk_knee_R_Link_y - (Lw_knee_R_Link_y * Lk_knee_R_Link_x) + Lvp_knee_R_Link_x * Ll_knee_R_Link_y - (Lvp_knee_R_Link_y * Ll_knee_R_Link_x);
+  // backward pass: f_p += X^T f (child axes -> parent axes, shifted to the parent origin)
+  tau[11] = Ln_knee_R_Link_y + S(0.01) * a[11];
+  const S Lfr_knee_R_Link_x = Lc_knee_R_Joint * Lf_knee_R_Link_x + Ls_knee_R_Joint * Lf_knee_R_Link_z;
+  const S Lfr_knee_R_Link_z = -Ls_knee_R_Joint * Lf_knee_R_Link_x + Lc_knee_R_Joint * Lf_knee_R_Link_z;
+  const S Lnq_knee_R_Link_x = Lc_knee_R_Joint * Ln_knee_R_Link_x + Ls_knee_R_Joint * Ln_knee_R_Link_z;
+  const S Lnq_knee_R_Link_z = -Ls_knee_R_Joint * Ln_knee_R_Link_x + Lc_knee_R_Joint * Ln_knee_R_Link_z;
+  const S Lnr_knee_R_Link_x = Lnq_knee_R_Link_x + S(0.020500000000000001) * Lfr_knee_R_Link_z + (S(0.25980999999999999) * Lf_knee_R_Link_y);
+  const S Lnr_knee_R_Link_y = Ln_knee_R_Link_y - (S(0.25980999999999999) * Lfr_knee_R_Link_x) + (S(0.14999999999999999) * Lfr_knee_R_Link_z);
+  const S Lnr_knee_R_Link_z = Lnq_knee_R_Link_z - (S(0.14999999999999999) * Lf_knee_R_Link_y) - (S(0.020500000000000001) * Lfr_knee_R_Link_x);
+  const S Lfc_hip_R_Link_x = Lf_hip_R_Link_x + Lfr_knee_R_Link_x;
+  const S Lfc_hip_R_Link_y = Lf_hip_R_Link_y + Lf_knee_R_Link_y;
+  const S Lfc_hip_R_Link_z = Lf_hip_R_Link_z + Lfr_knee_R_Link_z;
+  const S Lnc_hip_R_Link_x = Ln_hip_R_Link_x + Lnr_knee_R_Link_x;
+  const S Lnc_hip_R_Link_y = Ln_hip_R_Link_y + Lnr_knee_R_Link_y;
+  const S Lnc_hip_R_Link_z = Ln_hip_R_Link_z + Lnr_knee_R_Link_z;
+  tau[10] = -Lnc_hip_R_Link_y + S(0.01) * a[10];
+  const S Lfr_hip_R_Link_x = Lc_hip_R_Joint * Lfc_hip_R_Link_x - Ls_hip_R_Joint * Lfc_hip_R_Link_z;
+  const S Lfr_hip_R_Link_z = Ls_hip_R_Joint * Lfc_hip_R_Link_x + Lc_hip_R_Joint * Lfc_hip_R_Link_z;
+  const S Lnq_hip_R_Link_x = Lc_hip_R_Joint * Lnc_hip_R_Link_x - Ls_hip_R_Joint * Lnc_hip_R_Link_z;
+  const S Lnq_hip_R_Link_z = Ls_hip_R_Joint * Lnc_hip_R_Link_x + Lc_hip_R_Joint * Lnc_hip_R_Link_z;
+  const S Lnr_hip_R_Link_x = Lnq_hip_R_Link_x - (S(0.020500000000000001) * Lfr_hip_R_Link_z);
+  const S Lnr_hip_R_Link_y = Lnc_hip_R_Link_y + (S(0.076999999999999999) * Lfr_hip_R_Link_z);
+  const S Lnr_hip_R_Link_z = Lnq_hip_R_Link_z - (S(0.076999999999999999) * Lfc_hip_R_Link_y) + (S(0.020500000000000001) * Lfr_hip_R_Link_x);
+  const S Lfc_abad_R_Link_x = Lf_abad_R_Link_x + Lfr_hip_R_Link_x;
+  const S Lfc_abad_R_Link_y = Lf_abad_R_Link_y + Lfc_hip_R_Link_y;
+  const S Lfc_abad_R_Link_z = Lf_abad_R_Link_z + Lfr_hip_R_Link_z;
+  const S Lnc_abad_R_Link_x = Ln_abad_R_Link_x + Lnr_hip_R_Link_x;
+  const S Lnc_abad_R_Link_y = Ln_abad_R_Link_y + Lnr_hip_R_Link_y;
+  const S Lnc_abad_R_Link_z = Ln_abad_R_Link_z + Lnr_hip_R_Link_z;
+  tau[9] = Lnc_abad_R_Link_x + S(0.01) * a[9];
+  tau[8] = -Ln_knee_L_Link_y + S(0.01) * a[8];
+  const S Lfr_knee_L_Link_x = Lc_knee_L_Joint * Lf_knee_L_Link_x - Ls_knee_L_Joint * Lf_knee_L_Link_z;
+  const S Lfr_knee_L_Link_z = Ls_knee_L_Joint * Lf_knee_L_Link_x + Lc_knee_L_Joint * Lf_knee_L_Link_z;
+  const S Lnq_knee_L_Link_x = Lc_knee_L_Joint * Ln_knee_L_Link_x - Ls_knee_L_Joint * Ln_knee_L_Link_z;
+  const S Lnq_knee_L_Link_z = Ls_knee_L_Joint * Ln_knee_L_Link_x + Lc_knee_L_Joint * Ln_knee_L_Link_z;
+  const S Lnr_knee_L_Link_x = Lnq_knee_L_Link_x - (S(0.020500000000000001) * Lfr_knee_L_Link_z) + (S(0.25980999999999999) * Lf_knee_L_Link_y);
+  const S Lnr_knee_L_Link_y = Ln_knee_L_Link_y - (S(0.25980999999999999) * Lfr_knee_L_Link_x) + (S(0.14999999999999999) * Lfr_knee_L_Link_z);
+  const S Lnr_knee_L_Link_z = Lnq_knee_L_Link_z - (S(0.14999999999999999) * Lf_knee_L_Link_y) + (S(0.020500000000000001) * Lfr_knee_L_Link_x);
+  const S Lfc_hip_L_Link_x = Lf_hip_L_Link_x + Lfr_knee_L_Link_x;
+  const S Lfc_hip_L_Link_y = Lf_hip_L_Link_y + Lf_knee_L_Link_y;
+  const S Lfc_hip_L_Link_z = Lf_hip_L_Link_z + Lfr_knee_L_Link_z;
+  const S Lnc_hip_L_Link_x = Ln_hip_L_Link_x + Lnr_knee_L_Link_x;
+  const S Lnc_hip_L_Link_y = Ln_hip_L_Link_y + Lnr_knee_L_Link_y;
+  const S Lnc_hip_L_Link_z = Ln_hip_L_Link_z + Lnr_knee_L_Link_z;
+  tau[7] = Lnc_hip_L_Link_y + S(0.01) * a[7];
+  const S Lfr_hip_L_Link_x = Lc_hip_L_Joint * Lfc_hip_L_Link_x + Ls_hip_L_Joint * Lfc_hip_L_Link_z;
+  const S Lfr_hip_L_Link_z = -Ls_hip_L_Joint * Lfc_hip_L_Link_x + Lc_hip_L_Joint * Lfc_hip_L_Link_z;
+  const S Lnq_hip_L_Link_x = Lc_hip_L_Joint * Lnc_hip_L_Link_x + Ls_hip_L_Joint * Lnc_hip_L_Link_z;
+  const S Lnq_hip_L_Link_z = -Ls_hip_L_Joint * Lnc_hip_L_Link_x + Lc_hip_L_Joint * Lnc_hip_L_Link_z;
+  const S Lnr_hip_L_Link_x = Lnq_hip_L_Link_x + S(0.020500000000000001) * Lfr_hip_L_Link_z;
+  const S Lnr_hip_L_Link_y = Lnc_hip_L_Link_y + (S(0.076999999999999999) * Lfr_hip_L_Link_z);
+  const S Lnr_hip_L_Link_z = Lnq_hip_L_Link_z - (S(0.076999999999999999) * Lfc_hip_L_Link_y) - (S(0.020500000000000001) * Lfr_hip_L_Link_x);
+  const S Lfc_abad_L_Link_x = Lf_abad_L_Link_x + Lfr_hip_L_Link_x;
+  const S Lfc_abad_L_Link_y = Lf_abad_L_Link_y + Lfc_hip_L_Link_y;
+  const S Lfc_abad_L_Link_z = Lf_abad_L_Link_z + Lfr_hip_L_Link_z;
+  const S Lnc_abad_L_Link_x = Ln_abad_L_Link_x + Lnr_hip_L_Link_x;
+  const S Lnc_abad_L_Link_y = Ln_abad_L_Link_y + Lnr_hip_L_Link_y;
+  const S Lnc_abad_L_Link_z = Ln_abad_L_Link_z + Lnr_hip_L_Link_z;
+  tau[6] = Lnc_abad_L_Link_x + S(0.01) * a[6];
+  const S Lfr_abad_L_Link_y = Lc_abad_L_Joint * Lfc_abad_L_Link_y - Ls_abad_L_Joint * Lfc_abad_L_Link_z;
+  const S Lfr_abad_L_Link_z = Ls_abad_L_Joint * Lfc_abad_L_Link_y + Lc_abad_L_Joint * Lfc_abad_L_Link_z;
+  const S Lnq_abad_L_Link_y = Lc_abad_L_Joint * Lnc_abad_L_Link_y - Ls_abad_L_Joint * Lnc_abad_L_Link_z;
+  const S Lnq_abad_L_Link_z = Ls_abad_L_Joint * Lnc_abad_L_Link_y + Lc_abad_L_Joint * Lnc_abad_L_Link_z;
+  const S Lnr_abad_L_Link_x = Lnc_abad_L_Link_x + S(0.105) * Lfr_abad_L_Link_z + (S(0.26019999999999999) * Lfr_abad_L_Link_y);
+  const S Lnr_abad_L_Link_y = Lnq_abad_L_Link_y - (S(0.26019999999999999) * Lfc_abad_L_Link_x) - (S(0.055559999999999998) * Lfr_abad_L_Link_z);
+  const S Lnr_abad_L_Link_z = Lnq_abad_L_Link_z + S(0.055559999999999998) * Lfr_abad_L_Link_y - (S(0.105) * Lfc_abad_L_Link_x);
+  const S Lfr_abad_R_Link_y = Lc_abad_R_Joint * Lfc_abad_R_Link_y - Ls_abad_R_Joint * Lfc_abad_R_Link_z;
+  const S Lfr_abad_R_Link_z = Ls_abad_R_Joint * Lfc_abad_R_Link_y + Lc_abad_R_Joint * Lfc_abad_R_Link_z;
+  const S Lnq_abad_R_Link_y = Lc_abad_R_Joint * Lnc_abad_R_Link_y - Ls_abad_R_Joint * Lnc_abad_R_Link_z;
+  const S Lnq_abad_R_Link_z = Ls_abad_R_Joint * Lnc_abad_R_Link_y + Lc_abad_R_Joint * Lnc_abad_R_Link_z;
+  const S Lnr_abad_R_Link_x = Lnc_abad_R_Link_x - (S(0.105) * Lfr_abad_R_Link_z) + (S(0.26019999999999999) * Lfr_abad_R_Link_y);
+  const S Lnr_abad_R_Link_y = Lnq_abad_R_Link_y - (S(0.26019999999999999) * Lfc_abad_R_Link_x) - (S(0.055559999999999998) * Lfr_abad_R_Link_z);
+  const S Lnr_abad_R_Link_z = Lnq_abad_R_Link_z + S(0.055559999999999998) * Lfr_abad_R_Link_y + (S(0.105) * Lfc_abad_R_Link_x);
+  const S Lfc_base_Link_x = Lf_base_Link_x + Lfc_abad_L_Link_x + Lfc_abad_R_Link_x;
+  const S Lfc_base_Link_y = Lf_base_Link_y + Lfr_abad_L_Link_y + Lfr_abad_R_Link_y;
+  const S Lfc_base_Link_z = Lf_base_Link_z + Lfr_abad_L_Link_z + Lfr_abad_R_Link_z;
+  const S Lnc_base_Link_x = Ln_base_Link_x + Lnr_abad_L_Link_x + Lnr_abad_R_Link_x;
+  const S Lnc_base_Link_y = Ln_base_Link_y + Lnr_abad_L_Link_y + Lnr_abad_R_Link_y;
+  const S Lnc_base_Link_z = Ln_base_Link_z + Lnr_abad_L_Link_z + Lnr_abad_R_Link_z;
+  tau[0] = Lfc_base_Link_x;
+  tau[3] = Lnc_base_Link_x;
+  tau[1] = Lfc_base_Link_y;
+  tau[4] = Lnc_base_Link_y;
+  tau[2] = Lfc_base_Link_z;
+  tau[5] = Lnc_base_Link_z;
 }
 
 template <typename S>
@@ -727,6 +1303,68 @@ template <typename S>
 }
 
 template <typename S>
+[[gnu::noinline]] void bodyInertias(detail::Work<S>& w) {
+  // ---- body inertias: CoM c, first moment h = m c, inertia I about the base origin (World axes)
+  const Vec3<S> c_base_Link = (w.R_base_Link.col(0) * S(0.0457123084940073) + w.R_base_Link.col(1) * S(0.00013985409067222512) + w.R_base_Link.col(2) * S(-0.16380909848879624));
+  w.h_base_Link = c_base_Link * S(9.5950000000000006);
+  w.I_base_Link = keel::spatial::shiftFromCom(keel::spatial::rotate(w.R_base_Link, Sym3<S>{S(0.14038009335549767), S(0.11093198111206878), S(0.098966460148162586), S(0.00053487500276810842), S(0.028259075043468473), S(-2.7048667262115684e-05)}), c_base_Link, w.h_base_Link);
+  const Vec3<S> c_abad_L_Link = w.p_abad_L_Link + (w.R_abad_L_Link.col(0) * S(-0.069769999999999999) + w.R_abad_L_Link.col(1) * S(0.044789999999999996) + w.R_abad_L_Link.col(2) * S(0.00056999999999999998));
+  w.h_abad_L_Link = c_abad_L_Link * S(1.4690000000000001);
+  w.I_abad_L_Link = keel::spatial::shiftFromCom(keel::spatial::rotate(w.R_abad_L_Link, Sym3<S>{S(0.0015553839999999999), S(0.0023592499999999998), S(0.00208092), S(0.00039777999999999998), S(-1.31e-05), S(-9.7999999999999993e-07)}), c_abad_L_Link, w.h_abad_L_Link);
+  const Vec3<S> c_hip_L_Link = w.p_hip_L_Link + (w.R_hip_L_Link.col(0) * S(-0.028689999999999997) + w.R_hip_L_Link.col(1) * S(-0.047699999999999999) + w.R_hip_L_Link.col(2) * S(-0.039919999999999997));
+  w.h_hip_L_Link = c_hip_L_Link * S(2.2999999999999998);
+  w.I_hip_L_Link = keel::spatial::shiftFromCom(keel::spatial::rotate(w.R_hip_L_Link, Sym3<S>{S(0.016937279999999999), S(0.02285328), S(0.0093341899999999992), S(0.0016470300000000001), S(-0.0092325299999999992), S(0.0022024000000000002)}), c_hip_L_Link, w.h_hip_L_Link);
+  const Vec3<S> c_knee_L_Link = w.p_knee_L_Link + (w.R_knee_L_Link.col(0) * S(0.07560530730145712) + w.R_knee_L_Link.col(1) * S(0.0011427382354818694) + w.R_knee_L_Link.col(2) * S(-0.12405146104786155));
+  w.h_knee_L_Link = c_knee_L_Link * S(0.73000100000000001);
+  w.I_knee_L_Link = keel::spatial::shiftFromCom(keel::spatial::rotate(w.R_knee_L_Link, Sym3<S>{S(0.0070898630565118092), S(0.0096186955939924178), S(0.0026820074698896226), S(1.223314128948085e-05), S(0.0041079200801145497), S(-2.6693873705017856e-05)}), c_knee_L_Link, w.h_knee_L_Link);
+  const Vec3<S> c_abad_R_Link = w.p_abad_R_Link + (w.R_abad_R_Link.col(0) * S(-0.069769999999999999) + w.R_abad_R_Link.col(1) * S(-0.044789999999999996) + w.R_abad_R_Link.col(2) * S(0.00056999999999999998));
+  w.h_abad_R_Link = c_abad_R_Link * S(1.4690000000000001);
+  w.I_abad_R_Link = keel::spatial::shiftFromCom(keel::spatial::rotate(w.R_abad_R_Link, Sym3<S>{S(0.0015553839999999999), S(0.0023592499999999998), S(0.00208092), S(-0.00039777999999999998), S(-1.31e-05), S(9.7999999999999993e-07)}), c_abad_R_Link, w.h_abad_R_Link);
+  const Vec3<S> c_hip_R_Link = w.p_hip_R_Link + (w.R_hip_R_Link.col(0) * S(-0.028689999999999997) + w.R_hip_R_Link.col(1) * S(0.047699999999999999) + w.R_hip_R_Link.col(2) * S(-0.039919999999999997));
+  w.h_hip_R_Link = c_hip_R_Link * S(2.2999999999999998);
+  w.I_hip_R_Link = keel::spatial::shiftFromCom(keel::spatial::rotate(w.R_hip_R_Link, Sym3<S>{S(0.016937279999999999), S(0.02285328), S(0.0093341899999999992), S(-0.0016470300000000001), S(-0.0092325299999999992), S(-0.0022024000000000002)}), c_hip_R_Link, w.h_hip_R_Link);
+  const Vec3<S> c_knee_R_Link = w.p_knee_R_Link + (w.R_knee_R_Link.col(0) * S(0.07560530730145712) + w.R_knee_R_Link.col(1) * S(-0.0011427380857834445) + w.R_knee_R_Link.col(2) * S(-0.12405146104786155));
+  w.h_knee_R_Link = c_knee_R_Link * S(0.73000100000000001);
+  w.I_knee_R_Link = keel::spatial::shiftFromCom(keel::spatial::rotate(w.R_knee_R_Link, Sym3<S>{S(0.007089863056761566), S(0.0096186955939924178), S(0.0026820074701393794), S(-1.2233149412270213e-05), S(0.0041079200801145497), S(2.6693891907234388e-05)}), c_knee_R_Link, w.h_knee_R_Link);
+}
+
+template <typename S>
+[[gnu::noinline]] void compositeInertias(detail::Work<S>& w) {
+  // ---- composite (subtree) first moments hc and inertias Ic; subtree masses are constants
+  w.hc_knee_R_Link = w.h_knee_R_Link;
+  w.Ic_knee_R_Link = w.I_knee_R_Link;
+  w.hc_hip_R_Link = w.h_hip_R_Link + w.hc_knee_R_Link;
+  w.Ic_hip_R_Link = w.I_hip_R_Link + w.Ic_knee_R_Link;
+  w.hc_abad_R_Link = w.h_abad_R_Link + w.hc_hip_R_Link;
+  w.Ic_abad_R_Link = w.I_abad_R_Link + w.Ic_hip_R_Link;
+  w.hc_knee_L_Link = w.h_knee_L_Link;
+  w.Ic_knee_L_Link = w.I_knee_L_Link;
+  w.hc_hip_L_Link = w.h_hip_L_Link + w.hc_knee_L_Link;
+  w.Ic_hip_L_Link = w.I_hip_L_Link + w.Ic_knee_L_Link;
+  w.hc_abad_L_Link = w.h_abad_L_Link + w.hc_hip_L_Link;
+  w.Ic_abad_L_Link = w.I_abad_L_Link + w.Ic_hip_L_Link;
+  w.hc_base_Link = w.h_base_Link + w.hc_abad_L_Link + w.hc_abad_R_Link;
+  w.Ic_base_Link = w.I_base_Link + w.Ic_abad_L_Link + w.Ic_abad_R_Link;
+}
+
+template <typename S>
+[[gnu::noinline]] void crbaForces(detail::Work<S>& w) {
+  // ---- F = Ic S per joint: [Ff; Fn] = [mc Sv - hc x Sw; hc x Sv + Ic Sw]
+  w.Ff_abad_L_Link = w.Sv_abad_L_Link * S(4.4990009999999998) - w.hc_abad_L_Link.cross(w.Sw_abad_L_Link);
+  w.Fn_abad_L_Link = w.hc_abad_L_Link.cross(w.Sv_abad_L_Link) + w.Ic_abad_L_Link * w.Sw_abad_L_Link;
+  w.Ff_hip_L_Link = w.Sv_hip_L_Link * S(3.0300009999999999) - w.hc_hip_L_Link.cross(w.Sw_hip_L_Link);
+  w.Fn_hip_L_Link = w.hc_hip_L_Link.cross(w.Sv_hip_L_Link) + w.Ic_hip_L_Link * w.Sw_hip_L_Link;
+  w.Ff_knee_L_Link = w.Sv_knee_L_Link * S(0.73000100000000001) - w.hc_knee_L_Link.cross(w.Sw_knee_L_Link);
+  w.Fn_knee_L_Link = w.hc_knee_L_Link.cross(w.Sv_knee_L_Link) + w.Ic_knee_L_Link * w.Sw_knee_L_Link;
+  w.Ff_abad_R_Link = w.Sv_abad_R_Link * S(4.4990009999999998) - w.hc_abad_R_Link.cross(w.Sw_abad_R_Link);
+  w.Fn_abad_R_Link = w.hc_abad_R_Link.cross(w.Sv_abad_R_Link) + w.Ic_abad_R_Link * w.Sw_abad_R_Link;
+  w.Ff_hip_R_Link = w.Sv_hip_R_Link * S(3.0300009999999999) - w.hc_hip_R_Link.cross(w.Sw_hip_R_Link);
+  w.Fn_hip_R_Link = w.hc_hip_R_Link.cross(w.Sv_hip_R_Link) + w.Ic_hip_R_Link * w.Sw_hip_R_Link;
+  w.Ff_knee_R_Link = w.Sv_knee_R_Link * S(0.73000100000000001) - w.hc_knee_R_Link.cross(w.Sw_knee_R_Link);
+  w.Fn_knee_R_Link = w.hc_knee_R_Link.cross(w.Sv_knee_R_Link) + w.Ic_knee_R_Link * w.Sw_knee_R_Link;
+}
+
+template <typename S>
 [[gnu::noinline]] void centroidalMatrix(Data<S>& d, detail::Work<S>& w) {
   // ---- centroidal momentum matrix A_g = [Ff; Fn - c x Ff] per joint
   keel::spatial::storeBlock(d.Ag, 0, 0, w.R_base_Link * S(18.593002000000002));
@@ -750,7 +1388,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void bodyForces3(detail::Work<S>& w) {
+[[gnu::noinline]] void bodyForces(detail::Work<S>& w) {
   // ---- body momenta [l; k] = I v and forces [f; n] = I a + v x* (I v)
   w.l_base_Link = w.v_base_Link * S(9.5950000000000006) - w.h_base_Link.cross(w.w_base_Link);
   w.f_base_Link = w.w_base_Link.cross(w.l_base_Link);
@@ -783,6 +1421,25 @@ template <typename S>
 }
 
 template <typename S>
+[[gnu::noinline]] void backwardPass(detail::Work<S>& w) {
+  // ---- backward pass: subtree forces
+  w.fc_knee_R_Link = w.f_knee_R_Link;
+  w.nc_knee_R_Link = w.n_knee_R_Link;
+  w.fc_hip_R_Link = w.f_hip_R_Link + w.fc_knee_R_Link;
+  w.nc_hip_R_Link = w.n_hip_R_Link + w.nc_knee_R_Link;
+  w.fc_abad_R_Link = w.f_abad_R_Link + w.fc_hip_R_Link;
+  w.nc_abad_R_Link = w.n_abad_R_Link + w.nc_hip_R_Link;
+  w.fc_knee_L_Link = w.f_knee_L_Link;
+  w.nc_knee_L_Link = w.n_knee_L_Link;
+  w.fc_hip_L_Link = w.f_hip_L_Link + w.fc_knee_L_Link;
+  w.nc_hip_L_Link = w.n_hip_L_Link + w.nc_knee_L_Link;
+  w.fc_abad_L_Link = w.f_abad_L_Link + w.fc_hip_L_Link;
+  w.nc_abad_L_Link = w.n_abad_L_Link + w.nc_hip_L_Link;
+  w.fc_base_Link = w.f_base_Link + w.fc_abad_L_Link + w.fc_abad_R_Link;
+  w.nc_base_Link = w.n_base_Link + w.nc_abad_L_Link + w.nc_abad_R_Link;
+}
+
+template <typename S>
 [[gnu::noinline]] void centroidalMomentum(Data<S>& d, detail::Work<S>& w) {
   // ---- centroidal momentum h_g = A_g v (sum of body momenta) and drift Agdot v
   const Vec3<S> lG = w.l_base_Link + w.l_abad_L_Link + w.l_hip_L_Link + w.l_knee_L_Link + w.l_abad_R_Link + w.l_hip_R_Link + w.l_knee_R_Link;
@@ -793,6 +1450,74 @@ template <typename S>
   Vec3<S> nb = w.nc_base_Link;
   keel::spatial::storeSeg(d.Ag_dot_v, 0, fb);
   keel::spatial::storeSeg(d.Ag_dot_v, 3, nb + fb.cross(w.cG));
+}
+
+template <typename S>
+[[gnu::noinline]] void massMatrix(Data<S>& d, detail::Work<S>& w) {
+  // ---- mass matrix M (CRBA), armature on the joint diagonal
+  d.M(6, 6) = w.Sv_abad_L_Link.dot(w.Ff_abad_L_Link) + w.Sw_abad_L_Link.dot(w.Fn_abad_L_Link) + S(0.01);
+  keel::spatial::storeCol(d.M, 0, 6, keel::spatial::tmul(w.R_base_Link, w.Ff_abad_L_Link));
+  keel::spatial::storeCol(d.M, 3, 6, keel::spatial::tmul(w.R_base_Link, w.Fn_abad_L_Link));
+  d.M.template block<1, 6>(6, 0) = d.M.template block<6, 1>(0, 6).transpose();
+  d.M(7, 7) = w.Sv_hip_L_Link.dot(w.Ff_hip_L_Link) + w.Sw_hip_L_Link.dot(w.Fn_hip_L_Link) + S(0.01);
+  d.M(6, 7) = w.Sv_abad_L_Link.dot(w.Ff_hip_L_Link) + w.Sw_abad_L_Link.dot(w.Fn_hip_L_Link);
+  d.M(7, 6) = d.M(6, 7);
+  keel::spatial::storeCol(d.M, 0, 7, keel::spatial::tmul(w.R_base_Link, w.Ff_hip_L_Link));
+  keel::spatial::storeCol(d.M, 3, 7, keel::spatial::tmul(w.R_base_Link, w.Fn_hip_L_Link));
+  d.M.template block<1, 6>(7, 0) = d.M.template block<6, 1>(0, 7).transpose();
+  d.M(8, 8) = w.Sv_knee_L_Link.dot(w.Ff_knee_L_Link) + w.Sw_knee_L_Link.dot(w.Fn_knee_L_Link) + S(0.01);
+  d.M(7, 8) = w.Sv_hip_L_Link.dot(w.Ff_knee_L_Link) + w.Sw_hip_L_Link.dot(w.Fn_knee_L_Link);
+  d.M(8, 7) = d.M(7, 8);
+  d.M(6, 8) = w.Sv_abad_L_Link.dot(w.Ff_knee_L_Link) + w.Sw_abad_L_Link.dot(w.Fn_knee_L_Link);
+  d.M(8, 6) = d.M(6, 8);
+  keel::spatial::storeCol(d.M, 0, 8, keel::spatial::tmul(w.R_base_Link, w.Ff_knee_L_Link));
+  keel::spatial::storeCol(d.M, 3, 8, keel::spatial::tmul(w.R_base_Link, w.Fn_knee_L_Link));
+  d.M.template block<1, 6>(8, 0) = d.M.template block<6, 1>(0, 8).transpose();
+  d.M(9, 9) = w.Sv_abad_R_Link.dot(w.Ff_abad_R_Link) + w.Sw_abad_R_Link.dot(w.Fn_abad_R_Link) + S(0.01);
+  keel::spatial::storeCol(d.M, 0, 9, keel::spatial::tmul(w.R_base_Link, w.Ff_abad_R_Link));
+  keel::spatial::storeCol(d.M, 3, 9, keel::spatial::tmul(w.R_base_Link, w.Fn_abad_R_Link));
+  d.M.template block<1, 6>(9, 0) = d.M.template block<6, 1>(0, 9).transpose();
+  d.M(10, 10) = w.Sv_hip_R_Link.dot(w.Ff_hip_R_Link) + w.Sw_hip_R_Link.dot(w.Fn_hip_R_Link) + S(0.01);
+  d.M(9, 10) = w.Sv_abad_R_Link.dot(w.Ff_hip_R_Link) + w.Sw_abad_R_Link.dot(w.Fn_hip_R_Link);
+  d.M(10, 9) = d.M(9, 10);
+  keel::spatial::storeCol(d.M, 0, 10, keel::spatial::tmul(w.R_base_Link, w.Ff_hip_R_Link));
+  keel::spatial::storeCol(d.M, 3, 10, keel::spatial::tmul(w.R_base_Link, w.Fn_hip_R_Link));
+  d.M.template block<1, 6>(10, 0) = d.M.template block<6, 1>(0, 10).transpose();
+  d.M(11, 11) = w.Sv_knee_R_Link.dot(w.Ff_knee_R_Link) + w.Sw_knee_R_Link.dot(w.Fn_knee_R_Link) + S(0.01);
+  d.M(10, 11) = w.Sv_hip_R_Link.dot(w.Ff_knee_R_Link) + w.Sw_hip_R_Link.dot(w.Fn_knee_R_Link);
+  d.M(11, 10) = d.M(10, 11);
+  d.M(9, 11) = w.Sv_abad_R_Link.dot(w.Ff_knee_R_Link) + w.Sw_abad_R_Link.dot(w.Fn_knee_R_Link);
+  d.M(11, 9) = d.M(9, 11);
+  keel::spatial::storeCol(d.M, 0, 11, keel::spatial::tmul(w.R_base_Link, w.Ff_knee_R_Link));
+  keel::spatial::storeCol(d.M, 3, 11, keel::spatial::tmul(w.R_base_Link, w.Fn_knee_R_Link));
+  d.M.template block<1, 6>(11, 0) = d.M.template block<6, 1>(0, 11).transpose();
+  // base block: the whole robot's composite inertia about the base origin, in base axes
+  {
+  const Vec3<S> hB = keel::spatial::tmul(w.R_base_Link, w.hc_base_Link);
+  const Sym3<S> IB = keel::spatial::rotateTranspose(w.R_base_Link, w.Ic_base_Link);
+  d.M(0, 0) = d.M(1, 1) = d.M(2, 2) = S(18.593002000000002);
+  keel::spatial::storeBlock(d.M, 0, 3, keel::spatial::skew3(-hB));
+  keel::spatial::storeBlock(d.M, 3, 0, keel::spatial::skew3(hB));
+  keel::spatial::storeBlock(d.M, 3, 3, IB.matrix());
+  }
+}
+
+template <typename S>
+[[gnu::noinline]] void biasAccelerationsWithGravity(detail::Work<S>& w) {
+  // ---- bias accelerations with the gravity offset a_0 = -g (a = 0)
+  w.a_base_Link = Vec3<S>{{S(0), S(0), S(keel::kGravity)}};
+  w.a_abad_L_Link = w.a_base_Link + w.w_base_Link.cross(w.vJ_abad_L_Link) + w.v_base_Link.cross(w.wJ_abad_L_Link);
+  w.al_abad_L_Link = w.w_base_Link.cross(w.wJ_abad_L_Link);
+  w.a_hip_L_Link = w.a_abad_L_Link + w.w_abad_L_Link.cross(w.vJ_hip_L_Link) + w.v_abad_L_Link.cross(w.wJ_hip_L_Link);
+  w.al_hip_L_Link = w.al_abad_L_Link + w.w_abad_L_Link.cross(w.wJ_hip_L_Link);
+  w.a_knee_L_Link = w.a_hip_L_Link + w.w_hip_L_Link.cross(w.vJ_knee_L_Link) + w.v_hip_L_Link.cross(w.wJ_knee_L_Link);
+  w.al_knee_L_Link = w.al_hip_L_Link + w.w_hip_L_Link.cross(w.wJ_knee_L_Link);
+  w.a_abad_R_Link = w.a_base_Link + w.w_base_Link.cross(w.vJ_abad_R_Link) + w.v_base_Link.cross(w.wJ_abad_R_Link);
+  w.al_abad_R_Link = w.w_base_Link.cross(w.wJ_abad_R_Link);
+  w.a_hip_R_Link = w.a_abad_R_Link + w.w_abad_R_Link.cross(w.vJ_hip_R_Link) + w.v_abad_R_Link.cross(w.wJ_hip_R_Link);
+  w.al_hip_R_Link = w.al_abad_R_Link + w.w_abad_R_Link.cross(w.wJ_hip_R_Link);
+  w.a_knee_R_Link = w.a_hip_R_Link + w.w_hip_R_Link.cross(w.vJ_knee_R_Link) + w.v_hip_R_Link.cross(w.wJ_knee_R_Link);
+  w.al_knee_R_Link = w.al_hip_R_Link + w.w_hip_R_Link.cross(w.wJ_knee_R_Link);
 }
 
 template <typename S>
@@ -818,6 +1543,52 @@ template <typename S>
   keel::spatial::storeSeg(d.Jdot_v[OpFrame::base], 0, w.a_base_Link + w.w_base_Link.cross(pd_base));
   d.Jdot_v[OpFrame::base][2] -= S(keel::kGravity);
   d.Jdot_v[OpFrame::base].template tail<3>().setZero();
+}
+
+template <typename S>
+[[gnu::noinline]] void bodyForces2(detail::Work<S>& w) {
+  // ---- body momenta [l; k] = I v and forces [f; n] = I a + v x* (I v)
+  w.l_base_Link = w.v_base_Link * S(9.5950000000000006) - w.h_base_Link.cross(w.w_base_Link);
+  w.f_base_Link = w.a_base_Link * S(9.5950000000000006) + w.w_base_Link.cross(w.l_base_Link);
+  w.k_base_Link = w.h_base_Link.cross(w.v_base_Link) + w.I_base_Link * w.w_base_Link;
+  w.n_base_Link = w.h_base_Link.cross(w.a_base_Link) + w.w_base_Link.cross(w.k_base_Link) + w.v_base_Link.cross(w.l_base_Link);
+  w.l_abad_L_Link = w.v_abad_L_Link * S(1.4690000000000001) - w.h_abad_L_Link.cross(w.w_abad_L_Link);
+  w.f_abad_L_Link = w.a_abad_L_Link * S(1.4690000000000001) - w.h_abad_L_Link.cross(w.al_abad_L_Link) + w.w_abad_L_Link.cross(w.l_abad_L_Link);
+  w.k_abad_L_Link = w.h_abad_L_Link.cross(w.v_abad_L_Link) + w.I_abad_L_Link * w.w_abad_L_Link;
+  w.n_abad_L_Link = w.h_abad_L_Link.cross(w.a_abad_L_Link) + w.I_abad_L_Link * w.al_abad_L_Link + w.w_abad_L_Link.cross(w.k_abad_L_Link) + w.v_abad_L_Link.cross(w.l_abad_L_Link);
+  w.l_hip_L_Link = w.v_hip_L_Link * S(2.2999999999999998) - w.h_hip_L_Link.cross(w.w_hip_L_Link);
+  w.f_hip_L_Link = w.a_hip_L_Link * S(2.2999999999999998) - w.h_hip_L_Link.cross(w.al_hip_L_Link) + w.w_hip_L_Link.cross(w.l_hip_L_Link);
+  w.k_hip_L_Link = w.h_hip_L_Link.cross(w.v_hip_L_Link) + w.I_hip_L_Link * w.w_hip_L_Link;
+  w.n_hip_L_Link = w.h_hip_L_Link.cross(w.a_hip_L_Link) + w.I_hip_L_Link * w.al_hip_L_Link + w.w_hip_L_Link.cross(w.k_hip_L_Link) + w.v_hip_L_Link.cross(w.l_hip_L_Link);
+  w.l_knee_L_Link = w.v_knee_L_Link * S(0.73000100000000001) - w.h_knee_L_Link.cross(w.w_knee_L_Link);
+  w.f_knee_L_Link = w.a_knee_L_Link * S(0.73000100000000001) - w.h_knee_L_Link.cross(w.al_knee_L_Link) + w.w_knee_L_Link.cross(w.l_knee_L_Link);
+  w.k_knee_L_Link = w.h_knee_L_Link.cross(w.v_knee_L_Link) + w.I_knee_L_Link * w.w_knee_L_Link;
+  w.n_knee_L_Link = w.h_knee_L_Link.cross(w.a_knee_L_Link) + w.I_knee_L_Link * w.al_knee_L_Link + w.w_knee_L_Link.cross(w.k_knee_L_Link) + w.v_knee_L_Link.cross(w.l_knee_L_Link);
+  w.l_abad_R_Link = w.v_abad_R_Link * S(1.4690000000000001) - w.h_abad_R_Link.cross(w.w_abad_R_Link);
+  w.f_abad_R_Link = w.a_abad_R_Link * S(1.4690000000000001) - w.h_abad_R_Link.cross(w.al_abad_R_Link) + w.w_abad_R_Link.cross(w.l_abad_R_Link);
+  w.k_abad_R_Link = w.h_abad_R_Link.cross(w.v_abad_R_Link) + w.I_abad_R_Link * w.w_abad_R_Link;
+  w.n_abad_R_Link = w.h_abad_R_Link.cross(w.a_abad_R_Link) + w.I_abad_R_Link * w.al_abad_R_Link + w.w_abad_R_Link.cross(w.k_abad_R_Link) + w.v_abad_R_Link.cross(w.l_abad_R_Link);
+  w.l_hip_R_Link = w.v_hip_R_Link * S(2.2999999999999998) - w.h_hip_R_Link.cross(w.w_hip_R_Link);
+  w.f_hip_R_Link = w.a_hip_R_Link * S(2.2999999999999998) - w.h_hip_R_Link.cross(w.al_hip_R_Link) + w.w_hip_R_Link.cross(w.l_hip_R_Link);
+  w.k_hip_R_Link = w.h_hip_R_Link.cross(w.v_hip_R_Link) + w.I_hip_R_Link * w.w_hip_R_Link;
+  w.n_hip_R_Link = w.h_hip_R_Link.cross(w.a_hip_R_Link) + w.I_hip_R_Link * w.al_hip_R_Link + w.w_hip_R_Link.cross(w.k_hip_R_Link) + w.v_hip_R_Link.cross(w.l_hip_R_Link);
+  w.l_knee_R_Link = w.v_knee_R_Link * S(0.73000100000000001) - w.h_knee_R_Link.cross(w.w_knee_R_Link);
+  w.f_knee_R_Link = w.a_knee_R_Link * S(0.73000100000000001) - w.h_knee_R_Link.cross(w.al_knee_R_Link) + w.w_knee_R_Link.cross(w.l_knee_R_Link);
+  w.k_knee_R_Link = w.h_knee_R_Link.cross(w.v_knee_R_Link) + w.I_knee_R_Link * w.w_knee_R_Link;
+  w.n_knee_R_Link = w.h_knee_R_Link.cross(w.a_knee_R_Link) + w.I_knee_R_Link * w.al_knee_R_Link + w.w_knee_R_Link.cross(w.k_knee_R_Link) + w.v_knee_R_Link.cross(w.l_knee_R_Link);
+}
+
+template <typename S>
+[[gnu::noinline]] void jointForcesNle(Data<S>& d, detail::Work<S>& w) {
+  // ---- generalised forces d.nle = S^T fc
+  keel::spatial::storeSeg(d.nle, 0, keel::spatial::tmul(w.R_base_Link, w.fc_base_Link));
+  keel::spatial::storeSeg(d.nle, 3, keel::spatial::tmul(w.R_base_Link, w.nc_base_Link));
+  d.nle[6] = w.Sv_abad_L_Link.dot(w.fc_abad_L_Link) + w.Sw_abad_L_Link.dot(w.nc_abad_L_Link);
+  d.nle[7] = w.Sv_hip_L_Link.dot(w.fc_hip_L_Link) + w.Sw_hip_L_Link.dot(w.nc_hip_L_Link);
+  d.nle[8] = w.Sv_knee_L_Link.dot(w.fc_knee_L_Link) + w.Sw_knee_L_Link.dot(w.nc_knee_L_Link);
+  d.nle[9] = w.Sv_abad_R_Link.dot(w.fc_abad_R_Link) + w.Sw_abad_R_Link.dot(w.nc_abad_R_Link);
+  d.nle[10] = w.Sv_hip_R_Link.dot(w.fc_hip_R_Link) + w.Sw_hip_R_Link.dot(w.nc_hip_R_Link);
+  d.nle[11] = w.Sv_knee_R_Link.dot(w.fc_knee_R_Link) + w.Sw_knee_R_Link.dot(w.nc_knee_R_Link);
 }
 
 template <typename S>
@@ -890,24 +1661,12 @@ void frameJacobianDrifts(Data<S>& d, const ConfigVector<S>& q, const TangentVect
 
 template <typename S>
 void crba(Data<S>& d, const ConfigVector<S>& q) {
-  kinematics2(d.work, q);
-  motionSubspaces(d.work);
-  bodyInertias(d.work);
-  compositeInertias(d.work);
-  crbaForces(d.work);
-  massMatrix(d, d.work);
+  crbaLocal(d, q);
 }
 
 template <typename S>
 void nonLinearEffects(Data<S>& d, const ConfigVector<S>& q, const TangentVector<S>& v) {
-  kinematics2(d.work, q);
-  motionSubspaces(d.work);
-  velocities(d.work, v);
-  biasAccelerationsWithGravity(d.work);
-  bodyInertias(d.work);
-  bodyForces(d.work);
-  backwardPass(d.work);
-  jointForcesNle(d, d.work);
+  nleLocal(d, q, v);
 }
 
 template <typename S>
@@ -921,14 +1680,8 @@ void gravity(Data<S>& d, const ConfigVector<S>& q) {
 
 template <typename S>
 void rnea(Data<S>& d, const ConfigVector<S>& q, const TangentVector<S>& v, const TangentVector<S>& a, TangentVector<S>& tau) {
-  kinematics2(d.work, q);
-  motionSubspaces(d.work);
-  velocities(d.work, v);
-  accelerations(d.work, a);
-  bodyInertias(d.work);
-  bodyForces2(d.work);
-  backwardPass(d.work);
-  jointForcesTau(d.work, tau);
+  (void)d;
+  rneaLocal(q, v, a, tau);
 }
 
 template <typename S>
@@ -965,7 +1718,7 @@ void centroidalMomentum(Data<S>& d, const ConfigVector<S>& q, const TangentVecto
   centroidalMatrix(d, d.work);
   velocities(d.work, v);
   biasAccelerations(d.work);
-  bodyForces3(d.work);
+  bodyForces(d.work);
   backwardPass(d.work);
   centroidalMomentum(d, d.work);
 }
@@ -987,7 +1740,7 @@ void update(Data<S>& d, const ConfigVector<S>& q, const TangentVector<S>& v) {
   velocities(d.work, v);
   biasAccelerationsWithGravity(d.work);
   frameDriftsFromGravityOffset(d, d.work);
-  bodyForces(d.work);
+  bodyForces2(d.work);
   backwardPass(d.work);
   jointForcesNle(d, d.work);
   comDriftFromGravityOffset(d, d.work);

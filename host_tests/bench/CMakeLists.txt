@@ -4,3 +4,8 @@
 add_executable(keel_dynamics_bench dynamics_bench.cpp)
 target_include_directories(keel_dynamics_bench PRIVATE ${KEEL_HOST_TESTS_DIR}/codegen)
 target_link_libraries(keel_dynamics_bench PRIVATE keel::g1 keel::tron1 benchmark::benchmark)
+
+# keel_dynamics_count: N calls of one G1 function, for callgrind instruction counts.
+add_executable(keel_dynamics_count dynamics_count.cpp)
+target_include_directories(keel_dynamics_count PRIVATE ${KEEL_HOST_TESTS_DIR}/codegen)
+target_link_libraries(keel_dynamics_count PRIVATE keel::g1)

@@ -1,0 +1,455 @@
+// Local-frame (body-coordinates) recursions, RobCoGen style (Featherstone RBDA ch. 5-6 in link
+// coordinates): every quantity is expressed in its own body frame, so the body inertias are
+// generation-time constants, a joint's motion subspace is a constant (usually unit) axis, and
+// the parent -> child transform X_i = (R_PJ Rq(q), p_PJ) is folded to literals except for the
+// joint's cos/sin. The generator works on scalar components with constant propagation: every
+// component known at generation time (zero, one, a literal) is folded and never emitted.
+//   RNEA (RBDA table 5.1): v_i = X_i v_p + S_i qd_i, a_i = X_i a_p + S_i qdd_i + v_i x S_i qd_i,
+//     f_i = I_i a_i + v_i x* I_i v_i, f_p += X_i^T f_i, tau_i = S_i^T f_i.
+//   CRBA (RBDA table 6.2): Ic_p += X_i^T Ic_i X_i, F = Ic_i S_i, M_ii = S_i^T F, then
+//     F = X_j^T F, M_{p(j) i} = S_{p(j)}^T F up to the root.
+// Spatial vectors are [linear; angular] at the body origin, body axes (conventions.hpp).
+#include <cmath>
+
+#include "emit.hpp"
+
+namespace keel::codegen {
+namespace {
+
+/// A scalar expression with generation-time constant folding: zero, a literal, or code.
+struct Ex {
+  bool cst = true;
+  double k = 0;
+  std::string e;
+  static Ex num(double x) { return {true, x, ""}; }
+  static Ex sym(const std::string& s) { return {false, 0, s}; }
+  bool zero() const { return cst && k == 0; }
+  bool simple() const { return cst || e.find(' ') == std::string::npos; }
+  std::string str() const { return cst ? lit(k) : e; }
+};
+
+std::string paren(const std::string& s) {
+  return s.find(' ') == std::string::npos ? s : "(" + s + ")";
+}
+
+Ex add(const Ex& a, const Ex& b) {
+  if (a.zero()) return b;
+  if (b.zero()) return a;
+  if (a.cst && b.cst) return Ex::num(a.k + b.k);
+  const std::string sb = b.str();
+  if (sb[0] == '-') return Ex::sym(a.str() + " - " + sb.substr(1));
+  return Ex::sym(a.str() + " + " + sb);
+}
+Ex neg(const Ex& a) {
+  if (a.cst) return Ex::num(-a.k);
+  if (a.e[0] == '-' && a.e.find(" + ") == std::string::npos && a.e.find(" - ") == std::string::npos)
+    return Ex::sym(a.e.substr(1));
+  return Ex::sym("-" + paren(a.e));
+}
+Ex sub(const Ex& a, const Ex& b) { return add(a, neg(b)); }
+Ex mul(const Ex& a, const Ex& b) {
+  if (a.zero() || b.zero()) return Ex::num(0);
+  if (a.cst && b.cst) return Ex::num(a.k * b.k);
+  if (b.cst) return mul(b, a);
+  if (a.cst) {
+    if (a.k == 1) return b;
+    if (a.k < 0) return neg(mul(Ex::num(-a.k), b));
+    return Ex::sym(lit(a.k) + " * " + paren(b.e));
+  }
+  return Ex::sym(paren(a.e) + " * " + paren(b.e));
+}
+
+struct V {
+  Ex c[3];
+};
+V vnum(const Vec3& x) { return {{Ex::num(x[0]), Ex::num(x[1]), Ex::num(x[2])}}; }
+V vsym(const std::string& base, int offset) {
+  V r;
+  for (int k = 0; k < 3; ++k) r.c[k] = Ex::sym(base + "[" + std::to_string(offset + k) + "]");
+  return r;
+}
+V vadd(const V& a, const V& b) { return {{add(a.c[0], b.c[0]), add(a.c[1], b.c[1]), add(a.c[2], b.c[2])}}; }
+V vsub(const V& a, const V& b) { return {{sub(a.c[0], b.c[0]), sub(a.c[1], b.c[1]), sub(a.c[2], b.c[2])}}; }
+V vscale(const V& a, const Ex& s) { return {{mul(a.c[0], s), mul(a.c[1], s), mul(a.c[2], s)}}; }
+V vcross(const V& a, const V& b) {
+  V r;
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3, k = (i + 2) % 3;
+    r.c[i] = sub(mul(a.c[j], b.c[k]), mul(a.c[k], b.c[j]));
+  }
+  return r;
+}
+Ex vdot(const V& a, const V& b) { return add(add(mul(a.c[0], b.c[0]), mul(a.c[1], b.c[1])), mul(a.c[2], b.c[2])); }
+
+/// Symmetric 3x3 (xx, yy, zz, xy, xz, yz).
+struct SY {
+  Ex e[6];
+  static int slot(int i, int j) {
+    if (i == j) return i;
+    if (i > j) std::swap(i, j);
+    return i == 0 ? (j == 1 ? 3 : 4) : 5;
+  }
+  const Ex& at(int i, int j) const { return e[slot(i, j)]; }
+};
+SY snum(const Mat3& I) {
+  SY s;
+  for (int i = 0; i < 3; ++i)
+    for (int j = i; j < 3; ++j) s.e[SY::slot(i, j)] = Ex::num(I(i, j));
+  return s;
+}
+V smul(const SY& I, const V& w) {
+  V r;
+  for (int i = 0; i < 3; ++i) r.c[i] = add(add(mul(I.at(i, 0), w.c[0]), mul(I.at(i, 1), w.c[1])), mul(I.at(i, 2), w.c[2]));
+  return r;
+}
+
+struct MX {
+  Ex e[3][3];
+};
+MX mnum(const Mat3& R) {
+  MX m;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) m.e[i][j] = Ex::num(R(i, j));
+  return m;
+}
+V mmul(const MX& R, const V& x) {
+  V r;
+  for (int i = 0; i < 3; ++i) r.c[i] = add(add(mul(R.e[i][0], x.c[0]), mul(R.e[i][1], x.c[1])), mul(R.e[i][2], x.c[2]));
+  return r;
+}
+V mtmul(const MX& R, const V& x) {
+  V r;
+  for (int i = 0; i < 3; ++i) r.c[i] = add(add(mul(R.e[0][i], x.c[0]), mul(R.e[1][i], x.c[1])), mul(R.e[2][i], x.c[2]));
+  return r;
+}
+
+/// Emits `const S name = e;` unless e is already a literal or a plain name; returns the reference.
+Ex declS(Code& c, const std::string& name, const Ex& e) {
+  if (e.simple()) return e;
+  c.line("const S " + name + " = " + e.e + ";");
+  return Ex::sym(name);
+}
+V declV(Code& c, const std::string& name, const V& x) {
+  V r;
+  for (int k = 0; k < 3; ++k) r.c[k] = declS(c, name + "_" + "xyz"[k], x.c[k]);
+  return r;
+}
+SY declSym(Code& c, const std::string& name, const SY& s) {
+  static const char* kSlot[6] = {"xx", "yy", "zz", "xy", "xz", "yz"};
+  SY r;
+  for (int k = 0; k < 6; ++k) r.e[k] = declS(c, name + "_" + kSlot[k], s.e[k]);
+  return r;
+}
+MX declM(Code& c, const std::string& name, const MX& m) {
+  MX r;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r.e[i][j] = declS(c, name + "_" + std::to_string(i) + std::to_string(j), m.e[i][j]);
+  return r;
+}
+
+/// R I R^T through T = R I (named), symmetric result.
+SY rotSym(Code& c, const std::string& name, const MX& R, const SY& I) {
+  MX T;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      T.e[i][j] = add(add(mul(R.e[i][0], I.at(0, j)), mul(R.e[i][1], I.at(1, j))), mul(R.e[i][2], I.at(2, j)));
+  T = declM(c, name + "T", T);
+  SY r;
+  for (int i = 0; i < 3; ++i)
+    for (int j = i; j < 3; ++j)
+      r.e[SY::slot(i, j)] = add(add(mul(T.e[i][0], R.e[j][0]), mul(T.e[i][1], R.e[j][1])), mul(T.e[i][2], R.e[j][2]));
+  return declSym(c, name, r);
+}
+
+bool isIdentity(const Mat3& R) { return R == Mat3::Identity(); }
+
+/// The transform parent -> child of a body: R = R_PJ Rq(q) (child axes -> parent axes) and the
+/// child origin r in the parent frame (constant for a revolute joint).
+struct JointX {
+  MX Rpj, Rq;
+  bool rpj_identity = true;
+  V r;
+  V Sv, Sw;  ///< motion subspace in the child frame (constant)
+  std::string n;
+  /// parent axes -> child axes: R^T x.
+  V toChild(Code& c, const std::string& name, const V& x) const {
+    V y = x;
+    if (!rpj_identity) y = declV(c, name + "p", mtmul(Rpj, x));
+    return declV(c, name, mtmul(Rq, y));
+  }
+  /// child axes -> parent axes: R x.
+  V toParent(Code& c, const std::string& name, const V& x) const {
+    V y = declV(c, name + (rpj_identity ? "" : "q"), mmul(Rq, x));
+    if (!rpj_identity) y = declV(c, name, mmul(Rpj, y));
+    return y;
+  }
+  SY symToParent(Code& c, const std::string& name, const SY& I) const {
+    SY y = rotSym(c, name + (rpj_identity ? "" : "q"), Rq, I);
+    if (!rpj_identity) y = rotSym(c, name, Rpj, y);
+    return y;
+  }
+};
+
+/// Emits cos/sin (or the prismatic offset) of body b's joint and returns its transform.
+JointX jointTransform(Code& c, int b, bool emit_code) {
+  const Model& m = c.model;
+  const Body& B = m.bodies[b];
+  const Joint& J = m.joints[B.joint];
+  JointX X;
+  X.n = bname(m, b);
+  X.Rpj = mnum(B.X_PJ.R);
+  X.rpj_identity = isIdentity(B.X_PJ.R);
+  X.Rq = mnum(Mat3::Identity());
+  X.r = vnum(B.X_PJ.p);
+  const std::string qi = "q[" + std::to_string(J.q) + "]";
+  if (J.type == JointType::Prismatic) {
+    X.Sv = vnum(J.axis);
+    X.Sw = vnum(Vec3::Zero());
+    // r = p_PJ + R_PJ a q
+    V ra = vscale(mmul(X.Rpj, vnum(J.axis)), Ex::sym(qi));
+    X.r = emit_code ? declV(c, "Lr_" + X.n, vadd(X.r, ra)) : vadd(X.r, ra);
+    return X;
+  }
+  X.Sv = vnum(Vec3::Zero());
+  X.Sw = vnum(J.axis);
+  const std::string cq = "Lc_" + J.name, sq = "Ls_" + J.name;
+  if (emit_code) {
+    c.line("const S " + cq + " = cos(" + qi + ");");
+    c.line("const S " + sq + " = sin(" + qi + ");");
+  }
+  const Ex C = Ex::sym(cq), Sn = Ex::sym(sq);
+  if (J.axis_index >= 0) {
+    const int k = J.axis_index, i = (k + 1) % 3, j = (k + 2) % 3;
+    const Ex s = J.axis_sign > 0 ? Sn : neg(Sn);
+    // rotation about e_k by the signed angle: R e_i = c e_i + s e_j, R e_j = -s e_i + c e_j.
+    X.Rq.e[i][i] = C;
+    X.Rq.e[j][j] = C;
+    X.Rq.e[j][i] = s;
+    X.Rq.e[i][j] = neg(s);
+  } else {
+    // Rodrigues: Rq = 1 + sin q [a]x + (1 - cos q) [a]x^2.
+    Mat3 K;
+    K << 0, -J.axis.z(), J.axis.y(), J.axis.z(), 0, -J.axis.x(), -J.axis.y(), J.axis.x(), 0;
+    const Mat3 K2 = K * K;
+    const Ex vq = emit_code ? declS(c, "Lvq_" + J.name, Ex::sym("S(1) - " + cq)) : Ex::sym("Lvq_" + J.name);
+    MX R;
+    for (int r = 0; r < 3; ++r)
+      for (int col = 0; col < 3; ++col)
+        R.e[r][col] = add(add(Ex::num(r == col ? 1 : 0), mul(Ex::num(K(r, col)), Sn)), mul(Ex::num(K2(r, col)), vq));
+    X.Rq = emit_code ? declM(c, "LRq_" + X.n, R) : R;
+  }
+  return X;
+}
+
+/// Body inertia about the body origin (body axes): first moment h = m c and I_O.
+void bodyInertia(const Body& B, Vec3* h, Mat3* I) {
+  const MassProperties& mp = B.mp;
+  if (!(mp.mass > 0)) {
+    h->setZero();
+    I->setZero();
+    return;
+  }
+  const Vec3& cm = mp.com;
+  *h = mp.mass * cm;
+  *I = mp.I_c + mp.mass * (cm.squaredNorm() * Mat3::Identity() - cm * cm.transpose());
+}
+
+std::string idx(int i) { return std::to_string(i); }
+
+}  // namespace
+
+void emitLocalRnea(Code& c, LocalRneaMode mode, const std::string& out) {
+  const Model& m = c.model;
+  const int nb = int(m.bodies.size());
+  const bool full = mode == LocalRneaMode::Full;
+  c.comment(std::string("---- RNEA in body coordinates (RBDA table 5.1): ") +
+            (full ? "tau = M a + C v + g" : "nle = C v + g (a = 0)"));
+  std::vector<V> w(nb), vv(nb), al(nb), a(nb), f(nb), n(nb);
+  std::vector<JointX> X(nb);
+  const double G = 9.81;  // keel::kGravity (static_assert in the generated code)
+  // Root: body-frame base velocity; the gravity offset a_0 = -g expressed in base axes.
+  if (m.floating) {
+    vv[0] = vsym("v", 0);
+    w[0] = vsym("v", 3);
+    // R_WB^T e_z = the third row of R_WB (unit quaternion x, y, z, w = q[3..6]).
+    const std::string x = "q[3]", y = "q[4]", z = "q[5]", ww = "q[6]";
+    V gz;
+    gz.c[0] = declS(c, "Lgz_x", Ex::sym(lit(2 * G) + " * (" + x + " * " + z + " - " + ww + " * " + y + ")"));
+    gz.c[1] = declS(c, "Lgz_y", Ex::sym(lit(2 * G) + " * (" + y + " * " + z + " + " + ww + " * " + x + ")"));
+    gz.c[2] = declS(c, "Lgz_z", Ex::sym(lit(G) + " - " + lit(2 * G) + " * (" + x + " * " + x + " + " + y + " * " + y + ")"));
+    a[0] = full ? declV(c, "La_" + bname(m, 0), vadd(vsym("a", 0), gz)) : gz;
+    al[0] = full ? vsym("a", 3) : vnum(Vec3::Zero());
+  } else {
+    vv[0] = w[0] = al[0] = vnum(Vec3::Zero());
+    a[0] = vnum(Vec3(0, 0, G));
+  }
+  for (int b = 0; b < nb; ++b) {
+    const Body& B = m.bodies[b];
+    const std::string nm = bname(m, b);
+    if (b > 0) {
+      const int P = B.parent;
+      const Joint& J = m.joints[B.joint];
+      X[b] = jointTransform(c, b, true);
+      const JointX& x = X[b];
+      const Ex qd = Ex::sym("v[" + idx(J.v) + "]");
+      const V wp = x.toChild(c, "Lwp_" + nm, w[P]);
+      const V vp = x.toChild(c, "Lvp_" + nm, vadd(vv[P], vcross(w[P], x.r)));
+      w[b] = declV(c, "Lw_" + nm, vadd(wp, vscale(x.Sw, qd)));
+      vv[b] = declV(c, "Lv_" + nm, vadd(vp, vscale(x.Sv, qd)));
+      // a_i = X a_p + S qdd + [vp; wp] x (S qd)
+      const V alp = x.toChild(c, "Lalp_" + nm, al[P]);
+      const V ap = x.toChild(c, "Lap_" + nm, vadd(a[P], vcross(al[P], x.r)));
+      V alb = vadd(alp, vscale(vcross(wp, x.Sw), qd));
+      V ab = vadd(ap, vscale(vadd(vcross(wp, x.Sv), vcross(vp, x.Sw)), qd));
+      if (full) {
+        const Ex qdd = Ex::sym("a[" + idx(J.v) + "]");
+        alb = vadd(alb, vscale(x.Sw, qdd));
+        ab = vadd(ab, vscale(x.Sv, qdd));
+      }
+      al[b] = declV(c, "Lal_" + nm, alb);
+      a[b] = declV(c, "La_" + nm, ab);
+    }
+    Vec3 h;
+    Mat3 I;
+    bodyInertia(B, &h, &I);
+    if (!(B.mp.mass > 0)) {
+      f[b] = n[b] = vnum(Vec3::Zero());
+      continue;
+    }
+    const Ex M = Ex::num(B.mp.mass);
+    const V H = vnum(h);
+    const SY In = snum(I);
+    // [l; k] = I v, [f; n] = I a + v x* I v (RBDA eq. 2.67 with the [lin; ang] order).
+    const V l = declV(c, "Ll_" + nm, vsub(vscale(vv[b], M), vcross(H, w[b])));
+    const V k = declV(c, "Lk_" + nm, vadd(vcross(H, vv[b]), smul(In, w[b])));
+    f[b] = declV(c, "Lf_" + nm, vadd(vsub(vscale(a[b], M), vcross(H, al[b])), vcross(w[b], l)));
+    n[b] = declV(c, "Ln_" + nm, vadd(vadd(vcross(H, a[b]), smul(In, al[b])), vadd(vcross(w[b], k), vcross(vv[b], l))));
+  }
+  c.comment("backward pass: f_p += X^T f (child axes -> parent axes, shifted to the parent origin)");
+  std::vector<V> fc(nb), nc(nb);
+  for (int b = nb - 1; b >= 0; --b) {
+    const std::string nm = bname(m, b);
+    V F = f[b], N = n[b];
+    for (int ch : m.bodies[b].children) {
+      const JointX& x = X[ch];
+      const std::string cn = bname(m, ch);
+      const V fr = x.toParent(c, "Lfr_" + cn, fc[ch]);
+      const V nr = declV(c, "Lnr_" + cn, vadd(x.toParent(c, "Lnq_" + cn, nc[ch]), vcross(x.r, fr)));
+      F = vadd(F, fr);
+      N = vadd(N, nr);
+    }
+    fc[b] = declV(c, "Lfc_" + nm, F);
+    nc[b] = declV(c, "Lnc_" + nm, N);
+    if (b == 0) continue;
+    const Joint& J = m.joints[m.bodies[b].joint];
+    Ex t = add(vdot(X[b].Sv, fc[b]), vdot(X[b].Sw, nc[b]));
+    if (full && J.armature != 0) t = add(t, mul(Ex::num(J.armature), Ex::sym("a[" + idx(J.v) + "]")));
+    c.line(out + "[" + idx(J.v) + "] = " + t.str() + ";");
+  }
+  if (m.floating)
+    for (int k = 0; k < 3; ++k) {
+      c.line(out + "[" + idx(k) + "] = " + fc[0].c[k].str() + ";");
+      c.line(out + "[" + idx(3 + k) + "] = " + nc[0].c[k].str() + ";");
+    }
+}
+
+void emitLocalCrba(Code& c) {
+  const Model& m = c.model;
+  const int nb = int(m.bodies.size());
+  c.comment("---- CRBA in body coordinates (RBDA table 6.2), armature on the joint diagonal");
+  std::vector<JointX> X(nb);
+  for (int b = 1; b < nb; ++b) X[b] = jointTransform(c, b, true);
+  c.comment("composite inertias (subtree mass: a literal; first moment hc, inertia Ic about the body origin)");
+  std::vector<V> hc(nb);
+  std::vector<SY> Ic(nb);
+  for (int b = nb - 1; b >= 0; --b) {
+    const std::string nm = bname(m, b);
+    Vec3 h;
+    Mat3 I;
+    bodyInertia(m.bodies[b], &h, &I);
+    V H = vnum(h);
+    SY In = snum(I);
+    for (int ch : m.bodies[b].children) {
+      const JointX& x = X[ch];
+      const std::string cn = bname(m, ch);
+      const Ex mc = Ex::num(m.bodies[ch].subtree_mass);
+      const V hr = x.toParent(c, "Lhr_" + cn, hc[ch]);
+      const SY Ir = x.symToParent(c, "LIr_" + cn, Ic[ch]);
+      const V& r = x.r;
+      // shift the origin by r (parallel axis with the first moment): I' = I + 2 sym... see header
+      SY S;
+      for (int i = 0; i < 3; ++i) {
+        const int j = (i + 1) % 3, k = (i + 2) % 3;
+        // diagonal: I_ii + 2 (h_j r_j + h_k r_k) + m (r_j^2 + r_k^2)
+        Ex d = add(mul(Ex::num(2), add(mul(hr.c[j], r.c[j]), mul(hr.c[k], r.c[k]))),
+                   mul(mc, add(mul(r.c[j], r.c[j]), mul(r.c[k], r.c[k]))));
+        S.e[SY::slot(i, i)] = add(Ir.at(i, i), d);
+        // off-diagonal (j, k): I_jk - (h_j r_k + h_k r_j) - m r_j r_k
+        Ex o = add(add(mul(hr.c[j], r.c[k]), mul(hr.c[k], r.c[j])), mul(mc, mul(r.c[j], r.c[k])));
+        S.e[SY::slot(j, k)] = sub(Ir.at(j, k), o);
+      }
+      H = vadd(H, vadd(hr, vscale(r, mc)));
+      for (int k = 0; k < 6; ++k) In.e[k] = add(In.e[k], S.e[k]);
+    }
+    hc[b] = declV(c, "Lhc_" + nm, H);
+    Ic[b] = declSym(c, "LIc_" + nm, In);
+  }
+  c.comment("M columns: F = Ic_i S_i carried to the root (F = X^T F), M_ji = S_j^T F");
+  auto sdot = [&](int b, const V& F, const V& N) { return add(vdot(X[b].Sv, F), vdot(X[b].Sw, N)); };
+  for (int i = 1; i < nb; ++i) {
+    const std::string nm = bname(m, i);
+    const Joint& J = m.joints[m.bodies[i].joint];
+    const int vi = J.v;
+    const Ex mc = Ex::num(m.bodies[i].subtree_mass);
+    // Ic S = [m Sv - hc x Sw; hc x Sv + Ic Sw]
+    V F = declV(c, "LF_" + nm + "_" + idx(i), vsub(vscale(X[i].Sv, mc), vcross(hc[i], X[i].Sw)));
+    V N = declV(c, "LN_" + nm + "_" + idx(i), vadd(vcross(hc[i], X[i].Sv), smul(Ic[i], X[i].Sw)));
+    Ex d = sdot(i, F, N);
+    if (J.armature != 0) d = add(d, Ex::num(J.armature));
+    c.line("d.M(" + idx(vi) + ", " + idx(vi) + ") = " + d.str() + ";");
+    for (int j = i; j > 0;) {
+      const int P = m.bodies[j].parent;
+      if (P == 0 && !m.floating) break;
+      const JointX& x = X[j];
+      const std::string tag = nm + "_" + idx(P);
+      F = x.toParent(c, "LF_" + tag, F);
+      N = declV(c, "LN_" + tag, vadd(x.toParent(c, "LNq_" + tag, N), vcross(x.r, F)));
+      if (P == 0) {
+        for (int k = 0; k < 3; ++k) {
+          c.line("d.M(" + idx(k) + ", " + idx(vi) + ") = d.M(" + idx(vi) + ", " + idx(k) + ") = " + F.c[k].str() + ";");
+          c.line("d.M(" + idx(3 + k) + ", " + idx(vi) + ") = d.M(" + idx(vi) + ", " + idx(3 + k) + ") = " + N.c[k].str() +
+                 ";");
+        }
+        break;
+      }
+      const int vp = m.vOf(P);
+      c.line("d.M(" + idx(vp) + ", " + idx(vi) + ") = d.M(" + idx(vi) + ", " + idx(vp) + ") = " + sdot(P, F, N).str() +
+             ";");
+      j = P;
+    }
+  }
+  if (m.floating) {
+    c.comment("base block: the whole robot's composite inertia about the base origin, base axes");
+    const V& h = hc[0];
+    const std::string M = lit(m.total_mass);
+    c.line("d.M(0, 0) = d.M(1, 1) = d.M(2, 2) = " + M + ";");
+    c.line("d.M(0, 1) = d.M(0, 2) = d.M(1, 0) = d.M(1, 2) = d.M(2, 0) = d.M(2, 1) = S(0);");
+    // M(0:3, 3:6) = [-h]x, M(3:6, 0:3) = [h]x
+    auto put = [&](int r, int col, const Ex& e) {
+      c.line("d.M(" + idx(r) + ", " + idx(col) + ") = d.M(" + idx(col) + ", " + idx(r) + ") = " + e.str() + ";");
+    };
+    put(0, 3, Ex::num(0));
+    put(1, 4, Ex::num(0));
+    put(2, 5, Ex::num(0));
+    put(0, 4, h.c[2]);
+    put(0, 5, neg(h.c[1]));
+    put(1, 3, neg(h.c[2]));
+    put(1, 5, h.c[0]);
+    put(2, 3, h.c[1]);
+    put(2, 4, neg(h.c[0]));
+    for (int i = 0; i < 3; ++i)
+      for (int j = i; j < 3; ++j) put(3 + i, 3 + j, Ic[0].at(i, j));
+  }
+}
+
+}  // namespace keel::codegen
