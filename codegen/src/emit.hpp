@@ -87,8 +87,9 @@ void emitJointForces(Code& c, const std::string& out, bool add_armature_times_a)
 void emitGravity(Code& c);                         ///< d.g from composite first moments
 
 // --- local-frame (body coordinates) recursions (emit_local.cpp) ---
-enum class LocalRneaMode { Full, Nle };
-/// out = S^T f by RNEA in body coordinates (Full: tau = M a + nle with armature; Nle: a = 0).
+enum class LocalRneaMode { Full, Nle, Gravity };
+/// out = S^T f by RNEA in body coordinates (Full: tau = M a + nle with armature; Nle: a = 0;
+/// Gravity: v = 0, a = 0).
 void emitLocalRnea(Code& c, LocalRneaMode mode, const std::string& out);
 /// d.M by CRBA in body coordinates (armature on the joint diagonal).
 void emitLocalCrba(Code& c);

@@ -34,7 +34,7 @@ std::string eliminateDeadLocals(const std::string& body) {
     const auto sp = t.find(' ');
     if (sp == std::string::npos) return "";
     const std::string type = t.substr(0, sp);
-    if (type != "S" && type != "Vec3<S>" && type != "Mat3<S>" && type != "Sym3<S>") return "";
+    if (type != "S" && type != "Vec3<S>" && type != "Mat3<S>" && type != "Sym3<S>" && type != "SinCos<S>") return "";
     std::string rest = t.substr(sp + 1);
     std::size_t e = 0;
     while (e < rest.size() && (std::isalnum(static_cast<unsigned char>(rest[e])) || rest[e] == '_')) ++e;
@@ -141,16 +141,8 @@ std::vector<Fn> functions(const Model& m) {
     emitLocalRnea(c, LocalRneaMode::Nle, "d.nle");
   });
   add("gravity", "g(q), the generalised gravity force.", kQ, [](Code& c) {
-    c.line("//@@pass kinematics");
-    emitKinematics(c);
-    c.line("//@@pass motionSubspaces");
-    emitMotionSubspaces(c);
-    c.line("//@@pass bodyFirstMoments");
-    emitBodyInertias(c, false);
-    c.line("//@@pass compositeFirstMoments");
-    emitComposites(c, false);
-    c.line("//@@pass gravity");
-    emitGravity(c);
+    c.line("//@@pass gravityLocal");
+    emitLocalRnea(c, LocalRneaMode::Gravity, "d.g");
   });
   add("rnea", "tau = M(q) a + C(q, v) v + g(q), armature included (RNEA).",
       std::string(kQ) + kV + ", const TangentVector<S>& a, TangentVector<S>& tau", [](Code& c) {
@@ -217,6 +209,23 @@ std::vector<Fn> functions(const Model& m) {
         emitBackwardPass(c, true);
         c.line("//@@pass centroidalMomentum");
         emitCentroidalMomentumAndDrift(c, false);
+      });
+  add("centroidalMap", "com and Ag (6 x kNv) only (Orin & Goswami, [lin; ang about CoM], World): no velocity terms.", kQ,
+      [](Code& c) {
+        c.line("//@@pass kinematics");
+        emitKinematics(c);
+        c.line("//@@pass motionSubspaces");
+        emitMotionSubspaces(c);
+        c.line("//@@pass bodyInertias");
+        emitBodyInertias(c, true);
+        c.line("//@@pass compositeInertias");
+        emitComposites(c, true);
+        c.line("//@@pass crbaForces");
+        emitCrbaForces(c, true);
+        c.line("//@@pass centerOfMass");
+        emitCenterOfMass(c);
+        c.line("//@@pass centroidalMatrix");
+        emitCentroidalMatrix(c);
       });
   add("update", "Everything a tick needs except rnea, computed once and shared: FK, J, Jdot_v, M, nle, g, com, Jcom, Jcom_dot_v, Ag, Ag_dot_v, hg.",
       std::string(kQ) + kV, [](Code& c) {
@@ -297,7 +306,7 @@ bool parseDecl(const std::string& l, std::string* type, std::string* name, std::
   const auto sp = t.find(' ');
   if (sp == std::string::npos) return false;
   const std::string ty = t.substr(0, sp);
-  if (ty != "S" && ty != "Vec3<S>" && ty != "Mat3<S>" && ty != "Sym3<S>") return false;
+  if (ty != "S" && ty != "Vec3<S>" && ty != "Mat3<S>" && ty != "Sym3<S>" && ty != "SinCos<S>") return false;
   std::string r = t.substr(sp + 1);
   std::size_t e = 0;
   while (e < r.size() && identChar(r[e])) ++e;
@@ -436,7 +445,7 @@ std::string emitDynamicsHeader(const Model& m) {
   o << "// Rigid-body dynamics of the " << m.name << " model: per-tick workspace and free functions.\n"
        "// Conventions: keel/conventions.hpp. API contract: codegen/README.md.\n"
        "#pragma once\n\n#include <Eigen/Core>\n\n#include \"" << m.name << "_model.hpp\"\n"
-       "#include \"keel/spatial/small3.hpp\"\n#include \"keel/spatial/sym3.hpp\"\n\nnamespace keel::" << m.name << " {\n\n";
+       "#include \"keel/spatial/sincos.hpp\"\n#include \"keel/spatial/small3.hpp\"\n#include \"keel/spatial/sym3.hpp\"\n\nnamespace keel::" << m.name << " {\n\n";
   o << "namespace detail {\n/// Intermediate per-body quantities shared between the passes (World axes, base origin;\n"
        "/// see codegen/src/emit.hpp for the naming).\ntemplate <typename S>\nstruct Work {\n";
   for (const auto& mem : L.members) {
@@ -444,6 +453,7 @@ std::string emitDynamicsHeader(const Model& m) {
     if (ty == "Vec3<S>") ty = "keel::spatial::V3<S>";
     else if (ty == "Mat3<S>") ty = "keel::spatial::M3<S>";
     else if (ty == "Sym3<S>") ty = "keel::spatial::Sym3<S>";
+    else if (ty == "SinCos<S>") ty = "keel::spatial::SinCos<S>";
     o << "  " << ty << " " << mem.second << ";\n";
   }
   o << "};\n}  // namespace detail\n\n";
@@ -489,7 +499,7 @@ std::string emitDynamicsSource(const Model& m) {
   o << "namespace keel::" << m.name << " {\n\n";
   o << "static_assert(keel::kGravity == 9.81, \"regenerate: gravity constants were folded with 9.81\");\n\n";
   o << "namespace {\ntemplate <typename S>\nusing Vec3 = keel::spatial::V3<S>;\ntemplate <typename S>\nusing Mat3 = "
-       "keel::spatial::M3<S>;\ntemplate <typename S>\nusing Sym3 = keel::spatial::Sym3<S>;\n\n";
+       "keel::spatial::M3<S>;\ntemplate <typename S>\nusing Sym3 = keel::spatial::Sym3<S>;\ntemplate <typename S>\nusing SinCos = keel::spatial::SinCos<S>;\n\n";
   for (const PassFn& p : L.passes) {
     std::string params;
     for (const std::string& x : p.params) params += (params.empty() ? "" : ", ") + paramDecl(x);

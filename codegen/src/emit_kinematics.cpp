@@ -57,9 +57,8 @@ void emitKinematics(Code& c) {
       c.def(V3, "p_" + n, {c.ref("p_" + P), c.colComb("R_" + P, B.X_PJ.p), c.scale(c.colComb(T, J.axis), qi)});
       continue;
     }
-    c.line("const S cq_" + jn + " = cos(" + qi + ");");
-    c.line("const S sq_" + jn + " = sin(" + qi + ");");
-    const std::string cq = "cq_" + jn, sq = "sq_" + jn;
+    c.line("const SinCos<S> sc_" + jn + " = keel::spatial::sinCos(" + qi + ");");
+    const std::string cq = "sc_" + jn + ".c", sq = "sc_" + jn + ".s";
     const std::string R = "R_" + n;
     if (J.axis_index >= 0) {
       const int k = J.axis_index, i = (k + 1) % 3, j = (k + 2) % 3;

@@ -212,11 +212,8 @@ JointX jointTransform(Code& c, int b, bool emit_code) {
   }
   X.Sv = vnum(Vec3::Zero());
   X.Sw = vnum(J.axis);
-  const std::string cq = "Lc_" + J.name, sq = "Ls_" + J.name;
-  if (emit_code) {
-    c.line("const S " + cq + " = cos(" + qi + ");");
-    c.line("const S " + sq + " = sin(" + qi + ");");
-  }
+  const std::string cq = "Lsc_" + J.name + ".c", sq = "Lsc_" + J.name + ".s";
+  if (emit_code) c.line("const SinCos<S> Lsc_" + J.name + " = keel::spatial::sinCos(" + qi + ");");
   const Ex C = Ex::sym(cq), Sn = Ex::sym(sq);
   if (J.axis_index >= 0) {
     const int k = J.axis_index, i = (k + 1) % 3, j = (k + 2) % 3;
@@ -262,15 +259,16 @@ void emitLocalRnea(Code& c, LocalRneaMode mode, const std::string& out) {
   const Model& m = c.model;
   const int nb = int(m.bodies.size());
   const bool full = mode == LocalRneaMode::Full;
+  const bool moving = mode != LocalRneaMode::Gravity;  // Gravity: v = 0, a = 0
   c.comment(std::string("---- RNEA in body coordinates (RBDA table 5.1): ") +
-            (full ? "tau = M a + C v + g" : "nle = C v + g (a = 0)"));
+            (full ? "tau = M a + C v + g" : moving ? "nle = C v + g (a = 0)" : "g (v = 0, a = 0)"));
   std::vector<V> w(nb), vv(nb), al(nb), a(nb), f(nb), n(nb);
   std::vector<JointX> X(nb);
   const double G = 9.81;  // keel::kGravity (static_assert in the generated code)
   // Root: body-frame base velocity; the gravity offset a_0 = -g expressed in base axes.
   if (m.floating) {
-    vv[0] = vsym("v", 0);
-    w[0] = vsym("v", 3);
+    vv[0] = moving ? vsym("v", 0) : vnum(Vec3::Zero());
+    w[0] = moving ? vsym("v", 3) : vnum(Vec3::Zero());
     // R_WB^T e_z = the third row of R_WB (unit quaternion x, y, z, w = q[3..6]).
     const std::string x = "q[3]", y = "q[4]", z = "q[5]", ww = "q[6]";
     V gz;
@@ -291,7 +289,7 @@ void emitLocalRnea(Code& c, LocalRneaMode mode, const std::string& out) {
       const Joint& J = m.joints[B.joint];
       X[b] = jointTransform(c, b, true);
       const JointX& x = X[b];
-      const Ex qd = Ex::sym("v[" + idx(J.v) + "]");
+      const Ex qd = moving ? Ex::sym("v[" + idx(J.v) + "]") : Ex::num(0);
       const V wp = x.toChild(c, "Lwp_" + nm, w[P]);
       const V vp = x.toChild(c, "Lvp_" + nm, vadd(vv[P], vcross(w[P], x.r)));
       w[b] = declV(c, "Lw_" + nm, vadd(wp, vscale(x.Sw, qd)));
@@ -309,21 +307,20 @@ void emitLocalRnea(Code& c, LocalRneaMode mode, const std::string& out) {
       al[b] = declV(c, "Lal_" + nm, alb);
       a[b] = declV(c, "La_" + nm, ab);
     }
-    Vec3 h;
-    Mat3 I;
-    bodyInertia(B, &h, &I);
     if (!(B.mp.mass > 0)) {
       f[b] = n[b] = vnum(Vec3::Zero());
       continue;
     }
+    // Body force at the CoM C (c = p_OC, I_C about the CoM), then moved to the body origin:
+    //   l = m (v + w x c), f = m (a + al x c) + w x l, n = I_C al + w x (I_C w) + c x f
+    // (RBDA eq. 2.67 at C, where v_C x l = 0; fewer products than at the origin).
     const Ex M = Ex::num(B.mp.mass);
-    const V H = vnum(h);
-    const SY In = snum(I);
-    // [l; k] = I v, [f; n] = I a + v x* I v (RBDA eq. 2.67 with the [lin; ang] order).
-    const V l = declV(c, "Ll_" + nm, vsub(vscale(vv[b], M), vcross(H, w[b])));
-    const V k = declV(c, "Lk_" + nm, vadd(vcross(H, vv[b]), smul(In, w[b])));
-    f[b] = declV(c, "Lf_" + nm, vadd(vsub(vscale(a[b], M), vcross(H, al[b])), vcross(w[b], l)));
-    n[b] = declV(c, "Ln_" + nm, vadd(vadd(vcross(H, a[b]), smul(In, al[b])), vadd(vcross(w[b], k), vcross(vv[b], l))));
+    const V C = vnum(B.mp.com);
+    const SY Icm = snum(B.mp.I_c);
+    const V l = declV(c, "Ll_" + nm, vscale(vadd(vv[b], vcross(w[b], C)), M));
+    const V k = declV(c, "Lk_" + nm, smul(Icm, w[b]));
+    f[b] = declV(c, "Lf_" + nm, vadd(vscale(vadd(a[b], vcross(al[b], C)), M), vcross(w[b], l)));
+    n[b] = declV(c, "Ln_" + nm, vadd(vadd(smul(Icm, al[b]), vcross(w[b], k)), vcross(C, f[b])));
   }
   c.comment("backward pass: f_p += X^T f (child axes -> parent axes, shifted to the parent origin)");
   std::vector<V> fc(nb), nc(nb);

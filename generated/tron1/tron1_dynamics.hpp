@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include "tron1_model.hpp"
+#include "keel/spatial/sincos.hpp"
 #include "keel/spatial/small3.hpp"
 #include "keel/spatial/sym3.hpp"
 
@@ -224,6 +225,9 @@ void centerOfMassDrift(Data<S>& d, const ConfigVector<S>& q, const TangentVector
 /// com, Ag (6 x kNv), hg = Ag v and Ag_dot_v (Orin & Goswami, [lin; ang about CoM], World).
 template <typename S>
 void centroidalMomentum(Data<S>& d, const ConfigVector<S>& q, const TangentVector<S>& v);
+/// com and Ag (6 x kNv) only (Orin & Goswami, [lin; ang about CoM], World): no velocity terms.
+template <typename S>
+void centroidalMap(Data<S>& d, const ConfigVector<S>& q);
 /// Everything a tick needs except rnea, computed once and shared: FK, J, Jdot_v, M, nle, g, com, Jcom, Jcom_dot_v, Ag, Ag_dot_v, hg.
 template <typename S>
 void update(Data<S>& d, const ConfigVector<S>& q, const TangentVector<S>& v);
@@ -239,6 +243,7 @@ extern template void rnea<double>(Data<double>& d, const ConfigVector<double>& q
 extern template void centerOfMass<double>(Data<double>& d, const ConfigVector<double>& q);
 extern template void centerOfMassDrift<double>(Data<double>& d, const ConfigVector<double>& q, const TangentVector<double>& v);
 extern template void centroidalMomentum<double>(Data<double>& d, const ConfigVector<double>& q, const TangentVector<double>& v);
+extern template void centroidalMap<double>(Data<double>& d, const ConfigVector<double>& q);
 extern template void update<double>(Data<double>& d, const ConfigVector<double>& q, const TangentVector<double>& v);
 extern template struct Data<float>;
 extern template void forwardKinematics<float>(Data<float>& d, const ConfigVector<float>& q);
@@ -251,6 +256,7 @@ extern template void rnea<float>(Data<float>& d, const ConfigVector<float>& q, c
 extern template void centerOfMass<float>(Data<float>& d, const ConfigVector<float>& q);
 extern template void centerOfMassDrift<float>(Data<float>& d, const ConfigVector<float>& q, const TangentVector<float>& v);
 extern template void centroidalMomentum<float>(Data<float>& d, const ConfigVector<float>& q, const TangentVector<float>& v);
+extern template void centroidalMap<float>(Data<float>& d, const ConfigVector<float>& q);
 extern template void update<float>(Data<float>& d, const ConfigVector<float>& q, const TangentVector<float>& v);
 
 }  // namespace keel::tron1

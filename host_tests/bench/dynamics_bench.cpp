@@ -69,6 +69,7 @@ const States<R>& states() {
   KEEL_BENCH(Robot, centerOfMass, R::centerOfMass(*d, q));                             \
   KEEL_BENCH(Robot, centerOfMassDrift, R::centerOfMassDrift(*d, q, v));                \
   KEEL_BENCH(Robot, centroidalMomentum, R::centroidalMomentum(*d, q, v));              \
+  KEEL_BENCH(Robot, centroidalMap, R::centroidalMap(*d, q));                           \
   KEEL_BENCH(Robot, update_fused, R::update(*d, q, v))
 
 KEEL_BENCH_ALL(G1);

@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(fn, "centerOfMass")) keel::g1::centerOfMass(*d, q);
     else if (!std::strcmp(fn, "centerOfMassDrift")) keel::g1::centerOfMassDrift(*d, q, v);
     else if (!std::strcmp(fn, "centroidalMomentum")) keel::g1::centroidalMomentum(*d, q, v);
+    else if (!std::strcmp(fn, "centroidalMap")) keel::g1::centroidalMap(*d, q);
     else if (!std::strcmp(fn, "update")) keel::g1::update(*d, q, v);
     else {
       std::fprintf(stderr, "unknown function %s\n", fn);

@@ -199,6 +199,23 @@ TYPED_TEST(Dynamics, CentroidalMomentumMatrixAndDrift) {
   }
 }
 
+TYPED_TEST(Dynamics, CentroidalMapIsTheMatrixOfTheBodyMomenta) {
+  using R = TypeParam;
+  auto& d = *this->d;
+  auto& dp = *this->d2;
+  for (int s = 0; s < kStates; ++s) {
+    const typename R::Q q = this->rs.q();
+    const typename R::V v = this->rs.v(1.0);
+    R::centroidalMap(d, q);
+    // A v = h_g summed from the body momenta by centroidalMomentum (a different pass), and the
+    // CoM agrees with centerOfMass.
+    R::centroidalMomentum(dp, q, v);
+    ASSERT_LT(relErr((d.Ag * v).eval(), dp.hg), kExactTol) << s;
+    R::centerOfMass(dp, q);
+    ASSERT_LT(relErr(d.com, dp.com), kExactTol) << s;
+  }
+}
+
 TYPED_TEST(Dynamics, UpdateAgreesWithTheIndividualFunctions) {
   using R = TypeParam;
   auto& u = *this->d;

@@ -46,6 +46,8 @@
     template <typename D, typename... A>                                                             \
     static void centroidalMomentum(D& d, const A&... a) { keel::ns::centroidalMomentum(d, a...); }   \
     template <typename D, typename... A>                                                             \
+    static void centroidalMap(D& d, const A&... a) { keel::ns::centroidalMap(d, a...); }             \
+    template <typename D, typename... A>                                                             \
     static void update(D& d, const A&... a) { keel::ns::update(d, a...); }                           \
   }
 
