@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include "tron1_model.hpp"
+#include "keel/spatial/sincos.hpp"
 #include "keel/spatial/small3.hpp"
 #include "keel/spatial/sym3.hpp"
 
@@ -85,96 +86,89 @@ struct Work {
   keel::spatial::V3<S> a_knee_R_Link;
   keel::spatial::V3<S> al_knee_R_Link;
   keel::spatial::V3<S> h_base_Link;
-  keel::spatial::Sym3<S> I_base_Link;
   keel::spatial::V3<S> h_abad_L_Link;
-  keel::spatial::Sym3<S> I_abad_L_Link;
   keel::spatial::V3<S> h_hip_L_Link;
-  keel::spatial::Sym3<S> I_hip_L_Link;
   keel::spatial::V3<S> h_knee_L_Link;
-  keel::spatial::Sym3<S> I_knee_L_Link;
   keel::spatial::V3<S> h_abad_R_Link;
-  keel::spatial::Sym3<S> I_abad_R_Link;
   keel::spatial::V3<S> h_hip_R_Link;
-  keel::spatial::Sym3<S> I_hip_R_Link;
   keel::spatial::V3<S> h_knee_R_Link;
-  keel::spatial::Sym3<S> I_knee_R_Link;
   keel::spatial::V3<S> hc_knee_R_Link;
-  keel::spatial::Sym3<S> Ic_knee_R_Link;
   keel::spatial::V3<S> hc_hip_R_Link;
-  keel::spatial::Sym3<S> Ic_hip_R_Link;
   keel::spatial::V3<S> hc_abad_R_Link;
-  keel::spatial::Sym3<S> Ic_abad_R_Link;
   keel::spatial::V3<S> hc_knee_L_Link;
-  keel::spatial::Sym3<S> Ic_knee_L_Link;
   keel::spatial::V3<S> hc_hip_L_Link;
-  keel::spatial::Sym3<S> Ic_hip_L_Link;
   keel::spatial::V3<S> hc_abad_L_Link;
-  keel::spatial::Sym3<S> Ic_abad_L_Link;
   keel::spatial::V3<S> hc_base_Link;
-  keel::spatial::Sym3<S> Ic_base_Link;
   keel::spatial::V3<S> Ff_abad_L_Link;
-  keel::spatial::V3<S> Fn_abad_L_Link;
   keel::spatial::V3<S> Ff_hip_L_Link;
-  keel::spatial::V3<S> Fn_hip_L_Link;
   keel::spatial::V3<S> Ff_knee_L_Link;
-  keel::spatial::V3<S> Fn_knee_L_Link;
   keel::spatial::V3<S> Ff_abad_R_Link;
-  keel::spatial::V3<S> Fn_abad_R_Link;
   keel::spatial::V3<S> Ff_hip_R_Link;
-  keel::spatial::V3<S> Fn_hip_R_Link;
   keel::spatial::V3<S> Ff_knee_R_Link;
-  keel::spatial::V3<S> Fn_knee_R_Link;
-  keel::spatial::V3<S> a_base_Link;
+  keel::spatial::V3<S> cG;
   keel::spatial::V3<S> l_base_Link;
   keel::spatial::V3<S> f_base_Link;
-  keel::spatial::V3<S> k_base_Link;
-  keel::spatial::V3<S> n_base_Link;
   keel::spatial::V3<S> l_abad_L_Link;
   keel::spatial::V3<S> f_abad_L_Link;
-  keel::spatial::V3<S> k_abad_L_Link;
-  keel::spatial::V3<S> n_abad_L_Link;
   keel::spatial::V3<S> l_hip_L_Link;
   keel::spatial::V3<S> f_hip_L_Link;
-  keel::spatial::V3<S> k_hip_L_Link;
-  keel::spatial::V3<S> n_hip_L_Link;
   keel::spatial::V3<S> l_knee_L_Link;
   keel::spatial::V3<S> f_knee_L_Link;
-  keel::spatial::V3<S> k_knee_L_Link;
-  keel::spatial::V3<S> n_knee_L_Link;
   keel::spatial::V3<S> l_abad_R_Link;
   keel::spatial::V3<S> f_abad_R_Link;
-  keel::spatial::V3<S> k_abad_R_Link;
-  keel::spatial::V3<S> n_abad_R_Link;
   keel::spatial::V3<S> l_hip_R_Link;
   keel::spatial::V3<S> f_hip_R_Link;
-  keel::spatial::V3<S> k_hip_R_Link;
-  keel::spatial::V3<S> n_hip_R_Link;
   keel::spatial::V3<S> l_knee_R_Link;
   keel::spatial::V3<S> f_knee_R_Link;
+  keel::spatial::V3<S> fc_knee_R_Link;
+  keel::spatial::V3<S> fc_hip_R_Link;
+  keel::spatial::V3<S> fc_abad_R_Link;
+  keel::spatial::V3<S> fc_knee_L_Link;
+  keel::spatial::V3<S> fc_hip_L_Link;
+  keel::spatial::V3<S> fc_abad_L_Link;
+  keel::spatial::V3<S> fc_base_Link;
+  keel::spatial::Sym3<S> I_base_Link;
+  keel::spatial::Sym3<S> I_abad_L_Link;
+  keel::spatial::Sym3<S> I_hip_L_Link;
+  keel::spatial::Sym3<S> I_knee_L_Link;
+  keel::spatial::Sym3<S> I_abad_R_Link;
+  keel::spatial::Sym3<S> I_hip_R_Link;
+  keel::spatial::Sym3<S> I_knee_R_Link;
+  keel::spatial::Sym3<S> Ic_knee_R_Link;
+  keel::spatial::Sym3<S> Ic_hip_R_Link;
+  keel::spatial::Sym3<S> Ic_abad_R_Link;
+  keel::spatial::Sym3<S> Ic_knee_L_Link;
+  keel::spatial::Sym3<S> Ic_hip_L_Link;
+  keel::spatial::Sym3<S> Ic_abad_L_Link;
+  keel::spatial::Sym3<S> Ic_base_Link;
+  keel::spatial::V3<S> Fn_abad_L_Link;
+  keel::spatial::V3<S> Fn_hip_L_Link;
+  keel::spatial::V3<S> Fn_knee_L_Link;
+  keel::spatial::V3<S> Fn_abad_R_Link;
+  keel::spatial::V3<S> Fn_hip_R_Link;
+  keel::spatial::V3<S> Fn_knee_R_Link;
+  keel::spatial::V3<S> k_base_Link;
+  keel::spatial::V3<S> n_base_Link;
+  keel::spatial::V3<S> k_abad_L_Link;
+  keel::spatial::V3<S> n_abad_L_Link;
+  keel::spatial::V3<S> k_hip_L_Link;
+  keel::spatial::V3<S> n_hip_L_Link;
+  keel::spatial::V3<S> k_knee_L_Link;
+  keel::spatial::V3<S> n_knee_L_Link;
+  keel::spatial::V3<S> k_abad_R_Link;
+  keel::spatial::V3<S> n_abad_R_Link;
+  keel::spatial::V3<S> k_hip_R_Link;
+  keel::spatial::V3<S> n_hip_R_Link;
   keel::spatial::V3<S> k_knee_R_Link;
   keel::spatial::V3<S> n_knee_R_Link;
-  keel::spatial::V3<S> fc_knee_R_Link;
   keel::spatial::V3<S> nc_knee_R_Link;
-  keel::spatial::V3<S> fc_hip_R_Link;
   keel::spatial::V3<S> nc_hip_R_Link;
-  keel::spatial::V3<S> fc_abad_R_Link;
   keel::spatial::V3<S> nc_abad_R_Link;
-  keel::spatial::V3<S> fc_knee_L_Link;
   keel::spatial::V3<S> nc_knee_L_Link;
-  keel::spatial::V3<S> fc_hip_L_Link;
   keel::spatial::V3<S> nc_hip_L_Link;
-  keel::spatial::V3<S> fc_abad_L_Link;
   keel::spatial::V3<S> nc_abad_L_Link;
-  keel::spatial::V3<S> fc_base_Link;
   keel::spatial::V3<S> nc_base_Link;
-  keel::spatial::V3<S> al_base_Link;
-  S qdd_abad_L_Joint;
-  S qdd_hip_L_Joint;
-  S qdd_knee_L_Joint;
-  S qdd_abad_R_Joint;
-  S qdd_hip_R_Joint;
-  S qdd_knee_R_Joint;
-  keel::spatial::V3<S> cG;
+  keel::spatial::V3<S> a_base_Link;
 };
 }  // namespace detail
 
@@ -231,6 +225,9 @@ void centerOfMassDrift(Data<S>& d, const ConfigVector<S>& q, const TangentVector
 /// com, Ag (6 x kNv), hg = Ag v and Ag_dot_v (Orin & Goswami, [lin; ang about CoM], World).
 template <typename S>
 void centroidalMomentum(Data<S>& d, const ConfigVector<S>& q, const TangentVector<S>& v);
+/// com and Ag (6 x kNv) only (Orin & Goswami, [lin; ang about CoM], World): no velocity terms.
+template <typename S>
+void centroidalMap(Data<S>& d, const ConfigVector<S>& q);
 /// Everything a tick needs except rnea, computed once and shared: FK, J, Jdot_v, M, nle, g, com, Jcom, Jcom_dot_v, Ag, Ag_dot_v, hg.
 template <typename S>
 void update(Data<S>& d, const ConfigVector<S>& q, const TangentVector<S>& v);
@@ -246,6 +243,7 @@ extern template void rnea<double>(Data<double>& d, const ConfigVector<double>& q
 extern template void centerOfMass<double>(Data<double>& d, const ConfigVector<double>& q);
 extern template void centerOfMassDrift<double>(Data<double>& d, const ConfigVector<double>& q, const TangentVector<double>& v);
 extern template void centroidalMomentum<double>(Data<double>& d, const ConfigVector<double>& q, const TangentVector<double>& v);
+extern template void centroidalMap<double>(Data<double>& d, const ConfigVector<double>& q);
 extern template void update<double>(Data<double>& d, const ConfigVector<double>& q, const TangentVector<double>& v);
 extern template struct Data<float>;
 extern template void forwardKinematics<float>(Data<float>& d, const ConfigVector<float>& q);
@@ -258,6 +256,7 @@ extern template void rnea<float>(Data<float>& d, const ConfigVector<float>& q, c
 extern template void centerOfMass<float>(Data<float>& d, const ConfigVector<float>& q);
 extern template void centerOfMassDrift<float>(Data<float>& d, const ConfigVector<float>& q, const TangentVector<float>& v);
 extern template void centroidalMomentum<float>(Data<float>& d, const ConfigVector<float>& q, const TangentVector<float>& v);
+extern template void centroidalMap<float>(Data<float>& d, const ConfigVector<float>& q);
 extern template void update<float>(Data<float>& d, const ConfigVector<float>& q, const TangentVector<float>& v);
 
 }  // namespace keel::tron1
