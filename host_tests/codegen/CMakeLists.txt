@@ -44,7 +44,7 @@ keel_add_gtest(keel_floating_base_test
   LIBS keel::firmware
   LABELS unit)
 
-keel_add_gtest(keel_sincos_test
+keel_add_gtest(keel_spatial_sincos_test
   SOURCES sincos_test.cpp
   LIBS keel::firmware
   LABELS codegen)

@@ -125,9 +125,14 @@ TEST(LoopAlloc, RealClockWithPlantThreadAllocatesNothing) {
   }
   stop.store(true);
   plant.join();
+  // Drain what the plant did not get to: on a loaded machine the plant thread may be starved,
+  // so the check is an exact account of every write (delivered + dropped), not a rate.
+  Command c{};
+  while (torque_out->tryPop(c)) commands.fetch_add(1, std::memory_order_relaxed);
   EXPECT_EQ(allocations, 0u);
   EXPECT_EQ(loop->counters().ticks, 320u);
-  EXPECT_GT(commands.load(), 250u);
+  EXPECT_EQ(commands.load() + torque_out->dropped(), 320u);
+  EXPECT_GT(commands.load(), 0u);
 }
 
 }  // namespace
