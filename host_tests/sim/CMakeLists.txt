@@ -14,3 +14,19 @@ keel_add_gtest(keel_sim_plant_test
   SOURCES test/plant_drop_test.cpp
   LIBS keel_sim_plant
   LABELS sim)
+
+# keel-sim: the G1 whole-body controller closing the loop on the plant (scenarios.hpp).
+if(TARGET keel_g1 AND TARGET keel_qp)
+  add_executable(keel-sim src/keel_sim_main.cpp src/scenarios.cpp)
+  target_link_libraries(keel-sim PRIVATE keel_sim_plant keel::g1 keel::qp keel::firmware)
+endif()
+
+# Closed-loop scenarios with the issue-4 pass criteria (keel-sim exits 0 only when all hold).
+# CI budget: the full 10 s stand; the other scenarios use the shorter runs noted per test.
+if(TARGET keel-sim)
+  function(keel_sim_test name)
+    add_test(NAME keel_sim_${name} COMMAND keel-sim --robot g1 ${ARGN})
+    set_tests_properties(keel_sim_${name} PROPERTIES LABELS sim TIMEOUT 300)
+  endfunction()
+  keel_sim_test(stand --scenario stand)
+endif()

@@ -1,0 +1,50 @@
+// Closed-loop G1 scenarios: the WBC (keel::wbc::Controller with keel::qp) driving the Simbody
+// plant (keel::sim::Plant) at 1 kHz, zero-order hold. Used by the keel-sim tool and its CTests.
+#pragma once
+
+#include <map>
+#include <string>
+
+namespace keel::sim {
+
+/// --set key=value parameters (all numeric).
+struct Settings {
+  std::map<std::string, std::string> values;
+  double get(const std::string& key, double fallback) const;
+  std::string str(const std::string& key, const std::string& fallback) const;
+  bool has(const std::string& key) const { return values.count(key) != 0; }
+};
+
+/// One run's results (printed as one JSON line).
+struct Result {
+  std::string scenario;
+  bool survived = false;
+  bool pass = false;               ///< all of the scenario's pass criteria (issue 4) met
+  std::string criteria;            ///< the criteria, human readable
+  double duration = 0;             ///< simulated time [s]
+  double settle = 0;               ///< metrics after this time [s]
+  double max_com_err = 0;          ///< max |c − c_ref| after settling, weighted axes [m]
+  double max_tilt = 0;             ///< max torso tilt from vertical [rad]
+  double max_slip = 0;             ///< max sole-point slip after settling [m]
+  double max_track_err = 0;        ///< scenario tracking error (pelvis height, swing foot, hands) [m]
+  long ticks = 0, fallback_ticks = 0;
+  long viol_torque = 0, viol_friction = 0, viol_unilateral = 0, viol_cop = 0, clamped = 0;
+  double t_median_us = 0, t_p99_us = 0, t_max_us = 0;
+  // push
+  double push_dir_deg = 0, push_impulse = 0, push_bound = 0;
+  bool has_push = false;
+  std::string extra;               ///< extra JSON members (already formatted, leading comma)
+};
+
+/// Runs a scenario (stand, push, squat, single_leg, swing_circle, hand_reach, mismatch).
+/// csv / plot: output files (empty: none). false on an unknown scenario.
+bool runScenario(const std::string& name, const Settings& s, const std::string& csv,
+                 const std::string& plot, Result* r);
+
+/// Showcase: the scenarios in sequence, push search per direction, results table, CSV/PNG in
+/// the folder `out` (default keel-sim-showcase). Returns the process exit code.
+int runShowcase(const Settings& s);
+
+std::string toJson(const Result& r);
+
+}  // namespace keel::sim

@@ -1,0 +1,66 @@
+// keel-sim: the G1 whole-body controller (firmware_lib/include/keel/wbc) closing the loop on the
+// Simbody plant (keel_sim_plant), at 1 kHz with zero-order hold.
+//
+//   keel-sim --robot g1 --scenario NAME [--set key=value ...] [--csv FILE] [--plot FILE.png]
+//   keel-sim --robot g1 --scenario showcase [--set out=DIR]
+//
+// The controller senses the true plant state (options: Gaussian noise noise_q [rad, m],
+// noise_v [rad/s, m/s]; delay=1 for one tick of delay). One line of JSON is printed at the end.
+// Every tick's commanded solution is checked independently of the QP (sim_checks.hpp): torque
+// limits, friction pyramid, unilateral bounds and the CoP polygon. Scenarios: scenarios.hpp.
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "keel_sim/scenarios.hpp"
+
+int main(int argc, char** argv) {
+  std::string robot = "g1", scenario = "stand", csv, plot;
+  keel::sim::Settings settings;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "keel-sim: %s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--robot") {
+      robot = next();
+    } else if (a == "--scenario") {
+      scenario = next();
+    } else if (a == "--set") {
+      const std::string kv = next();
+      const size_t eq = kv.find('=');
+      if (eq == std::string::npos) {
+        std::fprintf(stderr, "keel-sim: --set wants key=value, got %s\n", kv.c_str());
+        return 2;
+      }
+      settings.values[kv.substr(0, eq)] = kv.substr(eq + 1);
+    } else if (a == "--csv") {
+      csv = next();
+    } else if (a == "--plot") {
+      plot = next();
+    } else if (a == "-h" || a == "--help") {
+      std::printf(
+          "keel-sim --robot g1 --scenario "
+          "stand|push|squat|single_leg|swing_circle|hand_reach|mismatch|showcase\n"
+          "         [--set key=value ...] [--csv FILE] [--plot FILE.png]\n");
+      return 0;
+    } else {
+      std::fprintf(stderr, "keel-sim: unknown argument %s\n", a.c_str());
+      return 2;
+    }
+  }
+  if (robot != "g1") {
+    std::fprintf(stderr, "keel-sim: only --robot g1 has scenarios\n");
+    return 2;
+  }
+  if (scenario == "showcase") return keel::sim::runShowcase(settings);
+  keel::sim::Result r;
+  if (!keel::sim::runScenario(scenario, settings, csv, plot, &r)) return 2;
+  std::printf("%s\n", keel::sim::toJson(r).c_str());
+  return r.pass ? 0 : 1;
+}

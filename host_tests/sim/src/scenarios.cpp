@@ -1,0 +1,651 @@
+// Closed-loop G1 scenarios (scenarios.hpp). The controller ticks at 1 kHz on the state read
+// from the plant (optionally noisy / one tick late); its torques are held over the tick.
+#include "keel_sim/scenarios.hpp"
+
+#include <time.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <keel/qp/solver.hpp>
+#include <keel/wbc/controller.hpp>
+#include <keel/wbc/robots/g1.hpp>
+#include <memory>
+#include <random>
+#include <sstream>
+#include <vector>
+
+#include "keel_sim/plant.hpp"
+#include "keel_sim/robot_presets.hpp"
+
+namespace keel::sim {
+
+double Settings::get(const std::string& key, double fallback) const {
+  auto it = values.find(key);
+  return it == values.end() ? fallback : std::atof(it->second.c_str());
+}
+std::string Settings::str(const std::string& key, const std::string& fallback) const {
+  auto it = values.find(key);
+  return it == values.end() ? fallback : it->second;
+}
+
+namespace {
+
+namespace g1 = keel::g1;
+using OpFrame = g1::OpFrame;
+constexpr int kNj = g1::kNj, kNv = g1::kNv, kNq = g1::kNq;
+using ConfigVector = Eigen::Matrix<double, kNq, 1>;
+using TangentVector = Eigen::Matrix<double, kNv, 1>;
+using V3 = Eigen::Vector3d;
+
+struct MonotonicClock {
+  static std::int64_t nowNs() {
+    timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return std::int64_t(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+  }
+};
+template <typename S, int N, int NEq, int NIn>
+using QpSolver = keel::qp::Solver<S, N, NEq, NIn>;
+using Ctrl = keel::wbc::Controller<keel::wbc::G1Robot, QpSolver, keel::wbc::DirectForce, double, MonotonicClock>;
+
+constexpr double kGravity = 9.81;
+
+/// Thread CPU time [µs] (the controller's own cost, insensitive to preemption by other jobs).
+double threadCpuUs() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e6 * double(ts.tv_sec) + 1e-3 * double(ts.tv_nsec);
+}
+
+/// Minimum-jerk blend s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ and its first two derivatives in τ ∈ [0, 1].
+struct Blend {
+  double s, ds, dds;
+};
+Blend minJerk(double t, double t0, double T) {
+  const double x = std::clamp((t - t0) / T, 0.0, 1.0);
+  if (t <= t0 || t >= t0 + T) return {x, 0, 0};
+  return {x * x * x * (10 - 15 * x + 6 * x * x), 30 * x * x * (1 - x) * (1 - x) / T,
+          60 * x * (1 - x) * (1 - 2 * x) / (T * T)};
+}
+
+/// FORMAT.md §6.1 nominal joints; the pelvis placed so that the mean sole-point height is
+/// −penetration (the plant's spheres start loaded).
+ConfigVector nominalStance(double penetration) {
+  ConfigVector q = ConfigVector::Zero();
+  q[2] = 0.7567;
+  q[6] = 1.0;
+  double* j = q.data() + 7;
+  j[0] = j[6] = -0.312;
+  j[3] = j[9] = 0.669;
+  j[4] = j[10] = -0.357;
+  j[15] = j[22] = 0.2;
+  j[16] = 0.2;
+  j[23] = -0.2;
+  j[18] = j[25] = 0.6;
+  auto d = std::make_unique<g1::Data<double>>();
+  g1::update(*d, q, TangentVector::Zero().eval());
+  double z = 0;
+  for (int c = 0; c < 8; ++c) z += d->p_WF[OpFrame::left_contact_0 + c].z();
+  q[2] -= z / 8 + penetration;
+  return q;
+}
+
+/// Ray distance from o along the unit direction u to the boundary of a CCW convex polygon.
+double rayToHull(const keel::wbc::ConvexHull2<double, 8>& hull, const Eigen::Vector2d& o,
+                 const Eigen::Vector2d& u) {
+  double best = 1e9;
+  for (int e = 0; e < hull.size; ++e) {
+    const Eigen::Vector2d a = hull.vertex[e], b = hull.vertex[(e + 1) % hull.size];
+    const Eigen::Vector2d t = (b - a).normalized();
+    const Eigen::Vector2d n(-t.y(), t.x());  // inward normal of a CCW polygon
+    const double nu = n.dot(u);
+    if (nu < -1e-12) best = std::min(best, (n.dot(a) - n.dot(o)) / nu);
+  }
+  return best;
+}
+
+/// Everything a scenario sets on the controller each tick, from the time and the initial pose.
+struct Initial {
+  V3 com, p_left, p_right, p_pelvis, p_lhand, p_rhand;
+  Eigen::Matrix3d R_left, R_right;
+  ConfigVector q;
+};
+
+struct Scenario {
+  double duration = 10, settle = 1;
+  // per-tick reference update; returns the tracking error of the scenario's task [m] (or < 0)
+  std::function<double(Ctrl&, const Initial&, double t, const g1::Data<double>& d)> update;
+  std::function<void(Ctrl&, const Initial&)> configure;
+  std::map<std::string, double> mass_scale;
+  bool push = false;
+  double push_time = 1.0, push_duration = 0.1, push_dir_deg = 0, push_impulse = 0, push_fraction = 0.8;
+  double max_com_err = 1e9, max_slip = 1e9, max_track_err = 1e9;  // pass criteria [m]
+  std::string criteria;
+};
+
+void baseConfigure(Ctrl& c, const Initial& in) {
+  for (int k = 0; k < 8; ++k) {
+    c.contacts.contact[k].params.mu = 0.7;
+    c.contacts.contact[k].params.f_min = 0.0;
+  }
+  c.com.c_ref = in.com;
+  c.com.weight.setConstant(100);
+  c.frames[0].enabled = true;  // pelvis orientation, upright
+  c.frames[0].frame = OpFrame::pelvis;
+  c.frames[0].mode = keel::wbc::FrameTaskMode::kOrientation;
+  c.frames[0].weight_orientation = 10;
+  c.posture.q_ref = in.q.tail<kNj>();
+  c.regularisation.weight_vdot = 1e-4;
+  c.regularisation.weight_force = 1e-4;
+}
+
+/// The torso tilt: angle between the torso z axis and W z [rad].
+double tilt(const g1::Data<double>& d) {
+  return std::acos(std::clamp(d.R_WF[OpFrame::torso](2, 2), -1.0, 1.0));
+}
+
+/// Foot phases of the single-leg scenarios: shift to the left foot, lift the right, hold (with an
+/// optional circle), put it down, shift back.
+struct SingleLeg {
+  double t_shift = 0.5, T_shift = 1.5, T_lift = 1.0, hold = 5.0, lift = 0.05, circle_r = 0, circle_hz = 1;
+  double T_back = 1.5;
+  double tLiftOff() const { return t_shift + T_shift + 0.1; }
+  double tUp() const { return tLiftOff() + 0.1; }
+  double tHold() const { return tUp() + T_lift; }
+  double tDown() const { return tHold() + hold; }
+  double tTouch() const { return tDown() + T_lift; }
+  double tBack() const { return tTouch() + 0.2; }
+  double end() const { return tBack() + T_back + 0.5; }
+};
+
+Scenario makeSingleLeg(const Settings& s, bool circle) {
+  auto sl = std::make_shared<SingleLeg>();
+  sl->hold = s.get("hold", circle ? 3.0 : 5.0);
+  sl->lift = s.get("lift", 0.05);
+  sl->circle_r = circle ? s.get("radius", 0.05) : 0.0;
+  sl->circle_hz = s.get("circle_hz", 1.0);
+  Scenario sc;
+  sc.duration = sl->end();
+  sc.settle = 0.5;
+  sc.max_com_err = 0.01;
+  sc.max_slip = 0.002;
+  sc.max_track_err = circle ? 0.01 : 1e9;
+  sc.criteria = circle ? "survived, swing-foot circle error <= 10 mm, no violations"
+                       : "survived, CoM error <= 10 mm, slip <= 2 mm, no violations";
+  if (circle) {
+    sc.max_com_err = 1e9;
+    sc.max_slip = 1e9;
+  }
+  auto state = std::make_shared<int>(0);  // 0 double, 1 lifting off, 2 swing, 3 touched down
+  sc.update = [sl, state, circle](Ctrl& c, const Initial& in, double t, const g1::Data<double>& d) {
+    // CoM: over the left sole, then back.
+    V3 target = in.p_left;
+    target.z() = in.com.z();
+    const Blend b1 = minJerk(t, sl->t_shift, sl->T_shift), b2 = minJerk(t, sl->tBack(), sl->T_back);
+    const double s = b1.s - b2.s, ds = b1.ds - b2.ds, dds = b1.dds - b2.dds;
+    const V3 dc = target - in.com;
+    c.com.c_ref = in.com + s * dc;
+    c.com.cd_ref = ds * dc;
+    c.com.cdd_ref = dds * dc;
+    if (*state == 0 && t >= sl->tLiftOff()) {
+      double fz = 0;
+      for (int k = 4; k < 8; ++k) fz += c.output().f[3 * k + 2];
+      for (int k = 4; k < 8; ++k) c.contacts.contact[k].liftOff(std::max(0.0, c.output().f[3 * k + 2]));
+      (void)fz;
+      auto& f = c.frames[1];
+      f.enabled = true;
+      f.frame = OpFrame::right_sole;
+      f.mode = keel::wbc::FrameTaskMode::kPose;
+      f.weight_position = 100;
+      f.weight_orientation = 10;
+      f.p_ref = in.p_right;
+      f.R_ref = in.R_right;
+      *state = 1;
+    }
+    double err = -1;
+    if (*state >= 1 && *state <= 2) {
+      auto& f = c.frames[1];
+      const Blend up = minJerk(t, sl->tUp(), sl->T_lift), dn = minJerk(t, sl->tDown(), sl->T_lift);
+      V3 p = in.p_right, v = V3::Zero(), a = V3::Zero();
+      p.z() += sl->lift * (up.s - dn.s);
+      v.z() = sl->lift * (up.ds - dn.ds);
+      a.z() = sl->lift * (up.dds - dn.dds);
+      bool on_circle = false;
+      if (sl->circle_r > 0 && t > sl->tHold() && t < sl->tDown()) {
+        // horizontal circle through the lifted point, centre r ahead of it, started at rest
+        const double w = 2 * M_PI * sl->circle_hz;
+        const double T_in = 1.0 / sl->circle_hz;  // one period of amplitude ramp-in is NOT used:
+        (void)T_in;                               // the phase ramps with a min-jerk instead
+        const Blend ph = minJerk(t, sl->tHold(), 0.5);
+        const Blend ph_out = minJerk(t, sl->tDown() - 0.5, 0.5);
+        // phase θ(t): starts and ends at rest, constant rate w in between
+        const double tt = t - sl->tHold();
+        const double rate = w * (ph.s - ph_out.s), drate = w * (ph.ds - ph_out.ds);
+        // integrate the phase numerically (stored state)
+        static double theta = 0, last_t = -1;
+        if (last_t < 0 || t < last_t) theta = 0;
+        if (last_t >= 0 && t > last_t) theta += rate * (t - last_t);
+        last_t = t;
+        (void)tt;
+        const double r = sl->circle_r;
+        // p = centre + r (−cos θ, −sin θ) with the centre at lifted point + (r, 0)
+        p.x() += r - r * std::cos(theta);
+        p.y() += -r * std::sin(theta);
+        v.x() = r * std::sin(theta) * rate;
+        v.y() = -r * std::cos(theta) * rate;
+        a.x() = r * (std::cos(theta) * rate * rate + std::sin(theta) * drate);
+        a.y() = r * (std::sin(theta) * rate * rate - std::cos(theta) * drate);
+        on_circle = true;
+      }
+      f.p_ref = p;
+      f.v_ref = v;
+      f.a_ref = a;
+      if (!circle || on_circle) err = (d.p_WF[OpFrame::right_sole] - p).norm();
+      if (circle && !on_circle) err = -1;
+      if (!circle) err = -1;
+      *state = 2;
+      if (t >= sl->tTouch()) {
+        for (int k = 4; k < 8; ++k) c.contacts.contact[k].touchDown();
+        f.enabled = false;
+        *state = 3;
+      }
+    }
+    return err;
+  };
+  return sc;
+}
+
+}  // namespace
+
+std::string toJson(const Result& r) {
+  std::ostringstream o;
+  o.precision(6);
+  o << "{\"scenario\":\"" << r.scenario << "\",\"survived\":" << (r.survived ? "true" : "false")
+    << ",\"pass\":" << (r.pass ? "true" : "false") << ",\"duration_s\":" << r.duration
+    << ",\"settle_s\":" << r.settle << ",\"max_com_err_mm\":" << 1e3 * r.max_com_err
+    << ",\"max_torso_tilt_deg\":" << r.max_tilt * 180 / M_PI << ",\"max_foot_slip_mm\":" << 1e3 * r.max_slip;
+  if (r.max_track_err > 0) o << ",\"max_track_err_mm\":" << 1e3 * r.max_track_err;
+  o << ",\"violations\":{\"torque\":" << r.viol_torque << ",\"friction\":" << r.viol_friction
+    << ",\"unilateral\":" << r.viol_unilateral << ",\"cop\":" << r.viol_cop << ",\"clamped\":" << r.clamped
+    << "},\"ticks\":" << r.ticks << ",\"fallback_ticks\":" << r.fallback_ticks;
+  if (r.has_push)
+    o << ",\"push\":{\"dir_deg\":" << r.push_dir_deg << ",\"impulse_Ns\":" << r.push_impulse
+      << ",\"lip_bound_Ns\":" << r.push_bound << ",\"fraction\":" << r.push_impulse / r.push_bound << "}";
+  o << ",\"tick_us\":{\"median\":" << r.t_median_us << ",\"p99\":" << r.t_p99_us << ",\"max\":" << r.t_max_us
+    << "}" << r.extra << ",\"criteria\":\"" << r.criteria << "\"}";
+  return o.str();
+}
+
+namespace {
+
+bool makeScenario(const std::string& name, const Settings& s, Scenario* out) {
+  Scenario sc;
+  if (name == "stand") {
+    sc.duration = 10;
+    sc.settle = 1;
+    sc.max_com_err = 0.002;
+    sc.max_slip = 0.001;
+    sc.criteria = "survived, CoM error <= 2 mm after settling, slip <= 1 mm, no violations";
+  } else if (name == "push" || name == "mismatch") {
+    sc.duration = 3;
+    sc.settle = 1;
+    sc.push = true;
+    sc.push_fraction = name == "push" ? 0.8 : 0.5;
+    if (name == "mismatch") sc.mass_scale["torso_link"] = 1.1;
+    sc.criteria = name == "push" ? "survived a 0.1 s pelvis push (default 80% of the LIP bound), no violations"
+                                 : "plant torso +10%: survived, 50% LIP-bound push, no violations";
+  } else if (name == "squat") {
+    const double A = s.get("amplitude", 0.08), hz = s.get("freq", 0.5);
+    sc.duration = 5;
+    sc.settle = 0.5;
+    sc.max_track_err = 0.01;
+    sc.criteria = "survived, pelvis height error <= 10 mm (sinusoid +-8 cm at 0.5 Hz), no violations";
+    sc.configure = [](Ctrl& c, const Initial& in) {
+      c.com.weight.z() = 0;
+      c.frames[0].mode = keel::wbc::FrameTaskMode::kPose;
+      c.frames[0].weight_position = 100;
+      c.frames[0].p_ref = in.p_pelvis;
+      for (int j = 0; j < 12; ++j) c.posture.weight[j] = 0.01;
+    };
+    sc.update = [A, hz](Ctrl& c, const Initial& in, double t, const g1::Data<double>& d) {
+      // z = (z0 − A) + A cos(ω (t − t0)): starts at rest at the nominal height, ±A about z0 − A.
+      const double t0 = 0.5, w = 2 * M_PI * hz;
+      double z = in.p_pelvis.z(), vz = 0, az = 0;
+      if (t > t0) {
+        z += -A + A * std::cos(w * (t - t0));
+        vz = -A * w * std::sin(w * (t - t0));
+        az = -A * w * w * std::cos(w * (t - t0));
+      }
+      c.frames[0].p_ref = V3(in.p_pelvis.x(), in.p_pelvis.y(), z);
+      c.frames[0].v_ref = V3(0, 0, vz);
+      c.frames[0].a_ref = V3(0, 0, az);
+      return std::abs(d.p_WF[OpFrame::pelvis].z() - z);
+    };
+  } else if (name == "single_leg") {
+    sc = makeSingleLeg(s, false);
+  } else if (name == "swing_circle") {
+    sc = makeSingleLeg(s, true);
+  } else if (name == "hand_reach") {
+    const double reach = s.get("reach", 0.2), T = s.get("reach_time", 1.5);
+    sc.duration = 4;
+    sc.settle = 0.5;
+    sc.max_com_err = 0.01;
+    sc.max_track_err = 0.01;
+    sc.criteria = "survived, hand error <= 10 mm after reaching, CoM error <= 10 mm, no violations";
+    sc.configure = [](Ctrl& c, const Initial& in) {
+      for (int h = 0; h < 2; ++h) {
+        auto& f = c.frames[1 + h];
+        f.enabled = true;
+        f.frame = h == 0 ? OpFrame::left_hand : OpFrame::right_hand;
+        f.mode = keel::wbc::FrameTaskMode::kPosition;
+        f.weight_position = 100;
+        f.p_ref = h == 0 ? in.p_lhand : in.p_rhand;
+      }
+      for (int j = 15; j < kNj; ++j) c.posture.weight[j] = 0.01;
+    };
+    sc.update = [reach, T](Ctrl& c, const Initial& in, double t, const g1::Data<double>& d) {
+      const Blend b = minJerk(t, 0.5, T);
+      double err = -1;
+      for (int h = 0; h < 2; ++h) {
+        auto& f = c.frames[1 + h];
+        const V3 p0 = h == 0 ? in.p_lhand : in.p_rhand;
+        f.p_ref = p0 + V3(reach * b.s, 0, 0);
+        f.v_ref = V3(reach * b.ds, 0, 0);
+        f.a_ref = V3(reach * b.dds, 0, 0);
+        if (t > 0.5 + T + 0.5) err = std::max(err, (d.p_WF[f.frame] - f.p_ref).norm());
+      }
+      return err;
+    };
+  } else {
+    return false;
+  }
+  if (sc.push) {
+    sc.push_time = s.get("push_time", sc.push_time);
+    sc.push_duration = s.get("push_duration", 0.1);
+    sc.push_dir_deg = s.get("dir", 0);
+    sc.push_fraction = s.get("fraction", sc.push_fraction);
+    sc.push_impulse = s.get("impulse", -1);
+  }
+  sc.duration = s.get("duration", sc.duration);
+  sc.settle = s.get("settle", sc.settle);
+  if (s.has("torso_scale")) sc.mass_scale["torso_link"] = s.get("torso_scale", 1.0);
+  *out = sc;
+  return true;
+}
+
+void percentiles(std::vector<double> t, Result* r) {
+  if (t.empty()) return;
+  std::sort(t.begin(), t.end());
+  const size_t n = t.size();
+  r->t_median_us = t[n / 2];
+  r->t_p99_us = t[std::min(n - 1, (n * 99) / 100)];
+  r->t_max_us = t[n - 1];
+}
+
+void writePlot(const std::string& csv, const std::string& png, const std::string& title) {
+  const std::string script = png + ".gp";
+  FILE* f = std::fopen(script.c_str(), "w");
+  if (!f) return;
+  std::fprintf(f,
+               "set terminal pngcairo size 1400,1000 noenhanced\n"
+               "set output '%s'\nset datafile separator ','\nset key top right font ',8'\n"
+               "set multiplot layout 2,2 title '%s'\n"
+               "set title 'CoM and reference (mm, relative to start)'\n"
+               "plot '%s' u 1:(1e3*($2-$29)) w l t 'c_x', '' u 1:(1e3*($5-$29)) w l dt 2 t 'ref_x',"
+               " '' u 1:(1e3*($3-$30)) w l t 'c_y', '' u 1:(1e3*($6-$30)) w l dt 2 t 'ref_y',"
+               " '' u 1:(1e3*($4-$31)) w l t 'c_z', '' u 1:(1e3*($7-$31)) w l dt 2 t 'ref_z',"
+               " '' u 1:(1e3*$17) w l t 'track err'\n"
+               "set title 'vertical contact force per foot (N): plant, commanded'\n"
+               "plot '%s' u 1:9 w l t 'left (plant)', '' u 1:10 w l t 'right (plant)',"
+               " '' u 1:11 w l dt 2 t 'left (QP)', '' u 1:12 w l dt 2 t 'right (QP)'\n"
+               "set title 'joint torques (N m): legs'\n"
+               "plot for [k=0:5] '%s' u 1:(column(18+k)) w l t sprintf('tau_%%d',k)\n"
+               "set title 'controller time per tick (us): wall (monotonic) and thread CPU'\n"
+               "set logscale y\n"
+               "plot '%s' u 1:15 w l t 'wall', '' u 1:33 w l t 'thread CPU'\nunset logscale y\n"
+               "unset multiplot\n",
+               png.c_str(), title.c_str(), csv.c_str(), csv.c_str(), csv.c_str(), csv.c_str());
+  std::fclose(f);
+  const std::string cmd = "gnuplot '" + script + "' 2>/dev/null";
+  if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "keel-sim: gnuplot failed (%s)\n", png.c_str());
+}
+
+}  // namespace
+
+bool runScenario(const std::string& name, const Settings& s, const std::string& csv_path,
+                 const std::string& plot_path, Result* r) {
+  Scenario sc;
+  if (!makeScenario(name, s, &sc)) {
+    std::fprintf(stderr, "keel-sim: unknown scenario %s\n", name.c_str());
+    return false;
+  }
+  *r = Result();
+  r->scenario = name;
+  r->criteria = sc.criteria;
+  r->settle = sc.settle;
+
+  PlantOptions po = g1PlantOptions();
+  po.mass_scale = sc.mass_scale;
+  if (s.has("transition_velocity")) po.contact.transition_velocity = s.get("transition_velocity", 0.01);
+  Plant plant(po);
+
+  const ConfigVector q0 = nominalStance(s.get("penetration", 1.2e-3));
+  auto ctrl = std::make_unique<Ctrl>();
+  auto d = std::make_unique<g1::Data<double>>();
+  g1::update(*d, q0, TangentVector::Zero().eval());
+  Initial in;
+  in.q = q0;
+  in.com = d->com;
+  in.p_left = d->p_WF[OpFrame::left_sole];
+  in.p_right = d->p_WF[OpFrame::right_sole];
+  in.R_left = d->R_WF[OpFrame::left_sole];
+  in.R_right = d->R_WF[OpFrame::right_sole];
+  in.p_pelvis = d->p_WF[OpFrame::pelvis];
+  in.p_lhand = d->p_WF[OpFrame::left_hand];
+  in.p_rhand = d->p_WF[OpFrame::right_hand];
+  baseConfigure(*ctrl, in);
+  ctrl->com.kp.setConstant(s.get("com_kp", 100));
+  ctrl->com.kd.setConstant(s.get("com_kd", 20));
+  ctrl->cop.margin = s.get("cop_margin", 0.005);
+  if (sc.configure) sc.configure(*ctrl, in);
+
+  simbody::VecX qp = q0, vp = simbody::VecX::Zero(kNv);
+  plant.setState(qp, vp);
+
+  const double dt = 1e-3;
+  const int ticks = int(sc.duration / dt + 0.5);
+  const double noise_q = s.get("noise_q", 0), noise_v = s.get("noise_v", 0);
+  const bool delay = s.get("delay", 0) != 0;
+  std::mt19937 rng(unsigned(s.get("seed", 1)));
+  std::normal_distribution<double> gauss(0.0, 1.0);
+
+  // push: direction, LIP bound from the first tick's support polygon
+  const double dir = sc.push_dir_deg * M_PI / 180;
+  const Eigen::Vector2d u(std::cos(dir), std::sin(dir));
+  const double m = g1::kTotalMass;
+
+  FILE* csv = csv_path.empty() ? nullptr : std::fopen(csv_path.c_str(), "w");
+  if (csv)
+    std::fprintf(csv,
+                 "t,com_x,com_y,com_z,ref_x,ref_y,ref_z,pelvis_z,fz_left,fz_right,fz_left_cmd,fz_right_cmd,"
+                 "max_tau_ratio,slip,tick_us,status,qp_iter,track_err,tau_0,tau_1,tau_2,tau_3,tau_4,tau_5,"
+                 "push_fx,push_fy,tilt,qp_obj,com0_x,com0_y,com0_z,qp_status,tick_cpu_us\n");
+
+  ConfigVector q_sense = q0, q_prev = q0;
+  TangentVector v_sense = TangentVector::Zero(), v_prev = TangentVector::Zero();
+  std::vector<double> times, cpu_times;  // controller tick: wall (monotonic), thread CPU [µs]
+  times.reserve(ticks);
+  cpu_times.reserve(ticks);
+  bool fell = false, pushed = false, slip_reset = false;
+  Eigen::Vector3d push_f = Eigen::Vector3d::Zero();
+  const double mup = 0.7 / std::sqrt(2.0), tol = 1e-6;
+  for (int k = 0; k < ticks; ++k) {
+    const double t = k * dt;
+    simbody::VecX qs, vs;
+    plant.state(&qs, &vs);
+    ConfigVector q = qs;
+    TangentVector v = vs;
+    g1::update(*d, q, v);  // true state, controller model: metrics
+    // sensing
+    ConfigVector qm = q;
+    TangentVector vm = v;
+    if (noise_q > 0)
+      for (int i = 0; i < kNq; ++i) qm[i] += noise_q * gauss(rng);
+    if (noise_v > 0)
+      for (int i = 0; i < kNv; ++i) vm[i] += noise_v * gauss(rng);
+    if (delay) {
+      q_sense = q_prev;
+      v_sense = v_prev;
+      q_prev = qm;
+      v_prev = vm;
+    } else {
+      q_sense = qm;
+      v_sense = vm;
+    }
+    q_sense.segment<4>(3).normalize();
+    // references
+    double track = -1;
+    if (sc.update) track = sc.update(*ctrl, in, t, *d);
+    double caps[8];
+    for (int c = 0; c < 8; ++c) caps[c] = ctrl->contacts.normalUpper(c);
+    bool active[8];
+    for (int c = 0; c < 8; ++c) active[c] = ctrl->contacts.groupInContact(c / 4);
+    const double cpu0 = threadCpuUs();
+    const auto& out = ctrl->tick(q_sense, v_sense);
+    cpu_times.push_back(threadCpuUs() - cpu0);
+    times.push_back(1e-3 * double(out.t_total_ns));
+    ++r->ticks;
+    // independent checks of the commanded solution
+    double tau_ratio = 0;
+    for (int j = 0; j < kNj; ++j) {
+      tau_ratio = std::max(tau_ratio, std::abs(out.tau[j]) / g1::kEffortLimit[j]);
+    }
+    if (out.status != keel::wbc::ControllerStatus::kOk) {
+      ++r->fallback_ticks;
+    } else {
+      bool vt = false, vf = false, vu = false, vc = false;
+      for (int j = 0; j < kNj; ++j) vt |= std::abs(out.tau[j]) > g1::kEffortLimit[j] + tol;
+      if (out.torque_clamped) ++r->clamped;
+      V3 F = V3::Zero();
+      for (int c = 0; c < 8; ++c) {
+        const V3 f = out.f.segment<3>(3 * c);
+        F += f;
+        if (!active[c]) {
+          vu |= f.norm() > tol;
+          continue;
+        }
+        vf |= std::abs(f.x()) > mup * f.z() + tol || std::abs(f.y()) > mup * f.z() + tol;
+        vu |= f.z() < ctrl->contacts.contact[c].params.f_min - tol || f.z() > caps[c] + tol;
+      }
+      if (F.z() > 1) {  // CoP from the commanded forces at the commanded contact points
+        const auto& dc = ctrl->data;
+        Eigen::Vector2d num = Eigen::Vector2d::Zero();
+        // the point o on the controller's ground plane z_g (mean height of the contacts in
+        // contact, cop.hpp) about which the horizontal moment of the commanded forces vanishes
+        const double zg = ctrl->cop.z_ground;
+        auto moment = [&](double ox, double oy) {
+          V3 n = V3::Zero();
+          for (int c = 0; c < 8; ++c)
+            n += (dc.p_WF[OpFrame::left_contact_0 + c] - V3(ox, oy, zg)).cross(V3(out.f.segment<3>(3 * c)));
+          return Eigen::Vector2d(n.x(), n.y());
+        };
+        const Eigen::Vector2d n0 = moment(0, 0);
+        Eigen::Matrix2d A;
+        A.col(0) = moment(1, 0) - n0;
+        A.col(1) = moment(0, 1) - n0;
+        const Eigen::Vector2d o = A.inverse() * (-n0);
+        (void)num;
+        const auto& hull = ctrl->cop.hull;
+        for (int e = 0; e < hull.size; ++e) {
+          const Eigen::Vector2d a = hull.vertex[e], b = hull.vertex[(e + 1) % hull.size];
+          const double dist = keel::wbc::cross2(a, b, o) / (b - a).norm();
+          vc |= dist < ctrl->cop.margin - tol;
+        }
+      }
+      r->viol_torque += vt;
+      r->viol_friction += vf;
+      r->viol_unilateral += vu;
+      r->viol_cop += vc;
+    }
+    if (k == 0 && sc.push) {
+      const Eigen::Vector2d c_xy = d->com.head<2>();
+      const double dist = rayToHull(ctrl->cop.hull, c_xy, u);
+      const double w0 = std::sqrt(kGravity / d->com.z());
+      r->push_bound = m * w0 * dist;
+      r->push_impulse = sc.push_impulse > 0 ? sc.push_impulse : sc.push_fraction * r->push_bound;
+      r->push_dir_deg = sc.push_dir_deg;
+      r->has_push = true;
+      r->extra += ",\"lip\":{\"d_m\":" + std::to_string(dist) + ",\"omega0\":" + std::to_string(w0) +
+                  ",\"mass_kg\":" + std::to_string(m) + "}";
+    }
+    if (sc.push && !pushed && t >= sc.push_time) {
+      const double F = r->push_impulse / sc.push_duration;
+      push_f = V3(F * u.x(), F * u.y(), 0);
+      plant.applyBaseForce(push_f, sc.push_duration);
+      pushed = true;
+    }
+    const bool push_on = pushed && t < sc.push_time + sc.push_duration;
+    // metrics on the true state
+    if (t >= sc.settle && !slip_reset) {
+      plant.resetSlip();
+      slip_reset = true;
+    }
+    if (t >= sc.settle) {
+      V3 e = d->com - ctrl->com.c_ref;
+      for (int i = 0; i < 3; ++i)
+        if (ctrl->com.weight[i] == 0) e[i] = 0;
+      if (!sc.push) r->max_com_err = std::max(r->max_com_err, e.norm());
+      if (track >= 0) r->max_track_err = std::max(r->max_track_err, track);
+    }
+    r->max_tilt = std::max(r->max_tilt, tilt(*d));
+    if (d->p_WF[OpFrame::pelvis].z() < 0.45 || tilt(*d) > 0.6) fell = true;
+    if (csv) {
+      double fzl = 0, fzr = 0, fzlc = 0, fzrc = 0;
+      const auto& pc = plant.contacts();
+      for (size_t i = 0; i < pc.size(); ++i) (i < pc.size() / 2 ? fzl : fzr) += pc[i].force_W.z();
+      for (int c = 0; c < 8; ++c) (c < 4 ? fzlc : fzrc) += out.f[3 * c + 2];
+      std::fprintf(csv,
+                   "%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.3f,%.3f,%.3f,%.3f,%.4f,%.6f,%.2f,%d,%d,%.6f,"
+                   "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.2f,%.2f,%.5f,%.4g,%.6f,%.6f,%.6f,%d,%.2f\n",
+                   t, d->com.x(), d->com.y(), d->com.z(), ctrl->com.c_ref.x(), ctrl->com.c_ref.y(),
+                   ctrl->com.c_ref.z(), d->p_WF[OpFrame::pelvis].z(), fzl, fzr, fzlc, fzrc, tau_ratio,
+                   plant.maxFootSlip(), times.back(), int(out.status), out.qp_iterations, std::max(0.0, track),
+                   out.tau[0], out.tau[1], out.tau[2], out.tau[3], out.tau[4], out.tau[5],
+                   push_on ? push_f.x() : 0.0, push_on ? push_f.y() : 0.0, tilt(*d), out.qp_objective,
+                   in.com.x(), in.com.y(), in.com.z(), int(out.qp_status), cpu_times.back());
+    }
+    if (fell) break;
+    simbody::VecX tau = out.tau;
+    plant.step(tau, dt);
+  }
+  if (csv) std::fclose(csv);
+  r->duration = r->ticks * dt;
+  r->survived = !fell && r->ticks == ticks;
+  r->max_slip = plant.maxFootSlip();
+  percentiles(times, r);
+  {
+    Result c;
+    percentiles(cpu_times, &c);
+    char buf[160];
+    std::snprintf(buf, sizeof buf, ",\"tick_cpu_us\":{\"median\":%.1f,\"p99\":%.1f,\"max\":%.1f}", c.t_median_us,
+                  c.t_p99_us, c.t_max_us);
+    r->extra += buf;
+  }
+  const bool no_viol = r->viol_torque == 0 && r->viol_friction == 0 && r->viol_unilateral == 0 &&
+                       r->viol_cop == 0 && r->clamped == 0;
+  r->pass = r->survived && no_viol && r->max_com_err <= sc.max_com_err && r->max_slip <= sc.max_slip &&
+            r->max_track_err <= sc.max_track_err && r->fallback_ticks == 0;
+  if (!plot_path.empty() && !csv_path.empty()) writePlot(csv_path, plot_path, name);
+  return true;
+}
+
+int runShowcase(const Settings& s) {
+  (void)s;
+  std::fprintf(stderr, "keel-sim: showcase not implemented yet\n");
+  return 2;
+}
+
+}  // namespace keel::sim
