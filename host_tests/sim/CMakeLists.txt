@@ -29,4 +29,17 @@ if(TARGET keel-sim)
     set_tests_properties(keel_sim_${name} PROPERTIES LABELS sim TIMEOUT 300)
   endfunction()
   keel_sim_test(stand --scenario stand)
+  # 3 s runs, push of 80% of the LIP bound at t = 1 s. Lateral (90, 270) and back-diagonal
+  # (135, 225) pushes do not pass yet (README "Not met"), so they are not registered.
+  foreach(dir 0 45 180 315)
+    keel_sim_test(push_${dir} --scenario push --set dir=${dir} --set fraction=0.8)
+  endforeach()
+  # 5 s: 2.25 periods of the 0.5 Hz +-8 cm pelvis-height sinusoid.
+  keel_sim_test(squat --scenario squat)
+  # 4 s: both hands 20 cm ahead (1.5 s min-jerk from t = 0.5 s), error measured from t = 2.5 s.
+  keel_sim_test(hand_reach --scenario hand_reach)
+  # 3 s: plant torso +10 %, 50 % LIP-bound push at t = 1 s, forward / left / backward.
+  foreach(dir 0 90 180)
+    keel_sim_test(mismatch_${dir} --scenario mismatch --set dir=${dir})
+  endforeach()
 endif()
