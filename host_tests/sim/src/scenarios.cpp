@@ -152,6 +152,7 @@ double tilt(const g1::Data<double>& d) {
 struct SingleLeg {
   double t_shift = 0.5, T_shift = 1.5, T_lift = 1.0, hold = 5.0, lift = 0.05, circle_r = 0, circle_hz = 1;
   double T_back = 1.5;
+  double theta = 0, last_t = -1;  ///< swing-circle phase [rad] and the time it was updated [s]
   double swing_in = 0.03;    ///< the lifted foot moves this far towards the stance foot [m]
   double w_swing_rot = 100;  ///< swing-foot orientation weight
   double tLiftOff() const { return t_shift + T_shift + 0.1; }
@@ -225,19 +226,15 @@ Scenario makeSingleLeg(const Settings& s, bool circle) {
       if (sl->circle_r > 0 && t > sl->tHold() && t < sl->tDown()) {
         // horizontal circle through the lifted point, centre r ahead of it, started at rest
         const double w = 2 * M_PI * sl->circle_hz;
-        const double T_in = 1.0 / sl->circle_hz;  // one period of amplitude ramp-in is NOT used:
-        (void)T_in;                               // the phase ramps with a min-jerk instead
         const Blend ph = minJerk(t, sl->tHold(), 0.5);
         const Blend ph_out = minJerk(t, sl->tDown() - 0.5, 0.5);
-        // phase θ(t): starts and ends at rest, constant rate w in between
-        const double tt = t - sl->tHold();
+        // phase θ(t): its rate ramps 0 → w → 0 with min-jerk blends (0.5 s), so the circle
+        // starts and ends at rest at the lifted point
         const double rate = w * (ph.s - ph_out.s), drate = w * (ph.ds - ph_out.ds);
-        // integrate the phase numerically (stored state)
-        static double theta = 0, last_t = -1;
-        if (last_t < 0 || t < last_t) theta = 0;
-        if (last_t >= 0 && t > last_t) theta += rate * (t - last_t);
-        last_t = t;
-        (void)tt;
+        // θ integrated tick by tick (per-run state)
+        double& theta = sl->theta;
+        if (sl->last_t >= 0 && t > sl->last_t) theta += rate * (t - sl->last_t);
+        sl->last_t = t;
         const double r = sl->circle_r;
         // p = centre + r (−cos θ, −sin θ) with the centre at lifted point + (r, 0)
         p.x() += r - r * std::cos(theta);
@@ -457,6 +454,7 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
   ctrl->com.kp.setConstant(s.get("com_kp", 100));
   ctrl->com.kd.setConstant(s.get("com_kd", 20));
   ctrl->cop.margin = s.get("cop_margin", 0.005);
+  ctrl->no_slip.kd = s.get("contact_kd", 0);  // K_d of J v̇ + J̇ v = −K_d J v (contact_no_slip.hpp)
   ctrl->frames[0].weight_orientation = s.get("w_pelvis_rot", ctrl->frames[0].weight_orientation);
   if (sc.configure) sc.configure(*ctrl, in);
 
