@@ -155,8 +155,10 @@ struct SingleLeg {
   double theta = 0, last_t = -1;  ///< swing-circle phase [rad] and the time it was updated [s]
   double swing_in = 0.03;    ///< the lifted foot moves this far towards the stance foot [m]
   double w_swing_rot = 100;  ///< swing-foot orientation weight
-  double tLiftOff() const { return t_shift + T_shift + 0.1; }
-  double tUp() const { return tLiftOff() + 0.1; }
+  double lift_delay = 0.1;   ///< from the end of the shift to the lift-off request [s]
+  double f_min_swing = 0;    ///< f_min of the swing foot's points until lift-off [N]
+  double tLiftOff() const { return t_shift + T_shift + lift_delay; }
+  double tUp() const { return tLiftOff() + 0.06; }
   double tHold() const { return tUp() + T_lift; }
   double tDown() const { return tHold() + hold; }
   double tTouch() const { return tDown() + T_lift; }
@@ -171,6 +173,8 @@ Scenario makeSingleLeg(const Settings& s, bool circle) {
   sl->circle_r = circle ? s.get("radius", 0.05) : 0.0;
   sl->circle_hz = s.get("circle_hz", 1.0);
   sl->swing_in = s.get("swing_in", 0.03);
+  sl->lift_delay = s.get("lift_delay", 0.0);
+  sl->f_min_swing = s.get("f_min_swing", 5.0);
   sl->w_swing_rot = s.get("w_swing_rot", 100);
   Scenario sc;
   sc.duration = sl->end();
@@ -185,6 +189,14 @@ Scenario makeSingleLeg(const Settings& s, bool circle) {
     sc.max_slip = 1e9;
   }
   auto state = std::make_shared<int>(0);  // 0 double, 1 lifting off, 2 swing, 3 touched down
+  const double w_leg_posture = s.get("w_leg_posture", 1.0);
+  sc.configure = [sl, w_leg_posture](Ctrl& c, const Initial&) {
+    // keep the swing foot loaded until its lift-off ramp (it cannot unload and roll unobserved)
+    for (int k = 4; k < 8; ++k) c.contacts.contact[k].params.f_min = sl->f_min_swing;
+    // the weight shift moves the leg roll joints by ~0.17 rad: a unit posture weight there costs
+    // ~1 cm of CoM error (w_com (k_p e)² ≈ Σ w_j (k_p,j Δq_j)²)
+    for (int j = 0; j < 12; ++j) c.posture.weight[j] = w_leg_posture;
+  };
   sc.update = [sl, state, circle](Ctrl& c, const Initial& in, double t, const g1::Data<double>& d) {
     // CoM: over the left sole, then back.
     V3 target = in.p_left;
@@ -518,8 +530,11 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
     // references
     double track = -1;
     if (sc.update) track = sc.update(*ctrl, in, t, *d);
-    double caps[8];
-    for (int c = 0; c < 8; ++c) caps[c] = ctrl->contacts.normalUpper(c);
+    double caps[8], lows[8];  // normal-force bounds in force during this tick
+    for (int c = 0; c < 8; ++c) {
+      caps[c] = ctrl->contacts.normalUpper(c);
+      lows[c] = ctrl->contacts.normalLower(c);
+    }
     bool active[8];
     for (int c = 0; c < 8; ++c) active[c] = ctrl->contacts.groupInContact(c / 4);
     const double cpu0 = threadCpuUs();
@@ -555,7 +570,7 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
           continue;
         }
         vf |= std::abs(f.x()) > mup * f.z() + tol || std::abs(f.y()) > mup * f.z() + tol;
-        vu |= f.z() < ctrl->contacts.contact[c].params.f_min - tol || f.z() > caps[c] + tol;
+        vu |= f.z() < lows[c] - tol || f.z() > caps[c] + tol;
       }
       if (F.z() > 1) {  // CoP from the commanded forces at the commanded contact points
         const auto& dc = ctrl->data;
