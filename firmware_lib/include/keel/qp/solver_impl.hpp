@@ -555,7 +555,7 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, Re
   for (int pass = 0; pass <= NMax && !added; ++pass) {
     const int m = m_;
     for (int s = 0; s < m; ++s) u_[s] = dotV(s, vp_, p);
-    forwardRt(u_, e_);                     // e_ = ρ = R⁻ᵀVᵀv_p (new factor column)
+    forwardRt(u_, e_);                     // e_ = ρ = R⁻ᵀVᵀv_p (the added factor column)
     for (int s = 0; s < m; ++s) r_[s] = e_[s];
     backR(r_);                             // r = S⁻¹Vᵀv_p
     for (int k = 0; k < n; ++k) dz_[k] = -vp_[k];
