@@ -28,6 +28,13 @@ if(TARGET keel_g1 AND TARGET keel_qp)
 endif()
 
 if(TARGET keel_g1 AND TARGET keel_qp)
+  keel_add_gtest(keel_wbc_g1_robust_test
+    SOURCES g1_robust_test.cpp
+    LIBS keel::g1 keel::qp
+    LABELS wbc)
+endif()
+
+if(TARGET keel_g1 AND TARGET keel_qp)
   add_executable(keel_wbc_tick_timing tick_timing.cpp)
   target_link_libraries(keel_wbc_tick_timing PRIVATE keel::g1 keel::qp keel::firmware)
 endif()

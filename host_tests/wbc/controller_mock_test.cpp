@@ -66,7 +66,7 @@ TEST(ControllerMock, NominalTickSatisfiesDynamics) {
   EXPECT_FALSE(out.fallback);
   EXPECT_EQ(c->problem.n, 8 + 6);
   EXPECT_EQ(c->problem.n_eq, 6 + 6);
-  EXPECT_EQ(c->problem.n_in, 5 * 2 + 2);  // friction + torque; 2 points: no CoP rows
+  EXPECT_EQ(c->problem.n_in, 5 * 2 + 2 + 2);  // friction + torque + joint limits; 2 points: no CoP rows
   expectDynamicsConsistent(*c, nominalQ(), nominalV());
 }
 
@@ -76,7 +76,7 @@ TEST(ControllerMock, ConeForceModelSatisfiesDynamics) {
   const auto& out = c->tick(nominalQ(), nominalV());
   ASSERT_EQ(out.status, ControllerStatus::kOk);
   EXPECT_EQ(c->problem.n, 8 + 4 * 2);
-  EXPECT_EQ(c->problem.n_in, 2 + 2);  // normal rows + torque
+  EXPECT_EQ(c->problem.n_in, 2 + 2 + 2);  // normal rows + torque + joint limits
   for (int i = 8; i < 16; ++i) EXPECT_EQ(c->problem.lb[i], 0.0);
   expectDynamicsConsistent(*c, nominalQ(), nominalV());
 }
@@ -135,12 +135,27 @@ TEST(ControllerMock, ValidationStatuses) {
   }
   {
     auto q = nominalQ();
+    // beyond the fault bound (joint_limit_fault = 0.2 rad): a sensor fault, fallback
+    q[8] = MockRobot::kPosUpper[1] + 0.25;
+    expectFallbackFinite(c->tick(q, nominalV()), ControllerStatus::kJointOutOfLimits);
+    q[8] = MockRobot::kPosLower[1] - 0.25;
+    expectFallbackFinite(c->tick(q, nominalV()), ControllerStatus::kJointOutOfLimits);
+    // slightly outside (a pushed joint): reported, the tick goes on
     q[8] = MockRobot::kPosUpper[1] + 0.05;
-    expectFallbackFinite(c->tick(q, nominalV()), ControllerStatus::kJointOutOfLimits);
-    q[8] = MockRobot::kPosLower[1] - 0.05;
-    expectFallbackFinite(c->tick(q, nominalV()), ControllerStatus::kJointOutOfLimits);
-    q[8] = MockRobot::kPosUpper[1] + 0.01;  // within the 0.02 rad tolerance
-    EXPECT_EQ(c->tick(q, nominalV()).status, ControllerStatus::kOk);
+    {
+      const auto& out = c->tick(q, nominalV());
+      EXPECT_EQ(out.status, ControllerStatus::kOk);
+      EXPECT_EQ(out.joints_outside_limits, 1);
+      EXPECT_NEAR(out.joint_limit_excess, 0.05, 1e-12);
+      EXPECT_TRUE(out.joint_limit_warning);  // > joint_limit_tolerance = 0.02
+    }
+    q[8] = MockRobot::kPosUpper[1] + 0.01;  // within the 0.02 rad warning tolerance
+    {
+      const auto& out = c->tick(q, nominalV());
+      EXPECT_EQ(out.status, ControllerStatus::kOk);
+      EXPECT_EQ(out.joints_outside_limits, 1);
+      EXPECT_FALSE(out.joint_limit_warning);
+    }
   }
   {
     c->com.c_ref.x() = nan;

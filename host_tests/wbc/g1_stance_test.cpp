@@ -182,7 +182,7 @@ TEST(G1Stance, StaticStanceTick) {
   const auto& out = c->output();
   EXPECT_EQ(c->problem.n, 35 + 24);
   EXPECT_EQ(c->problem.n_eq, 18);
-  EXPECT_EQ(c->problem.n_in, 40 + 29 + 4);  // 4 hull edges in double support
+  EXPECT_EQ(c->problem.n_in, 40 + 29 + 4 + 29);  // 4 hull edges in double support, joint limits
   double Fz = 0;
   for (int k = 0; k < 8; ++k) Fz += out.f[3 * k + 2];
   const double mg = g1::kTotalMass * 9.81;
@@ -239,7 +239,7 @@ TEST(G1Stance, SingleSupportSwingForcesAreZero) {
   const TangentVector v = TangentVector::Zero();
   tickAndCheck(*c, q, v);
   EXPECT_EQ(c->problem.n_eq, 18);   // same dimensions as double support
-  EXPECT_EQ(c->problem.n_in, 40 + 29 + 4);  // hull of the left foot: 4 edges
+  EXPECT_EQ(c->problem.n_in, 40 + 29 + 4 + 29);  // hull of the left foot: 4 edges, joint limits
 }
 
 TEST(G1Stance, RampDownReachesZeroWithoutJumps) {
@@ -344,7 +344,7 @@ TEST(G1Stance, BadInputGivesStatusAndFiniteTorques) {
   configure(*c, q);
   c->tick(q, TangentVector::Zero());
   ConfigVector qb = q;
-  qb[7 + 3] = g1::kPosUpper[3] + 0.1;
+  qb[7 + 3] = g1::kPosUpper[3] + 0.25;  // beyond joint_limit_fault: fallback
   EXPECT_EQ(c->tick(qb, TangentVector::Zero()).status, ControllerStatus::kJointOutOfLimits);
   qb = q;
   qb.segment<4>(3) *= 1.1;

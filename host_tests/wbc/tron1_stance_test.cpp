@@ -57,7 +57,7 @@ TEST(Tron1Stance, TicksSatisfyDynamicsAndContacts) {
     ASSERT_EQ(out.status, ControllerStatus::kOk) << keel::wbc::toString(out.status);
     EXPECT_EQ(c->problem.n, 12 + 6);
     EXPECT_EQ(c->problem.n_eq, 6 + 6);
-    EXPECT_EQ(c->problem.n_in, 10 + 6);  // 2 points: a segment, no CoP rows
+    EXPECT_EQ(c->problem.n_in, 10 + 6 + 6);  // 2 points: a segment, no CoP rows; joint limits
     auto dd = std::make_unique<tr::Data<double>>();
     tr::update(*dd, q, v);
     TangentVector tau_full;

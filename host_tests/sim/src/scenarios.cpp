@@ -142,6 +142,28 @@ void baseConfigure(Ctrl& c, const Initial& in) {
   c.regularisation.weight_force = 1e-4;
 }
 
+/// Feet flat: each foot with a scheduled contact gets an orientation task (frames[4], frames[5])
+/// towards the flat sole at its current yaw. A foot held flat by its 6-D no-slip rows satisfies it
+/// already; a foot pivoting on an edge (points detached, contact_estimator.hpp) is rotated back
+/// onto its sole instead of being left free about the edge.
+void updateFeetFlat(Ctrl& c, const g1::Data<double>& d, double weight) {
+  for (int g = 0; g < 2; ++g) {
+    auto& f = c.frames[4 + g];
+    bool scheduled = false;
+    for (int k = 4 * g; k < 4 * g + 4; ++k) scheduled |= c.contacts.contact[k].scheduled();
+    f.enabled = weight > 0 && scheduled;
+    if (!f.enabled) continue;
+    f.frame = g == 0 ? OpFrame::left_sole : OpFrame::right_sole;
+    f.mode = keel::wbc::FrameTaskMode::kOrientation;
+    f.weight_orientation = weight;
+    const Eigen::Matrix3d& R = d.R_WF[f.frame];
+    const double yaw = std::atan2(R(1, 0), R(0, 0));
+    f.R_ref = Eigen::AngleAxisd(yaw, V3::UnitZ()).toRotationMatrix();
+    f.w_ref.setZero();
+    f.wd_ref.setZero();
+  }
+}
+
 /// The torso tilt: angle between the torso z axis and W z [rad].
 double tilt(const g1::Data<double>& d) {
   return std::acos(std::clamp(d.R_WF[OpFrame::torso](2, 2), -1.0, 1.0));
@@ -155,6 +177,8 @@ struct SingleLeg {
   double theta = 0, last_t = -1;  ///< swing-circle phase [rad] and the time it was updated [s]
   double swing_in = 0.03;    ///< the lifted foot moves this far towards the stance foot [m]
   double w_swing_rot = 100;  ///< swing-foot orientation weight
+  double w_swing = 100;      ///< swing-foot position weight
+  double swing_kp = 100, swing_kd = 20;  ///< swing-foot position gains [1/s²], [1/s]
   double lift_delay = 0.1;   ///< from the end of the shift to the lift-off request [s]
   double f_min_swing = 0;    ///< f_min of the swing foot's points until lift-off [N]
   double tLiftOff() const { return t_shift + T_shift + lift_delay; }
@@ -176,6 +200,9 @@ Scenario makeSingleLeg(const Settings& s, bool circle) {
   sl->lift_delay = s.get("lift_delay", 0.0);
   sl->f_min_swing = s.get("f_min_swing", 5.0);
   sl->w_swing_rot = s.get("w_swing_rot", 100);
+  sl->w_swing = s.get("w_swing", 100);
+  sl->swing_kp = s.get("swing_kp", 100);
+  sl->swing_kd = s.get("swing_kd", 20);
   Scenario sc;
   sc.duration = sl->end();
   sc.settle = 0.5;
@@ -216,8 +243,10 @@ Scenario makeSingleLeg(const Settings& s, bool circle) {
       f.enabled = true;
       f.frame = OpFrame::right_sole;
       f.mode = keel::wbc::FrameTaskMode::kPose;
-      f.weight_position = 100;
+      f.weight_position = sl->w_swing;
       f.weight_orientation = sl->w_swing_rot;
+      f.kp.setConstant(sl->swing_kp);
+      f.kd.setConstant(sl->swing_kd);
       f.p_ref = in.p_right;
       f.R_ref = in.R_right;
       *state = 1;
@@ -467,6 +496,16 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
   ctrl->com.kd.setConstant(s.get("com_kd", 20));
   ctrl->cop.margin = s.get("cop_margin", 0.005);
   ctrl->no_slip.kd = s.get("contact_kd", 0);  // K_d of J v̇ + J̇ v = −K_d J v (contact_no_slip.hpp)
+  // sole points that leave the flat ground (z = 0) are detached (contact_estimator.hpp)
+  ctrl->contact_estimator.enabled = s.get("contact_est", 0) != 0;
+  ctrl->contact_estimator.h_detach = s.get("h_detach", ctrl->contact_estimator.h_detach);
+  ctrl->contact_estimator.h_attach = s.get("h_attach", ctrl->contact_estimator.h_attach);
+  const double w_feet_flat = s.get("w_feet_flat", 0);  // updateFeetFlat
+  for (int k = 0; k < 8; ++k) ctrl->contacts.contact[k].params.mu = s.get("mu", 0.7);  // controller's μ
+  // joint-position limits as rows on v̇ (joint_limits.hpp)
+  ctrl->joint_limits.enabled = s.get("joint_limits", 0) != 0;
+  ctrl->joint_limits.horizon = s.get("jl_horizon", ctrl->joint_limits.horizon);
+  ctrl->joint_limits.a_max = s.get("jl_amax", ctrl->joint_limits.a_max);
   ctrl->frames[0].weight_orientation = s.get("w_pelvis_rot", ctrl->frames[0].weight_orientation);
   if (sc.configure) sc.configure(*ctrl, in);
 
@@ -529,6 +568,7 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
                    q[7 + 11]);
     // references
     double track = -1;
+    updateFeetFlat(*ctrl, *d, w_feet_flat);
     if (sc.update) track = sc.update(*ctrl, in, t, *d);
     double caps[8], lows[8];  // normal-force bounds in force during this tick
     for (int c = 0; c < 8; ++c) {
@@ -558,6 +598,15 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
       }
       ++r->fallback_ticks;
     } else {
+      if (s.get("verbose", 0) != 0) {
+        static int last_det = 0;
+        int det = 0;
+        for (int c = 0; c < 8; ++c) det |= ctrl->contacts.contact[c].detached() ? (1 << c) : 0;
+        if (det != last_det)
+          std::fprintf(stderr, "t=%.3f detached points 0x%02x, joint limit excess %.4f rad (%d joints)\n", t, det,
+                       out.joint_limit_excess, out.joints_outside_limits);
+        last_det = det;
+      }
       bool vt = false, vf = false, vu = false, vc = false;
       for (int j = 0; j < kNj; ++j) vt |= std::abs(out.tau[j]) > g1::kEffortLimit[j] + tol;
       if (out.torque_clamped) ++r->clamped;

@@ -1,6 +1,7 @@
 // One control tick of the whole-body controller:
 //
-//   validate input → Robot::update(data, q, v) → tasks and constraints write rows →
+//   validate input → Robot::update(data, q, v) → contact estimate (contact_estimator.hpp) →
+//   tasks and constraints write rows →
 //   the formulation assembles a keel::qp::Problem → solve → τ by inverse dynamics → status.
 //
 // Inverse dynamics (the actuated rows of M v̇ + h = Sᵀτ + J_cᵀ f; Featherstone RBDA eq. 9.13):
@@ -17,8 +18,15 @@
 //
 // Input checks, in order: dt, q, v finite (kNonFiniteInput); | ‖quat‖ − 1 | ≤ quaternion_tolerance
 // (kBadQuaternion; within tolerance the quaternion is normalised before use); every joint within
-// [lower − tol, upper + tol] (kJointOutOfLimits); every task reference and gain finite
+// [lower − joint_limit_fault, upper + joint_limit_fault] (kJointOutOfLimits: a reading that far
+// out is a sensor or calibration fault, not a pushed joint); every task reference and gain finite
 // (kBadReference).
+//
+// Joints measured slightly outside their limits (the plant can push a joint past its URDF range)
+// are not a fault: the tick goes on (status kOk), the output reports it (joints_outside_limits,
+// joint_limit_excess, joint_limit_warning when the excess passes joint_limit_tolerance), and the
+// joint-limit rows (constraints/joint_limits.hpp) clamp the measured position into the range, so
+// they only ask the joint to stop moving further out and let it come back.
 //
 // The contact ramps advance by dt at the end of every tick (also in fallback: time passes).
 #pragma once
@@ -34,7 +42,9 @@
 #include "keel/wbc/constraints/floating_base_dynamics.hpp"
 #include "keel/wbc/constraints/friction_cone.hpp"
 #include "keel/wbc/constraints/friction_pyramid.hpp"
+#include "keel/wbc/constraints/joint_limits.hpp"
 #include "keel/wbc/constraints/torque_limits.hpp"
+#include "keel/wbc/contact/contact_estimator.hpp"
 #include "keel/wbc/contact/contact_set.hpp"
 #include "keel/wbc/formulations/weighted.hpp"
 #include "keel/wbc/robot_traits.hpp"
@@ -72,7 +82,8 @@ class Controller {
   // --- parameters --------------------------------------------------------------------------
   S dt = S(1e-3);                       ///< control period [s]
   S quaternion_tolerance = S(1e-3);     ///< accepted | ‖quat‖ − 1 |
-  S joint_limit_tolerance = S(0.02);    ///< accepted excursion beyond the URDF limits [rad]
+  S joint_limit_tolerance = S(0.02);    ///< excursion beyond the URDF limits reported as a warning [rad]
+  S joint_limit_fault = S(0.2);         ///< excursion beyond the URDF limits that is a fault (fallback) [rad]
   S torque_tolerance = S(1e-6);         ///< |τ| − τ_max above this is clamped and reported [N·m]
   S fallback_decay_time = S(0.1);       ///< time constant of the fallback torque decay [s]
   JointVector fallback_damping = JointVector::Constant(S(1));  ///< D [N·m·s/rad]
@@ -80,6 +91,7 @@ class Controller {
 
   // --- contacts, tasks, constraints (public: configure and set references directly) --------
   ContactSet<S, kNc, kNg> contacts;
+  ContactEstimator<S, kNc, kNg> contact_estimator;  ///< off by default (needs the ground height)
   CentroidalMomentumTask<S, kNv, kNf> momentum;
   ComTask<S, kNv, kNf> com;
   FrameTask<S, kNv, kNf> frames[NFrameTasks];  ///< base/torso orientation, feet, hands …
@@ -90,6 +102,7 @@ class Controller {
   FrictionPyramidConstraint<S, kNv, kNc> friction;
   TorqueLimitConstraint<S, kNv, kNc> torque_limits;
   CopConstraint<S, kNv, kNc> cop;
+  JointLimitConstraint<S, kNv, kNc> joint_limits;
 
   // --- state visible to tests and logs ------------------------------------------------------
   Data data;
@@ -114,6 +127,9 @@ class Controller {
     out_.torque_clamped = false;
     out_.torque_excess = S(0);
     out_.qp_iterations = 0;
+    out_.joints_outside_limits = 0;
+    out_.joint_limit_excess = S(0);
+    out_.joint_limit_warning = false;
     ControllerStatus st = validate(q, v);
     if (st == ControllerStatus::kOk) {
       ConfigVector qn = q;
@@ -122,7 +138,12 @@ class Controller {
       const std::int64_t t1 = Clock::nowNs();
       out_.t_update_ns = t1 - t0;
       if (!allFinite(data.M) || !allFinite(data.nle)) st = ControllerStatus::kNonFiniteModel;
-      if (st == ControllerStatus::kOk) st = assemble(qn, v);
+      if (st == ControllerStatus::kOk) {
+        Eigen::Matrix<S, 3, 1> p_WC[kNc];
+        for (int c = 0; c < kNc; ++c) p_WC[c] = data.p_WF[contacts.contact_frame[c]];
+        contact_estimator.update(p_WC, contacts);
+        st = assemble(qn, v);
+      }
       const std::int64_t t2 = Clock::nowNs();
       out_.t_assemble_ns = t2 - t1;
       if (st == ControllerStatus::kOk) {
@@ -176,17 +197,24 @@ class Controller {
   void resetFallback(const JointVector& tau = JointVector::Zero()) { tau_decay_ = tau; }
 
  private:
-  ControllerStatus validate(const ConfigVector& q, const TangentVector& v) const {
+  ControllerStatus validate(const ConfigVector& q, const TangentVector& v) {
     if (!std::isfinite(dt) || !(dt > S(0)) || !allFinite(q) || !allFinite(v))
       return ControllerStatus::kNonFiniteInput;
     const S qn = q.template segment<4>(FloatingBaseLayout::kQuat).norm();
     if (!(std::abs(qn - S(1)) <= quaternion_tolerance)) return ControllerStatus::kBadQuaternion;
+    int outside = 0;
+    S excess = S(0);
     for (int j = 0; j < kNj; ++j) {
       const S qj = q[FloatingBaseLayout::kJointQ + j];
-      if (qj < S(Robot::kPosLower[j]) - joint_limit_tolerance ||
-          qj > S(Robot::kPosUpper[j]) + joint_limit_tolerance)
-        return ControllerStatus::kJointOutOfLimits;
+      const S lo = S(Robot::kPosLower[j]), hi = S(Robot::kPosUpper[j]);
+      const S e = qj > hi ? qj - hi : (qj < lo ? lo - qj : S(0));
+      if (e > S(0)) ++outside;
+      if (e > excess) excess = e;
     }
+    out_.joints_outside_limits = outside;
+    out_.joint_limit_excess = excess;
+    out_.joint_limit_warning = excess > joint_limit_tolerance;
+    if (!(excess <= joint_limit_fault)) return ControllerStatus::kJointOutOfLimits;
     bool ok = momentum.referencesFinite() && com.referencesFinite() && posture.referencesFinite() &&
               allFinite(com.kp) && allFinite(com.kd) && allFinite(com.weight) &&
               allFinite(posture.kp) && allFinite(posture.kd) && allFinite(posture.weight) &&
@@ -242,6 +270,9 @@ class Controller {
     for (int c = 0; c < kNc; ++c) p_WC[c] = data.p_WF[contacts.contact_frame[c]];
     cop.write(contacts, p_WC, rows_cop_);
     ok = ok && formulation.addInequality(rows_cop_, P);
+    joint_limits.write(q.template tail<kNj>(), v.template tail<kNj>(), Robot::kPosLower, Robot::kPosUpper,
+                       rows_joint_limits_);
+    ok = ok && formulation.addInequality(rows_joint_limits_, P);
     formulation.finish(P);
     return ok ? ControllerStatus::kOk : ControllerStatus::kAssemblyOverflow;
   }
@@ -291,6 +322,7 @@ class Controller {
   typename FrictionPyramidConstraint<S, kNv, kNc>::Rows rows_friction_;
   typename TorqueLimitConstraint<S, kNv, kNc>::Rows rows_torque_;
   typename CopConstraint<S, kNv, kNc>::Rows rows_cop_;
+  typename JointLimitConstraint<S, kNv, kNc>::Rows rows_joint_limits_;
 };
 
 }  // namespace keel::wbc

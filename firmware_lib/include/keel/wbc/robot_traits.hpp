@@ -26,8 +26,9 @@ struct WbcSizes {
   static constexpr int kNg = Robot::kNumContactGroups;
   static constexpr int kNz = kNv + ForceModel::kCoords * kNc;
   static constexpr int kNEqMax = 6 + 6 * kNg;  ///< dynamics + contact/zero-wrench rows (≤ 6 per group)
-  /// friction (5 per contact, or 1 with the cone) + torque limits + CoP (≤ 1 per contact)
-  static constexpr int kNInMax = (ForceModel::kDirect ? 5 : 1) * kNc + kNj + kNc;
+  /// friction (5 per contact, or 1 with the cone) + torque limits + CoP (≤ 1 per contact) +
+  /// joint-position limits (1 per joint)
+  static constexpr int kNInMax = (ForceModel::kDirect ? 5 : 1) * kNc + kNj + kNc + kNj;
 };
 
 }  // namespace keel::wbc

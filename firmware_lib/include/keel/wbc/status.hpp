@@ -14,7 +14,7 @@ enum class ControllerStatus : std::uint8_t {
   kOk = 0,               ///< QP solved, torques by inverse dynamics
   kNonFiniteInput,       ///< NaN/Inf in q, v or dt
   kBadQuaternion,        ///< | ‖quat‖ − 1 | > quaternion_tolerance
-  kJointOutOfLimits,     ///< a joint beyond [lower − tol, upper + tol]
+  kJointOutOfLimits,     ///< a joint beyond [lower − fault, upper + fault] (joint_limit_fault)
   kBadReference,         ///< NaN/Inf in a task reference or gain
   kNonFiniteModel,       ///< the model update produced NaN/Inf
   kAssemblyOverflow,     ///< rows exceeded the QP capacity (a sizing bug)
@@ -45,6 +45,9 @@ struct ControllerOutput {
   bool fallback = false;          ///< tau from the fallback law
   bool torque_clamped = false;    ///< inverse-dynamics τ exceeded a limit and was clamped
   S torque_excess = S(0);         ///< max_j (|τ_j| − τ_max,j) before clamping [N·m] (≤ 0 normally)
+  int joints_outside_limits = 0;  ///< measured joints outside their URDF limits (status may be kOk)
+  S joint_limit_excess = S(0);    ///< largest measured excursion beyond a limit [rad] (0 inside)
+  bool joint_limit_warning = false;  ///< joint_limit_excess > joint_limit_tolerance (tick still ok)
   keel::qp::Status qp_status = keel::qp::Status::kBadInput;
   int qp_iterations = 0;
   S qp_primal_residual = S(0), qp_dual_residual = S(0), qp_objective = S(0);

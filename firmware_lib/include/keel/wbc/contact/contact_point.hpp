@@ -16,6 +16,12 @@
 // f_hi = 0 (no-slip already on) and reaches F0 after ramp_time. This is the schedule of the
 // shared `switch` fixtures (FORMAT.md §6.4). A lift-off during a ramp-up (or the reverse) keeps
 // the current bound and continues with the same slope, so the bound never jumps.
+//
+// Estimated detachment (contact_estimator.hpp): a scheduled point that the measurements show has
+// left the ground (a foot rolling on its edge, a heel rising) is `detached`: it counts as not in
+// contact (no force, no rows, not in the support polygon; bounds as kInactive) while its phase and
+// ramp go on unchanged. When it re-attaches during kActive, its cap ramps up from zero again
+// (phase kRampUp), like a touch-down, so the commanded force does not jump.
 #pragma once
 
 #include <Eigen/Core>
@@ -47,14 +53,29 @@ class ContactPoint {
   ContactParams<S> params;
 
   ContactPhase phase() const { return phase_; }
-  /// In contact: no-slip rows on, normal force bounded by [normalLower, normalUpper].
-  bool inContact() const { return phase_ != ContactPhase::kInactive; }
+  /// In contact: scheduled and not detached; no-slip rows on, normal force bounded by
+  /// [normalLower, normalUpper].
+  bool inContact() const { return phase_ != ContactPhase::kInactive && !detached_; }
+  /// In contact by the schedule alone (phase ≠ kInactive), whatever the estimate says.
+  bool scheduled() const { return phase_ != ContactPhase::kInactive; }
+  /// Estimated off the ground although scheduled (see the file comment).
+  bool detached() const { return detached_; }
+  /// Set by the contact estimator. Re-attaching during kActive restarts the ramp-up from zero.
+  void setDetached(bool d) {
+    if (d == detached_) return;
+    detached_ = d;
+    if (!d && phase_ == ContactPhase::kActive) {
+      s_ = S(0);
+      phase_ = ContactPhase::kRampUp;
+    }
+  }
   /// Ramp progress s ∈ [0, 1] (1 = fully loaded).
   S rampProgress() const { return s_; }
 
   /// Immediate switch, no ramp (initialisation, or a contact known at start-up).
   void setInContact(bool in_contact) {
     down_force_ = S(-1);
+    detached_ = false;
     phase_ = in_contact ? ContactPhase::kActive : ContactPhase::kInactive;
     s_ = in_contact ? S(1) : S(0);
   }
@@ -111,8 +132,9 @@ class ContactPoint {
   }
   /// F0 = min(f_ramp, f_max) [N].
   S rampForce() const { return params.f_ramp < params.f_max ? params.f_ramp : params.f_max; }
-  /// Upper bound on the normal force [N] (+∞ when inactive, see the file comment).
+  /// Upper bound on the normal force [N] (+∞ when inactive or detached, see the file comment).
   S normalUpper() const {
+    if (detached_) return kInf<S>;
     switch (phase_) {
       case ContactPhase::kActive: return params.f_max;
       case ContactPhase::kRampUp: return rampForce() * s_;
@@ -131,6 +153,7 @@ class ContactPoint {
   ContactPhase phase_ = ContactPhase::kInactive;
   S s_ = S(0);
   S down_force_ = S(-1);  ///< f_start of the current ramp-down, < 0: F0
+  bool detached_ = false;  ///< estimated off the ground (contact_estimator.hpp)
 };
 
 }  // namespace keel::wbc
