@@ -492,21 +492,27 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
   in.p_lhand = d->p_WF[OpFrame::left_hand];
   in.p_rhand = d->p_WF[OpFrame::right_hand];
   baseConfigure(*ctrl, in);
-  ctrl->com.kp.setConstant(s.get("com_kp", 100));
-  ctrl->com.kd.setConstant(s.get("com_kd", 20));
+  // Push recovery (push scenario defaults): softer CoM gains (ω-scale, k_p 40, k_d 12: a push's
+  // CoM velocity asks for a CoP the polygon holds, not for a large hip-strategy tilt), a stiffer
+  // pelvis orientation (w 100), the contact estimator with feet-flat tasks (w 10).
+  const bool push_defaults = name == "push";
+  ctrl->com.kp.setConstant(s.get("com_kp", push_defaults ? 40 : 100));
+  ctrl->com.kd.setConstant(s.get("com_kd", push_defaults ? 12 : 20));
   ctrl->cop.margin = s.get("cop_margin", 0.005);
   ctrl->no_slip.kd = s.get("contact_kd", 0);  // K_d of J v̇ + J̇ v = −K_d J v (contact_no_slip.hpp)
   // sole points that leave the flat ground (z = 0) are detached (contact_estimator.hpp)
-  ctrl->contact_estimator.enabled = s.get("contact_est", 0) != 0;
+  ctrl->contact_estimator.enabled = s.get("contact_est", push_defaults ? 1 : 0) != 0;
   ctrl->contact_estimator.h_detach = s.get("h_detach", ctrl->contact_estimator.h_detach);
   ctrl->contact_estimator.h_attach = s.get("h_attach", ctrl->contact_estimator.h_attach);
-  const double w_feet_flat = s.get("w_feet_flat", 0);  // updateFeetFlat
+  ctrl->contact_estimator.landing_guard = s.get("landing_guard", 0) != 0;
+  ctrl->contact_estimator.reattach_ramp = s.get("reattach_ramp", 1) != 0;
+  const double w_feet_flat = s.get("w_feet_flat", push_defaults ? 10 : 0);  // updateFeetFlat
   for (int k = 0; k < 8; ++k) ctrl->contacts.contact[k].params.mu = s.get("mu", 0.7);  // controller's μ
   // joint-position limits as rows on v̇ (joint_limits.hpp)
   ctrl->joint_limits.enabled = s.get("joint_limits", 0) != 0;
   ctrl->joint_limits.horizon = s.get("jl_horizon", ctrl->joint_limits.horizon);
   ctrl->joint_limits.a_max = s.get("jl_amax", ctrl->joint_limits.a_max);
-  ctrl->frames[0].weight_orientation = s.get("w_pelvis_rot", ctrl->frames[0].weight_orientation);
+  ctrl->frames[0].weight_orientation = s.get("w_pelvis_rot", push_defaults ? 100 : ctrl->frames[0].weight_orientation);
   if (sc.configure) sc.configure(*ctrl, in);
 
   simbody::VecX qp = q0, vp = simbody::VecX::Zero(kNv);

@@ -60,11 +60,13 @@ class ContactPoint {
   bool scheduled() const { return phase_ != ContactPhase::kInactive; }
   /// Estimated off the ground although scheduled (see the file comment).
   bool detached() const { return detached_; }
-  /// Set by the contact estimator. Re-attaching during kActive restarts the ramp-up from zero.
-  void setDetached(bool d) {
+  /// Set by the contact estimator. Re-attaching during kActive restarts the ramp-up from zero
+  /// (ramp = true) or restores the full cap at once (ramp = false: the landing force is the
+  /// plant's impact, not a scheduled load transfer).
+  void setDetached(bool d, bool ramp = true) {
     if (d == detached_) return;
     detached_ = d;
-    if (!d && phase_ == ContactPhase::kActive) {
+    if (!d && ramp && phase_ == ContactPhase::kActive) {
       s_ = S(0);
       phase_ = ContactPhase::kRampUp;
     }
