@@ -23,7 +23,7 @@ void callEverything() {
   const auto v = rs.v(1.0).template cast<S>().eval();
   const auto a = rs.v(1.0).template cast<S>().eval();
   auto tau = v;
-  ASSERT_TRUE(keel::test::allocCounterLinked());
+  KEEL_REQUIRE_ALLOC_COUNTER();
   keel::test::AllocationGuard guard;
   R::forwardKinematics(*d, q);
   R::frameJacobians(*d, q);
@@ -47,6 +47,7 @@ TEST(NoAllocation, Tron1Float) { callEverything<Tron1, float>(); }
 TEST(NoAllocation, ArmDouble) { callEverything<Arm, double>(); }
 
 TEST(NoAllocation, GuardSeesAnAllocation) {
+  KEEL_REQUIRE_ALLOC_COUNTER();
   keel::test::AllocationGuard guard;
   auto p = std::make_unique<int>(1);
   EXPECT_EQ(guard.count(), 1u);

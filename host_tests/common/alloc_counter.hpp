@@ -6,7 +6,19 @@
 // Not compatible with ASan (the sanitizer build skips these tests).
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <cstddef>
+
+/// First statement of every allocation-counting test. Normal builds: the counter must be linked.
+/// Sanitizer builds (KEEL_SANITIZE=ON): the counting malloc replacement is not linked (it
+/// conflicts with ASan's own allocator), and the test is reported SKIPPED with this reason.
+#ifdef KEEL_SANITIZE
+#define KEEL_REQUIRE_ALLOC_COUNTER() \
+  GTEST_SKIP() << "KEEL_SANITIZE build: the counting malloc replacement conflicts with ASan"
+#else
+#define KEEL_REQUIRE_ALLOC_COUNTER() ASSERT_TRUE(::keel::test::allocCounterLinked())
+#endif
 
 namespace keel::test {
 

@@ -9,9 +9,12 @@
 
 namespace {
 
-TEST(AllocCounter, IsLinked) { EXPECT_TRUE(keel::test::allocCounterLinked()); }
+TEST(AllocCounter, IsLinked) {
+  KEEL_REQUIRE_ALLOC_COUNTER();
+}
 
 TEST(AllocCounter, CountsMallocNewAndEigen) {
+  KEEL_REQUIRE_ALLOC_COUNTER();
   keel::test::AllocationGuard guard;
   void* volatile p = std::malloc(16);  // volatile: GCC may elide a malloc/free pair
   std::free(p);
@@ -23,6 +26,7 @@ TEST(AllocCounter, CountsMallocNewAndEigen) {
 }
 
 TEST(AllocCounter, FixedSizeEigenDoesNotAllocate) {
+  KEEL_REQUIRE_ALLOC_COUNTER();
   keel::test::AllocationGuard guard;
   Eigen::Matrix<double, 35, 35> a = Eigen::Matrix<double, 35, 35>::Identity();
   Eigen::Matrix<double, 35, 1> b = a * Eigen::Matrix<double, 35, 1>::Ones();

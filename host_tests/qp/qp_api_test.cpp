@@ -128,7 +128,7 @@ TEST(QpApi, IterationCapReturnsBestIterateSatisfyingEqualities) {
 }
 
 TEST(QpApi, ZeroAllocationsPerSolve) {
-  ASSERT_TRUE(keel::test::allocCounterLinked());
+  KEEL_REQUIRE_ALLOC_COUNTER();
   const InstanceFile& f = file("wbcA_switch");
   const InstanceFile& h = file("wbcA_hard");
   auto s = std::make_unique<S69>();

@@ -17,7 +17,7 @@ keel_add_gtest(keel_sim_plant_test
 
 # keel-sim: the G1 whole-body controller closing the loop on the plant (scenarios.hpp).
 if(TARGET keel_g1 AND TARGET keel_qp)
-  add_executable(keel-sim src/keel_sim_main.cpp src/scenarios.cpp)
+  add_executable(keel-sim src/keel_sim_main.cpp src/scenarios.cpp src/faults.cpp)
   target_link_libraries(keel-sim PRIVATE keel_sim_plant keel::g1 keel::qp keel::firmware)
 endif()
 
@@ -42,4 +42,25 @@ if(TARGET keel-sim)
   foreach(dir 0 90 180)
     keel_sim_test(mismatch_${dir} --scenario mismatch --set dir=${dir})
   endforeach()
+
+  # Fault injection (issue 8, faults.hpp): a 2 s stand (3 s where noted), the fault at t = 1 s;
+  # keel-sim exits 0 only when the fault's criteria hold (JSON "criteria" and "fault").
+  function(keel_fault_test name)
+    add_test(NAME keel_fault_${name} COMMAND keel-sim --robot g1 --scenario stand --set duration=2 ${ARGN})
+    set_tests_properties(keel_fault_${name} PROPERTIES LABELS "sim;fault" TIMEOUT 300)
+  endfunction()
+  foreach(n 1 5 20)  # state frozen n ticks; stale_input beyond max_stale_ticks = 10
+    keel_fault_test(dropout_${n} --set fault=dropout --set fault_ticks=${n})
+  endforeach()
+  keel_fault_test(nan_knee --set fault=nan --set fault_joint=3 --set fault_ticks=5)
+  keel_fault_test(inf_ankle_roll --set fault=inf --set fault_joint=5 --set fault_ticks=5)
+  keel_fault_test(quat_1pct --set fault=quat --set fault_value=0.01 --set fault_ticks=10)
+  keel_fault_test(quat_within_tol --set fault=quat --set fault_value=5e-4 --set fault_ticks=10)
+  keel_fault_test(contact_loss --set fault=contact_loss --set fault_value=0.01 --set fault_ticks=50)
+  keel_fault_test(torque_half --set fault=torque_half --set fault_value=0.5 --set fault_ticks=500)
+  keel_fault_test(friction_03 --set fault=friction --set fault_value=0.3)
+  keel_fault_test(noise_delay --set fault=noise_delay)
+  keel_fault_test(mass_plus20 --set fault=mass --set fault_value=0.2)
+  keel_fault_test(mass_minus20 --set fault=mass --set fault_value=-0.2)
+  keel_fault_test(qp_cap_100ms --set fault=qp_cap --set fault_ticks=100)
 endif()

@@ -55,7 +55,7 @@ struct Controller {
 };
 
 TEST(LoopAlloc, GuardIsLive) {
-  ASSERT_TRUE(keel::test::allocCounterLinked());
+  KEEL_REQUIRE_ALLOC_COUNTER();
   keel::test::AllocationGuard guard;
   int* volatile p = new int(3);  // volatile: the new/delete pair may otherwise be elided
   delete p;
@@ -63,6 +63,7 @@ TEST(LoopAlloc, GuardIsLive) {
 }
 
 TEST(LoopAlloc, FakeClockSteadyStateAllocatesNothing) {
+  KEEL_REQUIRE_ALLOC_COUNTER();
   auto state_in = std::make_unique<StateChannel>();
   auto torque_out = std::make_unique<CommandChannel>();
   auto log_out = std::make_unique<LogChannel>();
@@ -94,6 +95,7 @@ TEST(LoopAlloc, FakeClockSteadyStateAllocatesNothing) {
 }
 
 TEST(LoopAlloc, RealClockWithPlantThreadAllocatesNothing) {
+  KEEL_REQUIRE_ALLOC_COUNTER();
   auto state_in = std::make_unique<StateChannel>();
   auto torque_out = std::make_unique<CommandChannel>();
   PosixClock clock;

@@ -12,6 +12,11 @@ keel_add_gtest(keel_wbc_controller_mock_test
   LIBS keel::firmware keel::deterministic
   LABELS wbc
   ALLOC_COUNTER)
+# Fault statuses (issue 8): stale input, run-time torque-limit scale.
+keel_add_gtest(keel_wbc_controller_faults_test
+  SOURCES controller_faults_test.cpp
+  LIBS keel::firmware keel::deterministic
+  LABELS wbc)
 
 # The controller headers must compile under the firmware flags (-fno-exceptions -fno-rtti -Werror).
 add_library(keel_wbc_firmware_compile_check STATIC firmware_compile_check.cpp)

@@ -224,8 +224,9 @@ TEST(ControllerMock, FallbackWithNanVelocityIsFinite) {
 }
 
 TEST(ControllerMock, TickDoesNotAllocate) {
+  KEEL_REQUIRE_ALLOC_COUNTER();
   SwitchReset sr;
-  ASSERT_TRUE(keel::test::allocCounterLinked());
+  KEEL_REQUIRE_ALLOC_COUNTER();
   auto c = makeController<Ctrl>();
   auto c2 = makeController<CtrlCone>();
   c->tick(nominalQ(), nominalV());

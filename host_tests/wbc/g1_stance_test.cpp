@@ -361,7 +361,7 @@ TEST(G1Stance, BadInputGivesStatusAndFiniteTorques) {
 }
 
 TEST(G1Stance, TickDoesNotAllocate) {
-  ASSERT_TRUE(keel::test::allocCounterLinked());
+  KEEL_REQUIRE_ALLOC_COUNTER();
   const ConfigVector q0 = nominalStance();
   auto c = std::make_unique<Ctrl>();
   configure(*c, q0);

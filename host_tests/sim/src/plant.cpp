@@ -240,6 +240,17 @@ void Plant::applyBaseForce(const Eigen::Vector3d& f_W, double duration) {
   push_until_ = time() + duration;
 }
 
+void Plant::applyLinkForce(const std::string& link, const Eigen::Vector3d& f_W, double duration) {
+  model_->link(link);  // throws on an unknown link
+  for (LinkForce& lf : link_forces_)
+    if (lf.link == link) {
+      lf.f_W = f_W;
+      lf.until = time() + duration;
+      return;
+    }
+  link_forces_.push_back({link, f_W, time() + duration});
+}
+
 void Plant::step(const VecX& tau, double dt) {
   if (tau.size() != nj()) throw std::runtime_error("Plant::step: tau must have NJ entries");
   SimTK::Integrator& integ = *impl_->integ;
@@ -250,6 +261,8 @@ void Plant::step(const VecX& tau, double dt) {
   SimTK::Vector_<SpatialVec> F(model_->matter().getNumBodies(), SpatialVec(Vec3(0), Vec3(0)));
   const double t0 = integ.getTime();
   if (t0 < push_until_ - 1e-12) F[model_->base().getMobilizedBodyIndex()] = SpatialVec(Vec3(0), toSimTK(push_f_W_));
+  for (const LinkForce& lf : link_forces_)
+    if (t0 < lf.until - 1e-12) F[model_->link(lf.link).mobod][1] += toSimTK(lf.f_W);
   impl_->discrete.setAllBodyForces(s, F);
   integ.reinitialize(Stage::Dynamics, false);
   const double t_end = t0 + dt;

@@ -17,6 +17,7 @@
 #include <sstream>
 #include <vector>
 
+#include "keel_sim/faults.hpp"
 #include "keel_sim/plant.hpp"
 #include "keel_sim/robot_presets.hpp"
 
@@ -48,7 +49,7 @@ struct MonotonicClock {
   }
 };
 template <typename S, int N, int NEq, int NIn>
-using QpSolver = keel::qp::Solver<S, N, NEq, NIn>;
+using QpSolver = FaultableSolver<S, N, NEq, NIn>;  // keel::qp::Solver + a forced-cap switch (faults.hpp)
 using Ctrl = keel::wbc::Controller<keel::wbc::G1Robot, QpSolver, keel::wbc::DirectForce, double, MonotonicClock>;
 
 constexpr double kGravity = 9.81;
@@ -446,6 +447,8 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
   PlantOptions po = g1PlantOptions();
   po.mass_scale = sc.mass_scale;
   if (s.has("transition_velocity")) po.contact.transition_velocity = s.get("transition_velocity", 0.01);
+  FaultInjector faults(s, kNj, g1::kEffortLimit);  // --set fault=... (faults.hpp)
+  faults.configurePlant(&po);
   Plant plant(po);
 
   const ConfigVector q0 = nominalStance(s.get("penetration", 1.2e-3));
@@ -469,14 +472,15 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
   ctrl->no_slip.kd = s.get("contact_kd", 0);  // K_d of J v̇ + J̇ v = −K_d J v (contact_no_slip.hpp)
   ctrl->frames[0].weight_orientation = s.get("w_pelvis_rot", ctrl->frames[0].weight_orientation);
   if (sc.configure) sc.configure(*ctrl, in);
+  ctrl->max_stale_ticks = faults.maxStaleTicks();
 
   simbody::VecX qp = q0, vp = simbody::VecX::Zero(kNv);
   plant.setState(qp, vp);
 
   const double dt = 1e-3;
   const int ticks = int(sc.duration / dt + 0.5);
-  const double noise_q = s.get("noise_q", 0), noise_v = s.get("noise_v", 0);
-  const bool delay = s.get("delay", 0) != 0;
+  const double noise_q = faults.noiseQ(s.get("noise_q", 0)), noise_v = faults.noiseV(s.get("noise_v", 0));
+  const bool delay = faults.delay(s.get("delay", 0) != 0);
   std::mt19937 rng(unsigned(s.get("seed", 1)));
   std::normal_distribution<double> gauss(0.0, 1.0);
 
@@ -524,6 +528,12 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
       v_sense = vm;
     }
     q_sense.segment<4>(3).normalize();
+    if (faults.enabled()) {
+      const FaultInjector::Knobs kn = faults.knobs(k);
+      ctrl->torque_limits.scale = kn.torque_scale;
+      QpFault::force_cap = kn.force_qp_cap;
+      faults.corruptSensing(k, q_sense, v_sense);
+    }
     if (s.get("verbose", 0) != 0 && k % 250 == 0)
       std::fprintf(stderr, "t=%.2f hip_roll L/R %.3f %.3f ankle_roll L/R %.3f %.3f\n", t, q[7 + 1], q[7 + 7], q[7 + 5],
                    q[7 + 11]);
@@ -542,6 +552,8 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
     cpu_times.push_back(threadCpuUs() - cpu0);
     times.push_back(1e-3 * double(out.t_total_ns));
     ++r->ticks;
+    faults.observe(k, int(out.status), keel::wbc::toString(out.status), int(out.qp_status), out.stale_ticks,
+                   out.limits_changed, out.tau.data(), out.torque_limit_scale);
     // independent checks of the commanded solution
     double tau_ratio = 0;
     for (int j = 0; j < kNj; ++j) {
@@ -651,6 +663,7 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
     }
     if (fell) break;
     simbody::VecX tau = out.tau;
+    faults.applyPlant(k, &plant);
     plant.step(tau, dt);
   }
   if (csv) std::fclose(csv);
@@ -670,6 +683,7 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
                        r->viol_cop == 0 && r->clamped == 0;
   r->pass = r->survived && no_viol && r->max_com_err <= sc.max_com_err && r->max_slip <= sc.max_slip &&
             r->max_track_err <= sc.max_track_err && r->fallback_ticks == 0;
+  faults.finish(r);  // with a fault: the fault's criteria replace the scenario's
   if (!plot_path.empty() && !csv_path.empty()) writePlot(csv_path, plot_path, name);
   return true;
 }

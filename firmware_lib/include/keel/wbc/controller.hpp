@@ -18,7 +18,15 @@
 // Input checks, in order: dt, q, v finite (kNonFiniteInput); | ‖quat‖ − 1 | ≤ quaternion_tolerance
 // (kBadQuaternion; within tolerance the quaternion is normalised before use); every joint within
 // [lower − tol, upper + tol] (kJointOutOfLimits); every task reference and gain finite
-// (kBadReference).
+// (kBadReference); torque_limits.scale finite and in (0, 1] (kBadLimits); then, when
+// max_stale_ticks ≥ 0, (q, v) bitwise equal to the previous tick's for more than max_stale_ticks
+// consecutive ticks (kStaleInput: a frozen sensor or a dropped packet repeated by the driver; a
+// real sensor's noise makes two identical readings of a moving robot practically impossible).
+//
+// Run-time torque limits: τ_max,j(t) = s·τ_max,j with s = torque_limits.scale ∈ (0, 1] (e.g. a
+// thermal derating). The QP rows, the inverse-dynamics check and the fallback clamp all use s·τ_max;
+// output.torque_limit_scale is the s in force and output.limits_changed flags the tick s changed.
+// An invalid s (NaN, ≤ 0, > 1) gives kBadLimits and the fallback clamps with the last valid s.
 //
 // The contact ramps advance by dt at the end of every tick (also in fallback: time passes).
 #pragma once
@@ -75,6 +83,9 @@ class Controller {
   S joint_limit_tolerance = S(0.02);    ///< accepted excursion beyond the URDF limits [rad]
   S torque_tolerance = S(1e-6);         ///< |τ| − τ_max above this is clamped and reported [N·m]
   S fallback_decay_time = S(0.1);       ///< time constant of the fallback torque decay [s]
+  /// Consecutive bitwise-identical (q, v) ticks tolerated before kStaleInput (the first repeat is
+  /// stale tick 1); < 0 disables the check (the default: a noiseless simulation may repeat).
+  int max_stale_ticks = -1;
   JointVector fallback_damping = JointVector::Constant(S(1));  ///< D [N·m·s/rad]
   keel::qp::Settings qp_settings;
 
@@ -114,7 +125,22 @@ class Controller {
     out_.torque_clamped = false;
     out_.torque_excess = S(0);
     out_.qp_iterations = 0;
+    // stale input: (q, v) bitwise equal to the previous tick's (a NaN never compares equal)
+    const bool same = have_last_ && q == q_last_ && v == v_last_;
+    out_.stale_ticks = same ? out_.stale_ticks + 1 : 0;
+    q_last_ = q;
+    v_last_ = v;
+    have_last_ = true;
+    // run-time torque-limit scale
+    const S s_req = torque_limits.scale;
+    const bool s_ok = std::isfinite(s_req) && s_req > S(0) && s_req <= S(1);
+    if (s_ok) scale_ = s_req;
+    out_.limits_changed = scale_ != out_.torque_limit_scale;
+    out_.torque_limit_scale = scale_;
     ControllerStatus st = validate(q, v);
+    if (st == ControllerStatus::kOk && !s_ok) st = ControllerStatus::kBadLimits;
+    if (st == ControllerStatus::kOk && max_stale_ticks >= 0 && out_.stale_ticks > max_stale_ticks)
+      st = ControllerStatus::kStaleInput;
     if (st == ControllerStatus::kOk) {
       ConfigVector qn = q;
       qn.template segment<4>(FloatingBaseLayout::kQuat).normalize();
@@ -251,7 +277,7 @@ class Controller {
     JointVector tau = inverseDynamicsTorque(out_.vdot, out_.f);
     S excess = -kInf<S>;
     for (int j = 0; j < kNj; ++j) {
-      const S lim = S(Robot::kEffortLimit[j]);
+      const S lim = scale_ * S(Robot::kEffortLimit[j]);
       const S e = std::abs(tau[j]) - lim;
       if (e > excess) excess = e;
       if (e > torque_tolerance) {
@@ -271,7 +297,7 @@ class Controller {
       const S qd = v[kNv - kNj + j];
       S t = tau_decay_[j] - (std::isfinite(qd) ? fallback_damping[j] * qd : S(0));
       if (!std::isfinite(t)) t = S(0);
-      const S lim = S(Robot::kEffortLimit[j]);
+      const S lim = scale_ * S(Robot::kEffortLimit[j]);
       out_.tau[j] = t > lim ? lim : (t < -lim ? -lim : t);
     }
   }
@@ -279,6 +305,10 @@ class Controller {
   S dt_safe() const { return (std::isfinite(dt) && dt > S(0)) ? dt : S(1e-3); }
 
   Output out_;
+  ConfigVector q_last_ = ConfigVector::Zero();
+  TangentVector v_last_ = TangentVector::Zero();
+  bool have_last_ = false;
+  S scale_ = S(1);  ///< last valid torque_limits.scale
   JointVector tau_decay_;
   S cone_mu_[kNc];
   Eigen::Matrix<S, 3, 3> cone_R_[kNc];

@@ -20,6 +20,8 @@ enum class ControllerStatus : std::uint8_t {
   kAssemblyOverflow,     ///< rows exceeded the QP capacity (a sizing bug)
   kQpFailed,             ///< the solver did not return kOptimal (see qp_status)
   kNonFiniteSolution,    ///< the QP returned a non-finite point
+  kStaleInput,           ///< q and v bitwise unchanged for more than max_stale_ticks ticks
+  kBadLimits,            ///< torque_limits.scale not finite or outside (0, 1]
 };
 
 inline const char* toString(ControllerStatus s) {
@@ -33,6 +35,8 @@ inline const char* toString(ControllerStatus s) {
     case ControllerStatus::kAssemblyOverflow: return "assembly_overflow";
     case ControllerStatus::kQpFailed: return "qp_failed";
     case ControllerStatus::kNonFiniteSolution: return "non_finite_solution";
+    case ControllerStatus::kStaleInput: return "stale_input";
+    case ControllerStatus::kBadLimits: return "bad_limits";
   }
   return "unknown";
 }
@@ -44,7 +48,10 @@ struct ControllerOutput {
   ControllerStatus status = ControllerStatus::kOk;
   bool fallback = false;          ///< tau from the fallback law
   bool torque_clamped = false;    ///< inverse-dynamics τ exceeded a limit and was clamped
-  S torque_excess = S(0);         ///< max_j (|τ_j| − τ_max,j) before clamping [N·m] (≤ 0 normally)
+  S torque_excess = S(0);         ///< max_j (|τ_j| − s·τ_max,j) before clamping [N·m] (≤ 0 normally)
+  int stale_ticks = 0;            ///< consecutive ticks with q and v bitwise equal to the previous tick's
+  S torque_limit_scale = S(1);    ///< s in force this tick (torque_limits.scale; 1 if it was invalid)
+  bool limits_changed = false;    ///< s differs from the previous tick's (a run-time limit change)
   keel::qp::Status qp_status = keel::qp::Status::kBadInput;
   int qp_iterations = 0;
   S qp_primal_residual = S(0), qp_dual_residual = S(0), qp_objective = S(0);

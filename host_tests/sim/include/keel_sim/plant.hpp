@@ -102,6 +102,9 @@ class Plant {
   void step(const VecX& tau, double dt);
   /// A force f_W [N] (in W) at the base origin for `duration` [s] from now (held per step).
   void applyBaseForce(const Eigen::Vector3d& f_W, double duration);
+  /// A force f_W [N] (in W) at the origin of URDF link `link` for `duration` [s] from now (one
+  /// per link: a new call replaces it). Fault injection (faults.hpp): a foot pulled off the ground.
+  void applyLinkForce(const std::string& link, const Eigen::Vector3d& f_W, double duration);
   double time() const;
 
   /// Every contact sphere with its force after the last step.
@@ -129,6 +132,12 @@ class Plant {
   double max_slip_ = 0;
   Eigen::Vector3d push_f_W_ = Eigen::Vector3d::Zero();
   double push_until_ = -1;
+  struct LinkForce {
+    std::string link;
+    Eigen::Vector3d f_W;
+    double until;
+  };
+  std::vector<LinkForce> link_forces_;
 };
 
 }  // namespace keel::sim
