@@ -42,6 +42,16 @@ set(KEEL_HOST_REFERENCE_JOBS "" CACHE STRING "Parallel jobs for the host referen
 
 include(KeelFlags)
 
+# Sanitizer build (issue 8): ASan + UBSan on every target, errors fatal. The allocation-counting
+# tests are reported SKIPPED there (their malloc replacement conflicts with ASan's allocator;
+# KEEL_REQUIRE_ALLOC_COUNTER in host_tests/common/alloc_counter.hpp). `./keel test` builds it in
+# build-asan/ next to the normal build.
+option(KEEL_SANITIZE "Build everything with -fsanitize=address,undefined (test builds only)" OFF)
+if(KEEL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g1)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 if(KEEL_EIGEN3_HOST_DIR)  # set by the cross toolchain files: Eigen is header-only, use the host's
   find_package(Eigen3 3.4 CONFIG REQUIRED PATHS ${KEEL_EIGEN3_HOST_DIR} NO_CMAKE_FIND_ROOT_PATH)
 else()
@@ -58,6 +68,12 @@ include(KeelInstall)
 if(KEEL_BUILD_TESTS OR KEEL_BUILD_TARGET_TESTS)
   enable_testing()
   add_subdirectory(host_tests)
+endif()
+option(KEEL_FUZZ "Build the libFuzzer targets (clang; host_tests/fuzz/README.md)" OFF)
+set(KEEL_FUZZ_REPLAY_DIR "" CACHE PATH "Build + parity-test the generator inputs a fuzz run accepted")
+if(KEEL_FUZZ OR KEEL_FUZZ_REPLAY_DIR)
+  enable_testing()
+  add_subdirectory(host_tests/fuzz)
 endif()
 if(KEEL_BUILD_FIRMWARE)
   enable_testing()

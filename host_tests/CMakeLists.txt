@@ -28,15 +28,19 @@ include(GoogleTest)
 add_library(keel_test_support STATIC common/alloc_counter.cpp)
 target_include_directories(keel_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(keel_test_support PUBLIC GTest::gtest Eigen3::Eigen)
+if(KEEL_SANITIZE)
+  target_compile_definitions(keel_test_support PUBLIC KEEL_SANITIZE)
+endif()
 
 # keel_add_gtest(<name> SOURCES ... [LIBS ...] [LABELS ...] [ALLOC_COUNTER] [RUN_SERIAL])
-# ALLOC_COUNTER links the counting malloc/operator new replacement into the binary.
+# ALLOC_COUNTER links the counting malloc/operator new replacement into the binary (not with
+# KEEL_SANITIZE: the allocation tests then report SKIPPED, see common/alloc_counter.hpp).
 # RUN_SERIAL: ctest runs these tests alone (wall-clock timing tests on the 2-core machines).
 function(keel_add_gtest name)
   cmake_parse_arguments(T "ALLOC_COUNTER;RUN_SERIAL" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE keel_test_support GTest::gtest_main ${T_LIBS})
-  if(T_ALLOC_COUNTER)
+  if(T_ALLOC_COUNTER AND NOT KEEL_SANITIZE)  # sanitizer build: those tests skip themselves
     target_sources(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/common/alloc_replace.cpp)
   endif()
   target_compile_definitions(${name} PRIVATE
