@@ -40,8 +40,16 @@ bool endsWith(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
 
-bool hasNonFiniteLiteral(const std::string& code) {
-  // a number printed from NaN/Inf: "nan", "inf" as a whole token (not inside an identifier)
+bool hasNonFiniteLiteral(const std::string& text) {
+  // a number printed from NaN/Inf: "nan", "inf" as a whole token outside // comments
+  std::string code;
+  for (size_t b = 0; b < text.size();) {
+    size_t e = text.find('\n', b);
+    if (e == std::string::npos) e = text.size();
+    const std::string line = text.substr(b, e - b);
+    code += line.substr(0, line.find("//")) + "\n";
+    b = e + 1;
+  }
   for (const char* bad : {"nan", "inf"}) {
     for (size_t p = code.find(bad); p != std::string::npos; p = code.find(bad, p + 1)) {
       const bool left = p == 0 || !(std::isalnum(static_cast<unsigned char>(code[p - 1])) || code[p - 1] == '_');

@@ -17,14 +17,18 @@
 //     primal, dual sign and complementarity ≤ 1e−6 scaled (the unit tests use 1e−8 on
 //     conditioning ≤ 1e8; here the conditioning is unbounded, see README.md);
 //   * kInfeasible: the returned multipliers are a Farkas certificate (σ < 0, no multiplier on an
-//     infinite side, residual·10⁶ < |σ|: no z with ‖z‖₁ ≤ 10⁶ is feasible);
+//     infinite side, residual·10³ < |σ|: no z with ‖z‖₁ ≤ 10³ is feasible; the decoded targets
+//     have ‖z‖₁ ≤ 30, and the solver's own test is relative, ≤ 1e−9·(1 + Σ|y|‖a‖));
 //   * kIterationLimit: iterations == the cap, z finite;
 //   * kNumericalFailure: allowed (reported, e.g. a semidefinite H), nothing claimed.
+// Each input is self-contained: with warm_start, a perturbed copy (g changed) is solved first on
+// a reset solver and the problem is then warm-started from it.
 #include <fuzzer/FuzzedDataProvider.h>
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <Eigen/Eigenvalues>
 #include <keel/qp/solver.hpp>
 #include <limits>
 #include <memory>
@@ -65,8 +69,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const int n_eq = p.ConsumeIntegralInRange<int>(0, kNEq);
   const int n_in = p.ConsumeIntegralInRange<int>(0, kNIn);
   const int k = p.ConsumeIntegralInRange<int>(-3, 3);
-  const double deltas[] = {0.0, 1e-9, 1e-6, 1e-3, 1.0};
-  const double delta = deltas[p.ConsumeIntegralInRange<int>(0, 4)];
+  // δ relative to the scale of L Lᵀ (10^2k): cond(H) ≲ n·10^12 for δ_rel ≥ 1e−12 ("within the
+  // solver's capacities"); δ_rel = 0 gives a possibly singular H (the solver must then either
+  // report kNumericalFailure or return a point that satisfies KKT). KEEL_FUZZ_QP_SINGULAR=0
+  // leaves that tier out (see README.md: the finding it produces).
+  static const bool singular_tier = !std::getenv("KEEL_FUZZ_QP_SINGULAR") || std::getenv("KEEL_FUZZ_QP_SINGULAR")[0] != '0';
+  const double deltas[] = {1e-12, 1e-9, 1e-6, 1e-3, 1.0, 0.0};
+  const int di = p.ConsumeIntegralInRange<int>(0, singular_tier ? 5 : 4);
+  const double delta = deltas[di] * std::pow(10.0, 2 * k);
   const int mode = p.ConsumeIntegralInRange<int>(0, 15);  // 0: inject a NaN/Inf somewhere
   keel::qp::Settings st;
   st.max_iter = p.ConsumeIntegralInRange<int>(0, 600);
@@ -148,7 +158,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
 
   Sol& S = solver();
-  if (!st.warm_start) S.resetWarmStart();
+  S.resetWarmStart();  // every input is self-contained (reproducible from its bytes alone)
+  if (st.warm_start) {
+    // first solve the problem with g perturbed, then the problem itself warm-started from it
+    auto P0 = std::make_unique<Prob>(*P);
+    for (int j = 0; j < kN; ++j) P0->g[j] += scaled(p, k) * (p.ConsumeBool() ? 1e-2 : 1.0);
+    S.solve(*P0, st, *R);
+  }
   const Status status = S.solve(*P, st, *R);
   const int it = R->iterations;
   const int cap = st.max_iter > Sol::kMaxIterations ? Sol::kMaxIterations : st.max_iter;
@@ -186,6 +202,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const keel::qp::test::KktResiduals r = keel::qp::test::kktResiduals(q, z, ye, yi, yb);
     if (!(r.worst() <= 1e-6)) {
       std::fprintf(stderr, "KKT: stat %.3Le prim %.3Le dual %.3Le comp %.3Le\n", r.stat, r.prim, r.dual, r.comp);
+      std::fprintf(stderr, "reported primal_residual %.3e dual_residual %.3e\n", double(R->primal_residual),
+                   double(R->dual_residual));
       std::fprintf(stderr, "n %d n_eq %d n_in %d delta %g k %d max_iter %d warm %d\n", n, n_eq, n_in, delta, k,
                    st.max_iter, int(st.warm_start));
       for (int i = 0; i < n_eq; ++i)
@@ -195,12 +213,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         const double cz = P->C.row(i).head(n).dot(R->z.head(n));
         std::fprintf(stderr, "in %d: l %.3e cz %.3e u %.3e |c| %.3e\n", i, P->l[i], cz, P->u[i], P->C.row(i).head(n).norm());
       }
+      {
+        Eigen::MatrixXd Hd = P->H.topLeftCorner(n, n).selfadjointView<Eigen::Lower>();
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Hd);
+        std::fprintf(stderr, "eig(H) min %.3e max %.3e\n", es.eigenvalues().minCoeff(), es.eigenvalues().maxCoeff());
+      }
       for (int j = 0; j < n; ++j) std::fprintf(stderr, "z %d: lb %.3e z %.3e ub %.3e\n", j, P->lb[j], R->z[j], P->ub[j]);
       fail("optimal claimed but KKT residuals > 1e-6", status, it);
     }
   } else if (status == Status::kInfeasible) {
     const keel::qp::test::Certificate c = keel::qp::test::checkCertificate(q, ye, yi, yb);
-    if (!c.proves(1e6)) {
+    if (!c.proves(1e3)) {
       std::fprintf(stderr, "certificate: sigma %.3Le residual %.3Le wrong side %.3Le\n", c.sigma, c.residual,
                    c.wrong_side);
       fail("infeasible claimed without a valid Farkas certificate", status, it);
