@@ -98,6 +98,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 #include "keel/qp/kernels.hpp"
 #include "keel/qp/types.hpp"
@@ -139,6 +140,8 @@ class Solver {
   Status setup(const ProblemType& qp);
   Status packRows(const ProblemType& qp);
   bool packBlock(const Scalar* M, int ld, int rows, int id0);
+  static int appendNonZeros(const Scalar* __restrict row, int j0, int j1, Scalar* __restrict val,
+                            std::int16_t* __restrict idx, int cnt);
   // ---- linear algebra on the transformed rows v = L⁻¹a ----
   void forwardL(Scalar* x, int first) const;            // x ← L_dd⁻¹x on [first, n_d)
   void computeV(int id, Scalar sg, Scalar* out) const;

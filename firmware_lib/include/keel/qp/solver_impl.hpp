@@ -85,11 +85,44 @@ Status KEEL_QP_CLS::setup(const ProblemType& qp) {
 }
 
 KEEL_QP_TPL
+int KEEL_QP_CLS::appendNonZeros(const Scalar* __restrict row, int j0, int j1, Scalar* __restrict val,
+                                std::int16_t* __restrict idx, int cnt) {
+  // Appends the non-zeros of row[j0:j1] (value and column) at val/idx[cnt...] and returns the
+  // new count. Four columns at a time: the quad is skipped when the OR of its four bit patterns,
+  // shifted left by one (the sign bit out: −0 is a zero), is 0 — integer loads and ORs, no FP
+  // compare, so a friction or bound row (1–2 non-zeros in 59) costs about 2.5 instructions per
+  // column instead of a store pair per column. A quad with a non-zero takes the branch-free
+  // append (store always, advance the counter only on a non-zero). NaN and ±∞ have exponent
+  // bits set, so they are non-zeros as before. The packed output does not depend on the
+  // grouping (bitwise the same as a column-by-column scan).
+  using U = typename std::conditional<sizeof(Scalar) == 8, std::uint64_t, std::uint32_t>::type;
+  int j = j0;
+  for (; j + 4 <= j1; j += 4) {
+    U b[4];
+    std::memcpy(b, row + j, sizeof(b));
+    if (static_cast<U>((b[0] | b[1] | b[2] | b[3]) << 1) == 0) continue;
+    for (int q = 0; q < 4; ++q) {
+      const Scalar x = row[j + q];
+      val[cnt] = x;
+      idx[cnt] = static_cast<std::int16_t>(j + q);
+      cnt += x != Scalar(0);
+    }
+  }
+  for (; j < j1; ++j) {
+    const Scalar x = row[j];
+    val[cnt] = x;
+    idx[cnt] = static_cast<std::int16_t>(j);
+    cnt += x != Scalar(0);
+  }
+  return cnt;
+}
+
+KEEL_QP_TPL
 bool KEEL_QP_CLS::packBlock(const Scalar* M, int ld, int rows, int id0) {
-  // Row by row over contiguous memory (A_eq and C are row-major), one pass per row: a
-  // branch-free append of the non-zeros with the counter in a register. Finiteness comes for
-  // free: NaN and ±∞ are non-zeros, so they are packed and make ‖row‖² non-finite (a row with
-  // entries beyond ~1e150 overflows ‖row‖² and is rejected as bad input too).
+  // Row by row over contiguous memory (A_eq and C are row-major), one pass per row
+  // (appendNonZeros). Finiteness comes for free: NaN and ±∞ are non-zeros, so they are packed
+  // and make ‖row‖² non-finite (a row with entries beyond ~1e150 overflows ‖row‖² and is
+  // rejected as bad input too).
   const int n = n_, nd = nd_;
   bool ok = true;
   for (int i = 0; i < rows; ++i) {
@@ -97,20 +130,8 @@ bool KEEL_QP_CLS::packBlock(const Scalar* M, int ld, int rows, int id0) {
     Scalar* __restrict val = val_ + off_[id];
     std::int16_t* __restrict idx = idx_ + off_[id];
     const Scalar* __restrict row = M + i * ld;
-    int cnt = 0;
-    for (int j = 0; j < nd; ++j) {
-      const Scalar x = row[j];
-      val[cnt] = x;
-      idx[cnt] = static_cast<std::int16_t>(j);
-      cnt += x != Scalar(0);
-    }
-    const int cntd = cnt;
-    for (int j = nd; j < n; ++j) {
-      const Scalar x = row[j];
-      val[cnt] = x;
-      idx[cnt] = static_cast<std::int16_t>(j);
-      cnt += x != Scalar(0);
-    }
+    const int cntd = appendNonZeros(row, 0, nd, val, idx, 0);
+    const int cnt = appendNonZeros(row, nd, n, val, idx, cntd);
     nnz_[id] = static_cast<std::int16_t>(cnt);
     dense_[id] = 2 * cnt >= n ? row : nullptr;
     nnzd_[id] = static_cast<std::int16_t>(cntd);
