@@ -149,6 +149,7 @@ class Solver {
   Scalar dotVDense(int s, const Scalar* x) const;
   void axpyV(Scalar* dst, Scalar alpha, int s) const;
   void accumulateV(Scalar* dst, const Scalar* coef, Scalar sign) const;  // dst += sign·V coef
+  static void axpy4(Scalar* __restrict dst, const Scalar* c, const Scalar* const* v, int lo, int hi);
   void solveLt(const Scalar* w, Scalar* x) const;        // x = L⁻ᵀ w
   void solveS(const Scalar* e, Scalar* x);               // x = S⁻¹ e = R⁻¹R⁻ᵀe
   void forwardRt(const Scalar* u, Scalar* x) const;      // x = R⁻ᵀ u
@@ -190,7 +191,11 @@ class Solver {
   int off_[kK];
   const Scalar* dense_[kK];  // the caller's row (valid during solve()) when it is dense, else null
   std::int16_t nnz_[kK], nnzd_[kK], first_[kK], inW_[kK], checked_[kK];
-  Scalar lo_[kK], hi_[kK], nrm_[kK];
+  Scalar lo_[kK], hi_[kK], nrm_[kK], inrm_[kK];
+  // evaluate(): z_ has moved a path length zpath_ (2-norm) in this solve; row i provably holds
+  // while zpath_ < skip_[i].
+  Scalar skip_[kK];
+  Scalar zpath_ = 0;
   // working set: slot s < m_ holds constraint sid_[s] on side ssg_[s] (+1 upper, −1 lower),
   // multiplier mu_[s] ≥ 0 (any sign for equalities), v in V_ column phys_[s]; S = RᵀR.
   int m_ = 0;

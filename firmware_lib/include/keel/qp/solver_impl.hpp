@@ -94,7 +94,8 @@ int KEEL_QP_CLS::appendNonZeros(const Scalar* __restrict row, int j0, int j1, Sc
   // column instead of a store pair per column. A quad with a non-zero takes the branch-free
   // append (store always, advance the counter only on a non-zero). NaN and ±∞ have exponent
   // bits set, so they are non-zeros as before. The packed output does not depend on the
-  // grouping (bitwise the same as a column-by-column scan).
+  // grouping (bitwise the same as a column-by-column scan). The values are moved as integers
+  // and tested on their bits: no FP compare (ucomisd/setp/cmov on x86) per column.
   using U = typename std::conditional<sizeof(Scalar) == 8, std::uint64_t, std::uint32_t>::type;
   int j = j0;
   for (; j + 4 <= j1; j += 4) {
@@ -102,17 +103,17 @@ int KEEL_QP_CLS::appendNonZeros(const Scalar* __restrict row, int j0, int j1, Sc
     std::memcpy(b, row + j, sizeof(b));
     if (static_cast<U>((b[0] | b[1] | b[2] | b[3]) << 1) == 0) continue;
     for (int q = 0; q < 4; ++q) {
-      const Scalar x = row[j + q];
-      val[cnt] = x;
+      std::memcpy(val + cnt, b + q, sizeof(Scalar));
       idx[cnt] = static_cast<std::int16_t>(j + q);
-      cnt += x != Scalar(0);
+      cnt += static_cast<U>(b[q] << 1) != 0;
     }
   }
   for (; j < j1; ++j) {
-    const Scalar x = row[j];
-    val[cnt] = x;
+    U bits;
+    std::memcpy(&bits, row + j, sizeof(Scalar));
+    std::memcpy(val + cnt, &bits, sizeof(Scalar));
     idx[cnt] = static_cast<std::int16_t>(j);
-    cnt += x != Scalar(0);
+    cnt += static_cast<U>(bits << 1) != 0;
   }
   return cnt;
 }
@@ -139,6 +140,8 @@ bool KEEL_QP_CLS::packBlock(const Scalar* M, int ld, int rows, int id0) {
     const Scalar nrm2 = detail::dot(val, val, cnt);
     ok = ok && nrm2 < kInf;
     nrm_[id] = nrm2 > 0 ? std::sqrt(nrm2) : Scalar(1);
+    inrm_[id] = Scalar(1) / nrm_[id];
+    skip_[id] = -kInf;
   }
   return ok;
 }
@@ -177,6 +180,8 @@ Status KEEL_QP_CLS::packRows(const ProblemType& qp) {
     nnzd_[id] = static_cast<std::int16_t>(j < nd_ ? 1 : 0);
     first_[id] = static_cast<std::int16_t>(j < nd_ ? j : nd_);
     nrm_[id] = Scalar(1);
+    inrm_[id] = Scalar(1);
+    skip_[id] = -kInf;
     lo_[id] = l;
     hi_[id] = u;
     if (l > -kInf || u < kInf) checked_[nchecked_++] = static_cast<std::int16_t>(id);
@@ -332,15 +337,36 @@ void KEEL_QP_CLS::accumulateV(Scalar* dst, const Scalar* coef, Scalar sign) cons
     }
     for (int q = 0; q < 4; ++q)
       for (int i = f[q]; i < F; ++i) dst[i] += c[q] * v[q][i];
-    const Scalar *v0 = v[0], *v1 = v[1], *v2 = v[2], *v3 = v[3];
-    for (int i = F; i < nd; ++i) dst[i] = (((dst[i] + c[0] * v0[i]) + c[1] * v1[i]) + c[2] * v2[i]) + c[3] * v3[i];
-    for (int q = 0; q < 4; ++q) {
-      const int id = sid_[s + q];
-      const int o = off_[id] + nnzd_[id], e = off_[id] + nnz_[id];
-      for (int k = o; k < e; ++k) dst[idx_[k]] += c[q] * v[q][idx_[k]];
+    axpy4(dst, c, v, F, nd);
+    // Force block: one fused contiguous pass when the four rows have more non-zeros there
+    // than it is long (torque and dynamics rows), else each row's own non-zeros. Per element
+    // the terms are added in slot order either way; the fused pass only adds exact zeros for
+    // the others (which can at most turn a −0 into +0).
+    int nf = 0;
+    for (int q = 0; q < 4; ++q) nf += nnz_[sid_[s + q]] - nnzd_[sid_[s + q]];
+    if (nf > n_ - nd) {
+      axpy4(dst, c, v, nd, n_);
+    } else {
+      for (int q = 0; q < 4; ++q) {
+        const int id = sid_[s + q];
+        const int o = off_[id] + nnzd_[id], e = off_[id] + nnz_[id];
+        for (int k = o; k < e; ++k) dst[idx_[k]] += c[q] * v[q][idx_[k]];
+      }
     }
   }
   for (; s < m; ++s) axpyV(dst, sign * coef[s], s);
+}
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::axpy4(Scalar* __restrict dst, const Scalar* c, const Scalar* const* v, int lo, int hi) {
+  // dst[i] = (((dst[i] + c0·v0[i]) + c1·v1[i]) + c2·v2[i]) + c3·v3[i] on [lo, hi): the four
+  // columns (in V_) never alias dst (a workspace vector), which __restrict tells the compiler.
+  const Scalar* __restrict v0 = v[0];
+  const Scalar* __restrict v1 = v[1];
+  const Scalar* __restrict v2 = v[2];
+  const Scalar* __restrict v3 = v[3];
+  const Scalar c0 = c[0], c1 = c[1], c2 = c[2], c3 = c[3];
+  for (int i = lo; i < hi; ++i) dst[i] = (((dst[i] + c0 * v0[i]) + c1 * v1[i]) + c2 * v2[i]) + c3 * v3[i];
 }
 
 KEEL_QP_TPL
@@ -351,8 +377,16 @@ void KEEL_QP_CLS::solveS(const Scalar* e, Scalar* x) {
 
 KEEL_QP_TPL
 void KEEL_QP_CLS::zFromW() {
+  // Also advances the path length zpath_ += ‖z_new − z_old‖₂ that evaluate() uses to skip rows.
   solveLt(w_, t1_);
-  for (int k = 0; k < n_; ++k) z_[k] = z0_[k] - t1_[k];
+  Scalar d2 = 0;
+  for (int k = 0; k < n_; ++k) {
+    const Scalar zk = z0_[k] - t1_[k];
+    const Scalar dk = zk - z_[k];
+    d2 += dk * dk;
+    z_[k] = zk;
+  }
+  zpath_ += std::sqrt(d2);
 }
 
 // ───────────────────────────── working set ─────────────────────────────
@@ -392,6 +426,7 @@ void KEEL_QP_CLS::dropSlot(int k) {
   // upper-Hessenberg part to triangular form with Givens rotations (Golub & Van Loan §6.5.2).
   const int m = m_;
   inW_[sid_[k]] = -1;
+  skip_[sid_[k]] = -kInf;  // its distance to violation is not known (evaluate() computes it)
   const std::int16_t freed = phys_[k];
   for (int s = k; s + 1 < m; ++s) {
     sid_[s] = sid_[s + 1];
@@ -505,19 +540,36 @@ KEEL_QP_TPL
 Scalar KEEL_QP_CLS::evaluate(int& p, Scalar& psg, Scalar& pviol) {
   // Returns the largest distance violation/‖a‖ over rows outside W (0 when feasible) and the
   // most violated row p beyond tolerance (−1 if none).
+  //
+  // Rows that provably cannot have become violated since they were last computed are skipped
+  // (bitwise the same result as evaluating them: a skipped row has computed violation ≤ 0 on
+  // both sides, so it changes neither p, worst nor maxviol). z_ moves along a path of length
+  // zpath_ (zFromW); a row i computed at path length P_i with slack σ_i = min(u − fl(aᵀz),
+  // fl(aᵀz) − l) ≥ 0 stays satisfied, also in floating point, while
+  //   ‖a‖(‖z' − z‖(1+γ) + 2γ‖z‖) ≤ σ_i(1 − ε),   ‖z' − z‖ ≤ zpath_ − P_i
+  // (Cauchy–Schwarz for the exact change, and |fl(aᵀz) − aᵀz| ≤ γ‖a‖‖z‖ with γ = 4(NMax+2)ε
+  // ≥ the dot-product rounding bound, applied at both points). skip_[i] stores the path length
+  // up to which that holds, with the rounding of the stored sum and of zpath_ covered by the
+  // extra 2γ(zpath_ + ‖z‖) term; −∞ when unknown (setup, a row leaving W). A NaN anywhere
+  // makes the comparison false, so the row is evaluated and the NaN is reported as before.
+  // On `hard` this skips most slack torque limits and loaded friction rows between GI steps.
   p = -1;
   Scalar worst = 0, best = 0;
   Scalar maxviol = 0;  // over the rows outside W (finalize() adds the rows of W)
+  const Scalar gam = Scalar(4 * (NMax + 2)) * kEps;
+  const Scalar c1 = (Scalar(1) - gam) / (Scalar(1) + gam);
+  const Scalar zn = std::sqrt(detail::dot(z_, z_, n_));
+  const Scalar path = zpath_;
+  const Scalar c0 = path - Scalar(2) * gam * (zn + path);
   for (int c = 0; c < nchecked_; ++c) {
     const int id = checked_[c];
-    if (inW_[id] >= 0) continue;
+    if (inW_[id] >= 0 || path < skip_[id]) continue;
     const Scalar ax = rowDot(id, z_);
     const Scalar vh = ax - hi_[id], vl = lo_[id] - ax;
     maxviol = vh > maxviol ? vh : maxviol;
     maxviol = vl > maxviol ? vl : maxviol;
-    const Scalar inv = Scalar(1) / nrm_[id];
     if (vh > 0) {
-      const Scalar d = vh * inv;
+      const Scalar d = vh * (Scalar(1) / nrm_[id]);
       worst = d > worst ? d : worst;
       if (vh > tolp_ * (Scalar(1) + std::fabs(hi_[id])) && d > best) {
         best = d;
@@ -526,7 +578,7 @@ Scalar KEEL_QP_CLS::evaluate(int& p, Scalar& psg, Scalar& pviol) {
         pviol = vh;
       }
     } else if (vl > 0) {
-      const Scalar d = vl * inv;
+      const Scalar d = vl * (Scalar(1) / nrm_[id]);
       worst = d > worst ? d : worst;
       if (vl > tolp_ * (Scalar(1) + std::fabs(lo_[id])) && d > best) {
         best = d;
@@ -536,6 +588,9 @@ Scalar KEEL_QP_CLS::evaluate(int& p, Scalar& psg, Scalar& pviol) {
       }
     } else if (!(vh <= 0 || vl <= 0)) {
       worst = kInf;  // NaN in z
+    } else {
+      const Scalar slack = vh > vl ? -vh : -vl;  // ≥ 0; +∞ on a row with both sides infinite
+      skip_[id] = c0 + slack * inrm_[id] * c1;
     }
   }
   last_viol_ = maxviol;
@@ -785,6 +840,8 @@ Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, Resul
     warm_valid_ = false;
     return res.status = st;
   }
+  for (int k = 0; k < n_; ++k) z_[k] = 0;  // zFromW() measures the path of z from here
+  zpath_ = 0;
   // Initial working set: the independent equalities as one block, then the warm-start guess.
   for (int k = 0; k < nk_; ++k) inW_[k] = -1;
   for (int s = 0; s < NMax; ++s) phys_[s] = static_cast<std::int16_t>(s);
