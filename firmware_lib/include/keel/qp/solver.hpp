@@ -63,6 +63,25 @@
 //     Appl. 50 (2005)); without this, rounding makes GI cycle on those instances.
 // (7) An infeasibility certificate is verified in z-space before it is returned
 //     (‖Σ y_c a_c‖∞ ≤ 1e-9·(1 + Σ|y_c|‖a_c‖)); an unverifiable one is a kNumericalFailure.
+// (8) Pricing: evaluate() skips a row outside W while z has provably not moved far enough to
+//     violate it (path length of z against the row's slack/‖a‖, Cauchy–Schwarz plus the
+//     rounding bound of the dot product, see evaluate()): the result is bitwise the same as
+//     evaluating every row. Row packing and the diagonal-block scan test bit patterns with
+//     integer ORs, four entries per branch.
+//
+// ── Tried and rejected (measured; see host_tests/qp/README.md) ─────────────────────────────
+// These cut iterations or per-iteration work on `hard`, but change the rounding of the GI
+// path, and the path on near-dependent working sets is sensitive to it:
+//  * Entering rule "largest violation/‖L⁻¹a‖" (H-norm distance): hard 83 → 69 iterations, but
+//    on the controller's infeasible G1 QP (host_tests/wbc, f_min = 2000 N) it builds a W with
+//    near-dependent rows (|dζ|²/|v|² ≈ 3e-8 at two adds) and ends on a dependent row whose dual
+//    direction proves infeasibility only to 2e-6 relative (‖Σ y a‖∞ = 1.4e-8 > 1e-9·(1 + 0.0076)):
+//    kNumericalFailure instead of kInfeasible. The rule of (Tolerances) below gets a clean
+//    certificate there.
+//  * Carrying ρ = R⁻ᵀVᵀv_p through the Givens rotations of a partial step instead of
+//    recomputing it: −3.6 % instructions on hard, but hard instance 24 then cycles to the
+//    iteration cap (the rotated ρ loses the accuracy that the recomputation, plus the
+//    re-orthogonalisation of (6), restores).
 //
 // ── Semidefinite H ──────────────────────────────────────────────────────────────────────────
 // H must be positive definite. A Cholesky pivot (or diagonal entry of D) ≤ 100·ε·max_i H_ii
@@ -88,9 +107,10 @@
 // ── Cost, memory ────────────────────────────────────────────────────────────────────────────
 // No heap, no exceptions, no recursion, no virtual calls. Every loop is bounded by a capacity.
 // The object holds all workspace (about 8·(3·NMax² + (NEqMax+NInMax+1)·NMax) bytes for double,
-// ≈ 150 kB for <double, 59, 18, 69>): keep it in static storage, not on the stack. solve()
-// itself uses at most 656 bytes of stack on x86-64 (GCC 12 -O3, -fstack-usage; deepest chain
-// solve 192 → giStep 208 → accumulateV 256; see host_tests/qp/README.md).
+// 153 kB for <double, 59, 18, 69>): keep it in static storage, not on the stack. solve()
+// itself uses at most 768 bytes of stack on x86-64 (GCC 12 -O3, -fstack-usage; deepest chain
+// solve 176 → giStep 208 → accumulateV 336 → axpy4 48, counted as if axpy4 were not inlined;
+// see host_tests/qp/README.md).
 // Cost per call (G1 WBC, 59 variables): one 35×35 Cholesky, one pass over the rows, the block
 // factorisation of the equalities and the warm working set, then O(m² + nnz) per GI step.
 #pragma once

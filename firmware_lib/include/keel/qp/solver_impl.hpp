@@ -15,12 +15,27 @@ Status KEEL_QP_CLS::setup(const ProblemType& qp) {
   if (!detail::allFinite(qp.g.data(), n)) return Status::kBadInput;
   // Trailing diagonal block: rows i ≥ n_d have no entry left of the diagonal (lower triangle;
   // the upper triangle is never read). A NaN there counts as an entry, so it lands in H_dd.
+  // Tested on the bit patterns (shifted left by one: −0 counts as a zero, as with != 0), four
+  // entries per branch: the same n_d as an entry-by-entry scan.
+  using UH = typename std::conditional<sizeof(Scalar) == 8, std::uint64_t, std::uint32_t>::type;
   int nd = n;
   for (int i = n - 1; i >= 0; --i) {
-    bool diag = true;
-    for (int j = 0; j < i; ++j)
-      if (H[j * NMax + i] != Scalar(0)) { diag = false; break; }
-    if (!diag) break;
+    UH any = 0;
+    int j = 0;
+    for (; j + 4 <= i && any == 0; j += 4) {
+      UH b0, b1, b2, b3;
+      std::memcpy(&b0, H + j * NMax + i, sizeof(Scalar));
+      std::memcpy(&b1, H + (j + 1) * NMax + i, sizeof(Scalar));
+      std::memcpy(&b2, H + (j + 2) * NMax + i, sizeof(Scalar));
+      std::memcpy(&b3, H + (j + 3) * NMax + i, sizeof(Scalar));
+      any = static_cast<UH>((b0 | b1 | b2 | b3) << 1);
+    }
+    for (; j < i && any == 0; ++j) {
+      UH b;
+      std::memcpy(&b, H + j * NMax + i, sizeof(Scalar));
+      any = static_cast<UH>(b << 1);
+    }
+    if (any != 0) break;
     nd = i;
   }
   nd_ = nd;
@@ -88,7 +103,7 @@ KEEL_QP_TPL
 int KEEL_QP_CLS::appendNonZeros(const Scalar* __restrict row, int j0, int j1, Scalar* __restrict val,
                                 std::int16_t* __restrict idx, int cnt) {
   // Appends the non-zeros of row[j0:j1] (value and column) at val/idx[cnt...] and returns the
-  // new count. Four columns at a time: the quad is skipped when the OR of its four bit patterns,
+  // updated count. Four columns at a time: the quad is skipped when the OR of its four bit patterns,
   // shifted left by one (the sign bit out: −0 is a zero), is 0 — integer loads and ORs, no FP
   // compare, so a friction or bound row (1–2 non-zeros in 59) costs about 2.5 instructions per
   // column instead of a store pair per column. A quad with a non-zero takes the branch-free
