@@ -69,10 +69,12 @@ void emitKinematics(Code& c);                 ///< R_, p_ for every body, joint 
 void emitLinkAndFrameOutputs(Code& c);        ///< d.R_WL/p_WL, d.R_WF/p_WF and locals pF_<frame>
 void emitMotionSubspaces(Code& c);            ///< Sw_, Sv_
 void emitFrameJacobians(Code& c);             ///< d.J[...]
+void emitFrameJacobian(Code& c, const OpFrame& f);  ///< d.J[f] of one frame
 void emitVelocities(Code& c);                 ///< v_, w_, vJ_, wJ_
 enum class AccelMode { Bias, BiasWithGravity, Full };
 void emitAccelerations(Code& c, AccelMode mode);  ///< a_, al_
 void emitFrameDrifts(Code& c, bool gravity_in_accel);  ///< d.Jdot_v[...]
+void emitFrameDrift(Code& c, const OpFrame& f, bool gravity_in_accel);  ///< d.Jdot_v[f] of one frame
 
 // --- mass / CRBA family (emit_crba.cpp) ---
 void emitBodyInertias(Code& c, bool rotational);   ///< c_, h_ and (rotational) I_

@@ -13,6 +13,9 @@ namespace {
 struct Fn {
   std::string name, doc, params;  // params after "Data<S>& d"
   std::string body;
+  /// Passes named "<frame_pass>_<frame>" are called only for the frames listed in the
+  /// (frames, count) arguments, through a switch (frame-subset functions).
+  std::string frame_pass;
 };
 
 /// Dead-code elimination on the emitted body: a local that no later statement reads is dropped
@@ -98,7 +101,7 @@ std::vector<Fn> functions(const Model& m) {
     Code c(m);
     build(c);
     const std::string body = eliminateDeadLocals(c.str());
-    fns.push_back({name, doc, params, body});
+    fns.push_back({name, doc, params, body, ""});
   };
   add("forwardKinematics", "Placements of every link (R_WL, p_WL) and operational frame (R_WF, p_WF).",
       kQ, [](Code& c) {
@@ -132,6 +135,43 @@ std::vector<Fn> functions(const Model& m) {
         c.line("//@@pass frameDrifts");
         emitFrameDrifts(c, false);
       });
+  const char* kFrames = ", const OpFrame::Id* frames, int count";
+  add("frameJacobiansOf",
+      "Forward kinematics + J[f] for the count frames listed in frames only (count <= OpFrame::kCount; the other J are not written).",
+      std::string(kQ) + kFrames, [&](Code& c) {
+        c.line("//@@pass kinematics");
+        emitKinematics(c);
+        c.line("//@@pass placements");
+        emitLinkAndFrameOutputs(c);
+        c.line("//@@pass motionSubspaces");
+        emitMotionSubspaces(c);
+        for (const OpFrame& f : m.frames) {
+          c.line("//@@pass frameJacobian_" + f.name);
+          c.comment("---- frame Jacobian of " + f.name + ", LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v");
+          emitFrameJacobian(c, f);
+        }
+      });
+  fns.back().frame_pass = "frameJacobian";
+  add("frameJacobianDriftsOf",
+      "Forward kinematics + Jdot_v[f] for the count frames listed in frames only (count <= OpFrame::kCount).",
+      std::string(kQ) + kV + kFrames, [&](Code& c) {
+        c.line("//@@pass kinematics");
+        emitKinematics(c);
+        c.line("//@@pass placements");
+        emitLinkAndFrameOutputs(c);
+        c.line("//@@pass motionSubspaces");
+        emitMotionSubspaces(c);
+        c.line("//@@pass velocities");
+        emitVelocities(c);
+        c.line("//@@pass biasAccelerations");
+        emitAccelerations(c, AccelMode::Bias);
+        for (const OpFrame& f : m.frames) {
+          c.line("//@@pass frameDrift_" + f.name);
+          c.comment("---- frame drift of " + f.name + " (classical acceleration of the origin at a = 0, World)");
+          emitFrameDrift(c, f, false);
+        }
+      });
+  fns.back().frame_pass = "frameDrift";
   add("crba", "M (kNv x kNv, full symmetric, armature on the joint diagonal) by CRBA.", kQ, [](Code& c) {
     c.line("//@@pass crbaLocal");
     emitLocalCrba(c);
@@ -330,6 +370,7 @@ struct Layout {
   std::vector<std::pair<std::string, std::string>> members;  // (type, name), first-declaration order
   std::vector<PassFn> passes;
   std::vector<std::vector<int>> calls;  // per public function: pass indices
+  std::vector<std::vector<std::string>> segments;  // per public function: the segment (pass) names
 };
 
 Layout layout(const std::vector<Fn>& fns) {
@@ -373,7 +414,9 @@ Layout layout(const std::vector<Fn>& fns) {
   std::map<std::string, int> name_count;
   for (std::size_t f = 0; f < fns.size(); ++f) {
     std::vector<int> calls;
+    std::vector<std::string> seg_names;
     for (const Segment& sg : segs[f]) {
+      seg_names.push_back(sg.pass);
       std::string text;
       for (const std::string& l0 : sg.lines) {
         std::string l = l0;
@@ -412,6 +455,7 @@ Layout layout(const std::vector<Fn>& fns) {
       calls.push_back(found->second);
     }
     L.calls.push_back(calls);
+    L.segments.push_back(seg_names);
   }
   return L;
 }
@@ -445,7 +489,7 @@ std::string emitDynamicsHeader(const Model& m) {
   o << "// Rigid-body dynamics of the " << m.name << " model: per-tick workspace and free functions.\n"
        "// Conventions: keel/conventions.hpp. API contract: codegen/README.md.\n"
        "#pragma once\n\n#include <Eigen/Core>\n\n#include \"" << m.name << "_model.hpp\"\n"
-       "#include \"keel/spatial/sincos.hpp\"\n#include \"keel/spatial/small3.hpp\"\n#include \"keel/spatial/sym3.hpp\"\n\nnamespace keel::" << m.name << " {\n\n";
+       "#include \"keel/math/sincos.hpp\"\n#include \"keel/spatial/small3.hpp\"\n#include \"keel/spatial/sym3.hpp\"\n\nnamespace keel::" << m.name << " {\n\n";
   o << "namespace detail {\n/// Intermediate per-body quantities shared between the passes (World axes, base origin;\n"
        "/// see codegen/src/emit.hpp for the naming).\ntemplate <typename S>\nstruct Work {\n";
   for (const auto& mem : L.members) {
@@ -453,7 +497,7 @@ std::string emitDynamicsHeader(const Model& m) {
     if (ty == "Vec3<S>") ty = "keel::spatial::V3<S>";
     else if (ty == "Mat3<S>") ty = "keel::spatial::M3<S>";
     else if (ty == "Sym3<S>") ty = "keel::spatial::Sym3<S>";
-    else if (ty == "SinCos<S>") ty = "keel::spatial::SinCos<S>";
+    else if (ty == "SinCos<S>") ty = "keel::math::SinCos<S>";
     o << "  " << ty << " " << mem.second << ";\n";
   }
   o << "};\n}  // namespace detail\n\n";
@@ -499,7 +543,7 @@ std::string emitDynamicsSource(const Model& m) {
   o << "namespace keel::" << m.name << " {\n\n";
   o << "static_assert(keel::kGravity == 9.81, \"regenerate: gravity constants were folded with 9.81\");\n\n";
   o << "namespace {\ntemplate <typename S>\nusing Vec3 = keel::spatial::V3<S>;\ntemplate <typename S>\nusing Mat3 = "
-       "keel::spatial::M3<S>;\ntemplate <typename S>\nusing Sym3 = keel::spatial::Sym3<S>;\ntemplate <typename S>\nusing SinCos = keel::spatial::SinCos<S>;\n\n";
+       "keel::spatial::M3<S>;\ntemplate <typename S>\nusing Sym3 = keel::spatial::Sym3<S>;\ntemplate <typename S>\nusing SinCos = keel::math::SinCos<S>;\n\n";
   for (const PassFn& p : L.passes) {
     std::string params;
     for (const std::string& x : p.params) params += (params.empty() ? "" : ", ") + paramDecl(x);
@@ -517,15 +561,28 @@ std::string emitDynamicsSource(const Model& m) {
   for (std::size_t f = 0; f < fns.size(); ++f) {
     o << "template <typename S>\n" << sig(fns[f]) << " {\n";
     std::set<std::string> used;
-    std::string calls;
-    for (int pi : L.calls[f]) {
-      const PassFn& p = L.passes[pi];
+    std::string calls, cases;
+    const std::string fp = fns[f].frame_pass.empty() ? std::string("\x01") : fns[f].frame_pass + "_";
+    for (std::size_t k = 0; k < L.calls[f].size(); ++k) {
+      const PassFn& p = L.passes[L.calls[f][k]];
+      const std::string& seg = L.segments[f][k];
       std::string args;
       for (const std::string& x : p.params) {
         args += (args.empty() ? "" : ", ") + (x == "w" ? std::string("d.work") : x);
         used.insert(x == "w" ? "d" : x);
       }
+      if (seg.rfind(fp, 0) == 0) {
+        // A pass without parameters is empty (e.g. a frame on a fixed base: J = 0, never written).
+        cases += "      case OpFrame::" + seg.substr(fp.size()) + ":\n" +
+                 (p.params.empty() ? std::string() : "        " + p.name + "(" + args + ");\n") + "        break;\n";
+        continue;
+      }
       calls += "  " + p.name + "(" + args + ");\n";
+    }
+    if (!fns[f].frame_pass.empty()) {
+      // Bounded by OpFrame::kCount whatever count says; unknown ids are ignored.
+      calls += "  for (int i = 0; i < count && i < OpFrame::kCount; ++i) {\n    switch (frames[i]) {\n" + cases +
+               "      default:\n        break;\n    }\n  }\n";
     }
     for (const char* prm : {"d", "q", "v", "a", "tau"}) {
       const bool declared = std::string(prm) == "d" || (fns[f].params + ",").find(std::string("& ") + prm + ",") != std::string::npos;

@@ -57,7 +57,7 @@ void emitKinematics(Code& c) {
       c.def(V3, "p_" + n, {c.ref("p_" + P), c.colComb("R_" + P, B.X_PJ.p), c.scale(c.colComb(T, J.axis), qi)});
       continue;
     }
-    c.line("const SinCos<S> sc_" + jn + " = keel::spatial::sinCos(" + qi + ");");
+    c.line("const SinCos<S> sc_" + jn + " = keel::math::sinCos(" + qi + ");");
     const std::string cq = "sc_" + jn + ".c", sq = "sc_" + jn + ".s";
     const std::string R = "R_" + n;
     if (J.axis_index >= 0) {
@@ -130,28 +130,30 @@ void emitMotionSubspaces(Code& c) {
   }
 }
 
-void emitFrameJacobians(Code& c) {
+void emitFrameJacobian(Code& c, const OpFrame& f) {
   const Model& m = c.model;
   const std::string r = bname(m, 0);
-  c.comment("---- frame Jacobians, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v");
-  for (const OpFrame& f : m.frames) {
-    const std::string J = "d.J[OpFrame::" + f.name + "]", pF = "pF_" + f.name;
-    if (m.floating) {
-      // pdot_F = R v_B + (R w_B) x (p_F - p_B)
-      c.line("keel::spatial::storeBlock(" + J + ", 0, 0, R_" + r + ");");
-      if (!c.isZero(pF))
-        for (int k = 0; k < 3; ++k)
-          c.line("keel::spatial::storeCol(" + J + ", 0, " + idx(3 + k) + ", R_" + r + ".col(" + idx(k) + ").cross(" + pF + "));");
-      c.line("keel::spatial::storeBlock(" + J + ", 3, 3, R_" + r + ");");
-    }
-    for (int a = f.body; a > 0; a = m.bodies[a].parent) {
-      const std::string n = bname(m, a);
-      const int v = m.vOf(a);
-      const std::string lin = Code::sum({c.ref("Sv_" + n), c.cross("Sw_" + n, pF)});
-      if (!lin.empty()) c.line("keel::spatial::storeCol(" + J + ", 0, " + idx(v) + ", " + lin + ");");
-      if (!c.isZero("Sw_" + n)) c.line("keel::spatial::storeCol(" + J + ", 3, " + idx(v) + ", Sw_" + n + ");");
-    }
+  const std::string J = "d.J[OpFrame::" + f.name + "]", pF = "pF_" + f.name;
+  if (m.floating) {
+    // pdot_F = R v_B + (R w_B) x (p_F - p_B)
+    c.line("keel::spatial::storeBlock(" + J + ", 0, 0, R_" + r + ");");
+    if (!c.isZero(pF))
+      for (int k = 0; k < 3; ++k)
+        c.line("keel::spatial::storeCol(" + J + ", 0, " + idx(3 + k) + ", R_" + r + ".col(" + idx(k) + ").cross(" + pF + "));");
+    c.line("keel::spatial::storeBlock(" + J + ", 3, 3, R_" + r + ");");
   }
+  for (int a = f.body; a > 0; a = m.bodies[a].parent) {
+    const std::string n = bname(m, a);
+    const int v = m.vOf(a);
+    const std::string lin = Code::sum({c.ref("Sv_" + n), c.cross("Sw_" + n, pF)});
+    if (!lin.empty()) c.line("keel::spatial::storeCol(" + J + ", 0, " + idx(v) + ", " + lin + ");");
+    if (!c.isZero("Sw_" + n)) c.line("keel::spatial::storeCol(" + J + ", 3, " + idx(v) + ", Sw_" + n + ");");
+  }
+}
+
+void emitFrameJacobians(Code& c) {
+  c.comment("---- frame Jacobians, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v");
+  for (const OpFrame& f : c.model.frames) emitFrameJacobian(c, f);
 }
 
 void emitVelocities(Code& c) {
@@ -213,18 +215,20 @@ void emitAccelerations(Code& c, AccelMode mode) {
   }
 }
 
-void emitFrameDrifts(Code& c, bool gravity_in_accel) {
+void emitFrameDrift(Code& c, const OpFrame& f, bool gravity_in_accel) {
   const Model& m = c.model;
+  const std::string b = bname(m, f.body), pF = "pF_" + f.name, out = "d.Jdot_v[OpFrame::" + f.name + "]";
+  // pddot = a + al x p + w x (v + w x p)   (Featherstone RBDA eq. 2.47, spatial -> classical)
+  c.def(V3, "pd_" + f.name, {c.ref("v_" + b), c.cross("w_" + b, pF)});
+  const std::string lin = Code::sum({c.ref("a_" + b), c.cross("al_" + b, pF), c.cross("w_" + b, "pd_" + f.name)});
+  c.line(lin.empty() ? out + ".template head<3>().setZero();" : "keel::spatial::storeSeg(" + out + ", 0, " + lin + ");");
+  if (gravity_in_accel) c.line(out + "[2] -= S(keel::kGravity);");
+  c.line(c.isZero("al_" + b) ? out + ".template tail<3>().setZero();" : "keel::spatial::storeSeg(" + out + ", 3, al_" + b + ");");
+}
+
+void emitFrameDrifts(Code& c, bool gravity_in_accel) {
   c.comment("---- frame drifts Jdot v (classical acceleration of the frame origin at a = 0, World)");
-  for (const OpFrame& f : m.frames) {
-    const std::string b = bname(m, f.body), pF = "pF_" + f.name, out = "d.Jdot_v[OpFrame::" + f.name + "]";
-    // pddot = a + al x p + w x (v + w x p)   (Featherstone RBDA eq. 2.47, spatial -> classical)
-    c.def(V3, "pd_" + f.name, {c.ref("v_" + b), c.cross("w_" + b, pF)});
-    const std::string lin = Code::sum({c.ref("a_" + b), c.cross("al_" + b, pF), c.cross("w_" + b, "pd_" + f.name)});
-    c.line(lin.empty() ? out + ".template head<3>().setZero();" : "keel::spatial::storeSeg(" + out + ", 0, " + lin + ");");
-    if (gravity_in_accel) c.line(out + "[2] -= S(keel::kGravity);");
-    c.line(c.isZero("al_" + b) ? out + ".template tail<3>().setZero();" : "keel::spatial::storeSeg(" + out + ", 3, al_" + b + ");");
-  }
+  for (const OpFrame& f : c.model.frames) emitFrameDrift(c, f, gravity_in_accel);
 }
 
 }  // namespace keel::codegen

@@ -32,12 +32,34 @@ std::string paren(const std::string& s) {
   return s.find(' ') == std::string::npos ? s : "(" + s + ")";
 }
 
+/// True when a is "-X" with X one token or one parenthesised group (a pure negation).
+bool pureNeg(const Ex& a) {
+  if (a.cst || a.e.size() < 2 || a.e[0] != '-') return false;
+  const std::string x = a.e.substr(1);
+  if (x.find(' ') == std::string::npos) return true;
+  if (x.front() != '(' || x.back() != ')') return false;
+  int depth = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    depth += x[i] == '(' ? 1 : x[i] == ')' ? -1 : 0;
+    if (depth == 0 && i + 1 < x.size()) return false;  // "(a) * (b)": not one group
+  }
+  return true;
+}
+/// X of a pure negation "-X", without its outer parentheses.
+Ex negated(const Ex& a) {
+  std::string x = a.e.substr(1);
+  if (x.front() == '(') x = x.substr(1, x.size() - 2);
+  return Ex::sym(x);
+}
+Ex neg(const Ex& a);
 Ex add(const Ex& a, const Ex& b) {
   if (a.zero()) return b;
   if (b.zero()) return a;
   if (a.cst && b.cst) return Ex::num(a.k + b.k);
   const std::string sb = b.str();
   if (sb[0] == '-') return Ex::sym(a.str() + " - " + sb.substr(1));
+  // (-x) + y == y - x exactly in IEEE arithmetic (signed zeros included): no negation emitted.
+  if (pureNeg(a)) return Ex::sym(sb + " - " + paren(negated(a).e));
   return Ex::sym(a.str() + " + " + sb);
 }
 Ex neg(const Ex& a) {
@@ -50,6 +72,9 @@ Ex sub(const Ex& a, const Ex& b) { return add(a, neg(b)); }
 Ex mul(const Ex& a, const Ex& b) {
   if (a.zero() || b.zero()) return Ex::num(0);
   if (a.cst && b.cst) return Ex::num(a.k * b.k);
+  // (-x) * y == -(x * y) exactly: move negations out of products so sums absorb them.
+  if (pureNeg(a)) return neg(mul(negated(a), b));
+  if (pureNeg(b)) return neg(mul(a, negated(b)));
   if (b.cst) return mul(b, a);
   if (a.cst) {
     if (a.k == 1) return b;
@@ -213,7 +238,7 @@ JointX jointTransform(Code& c, int b, bool emit_code) {
   X.Sv = vnum(Vec3::Zero());
   X.Sw = vnum(J.axis);
   const std::string cq = "Lsc_" + J.name + ".c", sq = "Lsc_" + J.name + ".s";
-  if (emit_code) c.line("const SinCos<S> Lsc_" + J.name + " = keel::spatial::sinCos(" + qi + ");");
+  if (emit_code) c.line("const SinCos<S> Lsc_" + J.name + " = keel::math::sinCos(" + qi + ");");
   const Ex C = Ex::sym(cq), Sn = Ex::sym(sq);
   if (J.axis_index >= 0) {
     const int k = J.axis_index, i = (k + 1) % 3, j = (k + 2) % 3;

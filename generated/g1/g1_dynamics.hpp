@@ -6,7 +6,7 @@
 #include <Eigen/Core>
 
 #include "g1_model.hpp"
-#include "keel/spatial/sincos.hpp"
+#include "keel/math/sincos.hpp"
 #include "keel/spatial/small3.hpp"
 #include "keel/spatial/sym3.hpp"
 
@@ -715,6 +715,12 @@ void frameJacobians(Data<S>& d, const ConfigVector<S>& q);
 /// Forward kinematics + Jdot_v[f] (6, classical acceleration at a = 0, World).
 template <typename S>
 void frameJacobianDrifts(Data<S>& d, const ConfigVector<S>& q, const TangentVector<S>& v);
+/// Forward kinematics + J[f] for the count frames listed in frames only (count <= OpFrame::kCount; the other J are not written).
+template <typename S>
+void frameJacobiansOf(Data<S>& d, const ConfigVector<S>& q, const OpFrame::Id* frames, int count);
+/// Forward kinematics + Jdot_v[f] for the count frames listed in frames only (count <= OpFrame::kCount).
+template <typename S>
+void frameJacobianDriftsOf(Data<S>& d, const ConfigVector<S>& q, const TangentVector<S>& v, const OpFrame::Id* frames, int count);
 /// M (kNv x kNv, full symmetric, armature on the joint diagonal) by CRBA.
 template <typename S>
 void crba(Data<S>& d, const ConfigVector<S>& q);
@@ -747,6 +753,8 @@ extern template struct Data<double>;
 extern template void forwardKinematics<double>(Data<double>& d, const ConfigVector<double>& q);
 extern template void frameJacobians<double>(Data<double>& d, const ConfigVector<double>& q);
 extern template void frameJacobianDrifts<double>(Data<double>& d, const ConfigVector<double>& q, const TangentVector<double>& v);
+extern template void frameJacobiansOf<double>(Data<double>& d, const ConfigVector<double>& q, const OpFrame::Id* frames, int count);
+extern template void frameJacobianDriftsOf<double>(Data<double>& d, const ConfigVector<double>& q, const TangentVector<double>& v, const OpFrame::Id* frames, int count);
 extern template void crba<double>(Data<double>& d, const ConfigVector<double>& q);
 extern template void nonLinearEffects<double>(Data<double>& d, const ConfigVector<double>& q, const TangentVector<double>& v);
 extern template void gravity<double>(Data<double>& d, const ConfigVector<double>& q);
@@ -760,6 +768,8 @@ extern template struct Data<float>;
 extern template void forwardKinematics<float>(Data<float>& d, const ConfigVector<float>& q);
 extern template void frameJacobians<float>(Data<float>& d, const ConfigVector<float>& q);
 extern template void frameJacobianDrifts<float>(Data<float>& d, const ConfigVector<float>& q, const TangentVector<float>& v);
+extern template void frameJacobiansOf<float>(Data<float>& d, const ConfigVector<float>& q, const OpFrame::Id* frames, int count);
+extern template void frameJacobianDriftsOf<float>(Data<float>& d, const ConfigVector<float>& q, const TangentVector<float>& v, const OpFrame::Id* frames, int count);
 extern template void crba<float>(Data<float>& d, const ConfigVector<float>& q);
 extern template void nonLinearEffects<float>(Data<float>& d, const ConfigVector<float>& q, const TangentVector<float>& v);
 extern template void gravity<float>(Data<float>& d, const ConfigVector<float>& q);

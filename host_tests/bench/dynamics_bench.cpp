@@ -73,6 +73,12 @@ const States<R>& states() {
   KEEL_BENCH(Robot, update_fused, R::update(*d, q, v))
 
 KEEL_BENCH_ALL(G1);
+// Forward kinematics + the Jacobians (or J̇·v) of 4 frames: the two feet (sole centres) and the two
+// hands, the set Pinocchio's "FK + 4 frame Jacobians" figure uses.
+const keel::g1::OpFrame::Id kG1FeetHands[4] = {keel::g1::OpFrame::left_sole, keel::g1::OpFrame::right_sole,
+                                               keel::g1::OpFrame::left_hand, keel::g1::OpFrame::right_hand};
+KEEL_BENCH(G1, frameJacobians4, keel::g1::frameJacobiansOf(*d, q, kG1FeetHands, 4));
+KEEL_BENCH(G1, frameJacobianDrifts4, keel::g1::frameJacobianDriftsOf(*d, q, v, kG1FeetHands, 4));
 KEEL_BENCH_ALL(Tron1);
 
 }  // namespace

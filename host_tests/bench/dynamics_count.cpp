@@ -14,6 +14,9 @@
 
 namespace {
 KEEL_ROBOT_TRAITS(G1, g1);
+// The 4-frame set of the frameJacobians4 benchmark: both feet (sole centres), both hands.
+const keel::g1::OpFrame::Id kFeetHands[4] = {keel::g1::OpFrame::left_sole, keel::g1::OpFrame::right_sole,
+                                             keel::g1::OpFrame::left_hand, keel::g1::OpFrame::right_hand};
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -51,6 +54,8 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(fn, "centroidalMomentum")) keel::g1::centroidalMomentum(*d, q, v);
     else if (!std::strcmp(fn, "centroidalMap")) keel::g1::centroidalMap(*d, q);
     else if (!std::strcmp(fn, "update")) keel::g1::update(*d, q, v);
+    else if (!std::strcmp(fn, "frameJacobiansOf")) keel::g1::frameJacobiansOf(*d, q, kFeetHands, 4);
+    else if (!std::strcmp(fn, "frameJacobianDriftsOf")) keel::g1::frameJacobianDriftsOf(*d, q, v, kFeetHands, 4);
     else {
       std::fprintf(stderr, "unknown function %s\n", fn);
       return 64;

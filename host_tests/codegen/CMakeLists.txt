@@ -44,11 +44,6 @@ keel_add_gtest(keel_floating_base_test
   LIBS keel::firmware
   LABELS unit)
 
-keel_add_gtest(keel_spatial_sincos_test
-  SOURCES sincos_test.cpp
-  LIBS keel::firmware
-  LABELS codegen)
-
 keel_add_gtest(keel_codegen_cli_test
   SOURCES cli_test.cpp
   LABELS codegen)

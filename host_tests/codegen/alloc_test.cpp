@@ -23,11 +23,15 @@ void callEverything() {
   const auto v = rs.v(1.0).template cast<S>().eval();
   const auto a = rs.v(1.0).template cast<S>().eval();
   auto tau = v;
+  typename R::FrameId frames[R::kNumFrames];
+  for (int f = 0; f < R::kNumFrames; ++f) frames[f] = static_cast<typename R::FrameId>(f);
   ASSERT_TRUE(keel::test::allocCounterLinked());
   keel::test::AllocationGuard guard;
   R::forwardKinematics(*d, q);
   R::frameJacobians(*d, q);
   R::frameJacobianDrifts(*d, q, v);
+  R::frameJacobiansOf(*d, q, frames, R::kNumFrames);
+  R::frameJacobianDriftsOf(*d, q, v, frames, R::kNumFrames);
   R::crba(*d, q);
   R::nonLinearEffects(*d, q, v);
   R::gravity(*d, q);

@@ -249,6 +249,43 @@ TYPED_TEST(Dynamics, UpdateAgreesWithTheIndividualFunctions) {
   }
 }
 
+// frameJacobiansOf / frameJacobianDriftsOf compute the listed frames with the same passes as the
+// all-frame functions (bitwise equal) and leave every other frame's J / Jdot_v untouched.
+TYPED_TEST(Dynamics, FrameSubsetFunctionsWriteOnlyTheListedFrames) {
+  using R = TypeParam;
+  auto& full = *this->d;
+  auto& sub = *this->d2;
+  for (int s = 0; s < 50; ++s) {
+    const typename R::Q q = this->rs.q();
+    const typename R::V v = this->rs.v(2.0);
+    R::frameJacobians(full, q);
+    R::frameJacobianDrifts(full, q, v);
+    // every other frame, in reverse order, plus an out-of-range id that must be ignored
+    typename R::FrameId ids[R::kNumFrames + 1];
+    int n = 0;
+    for (int f = R::kNumFrames - 1; f >= 0; f -= 2) ids[n++] = static_cast<typename R::FrameId>(f);
+    ids[n++] = static_cast<typename R::FrameId>(R::kNumFrames);
+    for (int f = 0; f < R::kNumFrames; ++f) {
+      if ((R::kNumFrames - 1 - f) % 2 == 0) continue;  // listed: keep the structural zeros of Data()
+      sub.J[f].setConstant(7.0);
+      sub.Jdot_v[f].setConstant(7.0);
+    }
+    R::frameJacobiansOf(sub, q, ids, n);
+    R::frameJacobianDriftsOf(sub, q, v, ids, n);
+    for (int f = 0; f < R::kNumFrames; ++f) {
+      const bool listed = (R::kNumFrames - 1 - f) % 2 == 0;
+      ASSERT_TRUE(sub.p_WF[f] == full.p_WF[f]) << f;
+      if (listed) {
+        ASSERT_TRUE(sub.J[f] == full.J[f]) << f;
+        ASSERT_TRUE(sub.Jdot_v[f] == full.Jdot_v[f]) << f;
+      } else {
+        ASSERT_TRUE((sub.J[f].array() == 7.0).all()) << f;
+        ASSERT_TRUE((sub.Jdot_v[f].array() == 7.0).all()) << f;
+      }
+    }
+  }
+}
+
 TYPED_TEST(Dynamics, FloatInstantiationAgreesWithDouble) {
   using R = TypeParam;
   auto df = std::make_unique<typename R::template Data<float>>();

@@ -29,6 +29,11 @@
     static void frameJacobians(D& d, const A&... a) { keel::ns::frameJacobians(d, a...); }           \
     template <typename D, typename... A>                                                             \
     static void frameJacobianDrifts(D& d, const A&... a) { keel::ns::frameJacobianDrifts(d, a...); } \
+    using FrameId = keel::ns::OpFrame::Id;                                                           \
+    template <typename D, typename... A>                                                             \
+    static void frameJacobiansOf(D& d, const A&... a) { keel::ns::frameJacobiansOf(d, a...); }       \
+    template <typename D, typename... A>                                                             \
+    static void frameJacobianDriftsOf(D& d, const A&... a) { keel::ns::frameJacobianDriftsOf(d, a...); } \
     template <typename D, typename... A>                                                             \
     static void crba(D& d, const A&... a) { keel::ns::crba(d, a...); }                               \
     template <typename D, typename... A>                                                             \

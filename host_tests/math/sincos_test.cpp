@@ -111,4 +111,23 @@ TEST(SinCos, FloatIsTheRoundedDouble) {
   }
 }
 
+// The by-value form the generated dynamics call (one per joint) is the same function.
+TEST(SinCos, ValueFormIsSincos) {
+  std::mt19937_64 gen(11);
+  std::uniform_real_distribution<double> dist(-20.0, 20.0);
+  for (int i = 0; i < 10000; ++i) {
+    const double x = dist(gen);
+    double s, c;
+    keel::math::sincos(x, s, c);
+    const keel::math::SinCos<double> r = keel::math::sinCos(x);
+    ASSERT_EQ(r.s, s);
+    ASSERT_EQ(r.c, c);
+    const float xf = static_cast<float>(x);
+    const keel::math::SinCos<float> rf = keel::math::sinCos(xf);
+    keel::math::sincos(static_cast<double>(xf), s, c);
+    ASSERT_EQ(rf.s, static_cast<float>(s));
+    ASSERT_EQ(rf.c, static_cast<float>(c));
+  }
+}
+
 }  // namespace

@@ -133,4 +133,20 @@ inline void sincos(float x, float& s, float& c) {
 inline float sin(float x) { return static_cast<float>(sin(static_cast<double>(x))); }
 inline float cos(float x) { return static_cast<float>(cos(static_cast<double>(x))); }
 
+/// {sin x, cos x} of one angle, as a value (the form the generated dynamics use: one per joint).
+template <typename S>
+struct SinCos {
+  S s;  ///< sin x [-]
+  S c;  ///< cos x [-]
+};
+
+/// {sin x, cos x} by keel::math::sincos (basic operations only: bitwise identical on every target).
+/// @param x  angle [rad], S = double or float
+template <typename S>
+inline SinCos<S> sinCos(S x) {
+  SinCos<S> r;
+  sincos(x, r.s, r.c);
+  return r;
+}
+
 }  // namespace keel::math
