@@ -9,6 +9,25 @@
 # Works from a Keel checkout (add_subdirectory) and from an installed Keel (find_package(keel)).
 include_guard(GLOBAL)
 
+# KEEL_DYNAMICS_ARCH_FLAGS: extra instruction-set flags for the generated dynamics libraries only
+# (e.g. "-mavx2" on an x86-64 host). Empty by default: portable binaries.
+# ABI-safe: keel::deterministic defines EIGEN_DONT_VECTORIZE, which sets Eigen's static alignment
+# to 0 whatever the ISA, so Data<S> has the same layout in every TU. On the G1 the VEX (3-operand)
+# encoding removes ~20 % of the instructions of the body-local recursions (register copies), and
+# -mavx2 gave bitwise the default build's results (every output of update/rnea/crba/nle on 1000
+# states). Do NOT use -march=native or -mfma: GCC 12's SLP vectoriser then emits vfmaddsub in the
+# G1 code despite -ffp-contract=off, and the results are no longer bitwise.
+set(KEEL_DYNAMICS_ARCH_FLAGS "" CACHE STRING "Extra ISA flags for the generated dynamics (e.g. -mavx2); empty = portable")
+function(keel_apply_dynamics_arch_flags target)
+  if(KEEL_DYNAMICS_ARCH_FLAGS AND NOT CMAKE_CROSSCOMPILING)
+    if(DEFINED KEEL_DETERMINISTIC AND NOT KEEL_DETERMINISTIC)
+      message(FATAL_ERROR "KEEL_DYNAMICS_ARCH_FLAGS needs KEEL_DETERMINISTIC=ON (EIGEN_DONT_VECTORIZE keeps the ABI)")
+    endif()
+    separate_arguments(flags NATIVE_COMMAND "${KEEL_DYNAMICS_ARCH_FLAGS}")
+    target_compile_options(${target} PRIVATE ${flags})
+  endif()
+endfunction()
+
 function(keel_add_robot)
   cmake_parse_arguments(R "" "NAME;URDF;SPEC" "" ${ARGN})
   if(NOT R_NAME OR NOT R_URDF)
@@ -45,6 +64,7 @@ function(keel_add_robot)
   target_include_directories(keel_${R_NAME} PUBLIC "${out}")
   # keel::deterministic is PUBLIC: EIGEN_DONT_VECTORIZE must be seen by every user of the headers.
   target_link_libraries(keel_${R_NAME} PUBLIC keel::firmware keel::deterministic PRIVATE keel::firmware_flags)
+  keel_apply_dynamics_arch_flags(keel_${R_NAME})
   if(COMMAND keel_add_robot_parity_test)
     keel_add_robot_parity_test(NAME ${R_NAME} URDF "${urdf}" TARGET keel_${R_NAME})
   endif()
