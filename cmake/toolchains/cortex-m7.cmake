@@ -3,6 +3,7 @@
 #
 #   cmake -S . -B build-m7 -G Ninja -DCMAKE_TOOLCHAIN_FILE=cmake/toolchains/cortex-m7.cmake
 #   cmake --build build-m7 && ctest --test-dir build-m7
+#   cmake -S . -B build-m7sp -G Ninja -DCMAKE_TOOLCHAIN_FILE=cmake/toolchains/cortex-m7.cmake -DKEEL_M7_FPU=sp
 #
 # Flags (see ../shared/NOTES.md, Cross-compilation):
 #   -mcpu=cortex-m7 -mthumb -mfpu=fpv5-d16 -mfloat-abi=hard   M7 with the double-precision FPU
@@ -25,7 +26,19 @@ set(CMAKE_C_COMPILER   arm-none-eabi-gcc)
 set(CMAKE_CXX_COMPILER arm-none-eabi-g++)
 set(CMAKE_ASM_COMPILER arm-none-eabi-gcc)
 
-set(KEEL_M7_ARCH_FLAGS "-mcpu=cortex-m7 -mthumb -mfpu=fpv5-d16 -mfloat-abi=hard")
+# KEEL_M7_FPU: dp (default) = fpv5-d16, the M7 with the double-precision FPU (e.g. STM32H7);
+# sp = fpv5-sp-d16, an M7 with only the single-precision FPU (e.g. STM32F7x6/F7x2): doubles
+# become libgcc soft-float calls (__aeabi_dmul ...), and only the float controller images are
+# built (KEEL_FIRMWARE_FLOAT_ONLY; multilib thumb/v7e-m+fp/hard).
+set(KEEL_M7_FPU dp CACHE STRING "Cortex-M7 FPU: dp (fpv5-d16) or sp (fpv5-sp-d16)")
+list(APPEND CMAKE_TRY_COMPILE_PLATFORM_VARIABLES KEEL_M7_FPU)
+if(KEEL_M7_FPU STREQUAL "sp")
+  set(KEEL_M7_FPU_FLAG -mfpu=fpv5-sp-d16)
+  set(KEEL_FIRMWARE_FLOAT_ONLY ON CACHE BOOL "" FORCE)
+else()
+  set(KEEL_M7_FPU_FLAG -mfpu=fpv5-d16)
+endif()
+set(KEEL_M7_ARCH_FLAGS "-mcpu=cortex-m7 -mthumb ${KEEL_M7_FPU_FLAG} -mfloat-abi=hard")
 # -fstack-usage / -fcallgraph-info=su write <object>.su / .ci next to each object: the inputs of
 # the worst-case stack report (cmake/scripts/firmware_report.cmake).
 set(KEEL_M7_STACK_FLAGS "-fstack-usage -fcallgraph-info=su")

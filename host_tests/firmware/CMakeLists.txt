@@ -23,8 +23,14 @@ target_include_directories(keel_replay_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_compile_definitions(keel_replay_harness PRIVATE KEEL_PLATFORM_NAME="${KEEL_PLATFORM_LABEL}")
 target_link_libraries(keel_replay_harness PUBLIC keel::firmware keel::firmware_flags keel::platform)
 
-# The host build of the same images, the reference for the cross-target comparison.
-if(CMAKE_CROSSCOMPILING AND KEEL_FIRMWARE_COMPARE_WITH_HOST)
+# The host build of the same images, the reference for the cross-target comparison: an existing
+# host build's image folder (KEEL_HOST_REFERENCE_BIN_DIR, e.g. <host build>/firmware: `./keel test`
+# passes its own, so the images are not compiled twice), or else a host sub-build here.
+set(KEEL_HOST_REFERENCE_BIN_DIR "" CACHE PATH
+    "Cross builds: folder of already built host images (keel-replay-*) to compare with (empty: build them)")
+if(CMAKE_CROSSCOMPILING AND KEEL_FIRMWARE_COMPARE_WITH_HOST AND KEEL_HOST_REFERENCE_BIN_DIR)
+  set(KEEL_HOST_REFERENCE_IMAGES ${KEEL_HOST_REFERENCE_BIN_DIR})
+elseif(CMAKE_CROSSCOMPILING AND KEEL_FIRMWARE_COMPARE_WITH_HOST)
   include(ExternalProject)
   set(_ref_jobs)
   if(KEEL_HOST_REFERENCE_JOBS)
@@ -41,14 +47,18 @@ if(CMAKE_CROSSCOMPILING AND KEEL_FIRMWARE_COMPARE_WITH_HOST)
     BUILD_COMMAND ${CMAKE_COMMAND} --build <BINARY_DIR> --target keel_firmware_images ${_ref_jobs}
     INSTALL_COMMAND ""
     BUILD_ALWAYS ON)
+  set(KEEL_HOST_REFERENCE_IMAGES ${KEEL_HOST_REFERENCE_DIR}/firmware)
 endif()
 
 add_custom_target(keel_firmware_images)
 set(KEEL_FIRMWARE_IMAGES "" CACHE INTERNAL "")
 
-# keel_add_replay_image(<name> SOURCES <workload.cpp>... [LIBS <targets>...])
+# keel_add_replay_image(<name> SOURCES <workload.cpp>... [LIBS <targets>...] [STRICT_ON_LINUX]
+#                       [CLOSE_ULPS <n>])
+#   STRICT_ON_LINUX: on aarch64 Linux (same glibc as the host) the `info` hashes are compared too.
+#   CLOSE_ULPS: tolerance of the image's `close` lines (default 4096 ulp).
 function(keel_add_replay_image name)
-  cmake_parse_arguments(I "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(I "STRICT_ON_LINUX" "CLOSE_ULPS" "SOURCES;LIBS" ${ARGN})
   set(exe keel-replay-${name})
   add_executable(${exe} harness/main.cpp ${I_SOURCES})
   target_compile_definitions(${exe} PRIVATE KEEL_REPLAY_IMAGE="${name}")
@@ -71,15 +81,24 @@ function(keel_add_replay_image name)
     set_tests_properties(keel.firmware.${name}.reset_handler_no_fp PROPERTIES LABELS "firmware")
   endif()
 
-  if(TARGET keel_host_reference)
-    add_dependencies(${exe} keel_host_reference)
+  if(KEEL_HOST_REFERENCE_IMAGES)
+    if(TARGET keel_host_reference)
+      add_dependencies(${exe} keel_host_reference)
+    endif()
     get_target_property(_emu ${exe} CROSSCOMPILING_EMULATOR)
     if(NOT _emu)
       set(_emu ${CMAKE_CROSSCOMPILING_EMULATOR})
     endif()
+    set(_cmp_opts)
+    if(I_STRICT_ON_LINUX AND KEEL_TARGET_PLATFORM STREQUAL "linux")
+      list(APPEND _cmp_opts -DSTRICT_INFO=ON)
+    endif()
+    if(I_CLOSE_ULPS)
+      list(APPEND _cmp_opts -DCLOSE_ULPS=${I_CLOSE_ULPS})
+    endif()
     add_test(NAME keel.firmware.${name}.vs_host
       COMMAND ${CMAKE_COMMAND} "-DTARGET_CMD=${_emu};$<TARGET_FILE:${exe}>"
-              -DHOST_CMD=${KEEL_HOST_REFERENCE_DIR}/firmware/${exe}
+              -DHOST_CMD=${KEEL_HOST_REFERENCE_IMAGES}/${exe} ${_cmp_opts}
               -P ${KEEL_CMAKE_SCRIPTS_DIR}/compare_replay.cmake)
     set_tests_properties(keel.firmware.${name}.vs_host PROPERTIES LABELS "firmware" TIMEOUT 900)
     if(name STREQUAL "smoke" AND KEEL_TARGET_PLATFORM STREQUAL "cortex_m7")
@@ -87,7 +106,7 @@ function(keel_add_replay_image name)
       # 1 ulp on a few of the 2048 libm outputs; compared strictly, that must be reported.
       add_test(NAME keel.firmware.negative.vs_host_detects_one_ulp
         COMMAND ${CMAKE_COMMAND} "-DTARGET_CMD=${_emu};$<TARGET_FILE:${exe}>"
-                -DHOST_CMD=${KEEL_HOST_REFERENCE_DIR}/firmware/${exe} -DSTRICT_INFO=ON
+                -DHOST_CMD=${KEEL_HOST_REFERENCE_IMAGES}/${exe} -DSTRICT_INFO=ON
                 -P ${KEEL_CMAKE_SCRIPTS_DIR}/compare_replay.cmake)
       set_tests_properties(keel.firmware.negative.vs_host_detects_one_ulp PROPERTIES
         LABELS "firmware" TIMEOUT 900 PASS_REGULAR_EXPRESSION "DIFFERS\n  target: info libm")
@@ -96,6 +115,12 @@ function(keel_add_replay_image name)
 endfunction()
 
 keel_add_replay_image(smoke SOURCES workloads/smoke.cpp)
+
+# Cross-target tolerance of the controller-tick images' `close` lines (wbc_ticks.hpp), measured on
+# the M7 (README): double and float.
+set(KEEL_WBC_CLOSE_ULPS 4096 CACHE STRING "close-line tolerance of the <robot>_wbc images [ulp]")
+set(KEEL_WBC_F32_CLOSE_ULPS 4096 CACHE STRING "close-line tolerance of the <robot>_wbc_f32 images [ulp of a double]")
+option(KEEL_FIRMWARE_FLOAT_ONLY "Build only the single-precision firmware images (and smoke)" OFF)
 
 # Robot images: the generated dynamics and the QP solver, when their code is in the tree.
 include(${CMAKE_CURRENT_SOURCE_DIR}/workloads/robots.cmake OPTIONAL)

@@ -11,6 +11,9 @@ keel_add_gtest(keel_qp_random_test SOURCES qp_random_test.cpp LIBS keel_qp_fixtu
 keel_add_gtest(keel_qp_api_test SOURCES qp_api_test.cpp LIBS keel_qp_fixtures ALLOC_COUNTER LABELS qp)
 
 # Google Benchmark (kept here, not in host_tests/bench/, which another part of the project owns).
-add_executable(keel_qp_gbench qp_gbench.cpp)
-target_link_libraries(keel_qp_gbench PRIVATE keel_qp_fixtures benchmark::benchmark)
-target_compile_definitions(keel_qp_gbench PRIVATE KEEL_QP_FIXTURES_DIR="${KEEL_QP_FIXTURES_DIR}")
+# Host only: cross builds (KEEL_TARGET_TESTS_ONLY) have no Google Benchmark.
+if(NOT KEEL_TARGET_TESTS_ONLY)
+  add_executable(keel_qp_gbench qp_gbench.cpp)
+  target_link_libraries(keel_qp_gbench PRIVATE keel_qp_fixtures benchmark::benchmark)
+  target_compile_definitions(keel_qp_gbench PRIVATE KEEL_QP_FIXTURES_DIR="${KEEL_QP_FIXTURES_DIR}")
+endif()

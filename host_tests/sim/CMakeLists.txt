@@ -43,3 +43,12 @@ if(TARGET keel-sim)
     keel_sim_test(mismatch_${dir} --scenario mismatch --set dir=${dir})
   endforeach()
 endif()
+
+# keel-record-ticks: re-records the controller-tick sequences the firmware images replay
+# (host_tests/firmware/recorded/*.hpp; run: keel-record-ticks --out host_tests/firmware/recorded).
+# A developer tool, not built by default.
+if(TARGET keel_g1 AND TARGET keel_tron1 AND TARGET keel_qp)
+  add_executable(keel-record-ticks EXCLUDE_FROM_ALL src/record_ticks.cpp)
+  target_include_directories(keel-record-ticks PRIVATE ${PROJECT_SOURCE_DIR}/host_tests/firmware/workloads)
+  target_link_libraries(keel-record-ticks PRIVATE keel_sim_plant keel::g1 keel::tron1 keel::qp keel::firmware)
+endif()

@@ -65,6 +65,8 @@ void Replay::near(const char* label, double x) { print("near ", label, x); }
 
 void Replay::close(const char* label, double x) { print("close ", label, x); }
 
+void Replay::note(const char* label, double x) { print("note ", label, x); }
+
 void Replay::print(const char* kind, const char* label, double x) {
   char b[kF64Chars];
   put(kind);

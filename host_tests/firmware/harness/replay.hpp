@@ -14,6 +14,8 @@
 //                                                    9.1e-13 relative): sums over outputs of code
 //                                                    that calls libm (generated dynamics)
 //   info <channel> <fnv1a64-hex> <doubles-hashed>     printed, not compared (same reason)
+//   note <label> <ieee-bits-hex> <decimal>           printed, never compared (e.g. a float build's
+//                                                    error against the recorded double torques)
 //   cost <ticks> total=<n> max=<n> min=<n> unit=<instructions|ns>   per measured tick
 //   tick <k> <n>                                      cost of tick k (first kMaxTickLog ticks)
 //   cycles total=<n>                                  DWT CYCCNT (0 under QEMU)
@@ -53,6 +55,8 @@ class Replay {
   void near(const char* label, double x);
   /// Print one labelled value compared across targets within a relative tolerance (CLOSE_ULPS).
   void close(const char* label, double x);
+  /// Print one labelled value that is never compared across targets.
+  void note(const char* label, double x);
   /// Like hash(), for a channel that is reported but not compared (libm-dependent outputs).
   void info(const char* channel, const double* x, int n);
   template <typename Derived>

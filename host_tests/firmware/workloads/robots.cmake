@@ -14,7 +14,7 @@ function(keel_embed_qp_fixtures name)
   set(${name}_SOURCE ${out} PARENT_SCOPE)
 endfunction()
 
-if(TARGET keel_qp AND EXISTS ${KEEL_QP_FIXTURES_DIR}/wbcA_traj.bin)
+if(TARGET keel_qp AND EXISTS ${KEEL_QP_FIXTURES_DIR}/wbcA_traj.bin AND NOT KEEL_FIRMWARE_FLOAT_ONLY)
   # Six consecutive ticks of the `traj` family: one cold start, then warm starts.
   keel_embed_qp_fixtures(wbcA_traj FAMILY wbcA_traj COUNT 6)
   keel_add_replay_image(qp SOURCES workloads/qp_image.cpp workloads/qp_fixtures.cpp ${wbcA_traj_SOURCE}
@@ -26,6 +26,32 @@ if(TARGET keel_g1 AND TARGET keel_qp AND DEFINED wbcA_traj_SOURCE)
   keel_add_replay_image(g1 SOURCES workloads/g1_image.cpp workloads/qp_fixtures.cpp ${wbcA_traj_SOURCE}
                         LIBS keel::g1 keel::qp)
 endif()
-if(TARGET keel_tron1)
+if(TARGET keel_tron1 AND NOT KEEL_FIRMWARE_FLOAT_ONLY)
   keel_add_replay_image(tron1 SOURCES workloads/tron1_image.cpp LIBS keel::tron1)
 endif()
+
+# Controller-tick images: full keel::wbc::Controller ticks on states recorded in the Simbody
+# closed loop (recorded/<robot>_ticks.hpp, keel-record-ticks; workloads/wbc_ticks.hpp), in double
+# (<robot>_wbc) and in float (<robot>_wbc_f32, the single-precision build for MCUs without a
+# double FPU). KEEL_FIRMWARE_FLOAT_ONLY (the cortex-m7 toolchain with KEEL_M7_FPU=sp) builds only
+# the float images.
+#   tau tolerance against the recorder's double torques [N·m]: double 1e-6 (same code, other
+#   compiler flags and a cold first solve); float 0.5 (see host_tests/firmware/README.md).
+# M7 comparison with the host: `close` lines within CLOSE_ULPS (the generated dynamics call
+# newlib's sin/cos, 1 ulp off glibc on a few % of the angles, and the QP propagates that).
+set(_keel_recorded ${CMAKE_CURRENT_SOURCE_DIR}/recorded)
+foreach(robot g1 tron1)
+  if(TARGET keel_${robot} AND TARGET keel_qp AND EXISTS ${_keel_recorded}/${robot}_ticks.hpp)
+    if(NOT KEEL_FIRMWARE_FLOAT_ONLY)
+      keel_add_replay_image(${robot}_wbc SOURCES workloads/${robot}_wbc_image.cpp LIBS keel::${robot} keel::qp
+                            STRICT_ON_LINUX CLOSE_ULPS ${KEEL_WBC_CLOSE_ULPS})
+      target_include_directories(keel-replay-${robot}_wbc PRIVATE ${_keel_recorded})
+    endif()
+    if(KEEL_FIRMWARE_WITH_F32_WBC)
+    keel_add_replay_image(${robot}_wbc_f32 SOURCES workloads/${robot}_wbc_image.cpp LIBS keel::${robot} keel::qp
+                          STRICT_ON_LINUX CLOSE_ULPS ${KEEL_WBC_F32_CLOSE_ULPS})
+    target_include_directories(keel-replay-${robot}_wbc_f32 PRIVATE ${_keel_recorded})
+    target_compile_definitions(keel-replay-${robot}_wbc_f32 PRIVATE KEEL_WBC_SCALAR=float KEEL_WBC_TAU_TOL=0.5)
+    endif()
+  endif()
+endforeach()

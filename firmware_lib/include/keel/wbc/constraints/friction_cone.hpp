@@ -19,7 +19,8 @@ Eigen::Matrix<S, 3, M> frictionConeEdges(S mu, const Eigen::Matrix<S, 3, 3>& R_W
   static_assert(M >= 3, "a pointed polyhedral cone needs at least 3 edges");
   Eigen::Matrix<S, 3, M> U;
   for (int i = 0; i < M; ++i) {
-    const S a = S(2) * S(M_PI) * (S(i) + S(0.5)) / S(M);  // 2π(i' − ½)/m with i' = i + 1
+    // π written out: M_PI is not standard C++ (newlib hides it under -std=c++17).
+    const S a = S(2) * S(3.14159265358979323846) * (S(i) + S(0.5)) / S(M);  // 2π(i' − ½)/m with i' = i + 1
     const Eigen::Matrix<S, 3, 1> u_C(mu * std::cos(a), mu * std::sin(a), S(1));
     U.col(i) = R_WC * u_C;
   }

@@ -25,7 +25,8 @@ Eigen::Matrix<S, 3, 1> log3(const Eigen::Matrix<S, 3, 3>& R) {
   const S sn = s.norm();
   const S theta = atan2(sn, c);
   if (theta < S(1e-4)) return s * (S(1) + theta * theta / S(6));
-  if (S(M_PI) - theta > S(1e-3)) return s * (theta / sn);
+  // π written out: M_PI is not standard C++ (newlib hides it under -std=c++17).
+  if (S(3.14159265358979323846) - theta > S(1e-3)) return s * (theta / sn);
   // Near π: the axis from the diagonal, the largest component first (best conditioned).
   const S omc = S(1) - c;  // ≈ 2
   Eigen::Matrix<S, 3, 1> a;

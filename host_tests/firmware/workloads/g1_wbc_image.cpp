@@ -1,0 +1,60 @@
+// Image `g1_wbc` (S = double) / `g1_wbc_f32` (KEEL_WBC_SCALAR=float): 300 full G1 controller ticks
+// on states recorded in the Simbody closed loop (recorded/g1_ticks.hpp: CoM shift onto the left
+// foot, right-foot lift-off ramp at tick 1200, single support), wbc_ticks.hpp.
+#include <keel/qp/solver.hpp>
+#include <keel/wbc/controller.hpp>
+#include <type_traits>
+#include <keel/wbc/robots/g1.hpp>
+
+#include "g1_ticks.hpp"
+#include "replay.hpp"
+#include "wbc_ticks.hpp"
+
+#ifndef KEEL_WBC_SCALAR
+#define KEEL_WBC_SCALAR double
+#endif
+#ifndef KEEL_WBC_TAU_TOL
+#define KEEL_WBC_TAU_TOL 1e-6
+#endif
+
+namespace keel::firmware {
+namespace {
+
+namespace ws = wbc_schedule;
+namespace rec = recorded::g1;
+template <typename S, int N, int NEq, int NIn>
+using QpSolver = keel::qp::Solver<S, N, NEq, NIn>;
+using Ctrl = keel::wbc::Controller<keel::wbc::G1Robot, QpSolver, keel::wbc::DirectForce, KEEL_WBC_SCALAR>;
+
+struct Rec {
+  static constexpr int kFirstTick = rec::kFirstTick, kTicks = rec::kTicks, kTauStride = rec::kTauStride;
+  static constexpr int kFallbackTicks = rec::kFallbackTicks;
+  static constexpr auto& kQ = rec::kQ;
+  static constexpr auto& kV = rec::kV;
+  static constexpr auto& kTau = rec::kTau;
+};
+
+Ctrl controller;  // static (.bss): Data, Problem, Solver workspaces
+
+ws::G1Initial initial() {
+  ws::G1Initial in;
+  double* p = &in.q0[0];
+  static_assert(sizeof(ws::G1Initial) == sizeof(rec::kInitial), "recording layout");
+  for (unsigned i = 0; i < sizeof(rec::kInitial) / sizeof(rec::kInitial[0]); ++i) p[i] = ws::fromBits(rec::kInitial[i]);
+  return in;
+}
+
+}  // namespace
+
+int runWorkload(Replay& r) {
+  const ws::G1Initial in = initial();
+  return runControllerTicks<Ctrl, Rec>(
+      r, controller, in,
+      [](Ctrl& c, const ws::G1Initial& i) {
+        ws::g1Configure<keel::g1::OpFrame>(c, i);
+        if constexpr (std::is_same<KEEL_WBC_SCALAR, float>::value) ws::floatSettings(c);
+      },
+      [](Ctrl& c, const ws::G1Initial& i, int k) { ws::g1Schedule<keel::g1::OpFrame>(c, i, k); }, KEEL_WBC_TAU_TOL);
+}
+
+}  // namespace keel::firmware

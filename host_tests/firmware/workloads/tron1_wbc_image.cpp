@@ -1,0 +1,60 @@
+// Image `tron1_wbc` (S = double) / `tron1_wbc_f32` (KEEL_WBC_SCALAR=float): 300 full TRON1 controller
+// ticks on states recorded in the Simbody closed loop (recorded/tron1_ticks.hpp: 2 cm lateral CoM
+// shift on the two point feet), wbc_ticks.hpp.
+#include <keel/qp/solver.hpp>
+#include <keel/wbc/controller.hpp>
+#include <type_traits>
+#include <keel/wbc/robots/tron1.hpp>
+
+#include "tron1_ticks.hpp"
+#include "replay.hpp"
+#include "wbc_ticks.hpp"
+
+#ifndef KEEL_WBC_SCALAR
+#define KEEL_WBC_SCALAR double
+#endif
+#ifndef KEEL_WBC_TAU_TOL
+#define KEEL_WBC_TAU_TOL 1e-6
+#endif
+
+namespace keel::firmware {
+namespace {
+
+namespace ws = wbc_schedule;
+namespace rec = recorded::tron1;
+template <typename S, int N, int NEq, int NIn>
+using QpSolver = keel::qp::Solver<S, N, NEq, NIn>;
+using Ctrl = keel::wbc::Controller<keel::wbc::Tron1Robot, QpSolver, keel::wbc::DirectForce, KEEL_WBC_SCALAR>;
+
+struct Rec {
+  static constexpr int kFirstTick = rec::kFirstTick, kTicks = rec::kTicks, kTauStride = rec::kTauStride;
+  static constexpr int kFallbackTicks = rec::kFallbackTicks;
+  static constexpr auto& kQ = rec::kQ;
+  static constexpr auto& kV = rec::kV;
+  static constexpr auto& kTau = rec::kTau;
+};
+
+Ctrl controller;  // static (.bss): Data, Problem, Solver workspaces
+
+ws::Tron1Initial initial() {
+  ws::Tron1Initial in;
+  double* p = &in.q0[0];
+  static_assert(sizeof(ws::Tron1Initial) == sizeof(rec::kInitial), "recording layout");
+  for (unsigned i = 0; i < sizeof(rec::kInitial) / sizeof(rec::kInitial[0]); ++i) p[i] = ws::fromBits(rec::kInitial[i]);
+  return in;
+}
+
+}  // namespace
+
+int runWorkload(Replay& r) {
+  const ws::Tron1Initial in = initial();
+  return runControllerTicks<Ctrl, Rec>(
+      r, controller, in,
+      [](Ctrl& c, const ws::Tron1Initial& i) {
+        ws::tron1Configure<keel::tron1::OpFrame>(c, i);
+        if constexpr (std::is_same<KEEL_WBC_SCALAR, float>::value) ws::floatSettings(c);
+      },
+      [](Ctrl& c, const ws::Tron1Initial& i, int k) { ws::tron1Schedule(c, i, k); }, KEEL_WBC_TAU_TOL);
+}
+
+}  // namespace keel::firmware
