@@ -36,7 +36,7 @@ endif()
 # double FPU). KEEL_FIRMWARE_FLOAT_ONLY (the cortex-m7 toolchain with KEEL_M7_FPU=sp) builds only
 # the float images.
 #   tau tolerance against the recorder's double torques [N·m]: double 1e-6 (same code, other
-#   compiler flags and a cold first solve); float 0.5 (see host_tests/firmware/README.md).
+#   compiler flags and a cold first solve); float 0.5 (provisional: README "Single precision").
 # M7 comparison with the host: `close` lines within CLOSE_ULPS (the generated dynamics call
 # newlib's sin/cos, 1 ulp off glibc on a few % of the angles, and the QP propagates that).
 set(_keel_recorded ${CMAKE_CURRENT_SOURCE_DIR}/recorded)
