@@ -1,3 +1,19 @@
+# Cross targets (KEEL_TARGET_TESTS_ONLY, e.g. aarch64 under qemu-aarch64): only the Simbody-free
+# determinism pieces (the torque hash program and its run-to-run test) are built; the wall-clock
+# loop tests are host-only.
+if(TARGET keel_g1 AND TARGET keel_qp)
+  # keel_g1_torque_hash: hash of 10 s of commanded G1 torques (torque_hash.hpp), printed.
+  add_executable(keel_g1_torque_hash torque_hash_main.cpp)
+  target_link_libraries(keel_g1_torque_hash PRIVATE keel::g1 keel::qp keel::firmware keel::deterministic)
+  add_test(NAME keel_timing_torque_hash COMMAND keel_g1_torque_hash)
+  set_tests_properties(keel_timing_torque_hash PROPERTIES LABELS "timing;determinism")
+  keel_add_gtest(keel_timing_determinism_test SOURCES torque_hash_test.cpp
+                 LIBS keel::g1 keel::qp keel::deterministic LABELS determinism)
+endif()
+if(KEEL_TARGET_TESTS_ONLY)
+  return()
+endif()
+
 # Real-time loop tests (issue 5): histogram, fake-clock overrun policy, bare-metal clock
 # policy, SPSC channel under contention, real-clock 1 kHz run, allocation guard, RT setup.
 keel_add_gtest(keel_loop_histogram_test SOURCES histogram_test.cpp LIBS keel::loop LABELS unit)
@@ -19,3 +35,18 @@ target_link_libraries(keel_loop_demo PRIVATE keel::loop Threads::Threads)
 
 add_executable(keel_loop_bench loop_bench.cpp)
 target_link_libraries(keel_loop_bench PRIVATE keel::loop benchmark::benchmark)
+
+# Deterministic instruction-count gate (callgrind, env -i): worst tick of each kind and a tick
+# forced to the QP iteration cap against instruction_budgets.txt (+5 % fails), and the derived
+# worst-case bound (tick_count.cpp). Budgets are only ever lowered.
+if(TARGET keel_g1 AND TARGET keel_qp)
+  add_executable(keel_g1_tick_count tick_count.cpp)
+  target_link_libraries(keel_g1_tick_count PRIVATE keel::g1 keel::qp keel::firmware keel::deterministic)
+  find_program(KEEL_VALGRIND valgrind)
+  if(KEEL_VALGRIND)
+    add_test(NAME keel_timing_instruction_budgets
+             COMMAND keel_g1_tick_count gate ${CMAKE_CURRENT_SOURCE_DIR}/instruction_budgets.txt
+                     ${CMAKE_CURRENT_BINARY_DIR}/callgrind)
+    set_tests_properties(keel_timing_instruction_budgets PROPERTIES LABELS "timing;budget" TIMEOUT 900)
+  endif()
+endif()

@@ -1,0 +1,334 @@
+// keel_g1_tick_count: the deterministic instruction-count gate of the G1 controller tick (issue 5).
+//
+//   keel_g1_tick_count gate <budgets.txt> <work dir>   run by CTest: runs itself under
+//       env -i valgrind --tool=callgrind --instr-atstart=no --collect-atstart=no, reads the dumps,
+//       checks the budgets and the worst-case bound; exit 0 = pass
+//   keel_g1_tick_count measure                          (what runs under valgrind)
+//
+// Measured ticks (callgrind Ir = instructions executed, exactly repeatable under env -i):
+//   double_support, single_support, contact_switch — the worst tick of each kind of the 10 s
+//     synthetic sequence (g1_workload.hpp), "worst" = most QP iterations (first on a tie): the
+//     rest of a tick is a fixed sequence of fixed-size loops, so its cost varies only through
+//     the QP's iterations and the (bounded) active-set sizes; warm-started as in operation;
+//   forced_cap — the contact-switch tick's state, QP cold-started (empty working set, the most
+//     iterations a real tick can need) with its iteration cap set one below what that solve needs,
+//     so the solver stops at the cap (kIterationLimit) and the controller takes its fallback.
+// Each is one call of Controller::tick(q, v) (model update, assembly, QP, torques), the
+// references already applied.
+//
+// Budgets (budgets.txt, "<name> <instructions>" per line): the gate fails when a count exceeds
+// its budget by more than 5 %. Budgets are only ever lowered: when a change makes a tick
+// cheaper, lower its budget in the same commit (the gate prints a hint below 90 %); never raise
+// one to make the gate pass — find what got slower.
+//
+// Worst-case bound (printed, and checked against every measured tick):
+//   T_max(cap) = F + cap · c + E  instructions, where
+//   F = max over the tick kinds of the tick with the QP capped at 0 iterations (warm and cold):
+//       model update, assembly, QP set-up (Cholesky of the 35×35 block, row packing, the
+//       equality block and the warm working set factorised), fallback torques;
+//   c = max over calibration solves of the cost of one more GI iteration: the double- and
+//       single-support ticks re-solved cold with caps k = 0 … N−1 (N the iterations the cold
+//       solve needs), c = max_k [Ir(k) − Ir(k−1)];
+//   E = max over the same solves of Ir(unlimited) − Ir(N − 1): the last iteration, the final
+//       refinement and the inverse dynamics of a completed tick.
+// Why one iteration's cost is bounded (solver.hpp): one GI step scans every row once
+// (≤ n_eq + n_in + n = 18 + 77 + 59 rows, O(nnz) each), computes the step in the range space
+// (O(m²), m ≤ 59 the working-set size) and updates the Cholesky factor of S by one appended
+// column or one Givens sweep (O(m²)); every loop has a capacity as its trip count bound, so the
+// per-iteration count is bounded by a constant; the calibration measures it on real WBC
+// problems at the working-set sizes these ticks reach (the bound is empirical in m: a tick
+// whose working set grows beyond the calibrated sizes could cost more per iteration — the
+// check on forced_cap, a different problem than the calibration ones, guards that).
+#include <sys/stat.h>
+#include <unistd.h>
+#include <valgrind/callgrind.h>
+
+#include <algorithm>
+#include <cinttypes>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "g1_workload.hpp"
+
+namespace {
+
+using namespace keel::timing;
+using Ctrl = G1Controller<>;
+using Vq = Eigen::Matrix<double, kNq, 1>;
+using Vv = Eigen::Matrix<double, kNv, 1>;
+
+/// One measured region: Ir counted around exactly one tick.
+void measureTick(Ctrl& c, const G1Input& in, const char* name) {
+  const Eigen::Map<const Vq> q(in.q);
+  const Eigen::Map<const Vv> v(in.v);
+  const Vq qq = q;
+  const Vv vv = v;
+  CALLGRIND_ZERO_STATS;
+  CALLGRIND_TOGGLE_COLLECT;
+  const auto& out = c.tick(qq, vv);
+  CALLGRIND_TOGGLE_COLLECT;
+  CALLGRIND_DUMP_STATS_AT(name);
+  std::printf("region %s iterations %d status %s qp %s\n", name, out.qp_iterations, keel::wbc::toString(out.status),
+              keel::qp::toString(out.qp_status));
+}
+
+int untimedIterations(Ctrl& scratch, const Ctrl& snap, const G1Input& in, bool warm, int cap, keel::qp::Status* st) {
+  scratch = snap;
+  scratch.qp_settings.warm_start = warm;
+  scratch.qp_settings.max_iter = cap;
+  const Eigen::Map<const Vq> q(in.q);
+  const Eigen::Map<const Vv> v(in.v);
+  const auto& out = scratch.tick(q, v);
+  if (st) *st = out.qp_status;
+  return out.qp_iterations;
+}
+
+int measure() {
+  auto gen = std::make_unique<SyntheticG1>();
+  auto ctrl = std::make_unique<Ctrl>();
+  auto snap = std::make_unique<Ctrl>();
+  auto scratch = std::make_unique<Ctrl>();
+  configureG1(*ctrl, gen->q0);
+  const int cap_default = std::min(ctrl->qp_settings.max_iter, Ctrl::Solver::kMaxIterations);
+  // Pass 1: find the worst tick of each kind (most QP iterations).
+  long worst[3] = {-1, -1, -1};
+  int worst_it[3] = {-1, -1, -1};
+  G1Input in;
+  for (long k = 0; k < SyntheticG1::kSyntheticTicks; ++k) {
+    gen->input(k, in);
+    applyRefs(*ctrl, in.r);
+    const int kind = static_cast<int>(classify(*ctrl));
+    const Eigen::Map<const Vq> q(in.q);
+    const Eigen::Map<const Vv> v(in.v);
+    const auto& out = ctrl->tick(q, v);
+    if (out.qp_iterations > worst_it[kind]) {
+      worst_it[kind] = out.qp_iterations;
+      worst[kind] = k;
+    }
+  }
+  std::printf("cap %d\n", cap_default);
+  // Pass 2: the same run on a fresh controller, measuring at the selected ticks.
+  *ctrl = Ctrl();
+  configureG1(*ctrl, gen->q0);
+  const long last = std::max(worst[0], std::max(worst[1], worst[2]));
+  for (long k = 0; k <= last; ++k) {
+    gen->input(k, in);
+    applyRefs(*ctrl, in.r);
+    const int kind = static_cast<int>(classify(*ctrl));
+    const bool selected = k == worst[kind];
+    if (!selected) {
+      const Eigen::Map<const Vq> q(in.q);
+      const Eigen::Map<const Vv> v(in.v);
+      ctrl->tick(q, v);
+      continue;
+    }
+    const char* kname = toString(static_cast<TickKind>(kind));
+    std::printf("select %s tick %ld\n", kname, k);
+    *snap = *ctrl;
+    CALLGRIND_START_INSTRUMENTATION;
+    measureTick(*ctrl, in, kname);  // the real tick of the run
+    char name[64];
+    // fixed cost: QP capped at 0 iterations, warm and cold
+    for (int warm = 0; warm < 2; ++warm) {
+      *scratch = *snap;
+      scratch->qp_settings.max_iter = 0;
+      scratch->qp_settings.warm_start = warm != 0;
+      std::snprintf(name, sizeof name, "fixed_%s_%s", kname, warm ? "warm" : "cold");
+      measureTick(*scratch, in, name);
+    }
+    keel::qp::Status st;
+    const int n_cold = untimedIterations(*scratch, *snap, in, false, cap_default, &st);
+    std::printf("cold %s iterations %d status %s\n", kname, n_cold, keel::qp::toString(st));
+    if (kind != static_cast<int>(TickKind::kContactSwitch)) {
+      // calibration: one more iteration at a time
+      for (int cap = 0; cap < n_cold; ++cap) {
+        *scratch = *snap;
+        scratch->qp_settings.warm_start = false;
+        scratch->qp_settings.max_iter = cap;
+        std::snprintf(name, sizeof name, "cal_%s_%d", kname, cap);
+        measureTick(*scratch, in, name);
+      }
+      *scratch = *snap;
+      scratch->qp_settings.warm_start = false;
+      std::snprintf(name, sizeof name, "calfull_%s_%d", kname, n_cold);
+      measureTick(*scratch, in, name);
+    } else {
+      *scratch = *snap;
+      scratch->qp_settings.warm_start = false;
+      scratch->qp_settings.max_iter = n_cold > 1 ? n_cold - 1 : 1;
+      measureTick(*scratch, in, "forced_cap");
+    }
+    CALLGRIND_STOP_INSTRUMENTATION;
+  }
+  return 0;
+}
+
+/// Ir of every dump in dir (callgrind.out.N files), by the client-request name.
+std::map<std::string, std::uint64_t> readDumps(const std::string& dir, int n_max) {
+  std::map<std::string, std::uint64_t> r;
+  for (int i = 1; i <= n_max; ++i) {
+    std::ifstream f(dir + "/cg.out." + std::to_string(i));
+    if (!f) break;
+    std::string line, name;
+    std::uint64_t total = 0;
+    bool have = false;
+    while (std::getline(f, line)) {
+      const std::string trig = "desc: Trigger: Client Request: ";
+      if (line.compare(0, trig.size(), trig) == 0) name = line.substr(trig.size());
+      if (line.compare(0, 8, "totals: ") == 0) {
+        total = std::strtoull(line.c_str() + 8, nullptr, 10);
+        have = true;
+      }
+    }
+    if (!name.empty() && have) r[name] = total;
+  }
+  return r;
+}
+
+int gate(const char* self, const std::string& budgets_path, const std::string& dir) {
+  ::mkdir(dir.c_str(), 0755);
+  std::system(("rm -f '" + dir + "'/cg.out*").c_str());
+  const std::string log = dir + "/measure.txt";
+  const std::string cmd = "env -i /usr/bin/valgrind --tool=callgrind --instr-atstart=no --collect-atstart=no "
+                          "--callgrind-out-file='" + dir + "/cg.out' '" + std::string(self) + "' measure > '" + log +
+                          "' 2> '" + dir + "/valgrind.txt'";
+  std::printf("running: %s\n", cmd.c_str());
+  std::fflush(stdout);
+  if (std::system(cmd.c_str()) != 0) {
+    std::printf("FAIL: valgrind run failed (see %s/valgrind.txt)\n", dir.c_str());
+    return 1;
+  }
+  std::map<std::string, std::uint64_t> ir = readDumps(dir, 10000);
+  // region metadata
+  std::map<std::string, int> iters;
+  int cap = 0;
+  {
+    std::ifstream f(log);
+    std::string line;
+    while (std::getline(f, line)) {
+      std::istringstream is(line);
+      std::string w, name, kw;
+      is >> w;
+      if (w == "region") {
+        int it;
+        is >> name >> kw >> it;
+        iters[name] = it;
+      } else if (w == "cap") {
+        is >> cap;
+      }
+      std::printf("  %s\n", line.c_str());
+    }
+  }
+  bool ok = true;
+  const char* kinds[3] = {"double_support", "single_support", "contact_switch"};
+  for (const char* k : kinds)
+    if (!ir.count(k)) {
+      std::printf("FAIL: no measurement for %s\n", k);
+      ok = false;
+    }
+  if (!ir.count("forced_cap")) {
+    std::printf("FAIL: no forced_cap measurement\n");
+    ok = false;
+  }
+  if (!ok) return 1;
+  // Bound.
+  std::uint64_t F = 0, c = 0, E = 0;
+  for (const auto& kv : ir)
+    if (kv.first.compare(0, 6, "fixed_") == 0 || (kv.first.compare(0, 4, "cal_") == 0 && kv.first.size() > 2 &&
+                                                   kv.first.substr(kv.first.size() - 2) == "_0"))
+      F = std::max(F, kv.second);
+  for (const char* k : kinds) {
+    const std::string base = std::string("cal_") + k + "_";
+    int n = 0;
+    while (ir.count(base + std::to_string(n))) ++n;
+    for (int i = 1; i < n; ++i) {
+      const std::uint64_t a = ir[base + std::to_string(i)], b = ir[base + std::to_string(i - 1)];
+      if (a > b) c = std::max(c, a - b);
+    }
+    const std::string full = std::string("calfull_") + k + "_" + std::to_string(n);
+    if (n > 0 && ir.count(full)) {
+      const std::uint64_t last_capped = ir[base + std::to_string(n - 1)];
+      if (ir[full] > last_capped) E = std::max(E, ir[full] - last_capped);
+      std::printf("calibration %s: cold solve %d iterations, capped 0: %" PRIu64 ", full: %" PRIu64 "\n", k, n,
+                  ir[base + "0"], ir[full]);
+    }
+  }
+  if (c == 0) {
+    std::printf("FAIL: no per-iteration calibration\n");
+    return 1;
+  }
+  std::printf("\nworst-case bound: T_max(cap) = F + cap*c + E, F = %" PRIu64 ", c = %" PRIu64 " per GI iteration, E = %" PRIu64
+              "\n",
+              F, c, E);
+  const std::uint64_t tmax = F + std::uint64_t(cap) * c + E;
+  std::printf("  at the controller's iteration cap %d: T_max = %" PRIu64 " instructions\n", cap, tmax);
+  for (int k : {5, 10, 20, 50}) std::printf("  at cap %d: %" PRIu64 "\n", k, F + std::uint64_t(k) * c + E);
+  std::printf("\n%-16s %12s %6s %12s %12s %8s\n", "tick", "Ir", "iters", "bound(iters)", "budget", "ratio");
+  // Budgets.
+  std::map<std::string, std::uint64_t> budget;
+  {
+    std::ifstream f(budgets_path);
+    if (!f) {
+      std::printf("FAIL: cannot read %s\n", budgets_path.c_str());
+      return 1;
+    }
+    std::string line;
+    while (std::getline(f, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream is(line);
+      std::string name;
+      std::uint64_t b;
+      if (is >> name >> b) budget[name] = b;
+    }
+  }
+  const char* gated[4] = {"double_support", "single_support", "contact_switch", "forced_cap"};
+  for (const char* g : gated) {
+    const std::uint64_t x = ir[g];
+    const int it = iters.count(g) ? iters[g] : 0;
+    const std::uint64_t bound = F + std::uint64_t(it) * c + E;
+    const std::uint64_t b = budget.count(g) ? budget[g] : 0;
+    const double ratio = b ? double(x) / double(b) : 0.0;
+    std::printf("%-16s %12" PRIu64 " %6d %12" PRIu64 " %12" PRIu64 " %8.3f\n", g, x, it, bound, b, ratio);
+    if (x > bound) {
+      std::printf("FAIL: %s costs more than the bound F + %d*c + E\n", g, it);
+      ok = false;
+    }
+    if (x > tmax) {
+      std::printf("FAIL: %s above T_max(cap)\n", g);
+      ok = false;
+    }
+    if (!b) {
+      std::printf("FAIL: no budget for %s in %s\n", g, budgets_path.c_str());
+      ok = false;
+    } else if (double(x) > 1.05 * double(b)) {
+      std::printf("FAIL: %s is %.1f %% over its budget (limit 5 %%)\n", g, 100.0 * (ratio - 1.0));
+      ok = false;
+    } else if (double(x) < 0.9 * double(b)) {
+      std::printf("note: %s is %.1f %% under its budget: lower the budget to %" PRIu64 "\n", g, 100.0 * (1.0 - ratio), x);
+    }
+  }
+  std::printf("%s\n", ok ? "PASS" : "FAIL");
+  return ok ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc >= 2 && std::strcmp(argv[1], "measure") == 0) return measure();
+  if (argc >= 4 && std::strcmp(argv[1], "gate") == 0) {
+    char self[4096];
+    const ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
+    if (n <= 0) return 2;
+    self[n] = 0;
+    return gate(self, argv[2], argv[3]);
+  }
+  std::fprintf(stderr, "usage: keel_g1_tick_count gate <budgets.txt> <work dir> | measure\n");
+  return 2;
+}
