@@ -19,6 +19,8 @@ keel_add_gtest(keel_sim_plant_test
 if(TARGET keel_g1 AND TARGET keel_qp)
   add_executable(keel-sim src/keel_sim_main.cpp src/scenarios.cpp)
   target_link_libraries(keel-sim PRIVATE keel_sim_plant keel::g1 keel::qp keel::firmware)
+  # --set record=FILE writes the two-core replay's input (host_tests/timing/g1_workload.hpp)
+  target_include_directories(keel-sim PRIVATE ${KEEL_HOST_TESTS_DIR}/timing)
 endif()
 
 # Closed-loop scenarios with the issue-4 pass criteria (keel-sim exits 0 only when all hold).

@@ -50,3 +50,26 @@ if(TARGET keel_g1 AND TARGET keel_qp)
     set_tests_properties(keel_timing_instruction_budgets PROPERTIES LABELS "timing;budget" TIMEOUT 900)
   endif()
 endif()
+
+# The two-core run (two_core_run.cpp): the controller loop at 1 kHz on one core for 60 s, fed
+# from a keel-sim closed-loop recording by a thread on the other core, through SPSC channels.
+# The recording is made at test time (fixture keel_timing_record, ~8 MB in the build tree; not
+# committed): keel-sim single_leg (hold 1.5 s) with a pelvis push of 30 % of the LIP bound at
+# 0.25 s: stand, push, weight shift, lift-off ramp, single support, touch-down ramp, shift back.
+if(TARGET keel_g1 AND TARGET keel_qp AND TARGET keel-sim)
+  add_executable(keel_g1_two_core_run two_core_run.cpp ${KEEL_HOST_TESTS_DIR}/common/alloc_replace.cpp)
+  target_link_libraries(keel_g1_two_core_run PRIVATE keel_test_support keel::g1 keel::qp keel::loop
+                        keel::deterministic Threads::Threads)
+  set(KEEL_G1_RECORDING ${CMAKE_CURRENT_BINARY_DIR}/g1_closed_loop.rec)
+  add_test(NAME keel_timing_record
+           COMMAND ${CMAKE_COMMAND} -DKEEL_SIM=$<TARGET_FILE:keel-sim> -DOUT=${KEEL_G1_RECORDING}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/record_fixture.cmake)
+  set_tests_properties(keel_timing_record PROPERTIES LABELS "timing" TIMEOUT 600
+                       FIXTURES_SETUP keel_g1_recording)
+  set(KEEL_TWO_CORE_SECONDS 60 CACHE STRING "Length of the two-core run test [s]")
+  add_test(NAME keel_timing_two_core_run
+           COMMAND keel_g1_two_core_run ${KEEL_G1_RECORDING} ${KEEL_TWO_CORE_SECONDS}
+                   ${CMAKE_CURRENT_BINARY_DIR}/two_core_log.bin)
+  set_tests_properties(keel_timing_two_core_run PROPERTIES LABELS "timing" TIMEOUT 600 RUN_SERIAL TRUE
+                       FIXTURES_REQUIRED keel_g1_recording)
+endif()

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <functional>
 #include <keel/qp/solver.hpp>
 #include <keel/wbc/controller.hpp>
@@ -17,6 +18,7 @@
 #include <sstream>
 #include <vector>
 
+#include "g1_workload.hpp"  // host_tests/timing: the recording format (G1RecordedTick)
 #include "keel_sim/plant.hpp"
 #include "keel_sim/robot_presets.hpp"
 
@@ -378,6 +380,7 @@ bool makeScenario(const std::string& name, const Settings& s, Scenario* out) {
   } else {
     return false;
   }
+  if (s.get("push", 0) != 0) sc.push = true;  // a pelvis push in any scenario (e.g. single_leg)
   if (sc.push) {
     sc.push_time = s.get("push_time", sc.push_time);
     sc.push_duration = s.get("push_duration", 0.1);
@@ -492,6 +495,11 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
                  "max_tau_ratio,slip,tick_us,status,qp_iter,track_err,tau_0,tau_1,tau_2,tau_3,tau_4,tau_5,"
                  "push_fx,push_fy,tilt,qp_obj,com0_x,com0_y,com0_z,qp_status,tick_cpu_us\n");
 
+  // --set record=FILE: what the controller read each tick and what it commanded
+  // (keel::timing::G1RecordedTick, host_tests/timing/g1_workload.hpp), for the two-core replay.
+  const std::string record_path = s.str("record", "");
+  std::vector<keel::timing::G1RecordedTick> recording;
+  if (!record_path.empty()) recording.reserve(ticks);
   ConfigVector q_sense = q0, q_prev = q0;
   TangentVector v_sense = TangentVector::Zero(), v_prev = TangentVector::Zero();
   std::vector<double> times, cpu_times;  // controller tick: wall (monotonic), thread CPU [µs]
@@ -537,9 +545,32 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
     }
     bool active[8];
     for (int c = 0; c < 8; ++c) active[c] = ctrl->contacts.groupInContact(c / 4);
+    keel::timing::G1RecordedTick rec;
+    if (!record_path.empty()) {
+      std::memcpy(rec.in.q, q_sense.data(), sizeof rec.in.q);
+      std::memcpy(rec.in.v, v_sense.data(), sizeof rec.in.v);
+      keel::timing::G1Refs& rr = rec.in.r;
+      const auto& f1 = ctrl->frames[1];
+      for (int i = 0; i < 3; ++i) {
+        rr.c[i] = ctrl->com.c_ref[i];
+        rr.cd[i] = ctrl->com.cd_ref[i];
+        rr.cdd[i] = ctrl->com.cdd_ref[i];
+        rr.p[i] = f1.p_ref[i];
+        rr.v[i] = f1.v_ref[i];
+        rr.a[i] = f1.a_ref[i];
+      }
+      std::memcpy(rr.R, f1.R_ref.data(), sizeof rr.R);
+      rr.swing = f1.enabled ? 1 : 0;
+      const auto ph = ctrl->contacts.contact[4].phase();
+      rr.right_down = (ph == keel::wbc::ContactPhase::kActive || ph == keel::wbc::ContactPhase::kRampUp) ? 1 : 0;
+    }
     const double cpu0 = threadCpuUs();
     const auto& out = ctrl->tick(q_sense, v_sense);
     cpu_times.push_back(threadCpuUs() - cpu0);
+    if (!record_path.empty()) {
+      std::memcpy(rec.tau, out.tau.data(), sizeof rec.tau);
+      recording.push_back(rec);
+    }
     times.push_back(1e-3 * double(out.t_total_ns));
     ++r->ticks;
     // independent checks of the commanded solution
@@ -654,6 +685,16 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
     plant.step(tau, dt);
   }
   if (csv) std::fclose(csv);
+  if (!record_path.empty()) {
+    FILE* f = std::fopen(record_path.c_str(), "wb");
+    const std::int64_t per = sizeof(keel::timing::G1RecordedTick) / sizeof(double), n = std::int64_t(recording.size());
+    const bool ok = f && std::fwrite(keel::timing::kRecordingMagic, 1, 8, f) == 8 && std::fwrite(&per, 8, 1, f) == 1 &&
+                    std::fwrite(&n, 8, 1, f) == 1 &&
+                    std::fwrite(recording.data(), sizeof(keel::timing::G1RecordedTick), recording.size(), f) ==
+                        recording.size();
+    if (f) std::fclose(f);
+    if (!ok) std::fprintf(stderr, "keel-sim: cannot write %s\n", record_path.c_str());
+  }
   r->duration = r->ticks * dt;
   r->survived = !fell && r->ticks == ticks;
   r->max_slip = plant.maxFootSlip();
