@@ -33,13 +33,13 @@ struct ContactNoSlipConstraint {
     for (int g = 0; g < NG; ++g) {
       const int dim = contacts.group_dim[g] == 3 ? 3 : 6;
       const int fg = contacts.group_frame[g];
-      out.A_v.middleRows(r, dim).setZero();
       out.A_f.middleRows(r, dim).setZero();
       if (contacts.groupInContact(g)) {
-        out.A_v.middleRows(r, dim) = data.J[fg].topRows(dim);
+        out.A_v.middleRows(r, dim) = data.J[fg].topRows(dim);  // every entry of the rows written
         out.lower.segment(r, dim) =
             -data.Jdot_v[fg].head(dim) - kd * (data.J[fg].topRows(dim) * v);
       } else {
+        out.A_v.middleRows(r, dim).setZero();
         for (int c = 0; c < NC; ++c) {
           if (contacts.group_of[c] != g) continue;
           out.A_f.template block<3, 3>(r, 3 * c).setIdentity();

@@ -55,11 +55,13 @@ class WeightedFormulation {
   }
 
   /// Start assembling a problem: zero cost, no rows, bounds ±∞ (β ≥ 0 for the cone).
+  /// Only H's lower triangle is zeroed (kNz(kNz+1)/2 entries, one contiguous column segment
+  /// each): the tasks accumulate into it and finish() overwrites the upper triangle from it.
   void begin(Problem& p) const {
     p.n = kNz;
     p.n_eq = 0;
     p.n_in = 0;
-    p.H.setZero();
+    for (int j = 0; j < kNz; ++j) p.H.col(j).tail(kNz - j).setZero();
     p.g.setZero();
     p.lb.setConstant(-kInf<S>);
     p.ub.setConstant(kInf<S>);

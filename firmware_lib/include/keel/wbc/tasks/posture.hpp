@@ -26,7 +26,7 @@ struct PostureTask {
     out.uses_v = true;
     out.uses_f = false;
     out.rows = kNj;
-    out.A_v.setZero();
+    out.A_v.template leftCols<NV - kNj>().setZero();  // [0 | I], each entry written once
     out.A_v.template rightCols<kNj>().setIdentity();
     out.b = qdd_ref + kp.cwiseProduct(q_ref - q_j) + kd.cwiseProduct(qd_ref - qd_j);
     out.weight = weight;
