@@ -11,7 +11,7 @@ if(KEEL_BUILD_TESTS)
   find_package(benchmark CONFIG REQUIRED)
 else()
   set(KEEL_TARGET_TESTS_ONLY TRUE)
-  set(KEEL_TARGET_TEST_DIRS "common;math;qp;dynamics;determinism" CACHE STRING
+  set(KEEL_TARGET_TEST_DIRS "common;math;qp;dynamics;determinism;timing" CACHE STRING
       "host_tests/ folders built for a cross target (Simbody-free)")
   set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
   add_subdirectory(${KEEL_GTEST_SOURCE_DIR} ${CMAKE_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)

@@ -14,6 +14,22 @@ if(KEEL_TARGET_TESTS_ONLY)
   return()
 endif()
 
+# x86-64 vs aarch64: KEEL_AARCH64_BUILD_DIR names an aarch64 cross build tree
+# (cmake/toolchains/aarch64-linux-gnu.cmake, where "timing" is in KEEL_TARGET_TEST_DIRS); the
+# test runs its keel_g1_torque_hash under qemu-aarch64 and requires the same hash and torque
+# bit patterns as the host binary (compare_torque_hash.cmake, also callable from CI directly).
+set(KEEL_AARCH64_BUILD_DIR "" CACHE PATH
+    "aarch64 cross build tree whose keel_g1_torque_hash is compared with the host's (empty: no test)")
+if(KEEL_AARCH64_BUILD_DIR AND TARGET keel_g1_torque_hash)
+  find_program(KEEL_QEMU_AARCH64 qemu-aarch64)
+  add_test(NAME keel_timing_torque_hash_aarch64
+           COMMAND ${CMAKE_COMMAND} -DHOST=$<TARGET_FILE:keel_g1_torque_hash>
+                   -DTARGET=${KEEL_AARCH64_BUILD_DIR}/host_tests/timing/keel_g1_torque_hash
+                   "-DEMULATOR=${KEEL_QEMU_AARCH64};-L;/usr/aarch64-linux-gnu"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_torque_hash.cmake)
+  set_tests_properties(keel_timing_torque_hash_aarch64 PROPERTIES LABELS "determinism;cross" TIMEOUT 600)
+endif()
+
 # Real-time loop tests (issue 5): histogram, fake-clock overrun policy, bare-metal clock
 # policy, SPSC channel under contention, real-clock 1 kHz run, allocation guard, RT setup.
 keel_add_gtest(keel_loop_histogram_test SOURCES histogram_test.cpp LIBS keel::loop LABELS unit)
@@ -72,4 +88,14 @@ if(TARGET keel_g1 AND TARGET keel_qp AND TARGET keel-sim)
                    ${CMAKE_CURRENT_BINARY_DIR}/two_core_log.bin)
   set_tests_properties(keel_timing_two_core_run PROPERTIES LABELS "timing" TIMEOUT 600 RUN_SERIAL TRUE
                        FIXTURES_REQUIRED keel_g1_recording)
+endif()
+
+# keel_g1_tick_bench: full-tick timing per tick type, >= 100 000 ticks each (tick_bench.cpp):
+#   taskset -c 1 build/host_tests/timing/keel_g1_tick_bench [ticks] [double|single|switch|all]
+# Not a CTest gate (wall clock on shared machines); keel_timing_tick_bench_smoke runs it short.
+if(TARGET keel_g1 AND TARGET keel_qp)
+  add_executable(keel_g1_tick_bench tick_bench.cpp)
+  target_link_libraries(keel_g1_tick_bench PRIVATE keel::g1 keel::qp keel::firmware keel::deterministic)
+  add_test(NAME keel_timing_tick_bench_smoke COMMAND keel_g1_tick_bench 2000)
+  set_tests_properties(keel_timing_tick_bench_smoke PROPERTIES LABELS "timing" RUN_SERIAL TRUE)
 endif()
