@@ -1,3 +1,35 @@
+# Cross targets (KEEL_TARGET_TESTS_ONLY, e.g. aarch64 under qemu-aarch64): only the Simbody-free
+# determinism pieces (the torque hash program and its run-to-run test) are built; the wall-clock
+# loop tests are host-only.
+if(TARGET keel_g1 AND TARGET keel_qp)
+  # keel_g1_torque_hash: hash of 10 s of commanded G1 torques (torque_hash.hpp), printed.
+  add_executable(keel_g1_torque_hash torque_hash_main.cpp)
+  target_link_libraries(keel_g1_torque_hash PRIVATE keel::g1 keel::qp keel::firmware keel::deterministic)
+  add_test(NAME keel_timing_torque_hash COMMAND keel_g1_torque_hash)
+  set_tests_properties(keel_timing_torque_hash PROPERTIES LABELS "timing;determinism")
+  keel_add_gtest(keel_timing_determinism_test SOURCES torque_hash_test.cpp
+                 LIBS keel::g1 keel::qp keel::deterministic LABELS determinism)
+endif()
+if(KEEL_TARGET_TESTS_ONLY)
+  return()
+endif()
+
+# x86-64 vs aarch64: KEEL_AARCH64_BUILD_DIR names an aarch64 cross build tree
+# (cmake/toolchains/aarch64-linux-gnu.cmake, where "timing" is in KEEL_TARGET_TEST_DIRS); the
+# test runs its keel_g1_torque_hash under qemu-aarch64 and requires the same hash and torque
+# bit patterns as the host binary (compare_torque_hash.cmake, also callable from CI directly).
+set(KEEL_AARCH64_BUILD_DIR "" CACHE PATH
+    "aarch64 cross build tree whose keel_g1_torque_hash is compared with the host's (empty: no test)")
+if(KEEL_AARCH64_BUILD_DIR AND TARGET keel_g1_torque_hash)
+  find_program(KEEL_QEMU_AARCH64 qemu-aarch64)
+  add_test(NAME keel_timing_torque_hash_aarch64
+           COMMAND ${CMAKE_COMMAND} -DHOST=$<TARGET_FILE:keel_g1_torque_hash>
+                   -DTARGET=${KEEL_AARCH64_BUILD_DIR}/host_tests/timing/keel_g1_torque_hash
+                   "-DEMULATOR=${KEEL_QEMU_AARCH64};-L;/usr/aarch64-linux-gnu"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_torque_hash.cmake)
+  set_tests_properties(keel_timing_torque_hash_aarch64 PROPERTIES LABELS "determinism;cross" TIMEOUT 600)
+endif()
+
 # Real-time loop tests (issue 5): histogram, fake-clock overrun policy, bare-metal clock
 # policy, SPSC channel under contention, real-clock 1 kHz run, allocation guard, RT setup.
 keel_add_gtest(keel_loop_histogram_test SOURCES histogram_test.cpp LIBS keel::loop LABELS unit)
@@ -19,3 +51,51 @@ target_link_libraries(keel_loop_demo PRIVATE keel::loop Threads::Threads)
 
 add_executable(keel_loop_bench loop_bench.cpp)
 target_link_libraries(keel_loop_bench PRIVATE keel::loop benchmark::benchmark)
+
+# Deterministic instruction-count gate (callgrind, env -i): worst tick of each kind and a tick
+# forced to the QP iteration cap against instruction_budgets.txt (+5 % fails), and the derived
+# worst-case bound (tick_count.cpp). Budgets are only ever lowered.
+if(TARGET keel_g1 AND TARGET keel_qp)
+  add_executable(keel_g1_tick_count tick_count.cpp)
+  target_link_libraries(keel_g1_tick_count PRIVATE keel::g1 keel::qp keel::firmware keel::deterministic)
+  find_program(KEEL_VALGRIND valgrind)
+  if(KEEL_VALGRIND)
+    add_test(NAME keel_timing_instruction_budgets
+             COMMAND keel_g1_tick_count gate ${CMAKE_CURRENT_SOURCE_DIR}/instruction_budgets.txt
+                     ${CMAKE_CURRENT_BINARY_DIR}/callgrind)
+    set_tests_properties(keel_timing_instruction_budgets PROPERTIES LABELS "timing;budget" TIMEOUT 900)
+  endif()
+endif()
+
+# The two-core run (two_core_run.cpp): the controller loop at 1 kHz on one core for 60 s, fed
+# from a keel-sim closed-loop recording by a thread on the other core, through SPSC channels.
+# The recording is made at test time (fixture keel_timing_record, ~8 MB in the build tree; not
+# committed): keel-sim single_leg (hold 1.5 s) with a pelvis push of 30 % of the LIP bound at
+# 0.25 s: stand, push, weight shift, lift-off ramp, single support, touch-down ramp, shift back.
+if(TARGET keel_g1 AND TARGET keel_qp AND TARGET keel-sim)
+  add_executable(keel_g1_two_core_run two_core_run.cpp ${KEEL_HOST_TESTS_DIR}/common/alloc_replace.cpp)
+  target_link_libraries(keel_g1_two_core_run PRIVATE keel_test_support keel::g1 keel::qp keel::loop
+                        keel::deterministic Threads::Threads)
+  set(KEEL_G1_RECORDING ${CMAKE_CURRENT_BINARY_DIR}/g1_closed_loop.rec)
+  add_test(NAME keel_timing_record
+           COMMAND ${CMAKE_COMMAND} -DKEEL_SIM=$<TARGET_FILE:keel-sim> -DOUT=${KEEL_G1_RECORDING}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/record_fixture.cmake)
+  set_tests_properties(keel_timing_record PROPERTIES LABELS "timing" TIMEOUT 600
+                       FIXTURES_SETUP keel_g1_recording)
+  set(KEEL_TWO_CORE_SECONDS 60 CACHE STRING "Length of the two-core run test [s]")
+  add_test(NAME keel_timing_two_core_run
+           COMMAND keel_g1_two_core_run ${KEEL_G1_RECORDING} ${KEEL_TWO_CORE_SECONDS}
+                   ${CMAKE_CURRENT_BINARY_DIR}/two_core_log.bin)
+  set_tests_properties(keel_timing_two_core_run PROPERTIES LABELS "timing" TIMEOUT 600 RUN_SERIAL TRUE
+                       FIXTURES_REQUIRED keel_g1_recording)
+endif()
+
+# keel_g1_tick_bench: full-tick timing per tick type, >= 100 000 ticks each (tick_bench.cpp):
+#   taskset -c 1 build/host_tests/timing/keel_g1_tick_bench [ticks] [double|single|switch|all]
+# Not a CTest gate (wall clock on shared machines); keel_timing_tick_bench_smoke runs it short.
+if(TARGET keel_g1 AND TARGET keel_qp)
+  add_executable(keel_g1_tick_bench tick_bench.cpp)
+  target_link_libraries(keel_g1_tick_bench PRIVATE keel::g1 keel::qp keel::firmware keel::deterministic)
+  add_test(NAME keel_timing_tick_bench_smoke COMMAND keel_g1_tick_bench 2000)
+  set_tests_properties(keel_timing_tick_bench_smoke PROPERTIES LABELS "timing" RUN_SERIAL TRUE)
+endif()

@@ -48,7 +48,6 @@ struct ContactNoSlipConstraint {
     for (int g = 0; g < NG; ++g) {
       const int dim = contacts.group_dim[g] == 3 ? 3 : 6;
       const int fg = contacts.group_frame[g];
-      out.A_v.middleRows(r, dim).setZero();
       out.A_f.middleRows(r, dim).setZero();
       int down[NC > 0 ? NC : 1];
       int k = 0;
@@ -56,7 +55,7 @@ struct ContactNoSlipConstraint {
         if (contacts.group_of[c] == g && contacts.contact[c].inContact()) down[k++] = c;
       int rows_g = dim;
       if (k > 0 && (dim == 3 || k >= 3)) {
-        out.A_v.middleRows(r, dim) = data.J[fg].topRows(dim);
+        out.A_v.middleRows(r, dim) = data.J[fg].topRows(dim);  // every entry of the rows written
         out.lower.segment(r, dim) =
             -data.Jdot_v[fg].head(dim) - kd * (data.J[fg].topRows(dim) * v);
       } else if (k > 0) {
@@ -89,6 +88,7 @@ struct ContactNoSlipConstraint {
           }
         }
       } else {
+        out.A_v.middleRows(r, dim).setZero();
         for (int c = 0; c < NC; ++c) {
           if (contacts.group_of[c] != g) continue;
           out.A_f.template block<3, 3>(r, 3 * c).setIdentity();
