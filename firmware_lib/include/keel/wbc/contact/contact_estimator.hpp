@@ -72,6 +72,7 @@ struct ContactEstimator {
     }
     if (any_new) {
       Eigen::Matrix<S, 2, 1> pts[NC];
+      for (int c = 0; c < NC; ++c) pts[c].setZero();
       int n = 0;
       for (int c = 0; c < NC; ++c)
         if (contacts.contact[c].scheduled() && !want[c]) pts[n++] = p_WC[c].template head<2>();
