@@ -132,6 +132,7 @@ void configureG1(Ctrl& c, const Eigen::Matrix<double, kNq, 1>& q0) {
   c.regularisation.weight_force = 1e-4;
   c.cop.margin = 0.005;
   c.no_slip.kd = 0;
+  c.joint_limits.enabled = false;  // keel-sim's default (joint_limits=0)
 }
 
 /// Applies a tick's references to the controller (before tick()). The swing task and the

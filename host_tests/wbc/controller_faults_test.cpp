@@ -124,9 +124,11 @@ TEST(ControllerFaults, TorqueScaleClampsInverseDynamicsAndReportsChange) {
 TEST(ControllerFaults, TorqueScaleRowsOfTheQp) {
   auto c = make<Ctrl>();
   c->torque_limits.scale = 0.25;
+  c->joint_limits.enabled = false;  // the joint-limit rows come after the torque rows
   c->tick(nominalQ(), nominalV());
   ASSERT_EQ(c->output().status, ControllerStatus::kOk);
-  // torque rows are the last NJ inequality rows (friction 5 per point first): bounds ±s τ_max − h_j
+  // with the joint-limit rows off, the torque rows are the last NJ inequality rows (friction 5
+  // per point first, the mock has no CoP rows): bounds ±s τ_max − h_j
   const auto& P = c->problem;
   const int r0 = P.n_in - 2;
   for (int j = 0; j < 2; ++j) {

@@ -331,7 +331,9 @@ TEST(G1Stance, QpFallbackOnIterationCapAndInfeasibility) {
       const double alpha = std::exp(-c->dt / c->fallback_decay_time);
       for (int j = 0; j < kNj; ++j) {
         double expect = std::pow(alpha, k) * tau0[j] - c->fallback_damping[j] * 0.3;
-        expect = std::max(-g1::kEffortLimit[j], std::min(g1::kEffortLimit[j], expect));
+        // the fallback clamps with the limit in force, s·τ_max (s = torque_limits.scale)
+        const double lim = c->torque_limits.scale * g1::kEffortLimit[j];
+        expect = std::max(-lim, std::min(lim, expect));
         EXPECT_NEAR(out.tau[j], expect, 1e-12);
       }
     }

@@ -88,6 +88,8 @@ void g1Configure(Ctrl& c, const G1Initial& in) {
   for (int j = 0; j < Ctrl::kNj; ++j) c.posture.q_ref[j] = S(in.q0[7 + j]);
   c.regularisation.weight_vdot = S(1e-4);
   c.regularisation.weight_force = S(1e-4);
+  // as keel-sim (joint_limits=0 by default there) and the recorder: no joint-position rows
+  c.joint_limits.enabled = false;
 }
 
 /// G1 references and events before tick k (absolute tick index, t = k·dt).
@@ -131,6 +133,8 @@ void tron1Configure(Ctrl& c, const Tron1Initial& in) {
   for (int j = 0; j < Ctrl::kNj; ++j) c.posture.q_ref[j] = S(in.q0[7 + j]);
   c.regularisation.weight_vdot = S(1e-4);
   c.regularisation.weight_force = S(1e-4);
+  // as keel-sim (joint_limits=0 by default there) and the recorder: no joint-position rows
+  c.joint_limits.enabled = false;
 }
 
 template <class Ctrl>
