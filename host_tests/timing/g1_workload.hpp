@@ -33,6 +33,8 @@
 #include <keel/wbc/controller.hpp>
 #include <keel/wbc/robots/g1.hpp>
 
+#include "../common/g1_stance.hpp"
+
 namespace keel::timing {
 
 namespace g1 = keel::g1;
@@ -94,22 +96,7 @@ TickKind classify(const Ctrl& c) {
 /// pitch 0.2, shoulder roll ±0.2, elbow 0.6), pelvis placed so that the mean sole-point height
 /// is −penetration [m] (keel-sim's nominalStance).
 inline Eigen::Matrix<double, kNq, 1> nominalStance(g1::Data<double>& d, double penetration = 1.2e-3) {
-  Eigen::Matrix<double, kNq, 1> q = Eigen::Matrix<double, kNq, 1>::Zero();
-  q[2] = 0.7567;
-  q[6] = 1.0;
-  double* j = q.data() + 7;
-  j[0] = j[6] = -0.312;
-  j[3] = j[9] = 0.669;
-  j[4] = j[10] = -0.357;
-  j[15] = j[22] = 0.2;
-  j[16] = 0.2;
-  j[23] = -0.2;
-  j[18] = j[25] = 0.6;
-  g1::update(d, q, Eigen::Matrix<double, kNv, 1>::Zero().eval());
-  double z = 0;
-  for (int c = 0; c < 8; ++c) z += d.p_WF[g1::OpFrame::left_contact_0 + c].z();
-  q[2] -= z / 8 + penetration;
-  return q;
+  return keel::test::g1NominalStance(d, penetration);
 }
 
 /// keel-sim's single_leg configuration of the controller (see the file comment).

@@ -10,6 +10,8 @@
 #include <memory>
 #include <random>
 
+#include "g1_stance.hpp"
+
 namespace {
 
 using keel::wbc::ControllerStatus;
@@ -75,25 +77,7 @@ TEST(JointLimitRows, IntervalNeverEmpty) {
 }
 
 // --- G1 ticks --------------------------------------------------------------------------------
-ConfigVector nominalStance() {
-  ConfigVector q = ConfigVector::Zero();
-  q[2] = 0.7567;
-  q[6] = 1.0;
-  double* j = q.data() + 7;
-  j[0] = j[6] = -0.312;
-  j[3] = j[9] = 0.669;
-  j[4] = j[10] = -0.357;
-  j[15] = j[22] = 0.2;
-  j[16] = 0.2;
-  j[23] = -0.2;
-  j[18] = j[25] = 0.6;
-  auto d = std::make_unique<g1::Data<double>>();
-  g1::update(*d, q, TangentVector::Zero().eval());
-  double z = 0;
-  for (int c = 0; c < 8; ++c) z += d->p_WF[OpFrame::left_contact_0 + c].z();
-  q[2] -= z / 8;
-  return q;
-}
+ConfigVector nominalStance() { return keel::test::g1NominalStance(0.0); }
 
 void configure(Ctrl& c, const ConfigVector& q) {
   auto d = std::make_unique<g1::Data<double>>();

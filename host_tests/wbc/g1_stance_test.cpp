@@ -17,6 +17,7 @@
 #include <memory>
 
 #include "alloc_counter.hpp"
+#include "g1_stance.hpp"
 
 namespace {
 
@@ -34,25 +35,7 @@ using Ctrl = keel::wbc::Controller<G1Robot, QpSolver>;
 using CtrlCone = keel::wbc::Controller<G1Robot, QpSolver, keel::wbc::EdgeCone<4>>;
 
 /// FORMAT.md §6.1 nominal stance, pelvis placed so that the mean sole-point height is exactly 0.
-ConfigVector nominalStance() {
-  ConfigVector q = ConfigVector::Zero();
-  q[2] = 0.7567;
-  q[6] = 1.0;  // quaternion (x, y, z, w)
-  double* j = q.data() + 7;
-  j[0] = j[6] = -0.312;   // hip pitch
-  j[3] = j[9] = 0.669;    // knee
-  j[4] = j[10] = -0.357;  // ankle pitch
-  j[15] = j[22] = 0.2;    // shoulder pitch
-  j[16] = 0.2;
-  j[23] = -0.2;           // shoulder roll
-  j[18] = j[25] = 0.6;    // elbow
-  auto d = std::make_unique<g1::Data<double>>();
-  g1::update(*d, q, TangentVector::Zero().eval());
-  double z = 0;
-  for (int c = 0; c < 8; ++c) z += d->p_WF[OpFrame::left_contact_0 + c].z();
-  q[2] -= z / 8;
-  return q;
-}
+ConfigVector nominalStance() { return keel::test::g1NominalStance(0.0); }
 
 /// Leg joint rates solved from J_sole v = 0 for both feet (12 equations, 12 leg joints), so the
 /// state is consistent with the contacts (FORMAT.md §6.3).

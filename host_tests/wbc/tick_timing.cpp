@@ -14,6 +14,8 @@
 #include <memory>
 #include <vector>
 
+#include "../common/g1_stance.hpp"
+
 namespace {
 struct MonotonicClock {
   static std::int64_t nowNs() {
@@ -36,17 +38,7 @@ void report(const char* name, std::vector<double>& t) {
 
 int main(int argc, char** argv) {
   const int n = argc > 1 ? std::atoi(argv[1]) : 2000;
-  Eigen::Matrix<double, g1::kNq, 1> q = Eigen::Matrix<double, g1::kNq, 1>::Zero();
-  q[2] = 0.7567;
-  q[6] = 1;
-  double* j = q.data() + 7;
-  j[0] = j[6] = -0.312;
-  j[3] = j[9] = 0.669;
-  j[4] = j[10] = -0.357;
-  j[15] = j[22] = 0.2;
-  j[16] = 0.2;
-  j[23] = -0.2;
-  j[18] = j[25] = 0.6;
+  const Eigen::Matrix<double, g1::kNq, 1> q = keel::test::g1NominalJoints();
   auto c = std::make_unique<Ctrl>();
   c->com.c_ref = Eigen::Vector3d(0.0306, 0.0001, 0.6691);
   c->frames[0].enabled = true;

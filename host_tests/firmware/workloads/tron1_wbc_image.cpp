@@ -36,18 +36,10 @@ struct Rec {
 
 Ctrl controller;  // static (.bss): Data, Problem, Solver workspaces
 
-ws::Tron1Initial initial() {
-  ws::Tron1Initial in;
-  double* p = &in.q0[0];
-  static_assert(sizeof(ws::Tron1Initial) == sizeof(rec::kInitial), "recording layout");
-  for (unsigned i = 0; i < sizeof(rec::kInitial) / sizeof(rec::kInitial[0]); ++i) p[i] = ws::fromBits(rec::kInitial[i]);
-  return in;
-}
-
 }  // namespace
 
 int runWorkload(Replay& r) {
-  const ws::Tron1Initial in = initial();
+  const auto in = initialFromBits<ws::Tron1Initial>(rec::kInitial);
   return runControllerTicks<Ctrl, Rec>(
       r, controller, in,
       [](Ctrl& c, const ws::Tron1Initial& i) {

@@ -4,9 +4,11 @@
 // schedule of wbc_schedule.hpp). Shared by the robot images; S = double or float.
 //
 // Reported:
-//   info tau        FNV-1a of every tick's τ (kNj): bitwise equal wherever the C library's sin/cos
-//                   agree (the generated dynamics call std::sin/std::cos). The aarch64 comparison
-//                   is strict (STRICT_INFO: same glibc); on the M7 it is reported, not compared.
+//   info tau        FNV-1a of every tick's τ (kNj): bitwise equal wherever the C library's atan2
+//                   agrees (the generated dynamics use keel::math::sinCos and are bitwise on every
+//                   target; the orientation tasks' SO(3) log, wbc/math/so3.hpp, calls std::atan2).
+//                   The aarch64 comparison is strict (STRICT_INFO: same glibc); on the M7 it is
+//                   reported, not compared.
 //   info qp         FNV-1a of every tick's QP solution (v̇, f) and iteration count.
 //   close tau_abs   Σ_ticks Σ_j |τ_j| and Σ|f|, compared within the image's CLOSE_ULPS.
 //   close tau_<k>_<j>  a few torques.
@@ -16,12 +18,24 @@
 //                   have no fallback tick), or if the torque error exceeds @p tau_tol [N·m].
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include "replay.hpp"
 #include "wbc_schedule.hpp"
 
 namespace keel::firmware {
+
+/// The schedule's initial values (a struct of doubles, e.g. wbc_schedule::G1Initial) from the
+/// recording's bit patterns (recorded/<robot>_ticks.hpp kInitial).
+template <class Init, std::size_t N>
+Init initialFromBits(const std::uint64_t (&bits)[N]) {
+  static_assert(sizeof(Init) == sizeof(bits), "recording layout");
+  Init in;
+  double* p = &in.q0[0];
+  for (std::size_t i = 0; i < N; ++i) p[i] = wbc_schedule::fromBits(bits[i]);
+  return in;
+}
 
 template <class Ctrl, class Rec, class Init, class Configure, class Schedule>
 int runControllerTicks(Replay& r, Ctrl& c, const Init& in, Configure configure, Schedule schedule, double tau_tol) {

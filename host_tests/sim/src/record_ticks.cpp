@@ -26,6 +26,7 @@
 
 #include "keel_sim/plant.hpp"
 #include "keel_sim/robot_presets.hpp"
+#include "../../common/g1_stance.hpp"
 #include "wbc_schedule.hpp"
 
 namespace {
@@ -140,26 +141,12 @@ int main(int argc, char** argv) {
   for (int i = 1; i + 1 < argc; ++i)
     if (std::string(argv[i]) == "--out") out = argv[i + 1];
   int rc = 0;
-  {  // G1: keel-sim's nominal stance (scenarios.cpp nominalStance, penetration 1.2 mm)
+  {  // G1: keel-sim's nominal stance (keel::test::g1NominalStance, penetration 1.2 mm)
     namespace g1 = keel::g1;
     using Q = Eigen::Matrix<double, g1::kNq, 1>;
     using V = Eigen::Matrix<double, g1::kNv, 1>;
-    Q q = Q::Zero();
-    q[2] = 0.7567;
-    q[6] = 1.0;
-    double* j = q.data() + 7;
-    j[0] = j[6] = -0.312;
-    j[3] = j[9] = 0.669;
-    j[4] = j[10] = -0.357;
-    j[15] = j[22] = 0.2;
-    j[16] = 0.2;
-    j[23] = -0.2;
-    j[18] = j[25] = 0.6;
     auto d = std::make_unique<g1::Data<double>>();
-    g1::update(*d, q, V::Zero().eval());
-    double z = 0;
-    for (int c = 0; c < 8; ++c) z += d->p_WF[g1::OpFrame::left_contact_0 + c].z();
-    q[2] -= z / 8 + 1.2e-3;
+    Q q = keel::test::g1NominalStance(*d, 1.2e-3);
     g1::update(*d, q, V::Zero().eval());
     ws::G1Initial in{};
     for (int i = 0; i < g1::kNq; ++i) in.q0[i] = q[i];

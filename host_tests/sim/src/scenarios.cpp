@@ -74,28 +74,6 @@ Blend minJerk(double t, double t0, double T) {
           60 * x * (1 - x) * (1 - 2 * x) / (T * T)};
 }
 
-/// FORMAT.md §6.1 nominal joints; the pelvis placed so that the mean sole-point height is
-/// −penetration (the plant's spheres start loaded).
-ConfigVector nominalStance(double penetration) {
-  ConfigVector q = ConfigVector::Zero();
-  q[2] = 0.7567;
-  q[6] = 1.0;
-  double* j = q.data() + 7;
-  j[0] = j[6] = -0.312;
-  j[3] = j[9] = 0.669;
-  j[4] = j[10] = -0.357;
-  j[15] = j[22] = 0.2;
-  j[16] = 0.2;
-  j[23] = -0.2;
-  j[18] = j[25] = 0.6;
-  auto d = std::make_unique<g1::Data<double>>();
-  g1::update(*d, q, TangentVector::Zero().eval());
-  double z = 0;
-  for (int c = 0; c < 8; ++c) z += d->p_WF[OpFrame::left_contact_0 + c].z();
-  q[2] -= z / 8 + penetration;
-  return q;
-}
-
 /// Ray distance from o along the unit direction u to the boundary of a CCW convex polygon.
 double rayToHull(const keel::wbc::ConvexHull2<double, 8>& hull, const Eigen::Vector2d& o,
                  const Eigen::Vector2d& u) {
@@ -483,7 +461,7 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
   faults.configurePlant(&po);
   Plant plant(po);
 
-  const ConfigVector q0 = nominalStance(s.get("penetration", 1.2e-3));
+  const ConfigVector q0 = keel::test::g1NominalStance(s.get("penetration", 1.2e-3));
   auto ctrl = std::make_unique<Ctrl>();
   auto d = std::make_unique<g1::Data<double>>();
   g1::update(*d, q0, TangentVector::Zero().eval());

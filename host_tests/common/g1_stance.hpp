@@ -1,0 +1,51 @@
+// The G1's nominal standing configuration used by the tests, the simulation and the timing
+// workloads (one definition; ../shared/qp/FORMAT.md §6.1 nominal joints).
+#pragma once
+
+#include <memory>
+
+#include <Eigen/Core>
+
+#include "g1_dynamics.hpp"
+
+namespace keel::test {
+
+using G1Config = Eigen::Matrix<double, keel::g1::kNq, 1>;
+
+/// FORMAT.md §6.1 nominal joints (hip pitch −0.312, knee 0.669, ankle pitch −0.357, shoulder
+/// pitch 0.2, shoulder roll ±0.2, elbow 0.6 [rad]), identity base orientation (quaternion x, y, z,
+/// w), pelvis at z = 0.7567 m, not yet placed on the ground.
+inline G1Config g1NominalJoints() {
+  G1Config q = G1Config::Zero();
+  q[2] = 0.7567;
+  q[6] = 1.0;
+  double* j = q.data() + 7;
+  j[0] = j[6] = -0.312;   // hip pitch
+  j[3] = j[9] = 0.669;    // knee
+  j[4] = j[10] = -0.357;  // ankle pitch
+  j[15] = j[22] = 0.2;    // shoulder pitch
+  j[16] = 0.2;
+  j[23] = -0.2;           // shoulder roll
+  j[18] = j[25] = 0.6;    // elbow
+  return q;
+}
+
+/// g1NominalJoints() with the pelvis lowered so that the mean height of the 8 sole points is
+/// −penetration [m] (0: on the ground; the plant's spheres start loaded with 1.2e-3). d is left
+/// updated at the unlowered configuration.
+inline G1Config g1NominalStance(keel::g1::Data<double>& d, double penetration) {
+  G1Config q = g1NominalJoints();
+  keel::g1::update(d, q, Eigen::Matrix<double, keel::g1::kNv, 1>::Zero().eval());
+  double z = 0;
+  for (int c = 0; c < 8; ++c) z += d.p_WF[keel::g1::OpFrame::left_contact_0 + c].z();
+  q[2] -= z / 8 + penetration;
+  return q;
+}
+
+/// The same, with its own (heap) workspace: set-up code only.
+inline G1Config g1NominalStance(double penetration) {
+  auto d = std::make_unique<keel::g1::Data<double>>();
+  return g1NominalStance(*d, penetration);
+}
+
+}  // namespace keel::test
