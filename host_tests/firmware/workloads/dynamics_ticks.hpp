@@ -7,13 +7,11 @@
 // angles uniform inside [kPosLower, kPosUpper], velocities uniform in +-2 (rad/s, m/s).
 //
 // Reported per image:
-//   info dyn         FNV-1a of every output of update() (M, nle, g, J, Jdot_v, com, Jcom,
-//                    Jcom_dot_v, Ag, Ag_dot_v, hg, R_WF, p_WF): bitwise equal only where the
-//                    C library's sin/cos agree (the generated code calls std::sin/std::cos: see
-//                    README, libm). Not compared.
+//   hash dyn         FNV-1a of every output of update() (M, nle, g, J, Jdot_v, com, Jcom,
+//                    Jcom_dot_v, Ag, Ag_dot_v, hg, R_WF, p_WF): bitwise equal on every target
+//                    (the generated code calls keel::math::sinCos, basic operations only).
 //   close <block>    sum of |x| over each output block, compared within CLOSE_ULPS (default
-//                    4096 ulp = 9.1e-13 relative): the stated cross-target tolerance for code
-//                    that goes through libm.
+//                    4096 ulp = 9.1e-13 relative): kept as a readable per-block figure.
 //   status           1 unless, at every state, M(0,0) equals the total mass to 1e-12 (in the
 //                    base-frame convention the linear-linear block is m I) and M is symmetric
 //                    positive definite (LDL^T succeeds with positive pivots).
@@ -86,21 +84,21 @@ int runDynamicsTicks(Replay& r, typename Robot::Data& d, std::uint32_t seed) {
     Eigen::LDLT<Eigen::Ref<Eigen::Matrix<double, Robot::kNv, Robot::kNv>>> ldlt(Mf);
     if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0.0)) status = 1;
 
-    r.info("dyn", d.M);
-    r.info("dyn", d.nle);
-    r.info("dyn", d.g);
+    r.hash("dyn", d.M);
+    r.hash("dyn", d.nle);
+    r.hash("dyn", d.g);
     for (int f = 0; f < Robot::kNumFrames; ++f) {
-      r.info("dyn", d.J[f]);
-      r.info("dyn", d.Jdot_v[f]);
-      r.info("dyn", d.R_WF[f]);
-      r.info("dyn", d.p_WF[f]);
+      r.hash("dyn", d.J[f]);
+      r.hash("dyn", d.Jdot_v[f]);
+      r.hash("dyn", d.R_WF[f]);
+      r.hash("dyn", d.p_WF[f]);
     }
-    r.info("dyn", d.com);
-    r.info("dyn", d.Jcom);
-    r.info("dyn", d.Jcom_dot_v);
-    r.info("dyn", d.Ag);
-    r.info("dyn", d.Ag_dot_v);
-    r.info("dyn", d.hg);
+    r.hash("dyn", d.com);
+    r.hash("dyn", d.Jcom);
+    r.hash("dyn", d.Jcom_dot_v);
+    r.hash("dyn", d.Ag);
+    r.hash("dyn", d.Ag_dot_v);
+    r.hash("dyn", d.hg);
     sums[0] += absSum(d.M);
     sums[1] += absSum(d.nle);
     sums[2] += absSum(d.g);

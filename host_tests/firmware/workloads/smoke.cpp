@@ -15,12 +15,15 @@
 //           (`info`), with a few `near` values. Measured on 20000 angles: newlib (M7) and glibc
 //           (x86-64, aarch64) differ by 1 ulp for 2.8 % (sin), 3.4 % (cos), 24 % (atan2) of them;
 //           exp agreed on all. Code that must be bitwise across targets cannot call them.
-//   keel_trig  keel::math::sincos on the same angles: basic operations only, so bitwise (hash).
+//   keel_trig  keel::math::sincos, keel::math::atan2 and keel::math::exp on the same arguments:
+//           basic operations only, so bitwise (hash).
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
 
+#include "keel/math/atan2.hpp"
+#include "keel/math/exp.hpp"
 #include "keel/math/sincos.hpp"
 #include "replay.hpp"
 
@@ -62,7 +65,7 @@ int runWorkload(Replay& r) {
     M.diagonal().array() += double(kN);
     Eigen::LDLT<Eigen::Ref<Eigen::Matrix<double, kN, kN>>> llt(M);  // factors M in place
     y = llt.solve(b);
-    double fm[4 * kAngles], sq[kAngles], kt[2 * kAngles];
+    double fm[4 * kAngles], sq[kAngles], kt[4 * kAngles];
     for (int k = 0; k < kAngles; ++k) {
       const double a = angles[k];
       fm[4 * k + 0] = std::sin(a);
@@ -70,7 +73,9 @@ int runWorkload(Replay& r) {
       fm[4 * k + 2] = std::atan2(a, 1.0 - a);
       fm[4 * k + 3] = std::exp(a);
       sq[k] = std::sqrt(a + 4.0);
-      keel::math::sincos(a, kt[2 * k], kt[2 * k + 1]);
+      keel::math::sincos(a, kt[4 * k], kt[4 * k + 1]);
+      kt[4 * k + 2] = keel::math::atan2(a, 1.0 - a);
+      kt[4 * k + 3] = keel::math::exp(a);
     }
     r.tickEnd();
 
@@ -84,7 +89,7 @@ int runWorkload(Replay& r) {
     r.hash("linalg", y);
     r.hash("sqrt", sq, kAngles);
     r.info("libm", fm, 4 * kAngles);
-    r.hash("keel_trig", kt, 2 * kAngles);
+    r.hash("keel_trig", kt, 4 * kAngles);
     if (t == 0) {
       r.value("y0", y(0));
       r.value("sqrt_a0", sq[0]);

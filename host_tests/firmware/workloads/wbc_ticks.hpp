@@ -4,12 +4,10 @@
 // schedule of wbc_schedule.hpp). Shared by the robot images; S = double or float.
 //
 // Reported:
-//   info tau        FNV-1a of every tick's τ (kNj): bitwise equal wherever the C library's atan2
-//                   agrees (the generated dynamics use keel::math::sinCos and are bitwise on every
-//                   target; the orientation tasks' SO(3) log, wbc/math/so3.hpp, calls std::atan2).
-//                   The aarch64 comparison is strict (STRICT_INFO: same glibc); on the M7 it is
-//                   reported, not compared.
-//   info qp         FNV-1a of every tick's QP solution (v̇, f) and iteration count.
+//   hash tau        FNV-1a of every tick's τ (kNj): bitwise equal on every target. The generated
+//                   dynamics call keel::math::sinCos and the orientation tasks' SO(3) log
+//                   (wbc/math/so3.hpp) keel::math::atan2, so no C-library function is in the tick.
+//   hash qp         FNV-1a of every tick's QP solution (v̇, f) and iteration count (bitwise too).
 //   close tau_abs   Σ_ticks Σ_j |τ_j| and Σ|f|, compared within the image's CLOSE_ULPS.
 //   close tau_<k>_<j>  a few torques.
 //   note tau_err_*  max_j |τ_j − τ_rec,j| against the recorder's double torques (every
@@ -61,11 +59,11 @@ int runControllerTicks(Replay& r, Ctrl& c, const Init& in, Configure configure, 
       r.note("first_bad_qp_status", double(int(out.qp_status)));
     }
     iterations += out.qp_iterations;
-    r.info("tau", out.tau);
-    r.info("qp", out.vdot);
-    r.info("qp", out.f);
+    r.hash("tau", out.tau);
+    r.hash("qp", out.vdot);
+    r.hash("qp", out.f);
     const double it = out.qp_iterations;
-    r.info("qp", &it, 1);
+    r.hash("qp", &it, 1);
     for (int j = 0; j < kNj; ++j) tau_abs += out.tau[j] < 0 ? -double(out.tau[j]) : double(out.tau[j]);
     for (int i = 0; i < out.f.size(); ++i) f_abs += out.f[i] < 0 ? -double(out.f[i]) : double(out.f[i]);
     if (t % Rec::kTauStride == 0) {

@@ -10,6 +10,9 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "keel/math/atan2.hpp"
+#include "keel/math/sincos.hpp"
+
 namespace keel::spatial {
 
 template <typename S>
@@ -36,8 +39,8 @@ inline Matrix3<S> se3LeftJacobian(const Vector3<S>& phi) {
     a = S(0.5) - t2 / S(24);
     b = S(1) / S(6) - t2 / S(120);
   } else {
-    a = (S(1) - std::cos(t)) / t2;
-    b = (t - std::sin(t)) / (t2 * t);
+    a = (S(1) - keel::math::cos(t)) / t2;
+    b = (t - keel::math::sin(t)) / (t2 * t);
   }
   const Matrix3<S> K = hat(phi);
   return Matrix3<S>::Identity() + a * K + b * K * K;
@@ -52,7 +55,7 @@ inline Matrix3<S> se3LeftJacobianInverse(const Vector3<S>& phi) {
   if (t < S(1e-4)) {
     c = S(1) / S(12) + t2 / S(720);
   } else {
-    c = S(1) / t2 - (S(1) + std::cos(t)) / (S(2) * t * std::sin(t));
+    c = S(1) / t2 - (S(1) + keel::math::cos(t)) / (S(2) * t * keel::math::sin(t));
   }
   const Matrix3<S> K = hat(phi);
   return Matrix3<S>::Identity() - S(0.5) * K + c * K * K;
@@ -64,8 +67,8 @@ inline Eigen::Quaternion<S> quaternionExp(const Vector3<S>& phi) {
   const S t = phi.norm();
   const S half = S(0.5) * t;
   // sin(t/2)/t with its Taylor series near 0.
-  const S k = t < S(1e-4) ? S(0.5) - t * t / S(48) : std::sin(half) / t;
-  return Eigen::Quaternion<S>(std::cos(half), k * phi.x(), k * phi.y(), k * phi.z());
+  const S k = t < S(1e-4) ? S(0.5) - t * t / S(48) : keel::math::sin(half) / t;
+  return Eigen::Quaternion<S>(keel::math::cos(half), k * phi.x(), k * phi.y(), k * phi.z());
 }
 
 /// log of a unit quaternion: phi with exp(phi) = q, |phi| <= pi (the shortest rotation).
@@ -74,7 +77,7 @@ inline Vector3<S> quaternionLog(Eigen::Quaternion<S> q) {
   if (q.w() < S(0)) q.coeffs() = -q.coeffs();
   const Vector3<S> u = q.vec();
   const S s = u.norm();
-  const S t = S(2) * std::atan2(s, q.w());  // rotation angle in [0, pi]
+  const S t = S(2) * keel::math::atan2(s, q.w());  // rotation angle in [0, pi]
   const S k = s < S(1e-8) ? S(2) / q.w() : t / s;
   return k * u;
 }

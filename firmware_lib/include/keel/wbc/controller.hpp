@@ -44,6 +44,7 @@
 #include <keel/conventions.hpp>
 #include <keel/qp/types.hpp>
 
+#include "keel/math/exp.hpp"
 #include "keel/wbc/common.hpp"
 #include "keel/wbc/constraints/contact_no_slip.hpp"
 #include "keel/wbc/constraints/cop.hpp"
@@ -322,7 +323,7 @@ class Controller {
   }
 
   void fallback(const TangentVector& v) {
-    const S alpha = std::exp(-dt_safe() / fallback_decay_time);
+    const S alpha = keel::math::exp(-dt_safe() / fallback_decay_time);
     tau_decay_ *= alpha;
     for (int j = 0; j < kNj; ++j) {
       const S qd = v[kNv - kNj + j];

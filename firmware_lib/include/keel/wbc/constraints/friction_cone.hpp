@@ -11,6 +11,8 @@
 #include <Eigen/Core>
 #include <cmath>
 
+#include "keel/math/sincos.hpp"
+
 namespace keel::wbc {
 
 /// U (3×M): the cone edges expressed in W, columns R_WC u_i. mu ≥ 0 [-].
@@ -21,7 +23,7 @@ Eigen::Matrix<S, 3, M> frictionConeEdges(S mu, const Eigen::Matrix<S, 3, 3>& R_W
   for (int i = 0; i < M; ++i) {
     // π written out: M_PI is not standard C++ (newlib hides it under -std=c++17).
     const S a = S(2) * S(3.14159265358979323846) * (S(i) + S(0.5)) / S(M);  // 2π(i' − ½)/m with i' = i + 1
-    const Eigen::Matrix<S, 3, 1> u_C(mu * std::cos(a), mu * std::sin(a), S(1));
+    const Eigen::Matrix<S, 3, 1> u_C(mu * keel::math::cos(a), mu * keel::math::sin(a), S(1));
     U.col(i) = R_WC * u_C;
   }
   return U;

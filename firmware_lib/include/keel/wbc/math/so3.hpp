@@ -10,12 +10,13 @@
 #include <Eigen/Core>
 #include <cmath>
 
+#include "keel/math/atan2.hpp"
+
 namespace keel::wbc {
 
 /// log(R) ∈ so(3) as a rotation vector [rad]. R: 3×3 rotation (orthonormal, det +1).
 template <typename S>
 Eigen::Matrix<S, 3, 1> log3(const Eigen::Matrix<S, 3, 3>& R) {
-  using std::atan2;
   using std::sqrt;
   const Eigen::Matrix<S, 3, 1> s(S(0.5) * (R(2, 1) - R(1, 2)), S(0.5) * (R(0, 2) - R(2, 0)),
                                  S(0.5) * (R(1, 0) - R(0, 1)));
@@ -23,7 +24,7 @@ Eigen::Matrix<S, 3, 1> log3(const Eigen::Matrix<S, 3, 3>& R) {
   if (c > S(1)) c = S(1);
   if (c < S(-1)) c = S(-1);
   const S sn = s.norm();
-  const S theta = atan2(sn, c);
+  const S theta = keel::math::atan2(sn, c);  // bitwise on every target
   if (theta < S(1e-4)) return s * (S(1) + theta * theta / S(6));
   // π written out: M_PI is not standard C++ (newlib hides it under -std=c++17).
   if (S(3.14159265358979323846) - theta > S(1e-3)) return s * (theta / sn);
