@@ -44,8 +44,56 @@ using Res = keel::qp::Result<double, kN, kNEq, kNIn>;
 using keel::qp::Status;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// The decoded problem of the current input, written by fail() in the text format of
+// host_tests/qp/regressions/README.md (exact: C99 hex floats), so that a finding can be turned
+// into a regression test without the fuzzer (KEEL_FUZZ_QP_DUMP=<file>; default stderr).
+struct Current {
+  const Prob* P = nullptr;
+  const Prob* P0 = nullptr;  // the warm-start predecessor (null: cold)
+  const double* zt = nullptr;  // the decoder's target point (feasible unless a side cut it off)
+  int max_iter = 0;
+} g_cur;
+
+void dumpProblem(std::FILE* f) {
+  if (!g_cur.P) return;
+  const Prob& P = *g_cur.P;
+  const int n = P.n < 1 ? 0 : (P.n > kN ? kN : P.n);
+  auto vec = [&](const char* name, const double* x, int len) {
+    std::fprintf(f, "%s", name);
+    for (int i = 0; i < len; ++i) std::fprintf(f, " %a", x[i]);
+    std::fprintf(f, "\n");
+  };
+  std::fprintf(f, "keel-qp-case 1\nsizes %d %d %d\nmax_iter %d\nwarm %d\n", n, P.n_eq, P.n_in, g_cur.max_iter,
+               g_cur.P0 ? 1 : 0);
+  std::fprintf(f, "H");
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) std::fprintf(f, " %a", i >= j ? P.H(i, j) : P.H(j, i));
+  std::fprintf(f, "\n");
+  vec("g", P.g.data(), n);
+  if (g_cur.P0) vec("g_warm", g_cur.P0->g.data(), n);
+  std::fprintf(f, "A_eq");
+  for (int i = 0; i < P.n_eq; ++i)
+    for (int j = 0; j < n; ++j) std::fprintf(f, " %a", P.A_eq(i, j));
+  std::fprintf(f, "\n");
+  vec("b_eq", P.b_eq.data(), P.n_eq);
+  std::fprintf(f, "C");
+  for (int i = 0; i < P.n_in; ++i)
+    for (int j = 0; j < n; ++j) std::fprintf(f, " %a", P.C(i, j));
+  std::fprintf(f, "\n");
+  vec("l", P.l.data(), P.n_in);
+  vec("u", P.u.data(), P.n_in);
+  vec("lb", P.lb.data(), n);
+  vec("ub", P.ub.data(), n);
+  if (g_cur.zt) vec("z_target", g_cur.zt, n);
+  std::fprintf(f, "end\n");
+}
+
 [[noreturn]] void fail(const char* what, Status st, int iters) {
   std::fprintf(stderr, "QP contract violated: %s (status %s, iterations %d)\n", what, keel::qp::toString(st), iters);
+  const char* path = std::getenv("KEEL_FUZZ_QP_DUMP");
+  std::FILE* f = path ? std::fopen(path, "w") : nullptr;
+  dumpProblem(f ? f : stderr);
+  if (f) std::fclose(f);
   std::abort();
 }
 
@@ -159,10 +207,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   Sol& S = solver();
   S.resetWarmStart();  // every input is self-contained (reproducible from its bytes alone)
+  g_cur = Current{P.get(), nullptr, zt.data(), st.max_iter};
+  std::unique_ptr<Prob> P0;
   if (st.warm_start) {
     // first solve the problem with g perturbed, then the problem itself warm-started from it
-    auto P0 = std::make_unique<Prob>(*P);
+    P0 = std::make_unique<Prob>(*P);
     for (int j = 0; j < kN; ++j) P0->g[j] += scaled(p, k) * (p.ConsumeBool() ? 1e-2 : 1.0);
+    g_cur.P0 = P0.get();
     S.solve(*P0, st, *R);
   }
   const Status status = S.solve(*P, st, *R);

@@ -1,5 +1,5 @@
 # QP solver: fixture reader, long-double KKT checks, tests, keel-qp-bench, Google Benchmark.
-add_library(keel_qp_fixtures STATIC fixture_io.cpp kkt_check.cpp)
+add_library(keel_qp_fixtures STATIC fixture_io.cpp kkt_check.cpp qp_case_io.cpp)
 target_include_directories(keel_qp_fixtures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(keel_qp_fixtures PUBLIC keel::qp)
 
@@ -9,6 +9,10 @@ target_link_libraries(keel-qp-bench PRIVATE keel_qp_fixtures)
 keel_add_gtest(keel_qp_fixtures_test SOURCES qp_fixtures_test.cpp LIBS keel_qp_fixtures LABELS qp)
 keel_add_gtest(keel_qp_random_test SOURCES qp_random_test.cpp LIBS keel_qp_fixtures LABELS qp)
 keel_add_gtest(keel_qp_api_test SOURCES qp_api_test.cpp LIBS keel_qp_fixtures ALLOC_COUNTER LABELS qp)
+# Fuzzer findings (regressions/README.md): the status is checked for truth, case by case.
+keel_add_gtest(keel_qp_regression_test SOURCES qp_regression_test.cpp LIBS keel_qp_fixtures LABELS qp)
+target_compile_definitions(keel_qp_regression_test PRIVATE
+  KEEL_QP_REGRESSIONS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/regressions")
 
 # Google Benchmark (kept here, not in host_tests/bench/, which another part of the project owns).
 # Host only: cross builds (KEEL_TARGET_TESTS_ONLY) have no Google Benchmark.

@@ -61,8 +61,8 @@
 //     normal-equations factor, which squares cond(V). When it cancels (|dζ|² < 10⁻²|v_p|²) it
 //     is re-orthogonalised once ("twice is enough": Giraud, Langou, Rozložník, Comput. Math.
 //     Appl. 50 (2005)); without this, rounding makes GI cycle on those instances.
-// (7) An infeasibility certificate is verified in z-space before it is returned
-//     (‖Σ y_c a_c‖∞ ≤ 1e-9·(1 + Σ|y_c|‖a_c‖)); an unverifiable one is a kNumericalFailure.
+// (7) An infeasibility certificate is verified on the original rows before it is returned
+//     (see "Ill-conditioned H" below); an unverifiable one is a kNumericalFailure.
 // (8) Pricing: evaluate() skips a row outside W while z has provably not moved far enough to
 //     violate it (path length of z against the row's slack/‖a‖, Cauchy–Schwarz plus the
 //     rounding bound of the dot product, see evaluate()): the result is bitwise the same as
@@ -85,10 +85,49 @@
 //
 // ── Semidefinite H ──────────────────────────────────────────────────────────────────────────
 // H must be positive definite. A Cholesky pivot (or diagonal entry of D) ≤ 100·ε·max_i H_ii
-// returns Status::kNumericalFailure before any iteration; no regularisation is added silently
+// returns Status::kNumericalFailure before any iteration (kBadInput instead when the other data
+// break the contract: they are still validated, fuzzer finding); no regularisation is added silently
 // (the controller owns its regularisation task, so the problem stays the one it asked for).
 // Only the lower triangle of H is read, for the checks, the factorisation and H z (H is assumed
 // symmetric; the upper triangle is never touched, so it is not checked for NaN either).
+//
+// ── Ill-conditioned H: what each status promises ───────────────────────────────────────────
+// The range-space method works with z₀ = −H⁻¹g and H⁻¹A_Wᵀ: with cond(H) ≳ 1e11 (or a large
+// ‖z₀‖ against ‖z‖) the rounding of these can exceed the tolerances, so an iterate that the
+// iteration accepts may violate a row of W, or the stationarity, by far more than tol_primal;
+// and a dual direction computed on a near-dependent W can "prove" infeasibility of a feasible
+// problem at rounding level. Found by the libFuzzer QP target (host_tests/fuzz, cond(H) up to
+// n·1e12 and beyond); the cases are in host_tests/qp/regressions/. The solver therefore checks
+// the status it returns against the caller's data (H, g, rows, bounds as given), and promises:
+//  * kOptimal ⇒ every row (equalities, general rows, bounds; the rows of W included) holds to
+//    tol_primal·(1 + |b_i|), every row of W (the only rows with a multiplier ≠ 0) is active to
+//    that tolerance, |a_iᵀz − b_i| ≤ tol_primal·(1 + |b_i|) (complementarity), the stationarity
+//    residual r = Hz + g + A_eqᵀy_eq + Cᵀy_in + y_bnd satisfies ‖r‖∞ ≤ tol_dual·(1 + max_j T_j), T_j = |g_j| + Σ_k|H_jk z_k| + Σ_i|a_ij y_i| (the
+//    scaling of host_tests/qp/kkt_check.hpp), and the multipliers have the right signs. Rows
+//    outside W were checked by the pricing at the same z; finalize() checks the rows of W and r
+//    (computed in working precision: its rounding is ≤ (n + m)ε·T_j, far below tol_dual).
+//  * kInfeasible ⇒ y (σ(y) = −1) proves that no z with ‖z‖₁ ≤ Z = 10³(1 + ‖z_k‖₁) (z_k the
+//    iterate at which infeasibility was detected, returned in z) satisfies every row even
+//    relaxed by its tolerance t_i = tol_primal·(1 + |b_i|): the solver accepts the certificate
+//    only when −σ(y) > 2(Σ|y_i|t_i + Z‖Σ y_i a_i‖∞), with the rounding of σ and of Σ y_i a_i
+//    bounded explicitly (giStep). This is a statement about the data, not about the iterate,
+//    and it is checkable: host_tests/qp/kkt_check.hpp checkCertificate().
+//  * Otherwise kNumericalFailure (never optimal with a violated row, never infeasible with an
+//    unverified certificate); z and the multipliers are then the last iterate, nothing claimed,
+//    and the warm-start memory is dropped. A warm-started call that ends so is repeated once
+//    from the cold start (the equalities only) with the iteration budget left, because a
+//    guessed working set can be ill-conditioned where GI's own path is not (hard instance 71
+//    warm-started from instance 70: the guess gave z off by 0.14 at scaled KKT 2.4e-5, the
+//    retry solves it to 5e-8).
+// Cost of the checks (callgrind, host_tests/qp/README.md): the rows of W are evaluated anyway
+// for primal_residual; stationarity is first tested against T'_j = |g_j| + |(Hz)_j| + |(Aᵀy)_j|
+// ≤ T_j (O(n)), and the term-by-term T_j (one pass over the lower triangle of H_dd and the
+// non-zeros of W) is summed only when that fails: +0.9…1.1 k instructions per solve (+0.4 % on
+// warm traj A). Outputs on ../shared/qp: bitwise the same solution files on traj A/B, switch,
+// single, hard and infeasible (cold and warm) except hard warm-started tick after tick (a mode
+// the hard family is not meant for): instance 71 was "optimal" there with |z − z_ref| = 0.14 and
+// is now solved by the cold retry, so 72…99 start from other working sets (all optimal, max
+// |z − z_ref| 7.2e-7).
 //
 // ── Tolerances (Settings) ───────────────────────────────────────────────────────────────────
 // A row i is violated when its violation exceeds tol_primal·(1 + |b_i|), b_i the bound on the
@@ -97,7 +136,9 @@
 // For float, tolerances below 64·ε are raised to 64·ε.
 //
 // ── Iteration cap ───────────────────────────────────────────────────────────────────────────
-// One iteration = one GI step (full or partial) or one multiplier-sign repair drop. When the cap
+// One iteration = one GI step (full or partial) or one multiplier-sign repair drop; the count
+// never exceeds the cap: a sign repair that reaches the cap drops every inequality of W at once
+// (uncounted), which leaves GI's dual feasible starting point. When the cap
 // is hit the result is the best iterate seen at the top of the GI loop, by the criterion
 // "smallest maximum distance max_i violation_i/‖a_i‖₂ to a violated half-space". Every such
 // iterate has all (independent) equalities in W, so it satisfies A_eq z = b_eq; its stationarity
@@ -159,6 +200,7 @@ class Solver {
   // ---- setup ----
   Status setup(const ProblemType& qp);
   Status packRows(const ProblemType& qp);
+  Status notPositiveDefinite(const ProblemType& qp);
   bool packBlock(const Scalar* M, int ld, int rows, int id0);
   static int appendNonZeros(const Scalar* __restrict row, int j0, int j1, Scalar* __restrict val,
                             std::int16_t* __restrict idx, int cnt);
@@ -186,20 +228,21 @@ class Solver {
   }
   void zFromW();
   void resolve();                                        // (1) + refinement + sign repair
+  void dropSign(int k);                                  // sign-repair drop, never past the cap
   Scalar evaluate(int& p, Scalar& psg, Scalar& pviol);
   void saveBest(Scalar worst);
   bool workingSetClean() const;
   void projectBestOntoEqualities();
   enum class Step : std::uint8_t { kDone, kInfeasible, kCap, kNumerical };
   Step giStep(int p, Scalar sg, Scalar viol, ResultType& res);
-  void finalize(const ProblemType& qp, const Scalar* z, int m, const std::int16_t* id, const Scalar* sg,
+  bool finalize(const ProblemType& qp, const Scalar* z, int m, const std::int16_t* id, const Scalar* sg,
                 const Scalar* mu, Scalar known_viol, ResultType& res);
   void clearResult(ResultType& res) const;
 
   // sizes
   int n_ = 0, neq_ = 0, nin_ = 0, nd_ = 0, nk_ = 0, nchecked_ = 0;
   int iter_ = 0, cap_ = 0;
-  Scalar tolp_ = 0, tau_ = 0, cert_tol_ = 0, last_viol_ = 0;
+  Scalar tolp_ = 0, told_ = 0, tau_ = 0, last_viol_ = 0;
   // H = blkdiag(L_d L_dᵀ, D): L_ column-major (ld NMax), Linv_[k] = 1/L_kk (k < n_d), 1/√D_k.
   Scalar L_[NMax * NMax];
   Scalar Linv_[NMax];

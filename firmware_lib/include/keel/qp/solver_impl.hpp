@@ -78,7 +78,7 @@ Status KEEL_QP_CLS::setup(const ProblemType& qp) {
       for (int i = j; i < nd; ++i) Lj[i] -= a * A[i];
     }
     const Scalar piv = Lj[j];
-    if (!(piv > thr * H[j * NMax + j])) return Status::kNumericalFailure;
+    if (!(piv > thr * H[j * NMax + j])) return notPositiveDefinite(qp);
     const Scalar ljj = std::sqrt(piv);
     const Scalar inv = Scalar(1) / ljj;
     Lj[j] = ljj;
@@ -88,7 +88,7 @@ Status KEEL_QP_CLS::setup(const ProblemType& qp) {
   for (int k = nd; k < n; ++k) {
     const Scalar a = H[k * NMax + k];
     if (!(a - a == Scalar(0))) return Status::kBadInput;
-    if (!(a > 0)) return Status::kNumericalFailure;
+    if (!(a > 0)) return notPositiveDefinite(qp);
     Linv_[k] = Scalar(1) / std::sqrt(a);
   }
   // z₀ = −H⁻¹g.
@@ -97,6 +97,20 @@ Status KEEL_QP_CLS::setup(const ProblemType& qp) {
   for (int k = nd; k < n; ++k) t1_[k] *= Linv_[k];
   solveLt(t1_, z0_);
   return packRows(qp);
+}
+
+KEEL_QP_TPL
+Status KEEL_QP_CLS::notPositiveDefinite(const ProblemType& qp) {
+  // H is not positive definite to working precision. Bad input takes precedence (types.hpp:
+  // kBadInput for NaN/Inf, l > u, ...), so the rest of the data is still validated: the
+  // diagonal block's entries and every row and bound (packRows).
+  const Scalar* H = qp.H.data();
+  for (int k = nd_; k < n_; ++k) {
+    const Scalar a = H[k * NMax + k];
+    if (!(a - a == Scalar(0))) return Status::kBadInput;
+  }
+  const Status st = packRows(qp);
+  return st == Status::kOptimal ? Status::kNumericalFailure : st;
 }
 
 KEEL_QP_TPL
@@ -491,8 +505,7 @@ void KEEL_QP_CLS::resolve() {
         k = s;
       }
     if (k < 0) break;
-    dropSlot(k);
-    ++iter_;
+    dropSign(k);
   }
   for (int pass = 0; pass <= NMax; ++pass) {
     for (int k = 0; k < n_; ++k) w_[k] = 0;
@@ -520,10 +533,23 @@ void KEEL_QP_CLS::resolve() {
         k = s;
       }
     if (k < 0) break;
-    dropSlot(k);
-    ++iter_;
+    dropSign(k);
     solveS(e_, mu_);
   }
+}
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::dropSign(int k) {
+  // One multiplier-sign repair drop (one iteration). At the cap, instead, every inequality
+  // leaves W at once, uncounted: the equality-constrained minimum is dual feasible (GI's own
+  // starting point), so the sign repair ends and the iteration count never exceeds the cap.
+  if (iter_ < cap_) {
+    dropSlot(k);
+    ++iter_;
+    return;
+  }
+  for (int s = m_ - 1; s >= 0; --s)
+    if (!seq_[s]) dropSlot(s);
 }
 
 KEEL_QP_TPL
@@ -700,21 +726,40 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, Re
       };
       put(p, sg * scale);
       for (int s = 0; s < m; ++s) put(sid_[s], -ssg_[s] * r_[s] * scale);
-      // Verify the certificate in z-space before claiming infeasibility: ‖Σ y_c a_c‖∞ must be
-      // small against Σ |y_c|·‖a_c‖₂ (rounding of the combination). Otherwise the dual direction
-      // is not trustworthy (ill-conditioned W) and the call reports a numerical failure.
+      // Verify the certificate on the original rows before claiming infeasibility (solver.hpp
+      // "Infeasibility certificate"). For any z, Σ y_c(a_cᵀz − b_c) = rᵀz − σ(y), r = Σ y_c a_c;
+      // a z with ‖z‖₁ ≤ Z satisfying every row to its tolerance t_c = tol_primal·(1 + |b_c|)
+      // would give −σ(y) ≤ Σ|y_c|t_c + ‖r‖∞Z. The certificate is accepted when
+      //   −σ̂ − γΣ|y_c b_c|  >  2·(Σ|y_c| t_c + Z·(‖r̂‖∞ + γ Σ|y_c|‖a_c‖₂)),   Z = 10³(1 + ‖z‖₁),
+      // σ̂, r̂ computed here in working precision, γ = 2(NMax + 2)ε bounding their rounding: no
+      // point within 10³ times the iterate's distance from 0 satisfies the rows even relaxed by
+      // their tolerances. Otherwise the dual direction is not trustworthy (ill-conditioned W or
+      // a violation at rounding level) and the call reports a numerical failure.
       for (int i = 0; i < n; ++i) t2_[i] = 0;
-      Scalar mag = 0;
-      auto acc = [&](int id, Scalar y) {
+      Scalar mag = 0, sig = 0, sigmag = 0, tolsum = 0;
+      auto acc = [&](int id, Scalar sgn, Scalar y) {  // y ≥ 0 on side sgn
         const int o = off_[id];
-        for (int q = 0; q < nnz_[id]; ++q) t2_[idx_[o + q]] += y * val_[o + q];
-        mag += std::fabs(y) * nrm_[id];
+        const Scalar ys = sgn * y;
+        for (int q = 0; q < nnz_[id]; ++q) t2_[idx_[o + q]] += ys * val_[o + q];
+        const Scalar ay = std::fabs(y);
+        const Scalar b = signedRhs(id, sgn);  // sgn·b on that side
+        mag += ay * nrm_[id];
+        sig += y * b;
+        sigmag += std::fabs(y * b);
+        tolsum += ay * tolp_ * (Scalar(1) + std::fabs(b));
       };
-      acc(p, sg * scale);
-      for (int s = 0; s < m; ++s) acc(sid_[s], -ssg_[s] * r_[s] * scale);
-      Scalar resid = 0;
-      for (int i = 0; i < n; ++i) resid = std::fabs(t2_[i]) > resid ? std::fabs(t2_[i]) : resid;
-      if (!(sigma < 0) || !(resid <= cert_tol_ * (Scalar(1) + mag))) return Step::kNumerical;
+      acc(p, sg, scale);
+      for (int s = 0; s < m; ++s) acc(sid_[s], ssg_[s], -r_[s] * scale);
+      Scalar resid = 0, z1 = 0;
+      for (int i = 0; i < n; ++i) {
+        resid = std::fabs(t2_[i]) > resid ? std::fabs(t2_[i]) : resid;
+        z1 += std::fabs(z_[i]);
+      }
+      const Scalar gam = Scalar(2 * (NMax + 2)) * kEps;
+      const Scalar Z = Scalar(1000) * (Scalar(1) + z1);
+      const Scalar margin = -sig - gam * sigmag;
+      const Scalar need = Scalar(2) * (tolsum + Z * (resid + gam * mag));
+      if (!(sigma < 0) || !(margin > need)) return Step::kNumerical;
       return Step::kInfeasible;
     }
     const bool full = t1 <= t2;
@@ -763,8 +808,22 @@ void KEEL_QP_CLS::clearResult(ResultType& res) const {
 }
 
 KEEL_QP_TPL
-void KEEL_QP_CLS::finalize(const ProblemType& qp, const Scalar* z, int m, const std::int16_t* id,
+bool KEEL_QP_CLS::finalize(const ProblemType& qp, const Scalar* z, int m, const std::int16_t* id,
                            const Scalar* sg, const Scalar* mu, Scalar known_viol, ResultType& res) {
+  // Also the final verification of kOptimal (solver.hpp "Ill-conditioned H"): returns true when
+  // every row checked here holds to tol_primal·(1 + |b_i|), every row of W is active to that
+  // tolerance (|a_iᵀz − b_i|, its side's b_i: complementarity), and the stationarity residual is
+  // ≤ tol_dual·(1 + max_j T_j), T_j = |g_j| + Σ_k |H_jk z_k| + Σ_i |a_ij y_i| (the scaling of
+  // host_tests/qp/kkt_check.hpp). With known_viol ≥ 0 the rows outside W were checked by the
+  // evaluate() at this very z (same per-row criterion), so only the rows of W are checked here.
+  bool ok = true;
+  auto rowOk = [&](int i, Scalar ax) {
+    const Scalar vh = ax - hi_[i], vl = lo_[i] - ax;
+    const Scalar v = vh > vl ? vh : vl;
+    const Scalar b = vh > vl ? hi_[i] : lo_[i];
+    ok = ok && (v <= 0 || v <= tolp_ * (Scalar(1) + std::fabs(b)));
+    return v;
+  };
   const int n = n_, nd = nd_, neq = neq_, nin = nin_;
   clearResult(res);
   res.working_set_size = m;
@@ -790,21 +849,24 @@ void KEEL_QP_CLS::finalize(const ProblemType& qp, const Scalar* z, int m, const 
     viol = 0;
     for (int c = 0; c < nchecked_; ++c) {
       const int i = checked_[c];
-      const Scalar ax = rowDot(i, z);
-      const Scalar v = ax - hi_[i] > lo_[i] - ax ? ax - hi_[i] : lo_[i] - ax;
+      const Scalar v = rowOk(i, rowDot(i, z));
       viol = v > viol ? v : viol;
     }
   } else {
     for (int s = 0; s < m; ++s) {  // known_viol covers the rows outside W
       const int i = id[s];
       const Scalar ax = rowDot(i, z);
-      const Scalar v = ax - hi_[i] > lo_[i] - ax ? ax - hi_[i] : lo_[i] - ax;
+      const Scalar v = rowOk(i, ax);
       viol = v > viol ? v : viol;
+      // a row of W is active: |a_iᵀz − b_i| within the tolerance on its side (complementarity)
+      const Scalar b = signedRhs(i, sg[s]);
+      ok = ok && std::fabs(sg[s] * ax - b) <= tolp_ * (Scalar(1) + std::fabs(b));
     }
   }
   res.primal_residual = viol;
   // H z from the lower triangle of the dense block plus the diagonal block.
-  Scalar* hz = t2_;  // scratch
+  Scalar* hz = t2_;   // scratch
+  Scalar* hzg = dz_;  // scratch: H z + g
   const Scalar* H = qp.H.data();
   for (int k = 0; k < n; ++k) hz[k] = 0;
   for (int j = 0; j < nd; ++j) {
@@ -816,16 +878,53 @@ void KEEL_QP_CLS::finalize(const ProblemType& qp, const Scalar* z, int m, const 
   Scalar obj = 0;
   for (int k = 0; k < n; ++k) obj += z[k] * (Scalar(0.5) * hz[k] + qp.g[k]);
   res.objective = obj;
-  for (int k = 0; k < n; ++k) hz[k] += qp.g[k];
+  // The stationarity test, first with T'_j = |g_j| + |(Hz)_j| + |(Aᵀy)_j| ≤ T_j (O(n): passing
+  // it implies passing with T); only when that fails are the T_j summed term by term.
+  Scalar* t0 = u_;  // scratch: |g_k| + |(Hz)_k|
+  for (int k = 0; k < n; ++k) {
+    t0[k] = std::fabs(qp.g[k]) + std::fabs(hz[k]);
+    hz[k] += qp.g[k];
+    hzg[k] = hz[k];
+  }
   for (int s = 0; s < m; ++s) {
     const int c = id[s];
     const Scalar y = sg[s] * mu[s];
     const int o = off_[c];
     for (int k = 0; k < nnz_[c]; ++k) hz[idx_[o + k]] += y * val_[o + k];
   }
-  Scalar dr = 0;
-  for (int k = 0; k < n; ++k) dr = std::fabs(hz[k]) > dr ? std::fabs(hz[k]) : dr;
+  Scalar dr = 0, tlow = 0;
+  for (int k = 0; k < n; ++k) {
+    dr = std::fabs(hz[k]) > dr ? std::fabs(hz[k]) : dr;
+    const Scalar t = t0[k] + std::fabs(hz[k] - hzg[k]);  // |(Aᵀy)_k| = |r_k − (Hz + g)_k|
+    tlow = t > tlow ? t : tlow;
+  }
   res.dual_residual = dr;
+  if (!ok) return false;
+  if (dr <= told_ * (Scalar(1) + tlow)) return true;
+  // T_j = |g_j| + Σ_k |H_jk z_k| + Σ_i |a_ij y_i| (lower triangle of H_dd, diagonal block, W).
+  Scalar* T = t1_;  // scratch
+  for (int k = 0; k < n; ++k) T[k] = std::fabs(qp.g[k]);
+  for (int j = 0; j < nd; ++j) {
+    const Scalar* Hj = H + j * NMax;
+    const Scalar azj = std::fabs(z[j]);
+    Scalar tj = std::fabs(Hj[j]) * azj;
+    for (int i = j + 1; i < nd; ++i) {
+      const Scalar a = std::fabs(Hj[i]);
+      tj += a * std::fabs(z[i]);
+      T[i] += a * azj;
+    }
+    T[j] += tj;
+  }
+  for (int k = nd; k < n; ++k) T[k] += std::fabs(H[k * NMax + k] * z[k]);
+  for (int s = 0; s < m; ++s) {
+    const int c = id[s];
+    const Scalar ay = std::fabs(sg[s] * mu[s]);
+    const int o = off_[c];
+    for (int k = 0; k < nnz_[c]; ++k) T[idx_[o + k]] += ay * std::fabs(val_[o + k]);
+  }
+  Scalar tmax = 0;
+  for (int k = 0; k < n; ++k) tmax = T[k] > tmax ? T[k] : tmax;
+  return dr <= told_ * (Scalar(1) + tmax);
 }
 
 // ───────────────────────────── solve ─────────────────────────────
@@ -847,112 +946,127 @@ Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, Resul
   cap_ = settings.max_iter < 0 ? 0 : (settings.max_iter > IterMax ? IterMax : settings.max_iter);
   const Scalar floor_tol = Scalar(64) * kEps;
   tolp_ = Scalar(settings.tol_primal) > floor_tol ? Scalar(settings.tol_primal) : floor_tol;
+  told_ = Scalar(settings.tol_dual) > floor_tol ? Scalar(settings.tol_dual) : floor_tol;
   tau_ = Scalar(4096) * kEps;
-  cert_tol_ = Scalar(1e-9) > Scalar(1024) * kEps ? Scalar(1e-9) : Scalar(1024) * kEps;
   const Status st = setup(qp);
   if (st != Status::kOptimal) {
     clearResult(res);
     warm_valid_ = false;
     return res.status = st;
   }
-  for (int k = 0; k < n_; ++k) z_[k] = 0;  // zFromW() measures the path of z from here
-  zpath_ = 0;
-  // Initial working set: the independent equalities as one block, then the warm-start guess.
-  for (int k = 0; k < nk_; ++k) inW_[k] = -1;
-  for (int s = 0; s < NMax; ++s) phys_[s] = static_cast<std::int16_t>(s);
-  for (int i = 0; i < neq_; ++i) addInitial(i, Scalar(1), true);
-  if (settings.warm_start && warm_valid_ && wn_ == n_ && wneq_ == neq_ && wnin_ == nin_) {
-    res.warm_started = true;
-    for (int s = 0; s < wm_; ++s) {
-      const int id = wid_[s];
-      if (id < neq_ || inW_[id] >= 0) continue;
-      const Scalar sg = wsg_[s];
-      if (sg > 0 ? !(hi_[id] < kInf) : !(lo_[id] > -kInf)) continue;
-      addInitial(id, sg, false);
-    }
-  }
-  resolve();
-  bool refined = true;
-  int steps_total = 0;
-  bworst_ = kInf;
-  bm_ = -1;
+  // At most two attempts: a warm-started one whose answer does not verify (kNumericalFailure:
+  // e.g. the guessed working set is ill-conditioned on this H) is repeated once from the cold
+  // start, with the iteration budget that is left (solver.hpp "Ill-conditioned H").
   Status status = Status::kOptimal;
   bool use_best = false;
-  bool done = false;
-  // Each pass does ≥ 1 iteration or a refinement (never two refinements in a row): bounded.
-  for (int guard = 0; guard < 2 * (IterMax + NMax) + 4 && !done; ++guard) {
-    done = true;
-    int p;
-    Scalar psg = 1, pviol = 0;
-    const Scalar worst = evaluate(p, psg, pviol);
-    if (!(worst < kInf)) {
-      status = Status::kNumericalFailure;
-      break;
-    }
-    if (worst < bworst_) saveBest(worst);
-    if (p < 0) {
-      // When the whole solve took at most four GI steps (the warm-start case), the incremental
-      // iterate is as good as a fresh solve if its working rows hold to three orders below
-      // tolerance and the signs are right. Otherwise (drift may have accumulated, and on
-      // ill-conditioned problems a small KKT residual does not mean a small error in z) re-solve
-      // (1) and look again.
-      if (!refined && !(steps_total <= 4 && workingSetClean())) {
-        resolve();
-        refined = true;
-        done = false;
-        continue;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const bool warm =
+        attempt == 0 && settings.warm_start && warm_valid_ && wn_ == n_ && wneq_ == neq_ && wnin_ == nin_;
+    res.warm_started = warm;
+    for (int k = 0; k < n_; ++k) z_[k] = 0;  // zFromW() measures the path of z from here
+    zpath_ = 0;
+    if (attempt > 0)
+      for (int k = 0; k < nk_; ++k) skip_[k] = -kInf;  // the path restarts: no row is known to hold
+    m_ = 0;
+    // Initial working set: the independent equalities as one block, then the warm-start guess.
+    for (int k = 0; k < nk_; ++k) inW_[k] = -1;
+    for (int s = 0; s < NMax; ++s) phys_[s] = static_cast<std::int16_t>(s);
+    for (int i = 0; i < neq_; ++i) addInitial(i, Scalar(1), true);
+    if (warm) {
+      for (int s = 0; s < wm_; ++s) {
+        const int id = wid_[s];
+        if (id < neq_ || inW_[id] >= 0) continue;
+        const Scalar sg = wsg_[s];
+        if (sg > 0 ? !(hi_[id] < kInf) : !(lo_[id] > -kInf)) continue;
+        addInitial(id, sg, false);
       }
-      status = Status::kOptimal;
-      break;
     }
-    if (iter_ >= cap_) {
+    resolve();
+    bool refined = true;
+    int steps_total = 0;
+    bworst_ = kInf;
+    bm_ = -1;
+    status = Status::kOptimal;
+    use_best = false;
+    bool done = false;
+    // Each pass does ≥ 1 iteration or a refinement (never two refinements in a row): bounded.
+    for (int guard = 0; guard < 2 * (IterMax + NMax) + 4 && !done; ++guard) {
+      done = true;
+      int p;
+      Scalar psg = 1, pviol = 0;
+      const Scalar worst = evaluate(p, psg, pviol);
+      if (!(worst < kInf)) {
+        status = Status::kNumericalFailure;
+        break;
+      }
+      if (worst < bworst_) saveBest(worst);
+      if (p < 0) {
+        // When the whole solve took at most four GI steps (the warm-start case), the incremental
+        // iterate is as good as a fresh solve if its working rows hold to three orders below
+        // tolerance and the signs are right. Otherwise (drift may have accumulated, and on
+        // ill-conditioned problems a small KKT residual does not mean a small error in z) re-solve
+        // (1) and look again.
+        if (!refined && !(steps_total <= 4 && workingSetClean())) {
+          resolve();
+          refined = true;
+          done = false;
+          continue;
+        }
+        status = Status::kOptimal;
+        break;
+      }
+      if (iter_ >= cap_) {
+        status = Status::kIterationLimit;
+        use_best = true;
+        break;
+      }
+      const Step step = giStep(p, psg, pviol, res);
+      refined = false;
+      ++steps_total;
+      if (step == Step::kInfeasible) {
+        status = Status::kInfeasible;
+        break;
+      }
+      if (step == Step::kNumerical) {
+        status = Status::kNumericalFailure;
+        break;
+      }
+      if (step == Step::kCap) {
+        status = Status::kIterationLimit;
+        use_best = true;
+        break;
+      }
+      done = false;
+    }
+    if (!done) {
       status = Status::kIterationLimit;
       use_best = true;
-      break;
     }
-    const Step step = giStep(p, psg, pviol, res);
-    refined = false;
-    ++steps_total;
-    if (step == Step::kInfeasible) {
-      status = Status::kInfeasible;
-      break;
+    if (status == Status::kInfeasible) {
+      // y holds the certificate (set by giStep); z is the last iterate.
+      res.iterations = iter_;
+      res.working_set_size = m_;
+      res.z.setZero();
+      for (int k = 0; k < n_; ++k) res.z[k] = z_[k];
+      res.primal_residual = 0;
+      for (int i = 0; i < (NInMax > 0 ? NInMax : 1); ++i) res.active_in[i] = ActiveSide::kInactive;
+      for (int i = 0; i < NMax; ++i) res.active_bnd[i] = ActiveSide::kInactive;
+      res.dual_residual = 0;
+      res.objective = 0;
+      warm_valid_ = false;
+      return res.status = status;
     }
-    if (step == Step::kNumerical) {
-      status = Status::kNumericalFailure;
-      break;
+    if (use_best && bm_ >= 0) {
+      projectBestOntoEqualities();
+      finalize(qp, bz_, bm_, bid_, bsg_, bmu_, Scalar(-1), res);
+    } else {
+      // optimal: the last evaluate() was at this very z
+      const bool kkt = finalize(qp, z_, m_, sid_, ssg_, mu_, status == Status::kOptimal ? last_viol_ : Scalar(-1), res);
+      // Final verification (solver.hpp "Ill-conditioned H"): optimal only if it verifies.
+      if (status == Status::kOptimal && !kkt) status = Status::kNumericalFailure;
     }
-    if (step == Step::kCap) {
-      status = Status::kIterationLimit;
-      use_best = true;
-      break;
-    }
-    done = false;
-  }
-  if (!done) {
-    status = Status::kIterationLimit;
-    use_best = true;
-  }
-  if (status == Status::kInfeasible) {
-    // y holds the certificate (set by giStep); z is the last iterate.
-    res.iterations = iter_;
-    res.working_set_size = m_;
-    res.z.setZero();
-    for (int k = 0; k < n_; ++k) res.z[k] = z_[k];
-    res.primal_residual = 0;
-    for (int i = 0; i < (NInMax > 0 ? NInMax : 1); ++i) res.active_in[i] = ActiveSide::kInactive;
-    for (int i = 0; i < NMax; ++i) res.active_bnd[i] = ActiveSide::kInactive;
-    res.dual_residual = 0;
-    res.objective = 0;
-    warm_valid_ = false;
-    return res.status = status;
-  }
-  if (use_best && bm_ >= 0) {
-    projectBestOntoEqualities();
-    finalize(qp, bz_, bm_, bid_, bsg_, bmu_, Scalar(-1), res);
-  } else {
-    // optimal: the last evaluate() was at this very z
-    finalize(qp, z_, m_, sid_, ssg_, mu_, status == Status::kOptimal ? last_viol_ : Scalar(-1), res);
-  }
+    if (!(status == Status::kNumericalFailure && warm)) break;
+  }  // attempt
   // Remember the working set for the next call.
   const int m = use_best && bm_ >= 0 ? bm_ : m_;
   const std::int16_t* id = use_best && bm_ >= 0 ? bid_ : sid_;

@@ -21,10 +21,13 @@
 namespace keel::qp {
 
 enum class Status : std::uint8_t {
-  kOptimal = 0,          ///< KKT conditions hold to the tolerances
-  kInfeasible,           ///< constraints are inconsistent (certificate in y, see solver docs)
+  kOptimal = 0,          ///< KKT conditions verified on the caller's data: every row within
+                         ///< tol_primal·(1 + |b_i|), scaled stationarity ≤ tol_dual, signs right
+  kInfeasible,           ///< constraints are inconsistent: y is a verified Farkas certificate
+                         ///< (σ(y) = −1; solver.hpp "Ill-conditioned H" states what it proves)
   kIterationLimit,       ///< cap reached: z is the best iterate (documented criterion)
-  kNumericalFailure,     ///< factorisation broke down (e.g. H not positive definite)
+  kNumericalFailure,     ///< H not positive definite, or the answer did not verify (e.g. an
+                         ///< ill-conditioned H, cond ≳ 1e11): z is the last iterate, no claim
   kBadInput,             ///< NaN/Inf in data, l > u, lb > ub, or sizes above capacity
 };
 
@@ -64,8 +67,10 @@ struct Problem {
 struct Settings {
   int max_iter = 500;              ///< run-time cap (clamped to the compile-time maximum)
   double tol_primal = 1e-9;        ///< row i is satisfied when its violation ≤ tol_primal·(1 + |b_i|)
-  double tol_dual = 1e-9;          ///< reserved: the dual active-set solver keeps inequality
-                                   ///< multipliers sign-exact (a negative one leaves W)
+  double tol_dual = 1e-9;          ///< optimal needs ‖Hz + g + Aᵀy‖∞ ≤ tol_dual·(1 + max_j T_j),
+                                   ///< T_j the sum of |terms| of component j (solver.hpp); the
+                                   ///< inequality multipliers are sign-exact (a negative one
+                                   ///< leaves W). Both tolerances are raised to ≥ 64ε.
   bool warm_start = true;          ///< start from the previous call's working set
 };
 
