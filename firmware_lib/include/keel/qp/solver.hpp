@@ -118,7 +118,9 @@
 //    from the cold start (the equalities only) with the iteration budget left, because a
 //    guessed working set can be ill-conditioned where GI's own path is not (hard instance 71
 //    warm-started from instance 70: the guess gave z off by 0.14 at scaled KKT 2.4e-5, the
-//    retry solves it to 5e-8).
+//    retry solves it to 5e-8). Worst case: the retry repeats the fixed per-call work once (the
+//    equality block of W, resolve, finalize: ≈ 0.14 M instructions for the G1 WBC, from the
+//    breakdown in host_tests/qp/README.md); the GI iterations of both attempts share one cap.
 // Cost of the checks (callgrind, host_tests/qp/README.md): the rows of W are evaluated anyway
 // for primal_residual; stationarity is first tested against T'_j = |g_j| + |(Hz)_j| + |(Aᵀy)_j|
 // ≤ T_j (O(n)), and the term-by-term T_j (one pass over the lower triangle of H_dd and the
