@@ -56,3 +56,14 @@ if(TARGET keel_g1 AND TARGET keel_qp)
   target_link_libraries(keel_wbc_firmware_compile_check_g1 PRIVATE keel::g1 keel::qp keel::firmware_flags)
   target_compile_options(keel_wbc_firmware_compile_check_g1 PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fstack-usage>)
 endif()
+
+# Scalar = float against double on the recorded controller-tick states (generated dynamics and
+# controller torques; tolerances in the file header).
+if(TARGET keel_g1 AND TARGET keel_tron1 AND TARGET keel_qp)
+  keel_add_gtest(keel_wbc_float_accuracy_test
+    SOURCES float_accuracy_test.cpp
+    LIBS keel::g1 keel::tron1 keel::qp
+    LABELS wbc)
+  target_include_directories(keel_wbc_float_accuracy_test PRIVATE
+    ${PROJECT_SOURCE_DIR}/host_tests/firmware/recorded ${PROJECT_SOURCE_DIR}/host_tests/firmware/workloads)
+endif()

@@ -33,12 +33,22 @@ endif()
 # Controller-tick images: full keel::wbc::Controller ticks on states recorded in the Simbody
 # closed loop (recorded/<robot>_ticks.hpp, keel-record-ticks; workloads/wbc_ticks.hpp), in double
 # (<robot>_wbc) and in float (<robot>_wbc_f32, the single-precision build for MCUs without a
-# double FPU). KEEL_FIRMWARE_FLOAT_ONLY (the cortex-m7 toolchain with KEEL_M7_FPU=sp) builds only
-# the float images.
+# double FPU; README "Single precision"). KEEL_FIRMWARE_FLOAT_ONLY (the cortex-m7 toolchain with
+# KEEL_M7_FPU=sp) builds only the float images.
 #   tau tolerance against the recorder's double torques [N·m]: double 1e-6 (same code, other
-#   compiler flags and a cold first solve); float 0.5 (provisional: README "Single precision").
+#   compiler flags and a cold first solve); float: KEEL_WBC_F32_TAU_TOL_<robot>.
+#   The float images are registered when they pass: TRON1 by default
+#   (KEEL_FIRMWARE_WITH_F32_WBC); the G1 float controller still fails in single support
+#   (README "Single precision"), so its image is behind KEEL_FIRMWARE_WITH_G1_F32_WBC (OFF).
 # M7 comparison with the host: `close` lines within CLOSE_ULPS (the generated dynamics call
 # newlib's sin/cos, 1 ulp off glibc on a few % of the angles, and the QP propagates that).
+option(KEEL_FIRMWARE_WITH_F32_WBC "Build the float controller-tick images that pass (TRON1)" ON)
+option(KEEL_FIRMWARE_WITH_G1_F32_WBC "Also build the G1 float controller-tick image (fails in single support)" OFF)
+# Float against the recorder's double torques: TRON1 measured 9.8e-5 N·m (max |τ| 14.1 N·m, so
+# 7e-6 relative, ≈ 58 ε_float); 1e-3 N·m is the float controller's torque_tolerance
+# (wbc_schedule::floatSettings).
+set(KEEL_WBC_F32_TAU_TOL_tron1 1e-3)
+set(KEEL_WBC_F32_TAU_TOL_g1 0.5)
 set(_keel_recorded ${CMAKE_CURRENT_SOURCE_DIR}/recorded)
 foreach(robot g1 tron1)
   if(TARGET keel_${robot} AND TARGET keel_qp AND EXISTS ${_keel_recorded}/${robot}_ticks.hpp)
@@ -47,11 +57,12 @@ foreach(robot g1 tron1)
                             STRICT_ON_LINUX CLOSE_ULPS ${KEEL_WBC_CLOSE_ULPS})
       target_include_directories(keel-replay-${robot}_wbc PRIVATE ${_keel_recorded})
     endif()
-    if(KEEL_FIRMWARE_WITH_F32_WBC)
-    keel_add_replay_image(${robot}_wbc_f32 SOURCES workloads/${robot}_wbc_image.cpp LIBS keel::${robot} keel::qp
-                          STRICT_ON_LINUX CLOSE_ULPS ${KEEL_WBC_F32_CLOSE_ULPS})
-    target_include_directories(keel-replay-${robot}_wbc_f32 PRIVATE ${_keel_recorded})
-    target_compile_definitions(keel-replay-${robot}_wbc_f32 PRIVATE KEEL_WBC_SCALAR=float KEEL_WBC_TAU_TOL=0.5)
+    if(KEEL_FIRMWARE_WITH_F32_WBC AND (NOT robot STREQUAL "g1" OR KEEL_FIRMWARE_WITH_G1_F32_WBC))
+      keel_add_replay_image(${robot}_wbc_f32 SOURCES workloads/${robot}_wbc_image.cpp LIBS keel::${robot} keel::qp
+                            STRICT_ON_LINUX CLOSE_ULPS ${KEEL_WBC_F32_CLOSE_ULPS})
+      target_include_directories(keel-replay-${robot}_wbc_f32 PRIVATE ${_keel_recorded})
+      target_compile_definitions(keel-replay-${robot}_wbc_f32 PRIVATE KEEL_WBC_SCALAR=float
+                                 KEEL_WBC_TAU_TOL=${KEEL_WBC_F32_TAU_TOL_${robot}})
     endif()
   endif()
 endforeach()

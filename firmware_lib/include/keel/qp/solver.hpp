@@ -93,7 +93,16 @@
 // ── Tolerances (Settings) ───────────────────────────────────────────────────────────────────
 // A row i is violated when its violation exceeds tol_primal·(1 + |b_i|), b_i the bound on the
 // violated side. Among violated rows the one with the largest violation / ‖a_i‖₂ (distance to
-// the hyperplane) enters. p is linearly dependent on W when |dζ|² ≤ τ|v_p|², τ = 4096·ε.
+// the hyperplane) enters. p is linearly dependent on W when |dζ|² ≤ τ|v_p|², i.e. when its
+// residual after projection on span V is below √τ of its length, τ = max(2⁻⁴⁰, (2¹³ε)²): for
+// double 2⁻⁴⁰ = 4096ε (relative residual 2⁻²⁰ ≈ 1e-6); for float the rounding floor
+// (2¹³ε)² = 2⁻²⁰ (relative residual 2¹³ε ≈ 1e-3; ε·κ(L) of the transformed rows stays below that
+// for κ(L) up to ~8e3). The former float value 4096ε = 4.9e-4 (relative residual 2.2e-2) declared
+// TRON1's base-rotation dynamics row (the moment about the line through the two point feet,
+// which no contact force produces: |dζ|²/|v|² = 8.9e-5 after the rows before it, in double and in
+// float alike) dependent, and every TRON1 tick failed.
+// An inequality multiplier in [−ε·max|μ|, 0) after a re-solve of (1) is zero to working
+// precision: it is set to 0 instead of being dropped (negativeMultiplier()).
 // For float, tolerances below 64·ε are raised to 64·ε.
 //
 // ── Iteration cap ───────────────────────────────────────────────────────────────────────────
@@ -186,6 +195,7 @@ class Solver {
   }
   void zFromW();
   void resolve();                                        // (1) + refinement + sign repair
+  int negativeMultiplier();                              // sign repair: the slot to drop, or −1
   Scalar evaluate(int& p, Scalar& psg, Scalar& pviol);
   void saveBest(Scalar worst);
   bool workingSetClean() const;

@@ -483,13 +483,7 @@ void KEEL_QP_CLS::resolve() {
   for (int s = 0; s < m_; ++s) e_[s] = ssg_[s] * rowDot(sid_[s], z0_) - signedRhs(sid_[s], ssg_[s]);
   for (int pass = 0; pass <= NMax; ++pass) {
     solveS(e_, mu_);
-    int k = -1;
-    Scalar most = 0;
-    for (int s = 0; s < m_; ++s)
-      if (!seq_[s] && mu_[s] < most) {
-        most = mu_[s];
-        k = s;
-      }
+    const int k = negativeMultiplier();
     if (k < 0) break;
     dropSlot(k);
     ++iter_;
@@ -512,18 +506,40 @@ void KEEL_QP_CLS::resolve() {
       accumulateV(w_, u_, Scalar(1));
       zFromW();
     }
-    int k = -1;
-    Scalar most = 0;
-    for (int s = 0; s < m_; ++s)
-      if (!seq_[s] && mu_[s] < most) {
-        most = mu_[s];
-        k = s;
-      }
+    const int k = negativeMultiplier();
     if (k < 0) break;
     dropSlot(k);
     ++iter_;
     solveS(e_, mu_);
   }
+}
+
+KEEL_QP_TPL
+int KEEL_QP_CLS::negativeMultiplier() {
+  // The slot whose inequality multiplier is most negative beyond one ulp of max_s|μ_s|, −1 if
+  // none; a μ_s ∈ [−ε·max|μ|, 0) is set to 0 instead of being dropped (every inequality
+  // multiplier stays ≥ 0 for giStep). The re-solve S μ = e that produced μ is backward stable;
+  // measured, its componentwise error is below ε·max|μ|: in float, a friction row of the
+  // unloading G1 foot that GI's incremental update left at μ = +2.6e-5 comes out of the re-solve
+  // at −1.2e-5 = −0.07·ε·max|μ| (max|μ| = 1.4e3); dropped, it re-enters at the next GI step, a
+  // two-step cycle to the iteration cap (README "Single precision"). The threshold must stay
+  // that tight: a genuinely negative TRON1 friction multiplier, −4.3e-4 = −31·ε·max|μ| in float
+  // and the same in double, must be dropped (kept, it moves the foot force by 1 N). A threshold
+  // in terms of the rounding bound of w = Σ μ_s v_s (ε·Σ|μ_s||v_s|) keeps that one: too loose.
+  Scalar mmax = 0;
+  for (int s = 0; s < m_; ++s) mmax = std::fabs(mu_[s]) > mmax ? std::fabs(mu_[s]) : mmax;
+  const Scalar floor = -(kEps * mmax);
+  int k = -1;
+  Scalar most = floor;
+  for (int s = 0; s < m_; ++s)
+    if (!seq_[s] && mu_[s] < most) {
+      most = mu_[s];
+      k = s;
+    }
+  if (k < 0)
+    for (int s = 0; s < m_; ++s)
+      if (!seq_[s] && mu_[s] < 0) mu_[s] = 0;
+  return k;
 }
 
 KEEL_QP_TPL
@@ -847,7 +863,13 @@ Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, Resul
   cap_ = settings.max_iter < 0 ? 0 : (settings.max_iter > IterMax ? IterMax : settings.max_iter);
   const Scalar floor_tol = Scalar(64) * kEps;
   tolp_ = Scalar(settings.tol_primal) > floor_tol ? Scalar(settings.tol_primal) : floor_tol;
-  tau_ = Scalar(4096) * kEps;
+  {
+    // dependence threshold on |dζ|²/|v_p|²: the larger of 2⁻⁴⁰ (relative residual 2⁻²⁰) and
+    // (2¹³ε)² (the rounding floor); double: 2⁻⁴⁰ = 4096ε exactly, float: 2²⁶ε² = 2⁻²⁰.
+    const Scalar fixed_tau = Scalar(4096) * std::numeric_limits<double>::epsilon();
+    const Scalar floor_tau = Scalar(67108864) * kEps * kEps;
+    tau_ = fixed_tau > floor_tau ? fixed_tau : floor_tau;
+  }
   cert_tol_ = Scalar(1e-9) > Scalar(1024) * kEps ? Scalar(1e-9) : Scalar(1024) * kEps;
   const Status st = setup(qp);
   if (st != Status::kOptimal) {
