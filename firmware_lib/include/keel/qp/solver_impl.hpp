@@ -497,13 +497,7 @@ void KEEL_QP_CLS::resolve() {
   for (int s = 0; s < m_; ++s) e_[s] = ssg_[s] * rowDot(sid_[s], z0_) - signedRhs(sid_[s], ssg_[s]);
   for (int pass = 0; pass <= NMax; ++pass) {
     solveS(e_, mu_);
-    int k = -1;
-    Scalar most = 0;
-    for (int s = 0; s < m_; ++s)
-      if (!seq_[s] && mu_[s] < most) {
-        most = mu_[s];
-        k = s;
-      }
+    const int k = negativeMultiplier();
     if (k < 0) break;
     dropSign(k);
   }
@@ -525,13 +519,7 @@ void KEEL_QP_CLS::resolve() {
       accumulateV(w_, u_, Scalar(1));
       zFromW();
     }
-    int k = -1;
-    Scalar most = 0;
-    for (int s = 0; s < m_; ++s)
-      if (!seq_[s] && mu_[s] < most) {
-        most = mu_[s];
-        k = s;
-      }
+    const int k = negativeMultiplier();
     if (k < 0) break;
     dropSign(k);
     solveS(e_, mu_);
@@ -550,6 +538,34 @@ void KEEL_QP_CLS::dropSign(int k) {
   }
   for (int s = m_ - 1; s >= 0; --s)
     if (!seq_[s]) dropSlot(s);
+}
+
+KEEL_QP_TPL
+int KEEL_QP_CLS::negativeMultiplier() {
+  // The slot whose inequality multiplier is most negative beyond one ulp of max_s|μ_s|, −1 if
+  // none; a μ_s ∈ [−ε·max|μ|, 0) is set to 0 instead of being dropped (every inequality
+  // multiplier stays ≥ 0 for giStep). The re-solve S μ = e that produced μ is backward stable;
+  // measured, its componentwise error is below ε·max|μ|: in float, a friction row of the
+  // unloading G1 foot that GI's incremental update left at μ = +2.6e-5 comes out of the re-solve
+  // at −1.2e-5 = −0.07·ε·max|μ| (max|μ| = 1.4e3); dropped, it re-enters at the next GI step, a
+  // two-step cycle to the iteration cap (README "Single precision"). The threshold must stay
+  // that tight: a genuinely negative TRON1 friction multiplier, −4.3e-4 = −31·ε·max|μ| in float
+  // and the same in double, must be dropped (kept, it moves the foot force by 1 N). A threshold
+  // in terms of the rounding bound of w = Σ μ_s v_s (ε·Σ|μ_s||v_s|) keeps that one: too loose.
+  Scalar mmax = 0;
+  for (int s = 0; s < m_; ++s) mmax = std::fabs(mu_[s]) > mmax ? std::fabs(mu_[s]) : mmax;
+  const Scalar floor = -(kEps * mmax);
+  int k = -1;
+  Scalar most = floor;
+  for (int s = 0; s < m_; ++s)
+    if (!seq_[s] && mu_[s] < most) {
+      most = mu_[s];
+      k = s;
+    }
+  if (k < 0)
+    for (int s = 0; s < m_; ++s)
+      if (!seq_[s] && mu_[s] < 0) mu_[s] = 0;
+  return k;
 }
 
 KEEL_QP_TPL
@@ -811,20 +827,30 @@ KEEL_QP_TPL
 bool KEEL_QP_CLS::finalize(const ProblemType& qp, const Scalar* z, int m, const std::int16_t* id,
                            const Scalar* sg, const Scalar* mu, Scalar known_viol, ResultType& res) {
   // Also the final verification of kOptimal (solver.hpp "Ill-conditioned H"): returns true when
-  // every row checked here holds to tol_primal·(1 + |b_i|), every row of W is active to that
-  // tolerance (|a_iᵀz − b_i|, its side's b_i: complementarity), and the stationarity residual is
+  // every row checked here holds to tol_primal·(1 + |b_i|) (+ its rounding floor, below), every
+  // row of W is active to that tolerance (|a_iᵀz − b_i|, its side's b_i: complementarity), and the stationarity residual is
   // ≤ tol_dual·(1 + max_j T_j), T_j = |g_j| + Σ_k |H_jk z_k| + Σ_i |a_ij y_i| (the scaling of
   // host_tests/qp/kkt_check.hpp). With known_viol ≥ 0 the rows outside W were checked by the
   // evaluate() at this very z (same per-row criterion), so only the rows of W are checked here.
+  //
+  // A row's residual is computed as fl(a_iᵀz) − b_i, whose rounding error is bounded by
+  // γ‖a_i‖‖z‖, γ = 4(NMax+2)ε (the dot-product bound evaluate() uses, Higham 2002 §3.1): a
+  // residual below that cannot be verified either way, so each row check allows
+  // tol_primal·(1 + |b_i|) + γ‖a_i‖‖z‖. In double that term is ~1e-14‖a_i‖‖z‖, far below the
+  // defects this check catches (1e-5 and more); in float it is the floor that a backward-stable
+  // solve leaves on rows with b_i ≈ 0 and large ‖a_i‖‖z‖ (TRON1 friction rows with f ≈ 10² N:
+  // residuals 1.6e-5 to 4.1e-5 against tol_primal·(1 + |b_i|) = 1e-5).
   bool ok = true;
+  const int n = n_, nd = nd_, neq = neq_, nin = nin_;
+  const Scalar gam_zn = Scalar(4 * (NMax + 2)) * kEps * std::sqrt(detail::dot(z, z, n));
+  auto rowTol = [&](int i, Scalar b) { return tolp_ * (Scalar(1) + std::fabs(b)) + gam_zn * nrm_[i]; };
   auto rowOk = [&](int i, Scalar ax) {
     const Scalar vh = ax - hi_[i], vl = lo_[i] - ax;
     const Scalar v = vh > vl ? vh : vl;
     const Scalar b = vh > vl ? hi_[i] : lo_[i];
-    ok = ok && (v <= 0 || v <= tolp_ * (Scalar(1) + std::fabs(b)));
+    ok = ok && (v <= 0 || v <= rowTol(i, b));
     return v;
   };
-  const int n = n_, nd = nd_, neq = neq_, nin = nin_;
   clearResult(res);
   res.working_set_size = m;
   for (int k = 0; k < n; ++k) res.z[k] = z[k];
@@ -860,7 +886,7 @@ bool KEEL_QP_CLS::finalize(const ProblemType& qp, const Scalar* z, int m, const 
       viol = v > viol ? v : viol;
       // a row of W is active: |a_iᵀz − b_i| within the tolerance on its side (complementarity)
       const Scalar b = signedRhs(i, sg[s]);
-      ok = ok && std::fabs(sg[s] * ax - b) <= tolp_ * (Scalar(1) + std::fabs(b));
+      ok = ok && std::fabs(sg[s] * ax - b) <= rowTol(i, b);
     }
   }
   res.primal_residual = viol;
@@ -947,7 +973,13 @@ Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, Resul
   const Scalar floor_tol = Scalar(64) * kEps;
   tolp_ = Scalar(settings.tol_primal) > floor_tol ? Scalar(settings.tol_primal) : floor_tol;
   told_ = Scalar(settings.tol_dual) > floor_tol ? Scalar(settings.tol_dual) : floor_tol;
-  tau_ = Scalar(4096) * kEps;
+  {
+    // dependence threshold on |dζ|²/|v_p|²: the larger of 2⁻⁴⁰ (relative residual 2⁻²⁰) and
+    // (2¹³ε)² (the rounding floor); double: 2⁻⁴⁰ = 4096ε exactly, float: 2²⁶ε² = 2⁻²⁰.
+    const Scalar fixed_tau = Scalar(4096) * std::numeric_limits<double>::epsilon();
+    const Scalar floor_tau = Scalar(67108864) * kEps * kEps;
+    tau_ = fixed_tau > floor_tau ? fixed_tau : floor_tau;
+  }
   const Status st = setup(qp);
   if (st != Status::kOptimal) {
     clearResult(res);
