@@ -44,3 +44,12 @@ if(TARGET keel_g1 AND TARGET keel_qp)
   target_link_libraries(keel_wbc_firmware_compile_check_g1 PRIVATE keel::g1 keel::qp keel::firmware_flags)
   target_compile_options(keel_wbc_firmware_compile_check_g1 PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fstack-usage>)
 endif()
+
+# The hierarchical QP, WBIC, WBLC and momentum-based formulations on the G1 (issue 7).
+if(TARGET keel_g1 AND TARGET keel_qp)
+  keel_add_gtest(keel_wbc_formulations_g1_test
+    SOURCES formulations_g1_test.cpp
+    LIBS keel::g1 keel::qp
+    LABELS wbc
+    ALLOC_COUNTER)
+endif()

@@ -64,9 +64,9 @@ TEST(ControllerMock, NominalTickSatisfiesDynamics) {
   const auto& out = c->tick(nominalQ(), nominalV());
   EXPECT_EQ(out.status, ControllerStatus::kOk);
   EXPECT_FALSE(out.fallback);
-  EXPECT_EQ(c->problem.n, 8 + 6);
-  EXPECT_EQ(c->problem.n_eq, 6 + 6);
-  EXPECT_EQ(c->problem.n_in, 5 * 2 + 2);  // friction + torque; 2 points: no CoP rows
+  EXPECT_EQ(c->formulation.problem.n, 8 + 6);
+  EXPECT_EQ(c->formulation.problem.n_eq, 6 + 6);
+  EXPECT_EQ(c->formulation.problem.n_in, 5 * 2 + 2);  // friction + torque; 2 points: no CoP rows
   expectDynamicsConsistent(*c, nominalQ(), nominalV());
 }
 
@@ -75,9 +75,9 @@ TEST(ControllerMock, ConeForceModelSatisfiesDynamics) {
   auto c = makeController<CtrlCone>();
   const auto& out = c->tick(nominalQ(), nominalV());
   ASSERT_EQ(out.status, ControllerStatus::kOk);
-  EXPECT_EQ(c->problem.n, 8 + 4 * 2);
-  EXPECT_EQ(c->problem.n_in, 2 + 2);  // normal rows + torque
-  for (int i = 8; i < 16; ++i) EXPECT_EQ(c->problem.lb[i], 0.0);
+  EXPECT_EQ(c->formulation.problem.n, 8 + 4 * 2);
+  EXPECT_EQ(c->formulation.problem.n_in, 2 + 2);  // normal rows + torque
+  for (int i = 8; i < 16; ++i) EXPECT_EQ(c->formulation.problem.lb[i], 0.0);
   expectDynamicsConsistent(*c, nominalQ(), nominalV());
 }
 

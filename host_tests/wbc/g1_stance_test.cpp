@@ -180,9 +180,9 @@ TEST(G1Stance, StaticStanceTick) {
   configure(*c, q);
   tickAndCheck(*c, q, v);
   const auto& out = c->output();
-  EXPECT_EQ(c->problem.n, 35 + 24);
-  EXPECT_EQ(c->problem.n_eq, 18);
-  EXPECT_EQ(c->problem.n_in, 40 + 29 + 4);  // 4 hull edges in double support
+  EXPECT_EQ(c->formulation.problem.n, 35 + 24);
+  EXPECT_EQ(c->formulation.problem.n_eq, 18);
+  EXPECT_EQ(c->formulation.problem.n_in, 40 + 29 + 4);  // 4 hull edges in double support
   double Fz = 0;
   for (int k = 0; k < 8; ++k) Fz += out.f[3 * k + 2];
   const double mg = g1::kTotalMass * 9.81;
@@ -238,8 +238,8 @@ TEST(G1Stance, SingleSupportSwingForcesAreZero) {
   c->frames[1].R_ref = d->R_WF[OpFrame::right_sole];
   const TangentVector v = TangentVector::Zero();
   tickAndCheck(*c, q, v);
-  EXPECT_EQ(c->problem.n_eq, 18);   // same dimensions as double support
-  EXPECT_EQ(c->problem.n_in, 40 + 29 + 4);  // hull of the left foot: 4 edges
+  EXPECT_EQ(c->formulation.problem.n_eq, 18);   // same dimensions as double support
+  EXPECT_EQ(c->formulation.problem.n_in, 40 + 29 + 4);  // hull of the left foot: 4 edges
 }
 
 TEST(G1Stance, RampDownReachesZeroWithoutJumps) {
@@ -297,7 +297,7 @@ TEST(G1Stance, QpFallbackOnIterationCapAndInfeasibility) {
     c->com.kp.setConstant(400);
     c->qp_settings.max_iter = 1;
     c->qp_settings.warm_start = false;
-    c->solver.resetWarmStart();
+    c->formulation.solver.resetWarmStart();
     const auto& out = c->tick(q, v);
     EXPECT_EQ(out.status, ControllerStatus::kQpFailed);
     EXPECT_EQ(out.qp_status, keel::qp::Status::kIterationLimit);

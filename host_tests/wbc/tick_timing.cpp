@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
     sol.push_back(1e-3 * out.t_solve_ns);
   }
   std::printf("G1 WBC tick, %d ticks, n=%d n_eq=%d n_in=%d, non-ok ticks %d, mean QP iterations %.2f\n", n,
-              c->problem.n, c->problem.n_eq, c->problem.n_in, not_ok, double(iters) / n);
+              c->formulation.problem.n, c->formulation.problem.n_eq, c->formulation.problem.n_in, not_ok, double(iters) / n);
   report("total", tot);
   report("update", upd);
   report("assemble", asm_);

@@ -39,6 +39,8 @@ int main(int argc, char** argv) {
         return 2;
       }
       settings.values[kv.substr(0, eq)] = kv.substr(eq + 1);
+    } else if (a == "--formulation") {  // weighted|hqp|wbic|wblc|momentum (issue 7)
+      settings.values["formulation"] = next();
     } else if (a == "--csv") {
       csv = next();
     } else if (a == "--plot") {
@@ -47,6 +49,7 @@ int main(int argc, char** argv) {
       std::printf(
           "keel-sim --robot g1 --scenario "
           "stand|push|squat|single_leg|swing_circle|hand_reach|mismatch|showcase\n"
+          "         [--formulation weighted|hqp|wbic|wblc|momentum]\n"
           "         [--set key=value ...] [--csv FILE] [--plot FILE.png]\n");
       return 0;
     } else {

@@ -11,6 +11,7 @@
 #include <functional>
 #include <keel/qp/solver.hpp>
 #include <keel/wbc/controller.hpp>
+#include <keel/wbc/formulations/selectable_policy.hpp>
 #include <keel/wbc/robots/g1.hpp>
 #include <memory>
 #include <random>
@@ -49,7 +50,9 @@ struct MonotonicClock {
 };
 template <typename S, int N, int NEq, int NIn>
 using QpSolver = keel::qp::Solver<S, N, NEq, NIn>;
-using Ctrl = keel::wbc::Controller<keel::wbc::G1Robot, QpSolver, keel::wbc::DirectForce, double, MonotonicClock>;
+// The formulation is chosen at run time (`formulation` setting: weighted|hqp|wbic|wblc|momentum).
+using Ctrl = keel::wbc::Controller<keel::wbc::G1Robot, QpSolver, keel::wbc::DirectForce, double, MonotonicClock,
+                                   6, keel::wbc::SelectablePolicy>;
 
 constexpr double kGravity = 9.81;
 
@@ -450,6 +453,11 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
 
   const ConfigVector q0 = nominalStance(s.get("penetration", 1.2e-3));
   auto ctrl = std::make_unique<Ctrl>();
+  if (!keel::wbc::parseFormulation(s.str("formulation", "weighted").c_str(), ctrl->formulation.kind)) {
+    std::fprintf(stderr, "keel-sim: unknown formulation %s\n", s.str("formulation", "").c_str());
+    return false;
+  }
+  r->extra += std::string(",\"formulation\":\"") + keel::wbc::toString(ctrl->formulation.kind) + "\"";
   auto d = std::make_unique<g1::Data<double>>();
   g1::update(*d, q0, TangentVector::Zero().eval());
   Initial in;

@@ -1,7 +1,9 @@
 // One control tick of the whole-body controller:
 //
-//   validate input → Robot::update(data, q, v) → tasks and constraints write rows →
-//   the formulation assembles a keel::qp::Problem → solve → τ by inverse dynamics → status.
+//   validate input → Robot::update(data, q, v) → tasks and constraints write rows (rows.hpp) →
+//   the formulation policy (FormulationT: weighted, hierarchical, WBIC, WBLC, momentum-based;
+//   formulations/traits.hpp) turns them into (v̇, f) with its QP(s) → τ by inverse dynamics →
+//   status.
 //
 // Inverse dynamics (the actuated rows of M v̇ + h = Sᵀτ + J_cᵀ f; Featherstone RBDA eq. 9.13):
 //   τ = M_j v̇ + h_j − J_c,jᵀ f.
@@ -36,8 +38,10 @@
 #include "keel/wbc/constraints/friction_pyramid.hpp"
 #include "keel/wbc/constraints/torque_limits.hpp"
 #include "keel/wbc/contact/contact_set.hpp"
-#include "keel/wbc/formulations/weighted.hpp"
+#include "keel/wbc/formulations/traits.hpp"
+#include "keel/wbc/formulations/weighted_policy.hpp"
 #include "keel/wbc/robot_traits.hpp"
+#include "keel/wbc/rows.hpp"
 #include "keel/wbc/status.hpp"
 #include "keel/wbc/tasks/centroidal_momentum.hpp"
 #include "keel/wbc/tasks/com.hpp"
@@ -50,19 +54,19 @@ namespace keel::wbc {
 /// Robot: traits (robot_traits.hpp). SolverT<S, N, NEq, NIn>: a QP solver type with
 /// `qp::Status solve(const qp::Problem<S,N,NEq,NIn>&, const qp::Settings&, qp::Result<S,N,NEq,NIn>&)`.
 /// ForceModel: DirectForce (pyramid rows) or EdgeCone<m>. Clock: timing hook (status.hpp).
+/// FormulationT<Traits>: the formulation policy (formulations/traits.hpp), WeightedPolicy by default.
 template <class Robot, template <typename, int, int, int> class SolverT, class ForceModel = DirectForce,
-          typename S = double, class Clock = NullClock, int NFrameTasks = 6>
+          typename S = double, class Clock = NullClock, int NFrameTasks = 6,
+          template <class> class FormulationT = WeightedPolicy>
 class Controller {
  public:
   using Sizes = WbcSizes<Robot, ForceModel>;
   static constexpr int kNq = Robot::kNq, kNv = Robot::kNv, kNj = Robot::kNj;
   static constexpr int kNc = Sizes::kNc, kNg = Sizes::kNg, kNf = 3 * kNc;
   static_assert(kNv == kNj + 6, "floating-base robots only");
-  using Formulation = WeightedFormulation<S, kNv, kNc, ForceModel, Sizes::kNEqMax, Sizes::kNInMax>;
-  static constexpr int kNz = Formulation::kNz;
-  using Problem = typename Formulation::Problem;
-  using Solver = SolverT<S, kNz, Sizes::kNEqMax, Sizes::kNInMax>;
-  using Result = keel::qp::Result<S, kNz, Sizes::kNEqMax, Sizes::kNInMax>;
+  using Traits = FormulationTraits<Robot, SolverT, ForceModel, S, Clock, NFrameTasks>;
+  using Formulation = FormulationT<Traits>;
+  using Rows = WbcRows<S, kNv, kNc, kNg, NFrameTasks>;
   using Data = typename Robot::template Data<S>;
   using ConfigVector = Eigen::Matrix<S, kNq, 1>;
   using TangentVector = Eigen::Matrix<S, kNv, 1>;
@@ -93,17 +97,14 @@ class Controller {
 
   // --- state visible to tests and logs ------------------------------------------------------
   Data data;
-  Formulation formulation;
-  Problem problem;
-  Result result;
-  Solver solver;
+  Rows rows;                ///< this tick's task and constraint rows (rows.hpp)
+  Formulation formulation;  ///< the policy, its QP(s) and their results
 
   Controller() {
     Robot::configureContacts(contacts);
     momentum.enabled = false;
     momentum.mass = S(Robot::kTotalMass);
     tau_decay_.setZero();
-    for (int c = 0; c < kNc; ++c) cone_mu_[c] = S(-1);
   }
 
   /// One tick. q: configuration (kNq), v: generalised velocity (kNv). Returns the output record
@@ -122,21 +123,11 @@ class Controller {
       const std::int64_t t1 = Clock::nowNs();
       out_.t_update_ns = t1 - t0;
       if (!allFinite(data.M) || !allFinite(data.nle)) st = ControllerStatus::kNonFiniteModel;
-      if (st == ControllerStatus::kOk) st = assemble(qn, v);
-      const std::int64_t t2 = Clock::nowNs();
-      out_.t_assemble_ns = t2 - t1;
       if (st == ControllerStatus::kOk) {
-        out_.qp_status = solver.solve(problem, qp_settings, result);
-        out_.t_solve_ns = Clock::nowNs() - t2;
-        out_.qp_iterations = result.iterations;
-        out_.qp_primal_residual = result.primal_residual;
-        out_.qp_dual_residual = result.dual_residual;
-        out_.qp_objective = result.objective;
-        if (out_.qp_status != keel::qp::Status::kOptimal)
-          st = ControllerStatus::kQpFailed;
-        else if (!allFinite(result.z.head(problem.n)))
-          st = ControllerStatus::kNonFiniteSolution;
+        writeRows(qn, v);
+        st = formulation.solve(*this, v, out_);  // sets t_solve_ns (its solver calls)
       }
+      out_.t_assemble_ns = Clock::nowNs() - t1 - out_.t_solve_ns;
     }
     if (st == ControllerStatus::kOk)
       inverseDynamics();
@@ -198,56 +189,29 @@ class Controller {
     return ok ? ControllerStatus::kOk : ControllerStatus::kBadReference;
   }
 
-  ControllerStatus assemble(const ConfigVector& q, const TangentVector& v) {
-    if (!ForceModel::kDirect)
-      for (int c = 0; c < kNc; ++c) {
-        const ContactParams<S>& p = contacts.contact[c].params;
-        if (p.mu != cone_mu_[c] || !(p.R_WC == cone_R_[c])) {
-          formulation.setConeEdges(c, p.mu, p.R_WC);
-          cone_mu_[c] = p.mu;
-          cone_R_[c] = p.R_WC;
-        }
-      }
-    Problem& P = problem;
-    formulation.begin(P);
-    if (momentum.enabled) {
-      momentum.write(data, v, rows_momentum_);
-      formulation.addTask(rows_momentum_, P);
+  /// Every enabled task and every constraint writes its rows (the policy consumes them).
+  void writeRows(const ConfigVector& q, const TangentVector& v) {
+    Rows& R = rows;
+    R.has_momentum = momentum.enabled;
+    if (R.has_momentum) momentum.write(data, v, R.momentum);
+    R.has_com = com.enabled;
+    if (R.has_com) com.write(data, v, R.com);
+    for (int k = 0; k < NFrameTasks; ++k) {
+      R.has_frame[k] = frames[k].enabled;
+      if (R.has_frame[k]) frames[k].write(data, v, R.frame[k]);
     }
-    if (com.enabled) {
-      com.write(data, v, rows_com_);
-      formulation.addTask(rows_com_, P);
-    }
-    for (int k = 0; k < NFrameTasks; ++k)
-      if (frames[k].enabled) {
-        frames[k].write(data, v, rows_frame_);
-        formulation.addTask(rows_frame_, P);
-      }
-    if (posture.enabled) {
-      posture.write(q.template tail<kNj>(), v.template tail<kNj>(), rows_posture_);
-      formulation.addTask(rows_posture_, P);
-    }
-    formulation.addRegularisation(regularisation.weight_vdot, regularisation.weight_force, P);
-
-    bool ok = true;
-    dynamics.write(data, contacts.contact_frame, rows_dynamics_);
-    ok = ok && formulation.addEquality(rows_dynamics_, P);
-    no_slip.write(data, v, contacts, rows_no_slip_);
-    ok = ok && formulation.addEquality(rows_no_slip_, P);
-    friction.write(contacts, rows_friction_, !ForceModel::kDirect);
-    ok = ok && formulation.addInequality(rows_friction_, P);
-    torque_limits.write(data, contacts.contact_frame, Robot::kEffortLimit, rows_torque_);
-    ok = ok && formulation.addInequality(rows_torque_, P);
+    R.has_posture = posture.enabled;
+    if (R.has_posture) posture.write(q.template tail<kNj>(), v.template tail<kNj>(), R.posture);
+    dynamics.write(data, contacts.contact_frame, R.dynamics);
+    no_slip.write(data, v, contacts, R.no_slip);
+    friction.write(contacts, R.friction, !ForceModel::kDirect);
+    torque_limits.write(data, contacts.contact_frame, Robot::kEffortLimit, R.torque);
     Eigen::Matrix<S, 3, 1> p_WC[kNc];
     for (int c = 0; c < kNc; ++c) p_WC[c] = data.p_WF[contacts.contact_frame[c]];
-    cop.write(contacts, p_WC, rows_cop_);
-    ok = ok && formulation.addInequality(rows_cop_, P);
-    formulation.finish(P);
-    return ok ? ControllerStatus::kOk : ControllerStatus::kAssemblyOverflow;
+    cop.write(contacts, p_WC, R.cop);
   }
 
   void inverseDynamics() {
-    formulation.split(result.z, out_.vdot, out_.f);
     JointVector tau = inverseDynamicsTorque(out_.vdot, out_.f);
     S excess = -kInf<S>;
     for (int j = 0; j < kNj; ++j) {
@@ -280,17 +244,6 @@ class Controller {
 
   Output out_;
   JointVector tau_decay_;
-  S cone_mu_[kNc];
-  Eigen::Matrix<S, 3, 3> cone_R_[kNc];
-  typename CentroidalMomentumTask<S, kNv, kNf>::Rows rows_momentum_;
-  typename ComTask<S, kNv, kNf>::Rows rows_com_;
-  typename FrameTask<S, kNv, kNf>::Rows rows_frame_;
-  typename PostureTask<S, kNv, kNf>::Rows rows_posture_;
-  typename FloatingBaseDynamicsConstraint<S, kNv, kNc>::Rows rows_dynamics_;
-  typename ContactNoSlipConstraint<S, kNv, kNc, kNg>::Rows rows_no_slip_;
-  typename FrictionPyramidConstraint<S, kNv, kNc>::Rows rows_friction_;
-  typename TorqueLimitConstraint<S, kNv, kNc>::Rows rows_torque_;
-  typename CopConstraint<S, kNv, kNc>::Rows rows_cop_;
 };
 
 }  // namespace keel::wbc

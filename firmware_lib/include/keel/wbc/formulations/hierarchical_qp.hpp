@@ -1,0 +1,384 @@
+// Hierarchical (lexicographic) QP with slacks (Kanoun, Lamiraux & Wieber 2011; C. D. Bellicoso,
+// C. Gehring, J. Hwangbo, P. Fankhauser, M. Hutter, "Perception-less terrain adaptation through
+// whole body control and hierarchical optimization", Humanoids 2016, §III; A. Herzog, N. Rotella,
+// S. Mason, F. Grimminger, S. Schaal, L. Righetti, "Momentum control with hierarchical inverse
+// dynamics on a torque-controlled humanoid", Auton. Robots 40(3), 2016, §3).
+//
+// Variables x (NX). Level k holds equality tasks A_k x − b_k = v (weighted rows, √w scaling) and
+// inequality tasks l_k ≤ C_k x + w ≤ u_k with slacks w. Level k is solved in the null space of
+// the equality tasks of levels < k, x = x*_{k−1} + Z_{k−1} u, keeping the inequalities of levels
+// < k with their optimal slacks w*_i fixed:
+//
+//   min_{u, w}  ½‖Ā u − b̄‖² + ½‖w‖² + ½ε_k‖u‖²
+//   s.t.        l_i − w*_i ≤ C_i (x* + Z u) ≤ u_i − w*_i     (levels i < k)
+//               l_k ≤ C_k (x* + Z u) + w ≤ u_k,              Ā = W½ A_k Z,  b̄ = W½ (b_k − A_k x*)
+//
+// then x* ← x* + Z u and Z ← Z·null(Ā). ε_k = epsilon·(1 + max diag ĀᵀĀ) keeps the level QP
+// strictly convex for Keel's solver (which needs H ≻ 0, qp/solver.hpp); it biases a level's
+// optimum by O(ε) and never touches higher levels (their equalities are fixed by the null space,
+// their inequalities by the constraints). A level with no inequality of its own and none above
+// (the first) is solved exactly, without ε: u = Ā⁺ b̄ (minimum-norm least squares).
+//
+// Null-space basis without allocation: Āᵀ Π = Q R by a fixed-size column-pivoting Householder QR
+// (Golub & Van Loan, Matrix Computations, 4th ed., §5.4.1), rank r from |R_ii| > threshold·|R_11|;
+// null(Ā) = Q[:, r:nz]. Z·Q is formed by applying the r..nz Householder reflectors to Z from the
+// right (never forming Q), Q y by applying them to y from the left. The minimum-norm solution:
+// with y = (Qᵀu)[0:r], Ā u = Π [R11 R12]ᵀ y, so y solves (R11 R11ᵀ + R12 R12ᵀ) y = [R11 R12] Πᵀ b̄
+// (= R11⁻ᵀ Πᵀb̄ when Ā has full row rank) and u = Q [y; 0].
+//
+// Capacities: NX variables, NLevels levels, NRowsMax equality rows in all, NLevelRowsMax per level,
+// NInMax inequality rows in all, NSlackMax inequality rows in one level. Every level QP uses the
+// caller's solver with its iteration cap. (Eigen refuses fixed-size objects above 128 kB, which
+// bounds NX + NSlackMax to 128 for double: the Hessian of a slack level.)
+// Memory: one slack-level QP (NX + NSlackMax variables) and NLevels task-level QPs (NX variables,
+// each with its own solver so that warm starts carry from tick to tick).
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
+#include <keel/qp/types.hpp>
+
+#include "keel/wbc/common.hpp"
+
+namespace keel::wbc {
+
+template <typename S, int NX, int NLevels, int NRowsMax, int NLevelRowsMax, int NInMax, int NSlackMax,
+          template <typename, int, int, int> class SolverT>
+class HierarchicalQp {
+ public:
+  static constexpr int kNs = NX + NSlackMax;  ///< variables of a level with slacks
+  using VecX = Eigen::Matrix<S, NX, 1>;
+  using MatX = Eigen::Matrix<S, NX, NX>;
+  using TaskProblem = keel::qp::Problem<S, NX, 0, NInMax>;
+  using TaskResult = keel::qp::Result<S, NX, 0, NInMax>;
+  using SlackProblem = keel::qp::Problem<S, kNs, 0, NInMax>;
+  using SlackResult = keel::qp::Result<S, kNs, 0, NInMax>;
+  using TaskSolver = SolverT<S, NX, 0, NInMax>;
+  using SlackSolver = SolverT<S, kNs, 0, NInMax>;
+
+  // --- parameters ---
+  S epsilon = S(1e-8);         ///< relative regularisation of the level QPs
+  S rank_threshold = S(1e-9);  ///< relative pivot threshold of the null-space QR
+  int record_level = -1;       ///< copy this (task) level's QP and result for inspection
+
+  // --- rows (set between begin() and solve()) ---
+  Eigen::Matrix<S, NRowsMax, NX, Eigen::RowMajor> A;  ///< equality task rows
+  Eigen::Matrix<S, NRowsMax, 1> b, w;                 ///< targets, weights (w > 0)
+  int eq_level[NRowsMax] = {};
+  int n_eq = 0;
+  Eigen::Matrix<S, NInMax, NX, Eigen::RowMajor> C;    ///< inequality rows
+  Eigen::Matrix<S, NInMax, 1> l, u;
+  int in_level[NInMax] = {};
+  int n_in = 0;
+
+  // --- results ---
+  VecX x;                         ///< solution
+  MatX Z;                         ///< null-space basis of all equality tasks (first nz columns)
+  int nz = NX;
+  Eigen::Matrix<S, NInMax, 1> slack;  ///< w* of every inequality row
+  S level_residual[NLevels] = {};     ///< ‖W½(A_k x − b_k)‖ of each level [task units]
+  int level_rank[NLevels] = {};       ///< rank removed by each level
+  int level_iterations[NLevels] = {};
+  keel::qp::Status level_status[NLevels] = {};
+  bool level_qp[NLevels] = {};        ///< level solved by a QP (false: exact least squares / empty)
+  TaskProblem recorded_problem;       ///< the QP of record_level (if it was a task-level QP)
+  TaskResult recorded_result;
+  int recorded_nz = 0;                ///< nz at that level
+  MatX recorded_Z;                    ///< Z at that level (first recorded_nz columns)
+  VecX recorded_x;                    ///< x* before that level
+
+  void begin() {
+    n_eq = 0;
+    n_in = 0;
+  }
+  /// Append one equality row a (1×NX) x = target with weight > 0 at `level`. False on overflow.
+  template <class Row>
+  bool addEqualityRow(int level, const Row& a, S target, S weight) {
+    if (n_eq >= NRowsMax || level < 0 || level >= NLevels) return false;
+    A.row(n_eq) = a;
+    b[n_eq] = target;
+    w[n_eq] = weight;
+    eq_level[n_eq++] = level;
+    return true;
+  }
+  template <class Row>
+  bool addInequalityRow(int level, const Row& c, S lower, S upper) {
+    if (n_in >= NInMax || level < 0 || level >= NLevels) return false;
+    C.row(n_in) = c;
+    l[n_in] = lower;
+    u[n_in] = upper;
+    in_level[n_in++] = level;
+    return true;
+  }
+
+  /// Solves all levels in order. kOptimal when every level QP was optimal; otherwise the status of
+  /// the first level that failed (x then holds the levels before it). iterations: their sum.
+  keel::qp::Status solve(const keel::qp::Settings& settings, int& iterations) {
+    iterations = 0;
+    x.setZero();
+    Z.setIdentity();
+    nz = NX;
+    slack.setZero();
+    bool ineq_above = false;
+    for (int k = 0; k < NLevels; ++k) {
+      level_residual[k] = S(0);
+      level_rank[k] = 0;
+      level_iterations[k] = 0;
+      level_status[k] = keel::qp::Status::kOptimal;
+      level_qp[k] = false;
+    }
+    for (int k = 0; k < NLevels; ++k) {
+      const int m = gatherLevel(k);
+      int own = 0;
+      for (int i = 0; i < n_in; ++i) own += in_level[i] == k ? 1 : 0;
+      if (m == 0 && own == 0) continue;
+      if (m > NLevelRowsMax || own > NSlackMax) return level_status[k] = keel::qp::Status::kBadInput;
+      factorLevel(m);
+      VecX du = VecX::Zero();
+      if (!ineq_above && own == 0) {
+        minNormSolve(m, du);
+      } else if (nz + own > 0) {
+        level_qp[k] = true;
+        const keel::qp::Status st = own > 0 ? solveSlackLevel(k, m, settings, du) : solveTaskLevel(k, m, settings, du);
+        level_status[k] = st;
+        iterations += level_iterations[k];
+        if (st != keel::qp::Status::kOptimal) return st;
+      }
+      // x ← x + Z u
+      for (int i = 0; i < NX; ++i) {
+        S s = S(0);
+        for (int j = 0; j < nz; ++j) s += Z(i, j) * du[j];
+        x[i] += s;
+      }
+      // residual of this level
+      S r2 = S(0);
+      for (int i = 0; i < m; ++i) {
+        const int row = rows_[i];
+        const S e = std::sqrt(w[row]) * ((A.row(row) * x).value() - b[row]);
+        r2 += e * e;
+      }
+      level_residual[k] = std::sqrt(r2);
+      // Z ← Z·null(Ā)
+      if (m > 0 && nz > 0) shrinkNullSpace();
+      if (own > 0) ineq_above = true;
+    }
+    return keel::qp::Status::kOptimal;
+  }
+
+ private:
+  /// Ā (m×nz) into Ab_ and b̄ into bb_ for the rows of level k; returns m.
+  int gatherLevel(int k) {
+    int m = 0;
+    for (int i = 0; i < n_eq && m < NLevelRowsMax + 1; ++i)
+      if (eq_level[i] == k) {
+        if (m < NLevelRowsMax) rows_[m] = i;
+        ++m;
+      }
+    if (m > NLevelRowsMax) return m;
+    for (int i = 0; i < m; ++i) {
+      const int row = rows_[i];
+      const S sw = std::sqrt(w[row]);
+      for (int j = 0; j < nz; ++j) {
+        S s = S(0);
+        for (int c = 0; c < NX; ++c) s += A(row, c) * Z(c, j);
+        Ab_(i, j) = sw * s;
+      }
+      bb_[i] = sw * (b[row] - (A.row(row) * x).value());
+    }
+    return m;
+  }
+  /// QR with column pivoting of Āᵀ (nz×m, zero-padded to NX×NLevelRowsMax).
+  void factorLevel(int m) {
+    AbT_.setZero();
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j < nz; ++j) AbT_(j, i) = Ab_(i, j);
+    qr_.setThreshold(rank_threshold);
+    qr_.compute(AbT_);
+    rank_ = m > 0 ? int(qr_.rank()) : 0;
+    if (rank_ > nz) rank_ = nz;
+  }
+  /// Householder reflector k of the QR (acts on coordinates k..nz−1): y ← H_k y.
+  template <class Vec>
+  void applyReflector(int k, Vec& y) const {
+    const int len = nz - k;
+    if (len <= 1) return;
+    const S tau = qr_.hCoeffs()[k];
+    S s = y[k];
+    for (int i = 1; i < len; ++i) s += qr_.matrixQR()(k + i, k) * y[k + i];
+    s *= tau;
+    y[k] -= s;
+    for (int i = 1; i < len; ++i) y[k + i] -= s * qr_.matrixQR()(k + i, k);
+  }
+  int numReflectors() const { return nz < NLevelRowsMax ? nz : NLevelRowsMax; }
+  /// du = Ā⁺ b̄ (minimum-norm least squares).
+  void minNormSolve(int m, VecX& du) {
+    du.setZero();
+    const int r = rank_;
+    if (r == 0) return;
+    const auto& QR = qr_.matrixQR();
+    // Πᵀ b̄ : row i of Āᵀ's column permutation
+    Eigen::Matrix<S, NLevelRowsMax, 1> pb;
+    for (int i = 0; i < NLevelRowsMax; ++i) pb[i] = S(0);
+    for (int i = 0; i < NLevelRowsMax; ++i) {
+      const int src = int(qr_.colsPermutation().indices()[i]);
+      pb[i] = src < m ? bb_[src] : S(0);
+    }
+    // G y = h with G = R11 R11ᵀ + R12 R12ᵀ (r×r), h = [R11 R12] Πᵀ b̄ ; R = upper part of QR
+    Eigen::Matrix<S, NX, NX> G;
+    VecX h;
+    G.setZero();
+    h.setZero();
+    for (int i = 0; i < r; ++i) {
+      for (int j = 0; j <= i; ++j) {
+        S s = S(0);
+        for (int c = i; c < NLevelRowsMax; ++c) s += QR(i, c) * QR(j, c);  // R(i,c) = 0 for c < i
+        G(i, j) = G(j, i) = s;
+      }
+      S t = S(0);
+      for (int c = i; c < NLevelRowsMax; ++c) t += QR(i, c) * pb[c];
+      h[i] = t;
+    }
+    // Cholesky on the leading r×r block (bounded loops, no allocation)
+    for (int j = 0; j < r; ++j) {
+      S d = G(j, j);
+      for (int c = 0; c < j; ++c) d -= G(j, c) * G(j, c);
+      d = d > S(0) ? std::sqrt(d) : S(0);
+      G(j, j) = d;
+      for (int i = j + 1; i < r; ++i) {
+        S s = G(i, j);
+        for (int c = 0; c < j; ++c) s -= G(i, c) * G(j, c);
+        G(i, j) = d > S(0) ? s / d : S(0);
+      }
+    }
+    for (int i = 0; i < r; ++i) {  // forward
+      S s = h[i];
+      for (int c = 0; c < i; ++c) s -= G(i, c) * h[c];
+      h[i] = G(i, i) > S(0) ? s / G(i, i) : S(0);
+    }
+    for (int i = r - 1; i >= 0; --i) {  // backward
+      S s = h[i];
+      for (int c = i + 1; c < r; ++c) s -= G(c, i) * h[c];
+      h[i] = G(i, i) > S(0) ? s / G(i, i) : S(0);
+    }
+    for (int i = 0; i < r; ++i) du[i] = h[i];
+    for (int k = numReflectors() - 1; k >= 0; --k) applyReflector(k, du);  // du = Q [y; 0]
+  }
+  /// Z[:, :nz] ← (Z Q)[:, r:nz]; nz ← nz − r.
+  void shrinkNullSpace() {
+    const int nr = numReflectors();
+    for (int i = 0; i < NX; ++i) {  // row i of Z times Q = (Qᵀ zᵢ)ᵀ: apply reflectors in order
+      VecX zi;
+      for (int j = 0; j < NX; ++j) zi[j] = j < nz ? Z(i, j) : S(0);
+      for (int k = 0; k < nr; ++k) applyReflector(k, zi);
+      for (int j = 0; j < nz - rank_; ++j) Z(i, j) = zi[rank_ + j];
+      for (int j = nz - rank_; j < NX; ++j) Z(i, j) = S(0);
+    }
+    level_rank_last_ = rank_;
+    nz -= rank_;
+  }
+  /// The level's cost in u: H_uu = ĀᵀĀ + ε I, g_u = −Āᵀ b̄. Rows of higher (and own) inequalities.
+  template <class P>
+  void fillCommon(int k, int m, P& p, int& row_count, int& own) {
+    S dmax = S(0);
+    for (int i = 0; i < nz; ++i)
+      for (int j = 0; j <= i; ++j) {
+        S s = S(0);
+        for (int c = 0; c < m; ++c) s += Ab_(c, i) * Ab_(c, j);
+        p.H(i, j) = s;
+        if (i == j && s > dmax) dmax = s;
+      }
+    const S eps = epsilon * (S(1) + dmax);
+    for (int i = 0; i < nz; ++i) {
+      p.H(i, i) += eps;
+      S s = S(0);
+      for (int c = 0; c < m; ++c) s -= Ab_(c, i) * bb_[c];
+      p.g[i] = s;
+    }
+    row_count = 0;
+    own = 0;
+    for (int i = 0; i < n_in; ++i) {
+      if (in_level[i] > k) continue;
+      const S cx = (C.row(i) * x).value();
+      for (int j = 0; j < nz; ++j) {
+        S s = S(0);
+        for (int c = 0; c < NX; ++c) s += C(i, c) * Z(c, j);
+        p.C(row_count, j) = s;
+      }
+      for (int j = nz; j < p.n; ++j) p.C(row_count, j) = S(0);
+      if (in_level[i] == k) {
+        p.C(row_count, nz + own) = S(1);
+        own_row_[own++] = i;
+        p.l[row_count] = l[i] - cx;
+        p.u[row_count] = u[i] - cx;
+      } else {
+        p.l[row_count] = l[i] - slack[i] - cx;
+        p.u[row_count] = u[i] - slack[i] - cx;
+      }
+      ++row_count;
+    }
+    p.n_in = row_count;
+    p.n_eq = 0;
+  }
+  keel::qp::Status solveTaskLevel(int k, int m, const keel::qp::Settings& settings, VecX& du) {
+    TaskProblem& p = task_problem_;
+    p.n = nz;
+    int rows = 0, own = 0;
+    fillCommon(k, m, p, rows, own);
+    for (int i = 0; i < nz; ++i) {
+      p.lb[i] = -kInf<S>;
+      p.ub[i] = kInf<S>;
+    }
+    const keel::qp::Status st = task_solver_[k].solve(p, settings, task_result_);
+    level_iterations[k] = task_result_.iterations;
+    if (k == record_level) {
+      recorded_problem = p;
+      recorded_result = task_result_;
+      recorded_nz = nz;
+      recorded_Z = Z;
+      recorded_x = x;
+    }
+    if (st == keel::qp::Status::kOptimal)
+      for (int i = 0; i < nz; ++i) du[i] = task_result_.z[i];
+    return st;
+  }
+  keel::qp::Status solveSlackLevel(int k, int m, const keel::qp::Settings& settings, VecX& du) {
+    SlackProblem& p = slack_problem_;
+    int own = 0;
+    for (int i = 0; i < n_in; ++i) own += in_level[i] == k ? 1 : 0;
+    p.n = nz + own;
+    p.H.setZero();
+    int rows = 0;
+    fillCommon(k, m, p, rows, own);
+    for (int j = nz; j < nz + own; ++j) {
+      p.H(j, j) = S(1);
+      p.g[j] = S(0);
+    }
+    for (int i = 0; i < p.n; ++i) {
+      p.lb[i] = -kInf<S>;
+      p.ub[i] = kInf<S>;
+    }
+    const keel::qp::Status st = slack_solver_.solve(p, settings, slack_result_);
+    level_iterations[k] = slack_result_.iterations;
+    if (st == keel::qp::Status::kOptimal) {
+      for (int i = 0; i < nz; ++i) du[i] = slack_result_.z[i];
+      for (int j = 0; j < own; ++j) slack[own_row_[j]] = slack_result_.z[nz + j];
+    }
+    return st;
+  }
+
+  int rows_[NLevelRowsMax > 0 ? NLevelRowsMax : 1] = {};
+  int own_row_[NSlackMax > 0 ? NSlackMax : 1] = {};
+  int rank_ = 0, level_rank_last_ = 0;
+  Eigen::Matrix<S, NLevelRowsMax, NX> Ab_;
+  Eigen::Matrix<S, NLevelRowsMax, 1> bb_;
+  Eigen::Matrix<S, NX, NLevelRowsMax> AbT_;
+  Eigen::ColPivHouseholderQR<Eigen::Matrix<S, NX, NLevelRowsMax>> qr_;
+  TaskProblem task_problem_;
+  TaskResult task_result_;
+  TaskSolver task_solver_[NLevels];
+  SlackProblem slack_problem_;
+  SlackResult slack_result_;
+  SlackSolver slack_solver_;
+};
+
+}  // namespace keel::wbc

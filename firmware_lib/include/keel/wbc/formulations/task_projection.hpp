@@ -1,0 +1,85 @@
+// Prioritised task projection with the dynamically consistent pseudo-inverse (Khatib 1987;
+// Sentis & Khatib 2005; Kim, Jorgensen, Sentis et al., "Highly dynamic quadruped locomotion via
+// whole-body impulse control and model predictive control", arXiv:1909.06586 (2019), eq. 8–11):
+//
+//   J̄ = M⁻¹Jᵀ(J M⁻¹ Jᵀ)⁺                              (dynamically consistent pseudo-inverse)
+//   q̈₀ = J̄_c (ẍ_c − J̇_c q̇),     N₀ = I − J̄_c J_c      (contact first)
+//   J_i|pre = J_i N_{i−1}
+//   q̈_i = q̈_{i−1} + J̄_i|pre (ẍ_i − J̇_i q̇ − J_i q̈_{i−1}),   N_i = N_{i−1}(I − J̄_i|pre J_i|pre)
+//
+// A task arrives as rows A q̈ = b (b = ẍ_des − J̇ q̇, the TaskRows / ConstraintRows of common.hpp);
+// rows of zero weight are left out. (J M⁻¹ Jᵀ)⁺ is the pseudo-inverse of an R×R symmetric
+// positive semidefinite matrix by a fixed-size eigen-decomposition, eigenvalues below
+// rel_threshold·λ_max dropped (rows in the null space of the higher tasks, or dependent rows).
+// Fixed-size throughout: R is the task's compile-time row capacity (unused rows are zero).
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include "keel/wbc/common.hpp"
+
+namespace keel::wbc {
+
+template <typename S, int NV>
+class DynamicallyConsistentProjection {
+ public:
+  using MatV = Eigen::Matrix<S, NV, NV>;
+  using VecV = Eigen::Matrix<S, NV, 1>;
+
+  S rel_threshold = S(1e-8);  ///< eigenvalues of J M⁻¹ Jᵀ below this × λ_max are dropped
+  MatV Minv;   ///< M⁻¹
+  MatV N;      ///< null-space projector of the tasks so far
+  VecV qdd;    ///< q̈_cmd so far [m/s², rad/s²]
+  int rank = 0;  ///< total rank used so far
+
+  /// Start from M (NV×NV, SPD). False if M is not positive definite.
+  bool begin(const MatV& M) {
+    llt_.compute(M);
+    if (llt_.info() != Eigen::Success) return false;
+    Minv.setIdentity();
+    llt_.solveInPlace(Minv);
+    N.setIdentity();
+    qdd.setZero();
+    rank = 0;
+    return true;
+  }
+
+  /// Add task rows A (R×NV; only the first `rows` used, rows with use[i] = false dropped) with
+  /// targets b: q̈ ← q̈ + J̄_pre (b − A q̈), N ← N (I − J̄_pre J_pre).
+  template <int R, class MatA, class VecB, class Use>
+  void addTask(const MatA& A, const VecB& b, int rows, const Use& use) {
+    Eigen::Matrix<S, R, NV> Jp;  // J_pre = A N (unused rows zero)
+    Eigen::Matrix<S, R, 1> e;
+    Jp.setZero();
+    e.setZero();
+    for (int i = 0; i < rows; ++i) {
+      if (!use[i]) continue;
+      Jp.row(i).noalias() = A.row(i) * N;
+      e[i] = b[i] - (A.row(i) * qdd).value();
+    }
+    const Eigen::Matrix<S, NV, R> MJt = Minv * Jp.transpose();
+    Eigen::Matrix<S, R, R> Lam = Jp * MJt;
+    Lam = S(0.5) * (Lam + Lam.transpose()).eval();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<S, R, R>> es(Lam);
+    const auto& lam = es.eigenvalues();
+    const S lmax = lam.cwiseAbs().maxCoeff();
+    Eigen::Matrix<S, R, 1> inv;
+    for (int k = 0; k < R; ++k) {
+      const bool keep = lmax > S(0) && lam[k] > rel_threshold * lmax;
+      inv[k] = keep ? S(1) / lam[k] : S(0);
+      rank += keep ? 1 : 0;
+    }
+    const Eigen::Matrix<S, R, R> Lpinv = es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose();
+    const Eigen::Matrix<S, NV, R> Jbar = MJt * Lpinv;
+    qdd.noalias() += Jbar * e;
+    const MatV P = MatV::Identity() - Jbar * Jp;
+    const MatV Nn = N * P;
+    N = Nn;
+  }
+
+ private:
+  Eigen::LLT<MatV> llt_;
+};
+
+}  // namespace keel::wbc

@@ -1,0 +1,86 @@
+// Whole-body locomotion control (WBLC; D. Kim, S. Jorgensen, J. Lee, J. Ahn, J. Luo, L. Sentis,
+// "Dynamic locomotion for passive-ankle biped robots and humanoids using whole-body locomotion
+// control", IJRR 39(8), 2020, §4, eq. 14–21) as a controller policy:
+//
+//   1. q̈_cmd by the same null-space projection as WBIC (task_stack.hpp), contact first;
+//   2. the relaxation QP over the reaction forces F_r, the contact accelerations ẍ_c and the
+//      joint-space correction δq̈ (all NV coordinates):
+//        min  F_rᵀ W_r F_r + ẍ_cᵀ W_c ẍ_c + δq̈ᵀ W_q δq̈
+//        s.t. U F_r ≥ 0, S F_r ≤ F_z,max      (friction pyramid, unilateral and ramped normal rows)
+//             ẍ_c = J_c q̈ + J̇_c q̇            (contact acceleration; eliminated into the cost)
+//             M q̈ + h = Sᵀτ + J_cᵀ F_r       (floating-base rows; the actuated rows define τ)
+//             τ_min ≤ τ ≤ τ_max              (torque-limit rows), q̈ = q̈_cmd + δq̈,
+//      plus the CoP rows and the zero-wrench rows of groups out of contact;
+//   3. τ from the actuated rows (the controller).
+// ẍ_c's target is the no-slip rows' right-hand side (−J̇ q̇ − K_d J q̇). DirectForce only.
+#pragma once
+
+#include <keel/qp/types.hpp>
+
+#include "keel/wbc/formulations/relaxation_qp.hpp"
+#include "keel/wbc/formulations/task_stack.hpp"
+#include "keel/wbc/formulations/traits.hpp"
+#include "keel/wbc/status.hpp"
+
+namespace keel::wbc {
+
+template <class Traits>
+class WblcPolicy {
+ public:
+  using S = typename Traits::S;
+  static_assert(Traits::ForceModel::kDirect, "WBLC is written for the direct force model");
+  static constexpr int kNv = Traits::kNv, kNj = Traits::kNj, kNc = Traits::kNc, kNg = Traits::kNg;
+  static constexpr int kNf = Traits::kNf;
+  static constexpr int kNEq = 6 + 6 * kNg, kNIn = 5 * kNc + kNj + kNc;
+  using Qp = RelaxationQp<S, kNv, kNc, kNv, kNEq, kNIn>;
+  using Problem = typename Qp::Problem;
+  using Solver = typename Traits::template Solver<Qp::kNz, kNEq, kNIn>;
+  using Result = keel::qp::Result<S, Qp::kNz, kNEq, kNIn>;
+
+  S weight_force = S(1e-4);    ///< W_r [1/N²]
+  S weight_contact = S(1e3);   ///< W_c [1/(m/s²)²]
+  S weight_qdd = S(1);         ///< W_q [1/(m/s²)², 1/(rad/s²)²]
+  DynamicallyConsistentProjection<S, kNv> projection;
+  Problem problem;
+  Result result;
+  Solver solver;
+
+  template <class Ctrl, class VecV, class Output>
+  ControllerStatus solve(const Ctrl& c, const VecV&, Output& out) {
+    if (!projectTaskStack(c, projection)) return ControllerStatus::kNonFiniteModel;
+    if (!allFinite(projection.qdd)) return ControllerStatus::kNonFiniteSolution;
+    const auto& R = c.rows;
+    const auto& qdd = projection.qdd;
+    Problem& P = problem;
+    Qp::begin(P);
+    Qp::addDiagonalCost(weight_qdd, weight_force, Eigen::Matrix<S, kNf, 1>::Zero(), P);
+    RowUse<Ctrl::Rows::kNg * 6> in_contact;
+    bool ok = Qp::addEquality(R.dynamics, 0, R.dynamics.rows, qdd, P);
+    int r = 0;
+    for (int g = 0; g < kNg; ++g) {
+      const int dim = c.contacts.group_dim[g] == 3 ? 3 : 6;
+      const bool in = c.contacts.groupInContact(g);
+      for (int i = 0; i < dim; ++i) in_contact.use[r + i] = in;
+      if (!in) ok = ok && Qp::addEquality(R.no_slip, r, dim, qdd, P);
+      r += dim;
+    }
+    Qp::addMotionCost(R.no_slip.A_v, R.no_slip.lower, R.no_slip.rows, in_contact, weight_contact, qdd, P);
+    ok = ok && Qp::addInequality(R.friction, qdd, P);
+    ok = ok && Qp::addInequality(R.torque, qdd, P);
+    ok = ok && Qp::addInequality(R.cop, qdd, P);
+    if (!ok) return ControllerStatus::kAssemblyOverflow;
+    const std::int64_t t0 = Traits::Clock::nowNs();
+    out.qp_status = solver.solve(P, c.qp_settings, result);
+    out.t_solve_ns = Traits::Clock::nowNs() - t0;
+    out.qp_iterations = result.iterations;
+    out.qp_primal_residual = result.primal_residual;
+    out.qp_dual_residual = result.dual_residual;
+    out.qp_objective = result.objective;
+    if (out.qp_status != keel::qp::Status::kOptimal) return ControllerStatus::kQpFailed;
+    if (!allFinite(result.z)) return ControllerStatus::kNonFiniteSolution;
+    Qp::split(result.z, qdd, out.vdot, out.f);
+    return ControllerStatus::kOk;
+  }
+};
+
+}  // namespace keel::wbc

@@ -1,0 +1,82 @@
+// The weighted QP as a controller formulation policy (traits.hpp): the controller's rows are
+// summed into one cost and one constraint set by WeightedFormulation (weighted.hpp) and solved by
+// one QP. This is the controller's original path, step for step (same row order, same
+// arithmetic), so its outputs are bitwise those of the single-formulation controller.
+#pragma once
+
+#include <keel/qp/types.hpp>
+
+#include "keel/wbc/formulations/traits.hpp"
+#include "keel/wbc/formulations/weighted.hpp"
+#include "keel/wbc/status.hpp"
+
+namespace keel::wbc {
+
+template <class Traits>
+class WeightedPolicy {
+ public:
+  using S = typename Traits::S;
+  using ForceModel = typename Traits::ForceModel;
+  using Sizes = typename Traits::Sizes;
+  static constexpr int kNv = Traits::kNv, kNc = Traits::kNc;
+  using Formulation = WeightedFormulation<S, kNv, kNc, ForceModel, Sizes::kNEqMax, Sizes::kNInMax>;
+  static constexpr int kNz = Formulation::kNz;
+  using Problem = typename Formulation::Problem;
+  using Solver = typename Traits::template Solver<kNz, Sizes::kNEqMax, Sizes::kNInMax>;
+  using Result = keel::qp::Result<S, kNz, Sizes::kNEqMax, Sizes::kNInMax>;
+
+  Formulation formulation;
+  Problem problem;
+  Result result;
+  Solver solver;
+
+  WeightedPolicy() {
+    for (int c = 0; c < kNc; ++c) cone_mu_[c] = S(-1);
+  }
+
+  template <class Ctrl, class VecV, class Output>
+  ControllerStatus solve(const Ctrl& c, const VecV&, Output& out) {
+    if (!ForceModel::kDirect)
+      for (int k = 0; k < kNc; ++k) {
+        const ContactParams<S>& p = c.contacts.contact[k].params;
+        if (p.mu != cone_mu_[k] || !(p.R_WC == cone_R_[k])) {
+          formulation.setConeEdges(k, p.mu, p.R_WC);
+          cone_mu_[k] = p.mu;
+          cone_R_[k] = p.R_WC;
+        }
+      }
+    const auto& R = c.rows;
+    Problem& P = problem;
+    formulation.begin(P);
+    if (R.has_momentum) formulation.addTask(R.momentum, P);
+    if (R.has_com) formulation.addTask(R.com, P);
+    for (int k = 0; k < Traits::kNFrameTasks; ++k)
+      if (R.has_frame[k]) formulation.addTask(R.frame[k], P);
+    if (R.has_posture) formulation.addTask(R.posture, P);
+    formulation.addRegularisation(c.regularisation.weight_vdot, c.regularisation.weight_force, P);
+    bool ok = formulation.addEquality(R.dynamics, P);
+    ok = ok && formulation.addEquality(R.no_slip, P);
+    ok = ok && formulation.addInequality(R.friction, P);
+    ok = ok && formulation.addInequality(R.torque, P);
+    ok = ok && formulation.addInequality(R.cop, P);
+    formulation.finish(P);
+    if (!ok) return ControllerStatus::kAssemblyOverflow;
+    const std::int64_t t0 = Traits::Clock::nowNs();
+    out.qp_status = solver.solve(problem, c.qp_settings, result);
+    out.t_solve_ns = Traits::Clock::nowNs() - t0;
+    out.qp_iterations = result.iterations;
+    out.qp_primal_residual = result.primal_residual;
+    out.qp_dual_residual = result.dual_residual;
+    out.qp_objective = result.objective;
+    if (out.qp_status != keel::qp::Status::kOptimal) return ControllerStatus::kQpFailed;
+    if (!allFinite(result.z.head(problem.n))) return ControllerStatus::kNonFiniteSolution;
+    formulation.split(result.z, out.vdot, out.f);
+    return ControllerStatus::kOk;
+  }
+
+ private:
+  S cone_mu_[kNc];
+  Eigen::Matrix<S, 3, 3> cone_R_[kNc];
+};
+
+}  // namespace keel::wbc

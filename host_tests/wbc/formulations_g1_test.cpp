@@ -1,0 +1,424 @@
+// The four alternative formulations (hierarchical QP, WBIC, WBLC, momentum-based) on the G1 with
+// the generated dynamics and Keel's QP solver, checked independently of their own algebra:
+//   dynamics   M v̇ + h = Sᵀτ + J_cᵀ f through the generated RNEA (not the CRBA M / nle they use);
+//   centroidal A_G v̇ + Ȧ_G v = W_g + Σ_c [f_c; (p_c − c) × f_c] from the contact positions;
+//   HQP        higher-priority rows are unchanged by whatever a lower level asks (residuals and
+//              the CoM acceleration identical), and a lower level is optimal in the null space of
+//              the higher ones: KKT of the recorded level QP in long double, and the projected
+//              gradient of its objective on an independently computed null space (FullPivLU);
+//   WBIC       the projection: contact rows exact, task rows in priority order exact when the
+//              stack has the rank for them;
+//   all        the same fallback contract as the weighted QP, and no allocation per tick.
+// The weighted path through the policy interface equals the direct WeightedFormulation assembly
+// bit for bit.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <keel/qp/solver.hpp>
+#include <keel/wbc/controller.hpp>
+#include <keel/wbc/formulations/hierarchical_policy.hpp>
+#include <keel/wbc/formulations/momentum_policy.hpp>
+#include <keel/wbc/formulations/wbic_policy.hpp>
+#include <keel/wbc/formulations/wblc_policy.hpp>
+#include <keel/wbc/robots/g1.hpp>
+#include <memory>
+
+#include "alloc_counter.hpp"
+
+namespace {
+
+using keel::wbc::ControllerStatus;
+using keel::wbc::G1Robot;
+namespace g1 = keel::g1;
+namespace w = keel::wbc;
+using OpFrame = g1::OpFrame;
+constexpr int kNj = g1::kNj, kNv = g1::kNv, kNq = g1::kNq;
+using ConfigVector = Eigen::Matrix<double, kNq, 1>;
+using TangentVector = Eigen::Matrix<double, kNv, 1>;
+
+template <typename S, int N, int NEq, int NIn>
+using QpSolver = keel::qp::Solver<S, N, NEq, NIn>;
+template <template <class> class P>
+using CtrlT = w::Controller<G1Robot, QpSolver, w::DirectForce, double, w::NullClock, 6, P>;
+using CtrlW = CtrlT<w::WeightedPolicy>;
+using CtrlH = CtrlT<w::HierarchicalPolicy>;
+using CtrlI = CtrlT<w::WbicPolicy>;
+using CtrlL = CtrlT<w::WblcPolicy>;
+using CtrlM = CtrlT<w::MomentumPolicy>;
+
+ConfigVector nominalStance() {
+  ConfigVector q = ConfigVector::Zero();
+  q[2] = 0.7567;
+  q[6] = 1.0;
+  double* j = q.data() + 7;
+  j[0] = j[6] = -0.312;
+  j[3] = j[9] = 0.669;
+  j[4] = j[10] = -0.357;
+  j[15] = j[22] = 0.2;
+  j[16] = 0.2;
+  j[23] = -0.2;
+  j[18] = j[25] = 0.6;
+  auto d = std::make_unique<g1::Data<double>>();
+  g1::update(*d, q, TangentVector::Zero().eval());
+  double z = 0;
+  for (int c = 0; c < 8; ++c) z += d->p_WF[OpFrame::left_contact_0 + c].z();
+  q[2] -= z / 8;
+  return q;
+}
+
+/// Leg joint rates from J_sole v = 0 for both feet (state consistent with the contacts).
+void projectOntoContacts(const ConfigVector& q, TangentVector& v) {
+  auto d = std::make_unique<g1::Data<double>>();
+  g1::update(*d, q, v);
+  Eigen::Matrix<double, 12, 12> A;
+  Eigen::Matrix<double, 12, 1> b;
+  for (int s = 0; s < 2; ++s) {
+    const auto& J = d->J[OpFrame::left_sole + s];
+    A.middleRows<6>(6 * s) = J.middleCols<12>(6);
+    TangentVector vo = v;
+    vo.segment<12>(6).setZero();
+    b.segment<6>(6 * s) = -J * vo;
+  }
+  v.segment<12>(6) = A.fullPivLu().solve(b);
+}
+
+template <class C>
+void configure(C& c, const ConfigVector& q) {
+  auto d = std::make_unique<g1::Data<double>>();
+  g1::update(*d, q, TangentVector::Zero().eval());
+  for (int k = 0; k < 8; ++k) {
+    c.contacts.contact[k].params.mu = 0.7;
+    c.contacts.contact[k].params.f_min = 0.0;
+  }
+  c.com.c_ref = d->com + Eigen::Vector3d(0.01, -0.005, -0.01);
+  c.com.weight.setConstant(100);
+  c.frames[0].enabled = true;
+  c.frames[0].frame = OpFrame::pelvis;
+  c.frames[0].mode = w::FrameTaskMode::kOrientation;
+  c.frames[0].weight_orientation = 10;
+  c.posture.q_ref = q.tail<kNj>();
+  c.regularisation.weight_vdot = 1e-4;
+  c.regularisation.weight_force = 1e-4;
+}
+
+/// A perturbed, contact-consistent state.
+void perturbedState(int k, ConfigVector& q, TangentVector& v) {
+  q = nominalStance();
+  for (int j = 15; j < kNj; ++j) q[7 + j] += 0.05 * std::sin(0.7 * j + k);
+  v.setZero();
+  for (int i = 0; i < kNv; ++i) v[i] = 0.05 * std::cos(1.3 * i + 0.4 * k);
+  projectOntoContacts(q, v);
+}
+
+/// Full dynamics through RNEA: max |RNEA(q, v, v̇) − Sᵀτ − J_cᵀ f|.
+template <class C>
+double dynamicsResidual(const C& c, const ConfigVector& q, const TangentVector& v) {
+  const auto& out = c.output();
+  ConfigVector qn = q;
+  qn.segment<4>(3).normalize();
+  auto d = std::make_unique<g1::Data<double>>();
+  g1::update(*d, qn, v);
+  auto dr = std::make_unique<g1::Data<double>>();
+  TangentVector tau_full;
+  g1::rnea(*dr, qn, v, out.vdot, tau_full);
+  TangentVector rhs = TangentVector::Zero();
+  rhs.tail<kNj>() = out.tau;
+  for (int k = 0; k < 8; ++k)
+    rhs += d->J[OpFrame::left_contact_0 + k].topRows<3>().transpose() * out.f.template segment<3>(3 * k);
+  return (tau_full - rhs).cwiseAbs().maxCoeff();
+}
+
+/// Friction pyramid, unilateral, contact acceleration (when exact), torque limits.
+template <class C>
+void checkPhysics(const C& c, const ConfigVector& q, const TangentVector& v, double contact_tol) {
+  const auto& out = c.output();
+  auto d = std::make_unique<g1::Data<double>>();
+  ConfigVector qn = q;
+  qn.segment<4>(3).normalize();
+  g1::update(*d, qn, v);
+  const double mup = 0.7 / std::sqrt(2.0);
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d f = out.f.template segment<3>(3 * k);
+    if (!c.contacts.groupInContact(k / 4)) {
+      EXPECT_LT(f.norm(), 1e-8) << k;
+      continue;
+    }
+    EXPECT_LE(std::abs(f.x()), mup * f.z() + 1e-7) << k;
+    EXPECT_LE(std::abs(f.y()), mup * f.z() + 1e-7) << k;
+    EXPECT_GE(f.z(), -1e-7) << k;
+    const int fr = OpFrame::left_contact_0 + k;
+    const Eigen::Vector3d acc = d->J[fr].topRows<3>() * out.vdot + d->Jdot_v[fr].head<3>();
+    if (contact_tol > 0) EXPECT_LT(acc.cwiseAbs().maxCoeff(), contact_tol) << k;
+  }
+  for (int j = 0; j < kNj; ++j) EXPECT_LE(std::abs(out.tau[j]), g1::kEffortLimit[j] + 1e-6) << j;
+}
+
+template <class C>
+void runPerturbed(double dyn_tol, double contact_tol) {
+  auto c = std::make_unique<C>();
+  ConfigVector q;
+  TangentVector v;
+  perturbedState(0, q, v);
+  configure(*c, q);
+  for (int k = 0; k < 6; ++k) {
+    perturbedState(k, q, v);
+    const auto& out = c->tick(q, v);
+    ASSERT_EQ(out.status, ControllerStatus::kOk) << k << " " << w::toString(out.status) << " qp "
+                                                 << keel::qp::toString(out.qp_status);
+    EXPECT_FALSE(out.torque_clamped) << k;
+    EXPECT_LT(dynamicsResidual(*c, q, v), dyn_tol) << k;
+    checkPhysics(*c, q, v, contact_tol);
+  }
+}
+
+TEST(G1Formulations, HierarchicalSatisfiesDynamicsAndConstraints) { runPerturbed<CtrlH>(1e-8, 1e-8); }
+TEST(G1Formulations, WbicSatisfiesFullDynamics) { runPerturbed<CtrlI>(1e-9, 0); }
+TEST(G1Formulations, WblcSatisfiesDynamicsAndConstraints) { runPerturbed<CtrlL>(1e-8, 0); }
+TEST(G1Formulations, MomentumSatisfiesDynamicsAndConstraints) { runPerturbed<CtrlM>(1e-8, 1e-8); }
+
+TEST(G1Formulations, MomentumCentroidalDynamicsHold) {
+  // A q̈ + Ȧ q̇ = W_g + Σ_c [f_c; (p_c − c) × f_c], and f_c = U_c ρ_c with ρ ≥ 0.
+  auto c = std::make_unique<CtrlM>();
+  ConfigVector q;
+  TangentVector v;
+  perturbedState(1, q, v);
+  configure(*c, q);
+  const auto& out = c->tick(q, v);
+  ASSERT_EQ(out.status, ControllerStatus::kOk);
+  auto d = std::make_unique<g1::Data<double>>();
+  ConfigVector qn = q;
+  qn.segment<4>(3).normalize();
+  g1::update(*d, qn, v);
+  Eigen::Matrix<double, 6, 1> wrench = Eigen::Matrix<double, 6, 1>::Zero();
+  wrench[2] = -g1::kTotalMass * 9.81;
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d f = out.f.segment<3>(3 * k);
+    wrench.head<3>() += f;
+    wrench.tail<3>() += (d->p_WF[OpFrame::left_contact_0 + k] - d->com).cross(f);
+  }
+  const Eigen::Matrix<double, 6, 1> hdot = d->Ag * out.vdot + d->Ag_dot_v;
+  EXPECT_LT((hdot - wrench).cwiseAbs().maxCoeff(), 1e-9) << (hdot - wrench).transpose();
+  const auto& z = c->formulation.result.z;
+  for (int i = kNv; i < kNv + 32; ++i) EXPECT_GE(z[i], -1e-9) << i;
+  // Newton: Σ f + m g = m c̈ with c̈ = J_com v̇ + J̇_com v (a second, independent route)
+  const Eigen::Vector3d cdd = d->Jcom * out.vdot + d->Jcom_dot_v;
+  EXPECT_LT((wrench.head<3>() - g1::kTotalMass * cdd).cwiseAbs().maxCoeff(), 1e-8);
+}
+
+TEST(G1Formulations, WbicProjectionRespectsPriorities) {
+  auto c = std::make_unique<CtrlI>();
+  ConfigVector q;
+  TangentVector v;
+  perturbedState(2, q, v);
+  configure(*c, q);
+  ASSERT_EQ(c->tick(q, v).status, ControllerStatus::kOk);
+  const auto& qdd = c->formulation.projection.qdd;
+  const auto& R = c->rows;
+  // contact rows exact (12 independent rows), then CoM (3) and pelvis orientation (3): 18 ≤ 35
+  EXPECT_LT((R.no_slip.A_v * qdd - R.no_slip.lower).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((R.com.A_v * qdd - R.com.b).cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_LT((R.frame[0].A_v.topRows(3) * qdd - R.frame[0].b.head(3)).cwiseAbs().maxCoeff(), 1e-8);
+  // the posture (29 rows in the remaining 17 dimensions) is not achievable: nonzero residual
+  EXPECT_GT((R.posture.A_v * qdd - R.posture.b).norm(), 1e-6);
+  // N spans the remaining freedom: J_c N = 0
+  const Eigen::Matrix<double, 12, kNv> JcN = R.no_slip.A_v * c->formulation.projection.N;
+  EXPECT_LT(JcN.cwiseAbs().maxCoeff(), 1e-9);
+  // the relaxation only corrects the floating base: joint accelerations are q̈_cmd's
+  EXPECT_EQ((c->output().vdot.tail<kNj>() - qdd.tail<kNj>()).cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST(G1Formulations, HierarchicalHigherLevelsIgnoreLowerLevels) {
+  ConfigVector q;
+  TangentVector v;
+  perturbedState(3, q, v);
+  auto a = std::make_unique<CtrlH>();
+  auto b = std::make_unique<CtrlH>();
+  configure(*a, q);
+  configure(*b, q);
+  for (int j = 0; j < kNj; ++j) b->posture.q_ref[j] += 0.3 * std::sin(2.0 * j);  // wild posture
+  b->posture.kp.setConstant(400);
+  ASSERT_EQ(a->tick(q, v).status, ControllerStatus::kOk);
+  ASSERT_EQ(b->tick(q, v).status, ControllerStatus::kOk);
+  const auto& ha = a->formulation.hqp;
+  const auto& hb = b->formulation.hqp;
+  // level 0 (dynamics, contacts) exact; level 3 (CoM, pelvis: 6 rows, feasible) achieved
+  EXPECT_LT(ha.level_residual[0], 1e-9);
+  EXPECT_LT(hb.level_residual[0], 1e-9);
+  // Level 3 is "achieved" up to its O(ε) regularisation bias: the level QP minimises
+  // ‖Ā u − b̄‖² + ε‖u‖² with ε = 1e-8·(1 + max diag ĀᵀĀ) (hierarchical_qp.hpp), so its residual
+  // is ε (ĀĀᵀ + ε)⁻¹ b̄, a few 1e-7 of ‖b̄‖ here: bound it by 1e-6 ‖W½ b‖ (b̄ = W½ b at this level
+  // up to the higher levels' x*, which does not move the CoM and pelvis rows much).
+  const auto& Ra = a->rows;
+  double wb = 0;
+  for (int i = 0; i < 3; ++i) wb += Ra.com.weight[i] * Ra.com.b[i] * Ra.com.b[i];
+  for (int i = 0; i < 3; ++i) wb += Ra.frame[0].weight[i] * Ra.frame[0].b[i] * Ra.frame[0].b[i];
+  EXPECT_LT(ha.level_residual[3], 1e-6 * std::sqrt(wb)) << std::sqrt(wb);
+  // whatever the posture asks, levels 0–3 are the same problems: bitwise the same residual, and
+  // the same CoM acceleration
+  EXPECT_EQ(ha.level_residual[3], hb.level_residual[3]);
+  const Eigen::Vector3d cdd_a = Ra.com.A_v * a->output().vdot, cdd_b = Ra.com.A_v * b->output().vdot;
+  EXPECT_LT((cdd_a - cdd_b).cwiseAbs().maxCoeff(), 1e-9);
+  // …while the posture levels differ
+  EXPECT_GT((a->output().vdot - b->output().vdot).norm(), 1.0);
+  EXPECT_GT(hb.level_residual[4], ha.level_residual[4]);
+}
+
+TEST(G1Formulations, HierarchicalLowerLevelIsOptimalInTheNullSpace) {
+  ConfigVector q;
+  TangentVector v;
+  perturbedState(4, q, v);
+  auto c = std::make_unique<CtrlH>();
+  configure(*c, q);
+  c->formulation.hqp.record_level = 4;  // the posture level
+  ASSERT_EQ(c->tick(q, v).status, ControllerStatus::kOk);
+  const auto& h = c->formulation.hqp;
+  ASSERT_TRUE(h.level_qp[4]);
+  const auto& P = h.recorded_problem;
+  const auto& Rz = h.recorded_result;
+  ASSERT_EQ(Rz.status, keel::qp::Status::kOptimal);
+  // KKT in long double: H z + g + Cᵀ y + y_bnd = 0, l ≤ C z ≤ u, signs and complementarity.
+  using LD = long double;
+  const int n = P.n;
+  ASSERT_GT(n, 0);
+  LD stat = 0, scale = 1;
+  for (int i = 0; i < n; ++i) {
+    LD s = P.g[i];
+    for (int j = 0; j < n; ++j) s += LD(i >= j ? P.H(i, j) : P.H(j, i)) * LD(Rz.z[j]);
+    for (int r = 0; r < P.n_in; ++r) s += LD(P.C(r, i)) * LD(Rz.y_in[r]);
+    s += LD(Rz.y_bnd[i]);
+    stat = std::max(stat, std::abs(s));
+    scale = std::max(scale, std::abs(LD(P.g[i])));
+  }
+  EXPECT_LT(double(stat / scale), 1e-9);
+  int active = 0;
+  for (int r = 0; r < P.n_in; ++r) {
+    LD cz = 0;
+    for (int j = 0; j < n; ++j) cz += LD(P.C(r, j)) * LD(Rz.z[j]);
+    EXPECT_GE(double(cz - P.l[r]), -1e-8) << r;
+    EXPECT_LE(double(cz - P.u[r]), 1e-8) << r;
+    if (Rz.y_in[r] > 0) EXPECT_NEAR(double(cz - P.u[r]), 0.0, 1e-8) << r;
+    if (Rz.y_in[r] < 0) EXPECT_NEAR(double(cz - P.l[r]), 0.0, 1e-8) << r;
+    active += Rz.y_in[r] != 0 ? 1 : 0;
+  }
+  // Independent: the null space of the level-0 and level-3 equality rows (FullPivLU kernel of the
+  // stacked rows), and the gradient of the posture objective there. With no active inequality the
+  // projected gradient is only the O(ε) regularisation.
+  const auto& R = c->rows;
+  constexpr int kNx = kNv + 24;
+  Eigen::Matrix<double, 24, kNx> E = Eigen::Matrix<double, 24, kNx>::Zero();
+  E.block<6, kNv>(0, 0) = R.dynamics.A_v;
+  E.block<6, 24>(0, kNv) = R.dynamics.A_f;
+  E.block<12, kNv>(6, 0) = R.no_slip.A_v;
+  E.block<12, 24>(6, kNv) = R.no_slip.A_f;
+  E.block<3, kNv>(18, 0) = R.com.A_v;
+  E.block<3, kNv>(21, 0) = R.frame[0].A_v.topRows<3>();
+  Eigen::FullPivLU<Eigen::Matrix<double, 24, kNx>> lu(E);
+  const Eigen::MatrixXd N = lu.kernel();  // test code: dynamic sizes are fine here
+  EXPECT_EQ(N.cols(), kNx - 24);
+  Eigen::Matrix<double, kNx, 1> x;
+  x << c->output().vdot, c->output().f;
+  Eigen::Matrix<double, kNj, kNx> Ap = Eigen::Matrix<double, kNj, kNx>::Zero();
+  Ap.block<kNj, kNv>(0, 0) = R.posture.A_v;
+  const Eigen::Matrix<double, kNj, 1> res = Ap * x - R.posture.b;
+  const Eigen::VectorXd grad = N.transpose() * (Ap.transpose() * R.posture.weight.asDiagonal() * res);
+  const double gscale = (N.transpose() * Ap.transpose() * R.posture.weight.asDiagonal() * R.posture.b).norm();
+  if (active == 0) EXPECT_LT(grad.norm(), 1e-6 * (1 + gscale)) << grad.norm() << " " << gscale;
+  // and the higher rows hold: level 0 exactly
+  EXPECT_LT((E.topRows<18>() * x - (Eigen::Matrix<double, 18, 1>() << R.dynamics.lower, R.no_slip.lower).finished())
+                .cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(G1Formulations, WeightedPolicyEqualsDirectAssembly) {
+  // The controller's weighted path (policy interface) against WeightedFormulation + Solver called
+  // directly on the same rows: bitwise equal solutions.
+  auto c = std::make_unique<CtrlW>();
+  ConfigVector q;
+  TangentVector v;
+  perturbedState(5, q, v);
+  configure(*c, q);
+  ASSERT_EQ(c->tick(q, v).status, ControllerStatus::kOk);
+  using F = w::WeightedFormulation<double, kNv, 8, w::DirectForce, 18, 77>;
+  auto f = std::make_unique<F>();
+  auto P = std::make_unique<F::Problem>();
+  auto res = std::make_unique<keel::qp::Result<double, F::kNz, 18, 77>>();
+  auto solver = std::make_unique<QpSolver<double, F::kNz, 18, 77>>();
+  const auto& R = c->rows;
+  f->begin(*P);
+  f->addTask(R.com, *P);
+  f->addTask(R.frame[0], *P);
+  f->addTask(R.posture, *P);
+  f->addRegularisation(1e-4, 1e-4, *P);
+  f->addEquality(R.dynamics, *P);
+  f->addEquality(R.no_slip, *P);
+  f->addInequality(R.friction, *P);
+  f->addInequality(R.torque, *P);
+  f->addInequality(R.cop, *P);
+  f->finish(*P);
+  ASSERT_EQ(solver->solve(*P, keel::qp::Settings{}, *res), keel::qp::Status::kOptimal);
+  for (int i = 0; i < F::kNz; ++i) EXPECT_EQ(res->z[i], c->formulation.result.z[i]) << i;
+  EXPECT_EQ(0.0, (c->output().vdot - res->z.head<kNv>()).cwiseAbs().maxCoeff());
+}
+
+template <class C>
+void checkFallback(C& c, const ConfigVector& q) {
+  // f_min = 2000 N per point (8 rows violated at the unconstrained optimum) with an iteration cap
+  // of 1 and a cold start: every formulation's QP stops at the cap (WBIC, the momentum-based QP
+  // and the slack level of the HQP stay feasible with such an f_min — δ_f, q̈ or the slacks absorb
+  // it — so the cap is what fails them), the tick reports kQpFailed and the torques follow the
+  // documented fallback law τ = α τ_last (v = 0: no damping term).
+  const TangentVector v = TangentVector::Zero();
+  ASSERT_EQ(c.tick(q, v).status, ControllerStatus::kOk);
+  const Eigen::Matrix<double, kNj, 1> tau0 = c.output().tau;
+  for (int k = 0; k < 8; ++k) c.contacts.contact[k].params.f_min = 2000;
+  c.qp_settings.max_iter = 1;
+  c.qp_settings.warm_start = false;
+  const auto& out = c.tick(q, v);
+  EXPECT_EQ(out.status, ControllerStatus::kQpFailed) << keel::qp::toString(out.qp_status);
+  EXPECT_EQ(out.qp_status, keel::qp::Status::kIterationLimit);
+  EXPECT_TRUE(out.fallback);
+  const double alpha = std::exp(-c.dt / c.fallback_decay_time);
+  for (int j = 0; j < kNj; ++j) EXPECT_NEAR(out.tau[j], alpha * tau0[j], 1e-12);
+}
+
+template <class C>
+void fallbackCase() {
+  const ConfigVector q = nominalStance();
+  auto c = std::make_unique<C>();
+  configure(*c, q);
+  checkFallback(*c, q);
+}
+
+TEST(G1Formulations, IterationCapGivesFallback) {
+  fallbackCase<CtrlH>();
+  fallbackCase<CtrlI>();
+  fallbackCase<CtrlL>();
+  fallbackCase<CtrlM>();
+}
+
+template <class C>
+void noAlloc() {
+  auto c = std::make_unique<C>();
+  ConfigVector q;
+  TangentVector v;
+  perturbedState(0, q, v);
+  configure(*c, q);
+  c->tick(q, v);
+  ConfigVector qs[5];
+  TangentVector vs[5];
+  for (int k = 0; k < 5; ++k) perturbedState(k, qs[k], vs[k]);
+  keel::test::AllocationGuard guard2;
+  for (int k = 0; k < 5; ++k) c->tick(qs[k], vs[k]);
+  EXPECT_EQ(guard2.count(), 0u);
+  EXPECT_EQ(c->output().status, ControllerStatus::kOk);
+}
+
+TEST(G1Formulations, TicksDoNotAllocate) {
+  ASSERT_TRUE(keel::test::allocCounterLinked());
+  noAlloc<CtrlH>();
+  noAlloc<CtrlI>();
+  noAlloc<CtrlL>();
+  noAlloc<CtrlM>();
+}
+
+}  // namespace
