@@ -42,4 +42,8 @@ if(TARGET keel-sim)
   foreach(dir 0 90 180)
     keel_sim_test(mismatch_${dir} --scenario mismatch --set dir=${dir})
   endforeach()
+  # Issue 7: other formulations, registered only where they pass (README "Formulations").
+  # momentum-based: stand (2 s, ~1.5 s CPU) and squat (5 s, ~6 s CPU).
+  keel_sim_test(momentum_stand --scenario stand --formulation momentum --set duration=2)
+  keel_sim_test(momentum_squat --scenario squat --formulation momentum)
 endif()
