@@ -53,6 +53,11 @@ if(TARGET keel-sim)
     keel_sim_test(mismatch_${dir} --scenario mismatch --set dir=${dir})
   endforeach()
 
+  # Issue 7: other formulations, registered only where they pass (README "Formulations").
+  # momentum-based: stand (2 s, ~1.5 s CPU) and squat (5 s, ~6 s CPU).
+  keel_sim_test(momentum_stand --scenario stand --formulation momentum --set duration=2)
+  keel_sim_test(momentum_squat --scenario squat --formulation momentum)
+
   # Fault injection (issue 8, faults.hpp): a 2 s stand (3 s where noted), the fault at t = 1 s;
   # keel-sim exits 0 only when the fault's criteria hold (JSON "criteria" and "fault").
   function(keel_fault_test name)

@@ -129,7 +129,7 @@ TEST(ControllerFaults, TorqueScaleRowsOfTheQp) {
   ASSERT_EQ(c->output().status, ControllerStatus::kOk);
   // with the joint-limit rows off, the torque rows are the last NJ inequality rows (friction 5
   // per point first, the mock has no CoP rows): bounds ±s τ_max − h_j
-  const auto& P = c->problem;
+  const auto& P = c->formulation.problem;
   const int r0 = P.n_in - 2;
   for (int j = 0; j < 2; ++j) {
     EXPECT_NEAR(P.u[r0 + j] - P.l[r0 + j], 2 * 0.25 * MockRobot::kEffortLimit[j], 1e-9);

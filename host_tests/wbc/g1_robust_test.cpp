@@ -98,8 +98,8 @@ void configure(Ctrl& c, const ConfigVector& q) {
 /// stationarity H z + g + A_eqᵀ y_eq + Cᵀ y_in + y_bnd = 0, primal feasibility, and
 /// complementarity with the multiplier sign of the active side.
 void expectKkt(const Ctrl& c, long double tol) {
-  const auto& P = c.problem;
-  const auto& R = c.result;
+  const auto& P = c.formulation.problem;
+  const auto& R = c.formulation.result;
   const int n = P.n;
   long double scale = 1;
   for (int i = 0; i < n; ++i)
@@ -143,9 +143,9 @@ TEST(G1Robust, JointLimitRowBindsAndKktHolds) {
   const double h = c->joint_limits.horizon;
   const double upper = 2 / (h * h) * (0.005 - 0.3 * h);  // (2/h²)(q_hi − q − q̇ h) = −8.4 rad/s²
   EXPECT_NEAR(out.vdot[6 + j], upper, 1e-7);  // the row binds
-  const int row = c->problem.n_in - kNj + j;  // joint-limit rows are appended last
-  EXPECT_NEAR(c->problem.u[row], upper, 1e-12);
-  EXPECT_GT(c->result.y_in[row], 0.0);  // upper side active, multiplier of the right sign
+  const int row = c->formulation.problem.n_in - kNj + j;  // joint-limit rows are appended last
+  EXPECT_NEAR(c->formulation.problem.u[row], upper, 1e-12);
+  EXPECT_GT(c->formulation.result.y_in[row], 0.0);  // upper side active, multiplier of the right sign
   expectKkt(*c, 1e-9L);
   // without the rows the posture task would accelerate the elbow out of its range
   c->joint_limits.enabled = false;
@@ -165,8 +165,8 @@ TEST(G1Robust, SlightlyOutsideLimitsKeepsControllingWithClampedRow) {
   EXPECT_EQ(out.joints_outside_limits, 1);
   EXPECT_NEAR(out.joint_limit_excess, 0.03, 1e-12);
   EXPECT_TRUE(out.joint_limit_warning);
-  const int row = c->problem.n_in - kNj + j;
-  EXPECT_NEAR(c->problem.l[row], 0.0, 1e-12);  // clamped: at rest, stop going further out
+  const int row = c->formulation.problem.n_in - kNj + j;
+  EXPECT_NEAR(c->formulation.problem.l[row], 0.0, 1e-12);  // clamped: at rest, stop going further out
   EXPECT_GE(out.vdot[6 + j], -1e-9);
   expectKkt(*c, 1e-9L);
   // NaN and bad quaternions still fall back
@@ -199,7 +199,7 @@ TEST(G1Robust, RolledFootDetachesLiftedPointsAndPivotsOnItsEdge) {
   ASSERT_EQ(detached, 2);
   EXPECT_TRUE(c->contacts.contact[4].detached());  // heel +y
   EXPECT_TRUE(c->contacts.contact[6].detached());  // toe +y
-  EXPECT_EQ(c->problem.n_eq, 6 + 6 + 5);  // dynamics, left sole 6-D, right foot pivoting on its edge
+  EXPECT_EQ(c->formulation.problem.n_eq, 6 + 6 + 5);  // dynamics, left sole 6-D, right foot pivoting on its edge
   // detached points carry nothing; every point still down has zero acceleration (v = 0: the
   // edge rows leave only rotation about the edge, which does not move points on it)
   for (int k = 0; k < 8; ++k) {
@@ -231,7 +231,7 @@ TEST(G1Robust, RolledFootDetachesLiftedPointsAndPivotsOnItsEdge) {
   c->tick(q0, v);
   for (int k = 0; k < 8; ++k) EXPECT_FALSE(c->contacts.contact[k].detached()) << k;
   EXPECT_EQ(c->contacts.contact[4].phase(), keel::wbc::ContactPhase::kRampUp);
-  EXPECT_EQ(c->problem.n_eq, 6 + 12);
+  EXPECT_EQ(c->formulation.problem.n_eq, 6 + 12);
 }
 
 }  // namespace

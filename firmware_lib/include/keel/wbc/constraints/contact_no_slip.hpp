@@ -39,9 +39,15 @@ struct ContactNoSlipConstraint {
   using Rows = ConstraintRows<S, kRowsMax, NV, 3 * NC>;
   S kd = S(0);  ///< contact-velocity damping K_d [1/s]
 
+  // Layout of the last write, per group g (for formulations that treat the rows by kind: the
+  // prioritised projections take the no-slip rows as the contact task and keep the zero-wrench
+  // rows as constraints, formulations/task_stack.hpp):
+  int group_row0[NG > 0 ? NG : 1] = {};     ///< first row of group g
+  int group_rows[NG > 0 ? NG : 1] = {};     ///< its number of rows (dim, 5 or 3)
+  bool group_motion[NG > 0 ? NG : 1] = {};  ///< true: no-slip rows on v̇; false: zero-wrench rows on f
+
   template <class Data, class VecV>
-  void write(const Data& data, const VecV& v, const ContactSet<S, NC, NG>& contacts,
-             Rows& out) const {
+  void write(const Data& data, const VecV& v, const ContactSet<S, NC, NG>& contacts, Rows& out) {
     out.uses_v = true;
     out.uses_f = true;
     int r = 0;
@@ -100,6 +106,9 @@ struct ContactNoSlipConstraint {
         out.lower.segment(r, dim).setZero();
       }
       out.upper.segment(r, rows_g) = out.lower.segment(r, rows_g);
+      group_row0[g] = r;
+      group_rows[g] = rows_g;
+      group_motion[g] = k > 0;
       r += rows_g;
     }
     out.rows = r;
