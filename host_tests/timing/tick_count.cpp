@@ -96,7 +96,7 @@ int measure() {
   auto snap = std::make_unique<Ctrl>();
   auto scratch = std::make_unique<Ctrl>();
   configureG1(*ctrl, gen->q0);
-  const int cap_default = std::min(ctrl->qp_settings.max_iter, Ctrl::Solver::kMaxIterations);
+  const int cap_default = std::min(ctrl->qp_settings.max_iter, Ctrl::Formulation::Solver::kMaxIterations);
   // Pass 1: find the worst tick of each kind (most QP iterations).
   long worst[3] = {-1, -1, -1};
   int worst_it[3] = {-1, -1, -1};

@@ -67,3 +67,12 @@ if(TARGET keel_g1 AND TARGET keel_tron1 AND TARGET keel_qp)
   target_include_directories(keel_wbc_float_accuracy_test PRIVATE
     ${PROJECT_SOURCE_DIR}/host_tests/firmware/recorded ${PROJECT_SOURCE_DIR}/host_tests/firmware/workloads)
 endif()
+
+# The hierarchical QP, WBIC, WBLC and momentum-based formulations on the G1 (issue 7).
+if(TARGET keel_g1 AND TARGET keel_qp)
+  keel_add_gtest(keel_wbc_formulations_g1_test
+    SOURCES formulations_g1_test.cpp
+    LIBS keel::g1 keel::qp
+    LABELS wbc
+    ALLOC_COUNTER)
+endif()

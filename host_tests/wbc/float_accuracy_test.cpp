@@ -162,8 +162,8 @@ TEST(FloatAccuracy, G1GeneratedDynamics) {
 /// κ₂ of the KKT matrix [H Aᵀ; A 0] at the double controller's final working set.
 template <class Ctrl>
 double kktCondition(const Ctrl& c) {
-  const auto& P = c.problem;
-  const auto& R = c.result;
+  const auto& P = c.formulation.problem;
+  const auto& R = c.formulation.result;
   const int n = P.n;
   int m = P.n_eq;
   for (int i = 0; i < P.n_in; ++i) m += R.active_in[i] != keel::qp::ActiveSide::kInactive;
@@ -213,9 +213,9 @@ TickErr controllerErrors(CtrlD& cd, CtrlF& cf, const Init& in, int first_tick, i
     }
     const double ea = (of.tau.template cast<double>() - od.tau).cwiseAbs().maxCoeff();
     const double er = ea / od.tau.cwiseAbs().maxCoeff();
-    const int n = cd.problem.n;
-    const double ez = (cf.result.z.head(n).template cast<double>() - cd.result.z.head(n)).cwiseAbs().maxCoeff() /
-                      cd.result.z.head(n).cwiseAbs().maxCoeff();
+    const int n = cd.formulation.problem.n;
+    const double ez = (cf.formulation.result.z.head(n).template cast<double>() - cd.formulation.result.z.head(n)).cwiseAbs().maxCoeff() /
+                      cd.formulation.result.z.head(n).cwiseAbs().maxCoeff();
     const double kappa = kktCondition(cd);
     const double bound = 4.0 * kEpsF * kappa;
     EXPECT_LE(ez, bound) << "tick " << t << " κ(K) " << kappa;

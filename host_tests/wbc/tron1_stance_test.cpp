@@ -55,9 +55,9 @@ TEST(Tron1Stance, TicksSatisfyDynamicsAndContacts) {
     c->com.c_ref.x() += 0.002 * u();
     const auto& out = c->tick(q, v);
     ASSERT_EQ(out.status, ControllerStatus::kOk) << keel::wbc::toString(out.status);
-    EXPECT_EQ(c->problem.n, 12 + 6);
-    EXPECT_EQ(c->problem.n_eq, 6 + 6);
-    EXPECT_EQ(c->problem.n_in, 10 + 6 + 6);  // 2 points: a segment, no CoP rows; joint limits
+    EXPECT_EQ(c->formulation.problem.n, 12 + 6);
+    EXPECT_EQ(c->formulation.problem.n_eq, 6 + 6);
+    EXPECT_EQ(c->formulation.problem.n_in, 10 + 6 + 6);  // 2 points: a segment, no CoP rows; joint limits
     auto dd = std::make_unique<tr::Data<double>>();
     tr::update(*dd, q, v);
     TangentVector tau_full;

@@ -12,6 +12,7 @@
 #include <functional>
 #include <keel/qp/solver.hpp>
 #include <keel/wbc/controller.hpp>
+#include <keel/wbc/formulations/selectable_policy.hpp>
 #include <keel/wbc/robots/g1.hpp>
 #include <memory>
 #include <random>
@@ -52,7 +53,9 @@ struct MonotonicClock {
 };
 template <typename S, int N, int NEq, int NIn>
 using QpSolver = FaultableSolver<S, N, NEq, NIn>;  // keel::qp::Solver + a forced-cap switch (faults.hpp)
-using Ctrl = keel::wbc::Controller<keel::wbc::G1Robot, QpSolver, keel::wbc::DirectForce, double, MonotonicClock>;
+// The formulation is chosen at run time (`formulation` setting: weighted|hqp|wbic|wblc|momentum).
+using Ctrl = keel::wbc::Controller<keel::wbc::G1Robot, QpSolver, keel::wbc::DirectForce, double, MonotonicClock,
+                                   6, keel::wbc::SelectablePolicy>;
 
 constexpr double kGravity = 9.81;
 
@@ -463,6 +466,11 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
 
   const ConfigVector q0 = keel::test::g1NominalStance(s.get("penetration", 1.2e-3));
   auto ctrl = std::make_unique<Ctrl>();
+  if (!keel::wbc::parseFormulation(s.str("formulation", "weighted").c_str(), ctrl->formulation.kind)) {
+    std::fprintf(stderr, "keel-sim: unknown formulation %s\n", s.str("formulation", "").c_str());
+    return false;
+  }
+  r->extra += std::string(",\"formulation\":\"") + keel::wbc::toString(ctrl->formulation.kind) + "\"";
   auto d = std::make_unique<g1::Data<double>>();
   g1::update(*d, q0, TangentVector::Zero().eval());
   Initial in;
@@ -609,6 +617,30 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
     ++r->ticks;
     faults.observe(k, int(out.status), keel::wbc::toString(out.status), int(out.qp_status), out.stale_ticks,
                    out.limits_changed, out.tau.data(), out.torque_limit_scale);
+    // --set diag=N: every N ticks, the task residuals of the commanded v̇ (rows of this tick) and,
+    // for the hierarchical QP, each level's status, rank, iterations and residual (stderr)
+    if (const int diag = int(s.get("diag", 0)); diag > 0 && k % diag == 0) {
+      const auto& R = ctrl->rows;
+      auto res = [&](const auto& t) {
+        double e = 0;
+        for (int i = 0; i < t.rows; ++i) {
+          const double ri = (t.A_v.row(i) * out.vdot).value() - t.b[i];
+          e += t.weight[i] * ri * ri;
+        }
+        return std::sqrt(e);
+      };
+      std::fprintf(stderr, "t=%.3f %s it=%d com=%.3g pelvis=%.3g posture=%.3g |vdot_b|=%.3g |vdot_j|=%.3g", t,
+                   keel::wbc::toString(out.status), out.qp_iterations, R.has_com ? res(R.com) : 0.0,
+                   R.has_frame[0] ? res(R.frame[0]) : 0.0, R.has_posture ? res(R.posture) : 0.0,
+                   out.vdot.head<6>().norm(), out.vdot.tail<kNj>().norm());
+      if (ctrl->formulation.kind == keel::wbc::FormulationKind::kHierarchical) {
+        const auto& h = ctrl->formulation.hqp.hqp;
+        for (int l = 0; l < 6; ++l)
+          std::fprintf(stderr, " [L%d %s r%d i%d e%.3g]", l, keel::qp::toString(h.level_status[l]), h.level_rank[l],
+                       h.level_iterations[l], h.level_residual[l]);
+      }
+      std::fprintf(stderr, "\n");
+    }
     // independent checks of the commanded solution
     double tau_ratio = 0;
     for (int j = 0; j < kNj; ++j) {
