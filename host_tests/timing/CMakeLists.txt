@@ -4,11 +4,11 @@
 if(TARGET keel_g1 AND TARGET keel_qp)
   # keel_g1_torque_hash: hash of 10 s of commanded G1 torques (torque_hash.hpp), printed.
   add_executable(keel_g1_torque_hash torque_hash_main.cpp)
-  target_link_libraries(keel_g1_torque_hash PRIVATE keel::g1 keel::qp keel::firmware keel::deterministic)
+  target_link_libraries(keel_g1_torque_hash PRIVATE keel::g1 keel::qp keel::firmware keel::deterministic keel::test_controllers)
   add_test(NAME keel_timing_torque_hash COMMAND keel_g1_torque_hash)
   set_tests_properties(keel_timing_torque_hash PROPERTIES LABELS "timing;determinism")
   keel_add_gtest(keel_timing_determinism_test SOURCES torque_hash_test.cpp
-                 LIBS keel::g1 keel::qp keel::deterministic LABELS determinism)
+                 LIBS keel::g1 keel::qp keel::deterministic keel::test_controllers LABELS determinism)
 endif()
 if(KEEL_TARGET_TESTS_ONLY)
   return()
@@ -57,7 +57,7 @@ target_link_libraries(keel_loop_bench PRIVATE keel::loop benchmark::benchmark)
 # worst-case bound (tick_count.cpp). Budgets are only ever lowered.
 if(TARGET keel_g1 AND TARGET keel_qp)
   add_executable(keel_g1_tick_count tick_count.cpp)
-  target_link_libraries(keel_g1_tick_count PRIVATE keel::g1 keel::qp keel::firmware keel::deterministic)
+  target_link_libraries(keel_g1_tick_count PRIVATE keel::g1 keel::qp keel::firmware keel::deterministic keel::test_controllers)
   find_program(KEEL_VALGRIND valgrind)
   if(KEEL_VALGRIND)
     add_test(NAME keel_timing_instruction_budgets
@@ -74,7 +74,7 @@ endif()
 # 0.25 s: stand, push, weight shift, lift-off ramp, single support, touch-down ramp, shift back.
 if(TARGET keel_g1 AND TARGET keel_qp AND TARGET keel-sim)
   add_executable(keel_g1_two_core_run two_core_run.cpp ${KEEL_HOST_TESTS_DIR}/common/alloc_replace.cpp)
-  target_link_libraries(keel_g1_two_core_run PRIVATE keel_test_support keel::g1 keel::qp keel::loop
+  target_link_libraries(keel_g1_two_core_run PRIVATE keel_test_support keel::g1 keel::qp keel::test_controllers keel::loop
                         keel::deterministic Threads::Threads)
   set(KEEL_G1_RECORDING ${CMAKE_CURRENT_BINARY_DIR}/g1_closed_loop.rec)
   add_test(NAME keel_timing_record
@@ -95,7 +95,7 @@ endif()
 # Not a CTest gate (wall clock on shared machines); keel_timing_tick_bench_smoke runs it short.
 if(TARGET keel_g1 AND TARGET keel_qp)
   add_executable(keel_g1_tick_bench tick_bench.cpp)
-  target_link_libraries(keel_g1_tick_bench PRIVATE keel::g1 keel::qp keel::firmware keel::deterministic)
+  target_link_libraries(keel_g1_tick_bench PRIVATE keel::g1 keel::qp keel::firmware keel::deterministic keel::test_controllers)
   add_test(NAME keel_timing_tick_bench_smoke COMMAND keel_g1_tick_bench 2000)
   set_tests_properties(keel_timing_tick_bench_smoke PROPERTIES LABELS "timing" RUN_SERIAL TRUE)
 endif()

@@ -33,6 +33,7 @@
 #include <keel/wbc/controller.hpp>
 #include <keel/wbc/robots/g1.hpp>
 
+#include "../common/controllers/controllers.hpp"
 #include "../common/g1_stance.hpp"
 
 namespace keel::timing {
@@ -40,11 +41,10 @@ namespace keel::timing {
 namespace g1 = keel::g1;
 constexpr int kNq = g1::kNq, kNv = g1::kNv, kNj = g1::kNj;
 
-template <typename S, int N, int NEq, int NIn>
-using QpSolver = keel::qp::Solver<S, N, NEq, NIn>;
-/// The G1 controller of keel-sim (pyramid friction, 8 sole points) with a timing Clock.
+/// The G1 controller of keel-sim (pyramid friction, 8 sole points) with a timing Clock (NullClock
+/// and keel::test::MonotonicClock are compiled once, in keel_test_controllers).
 template <class Clock = keel::wbc::NullClock>
-using G1Controller = keel::wbc::Controller<keel::wbc::G1Robot, QpSolver, keel::wbc::DirectForce, double, Clock>;
+using G1Controller = keel::test::G1Controller<keel::wbc::WeightedPolicy, Clock>;
 
 /// References of one tick (see the file comment). Units: m, m/s, m/s², R_WF.
 struct G1Refs {

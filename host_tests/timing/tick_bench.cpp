@@ -28,14 +28,7 @@
 namespace {
 
 using namespace keel::timing;
-struct MonotonicClock {
-  static std::int64_t nowNs() {
-    timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return std::int64_t(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-  }
-};
-using Ctrl = G1Controller<MonotonicClock>;
+using Ctrl = G1Controller<keel::test::MonotonicClock>;
 
 struct Stats {
   double median, p99, p999, max, mean;

@@ -71,10 +71,7 @@ namespace {
 using namespace keel::loop;
 using namespace keel::timing;
 
-struct MonotonicClock {
-  static std::int64_t nowNs() { return PosixClock::now(); }
-};
-using Ctrl = G1Controller<MonotonicClock>;
+using Ctrl = G1Controller<keel::test::MonotonicClock>;  // CLOCK_MONOTONIC, as PosixClock
 
 struct StateMsg {
   std::uint64_t seq;

@@ -27,7 +27,7 @@ target_include_directories(keel_wbc_firmware_compile_check PRIVATE ${CMAKE_CURRE
 if(TARGET keel_g1 AND TARGET keel_qp)
   keel_add_gtest(keel_wbc_g1_test
     SOURCES g1_stance_test.cpp
-    LIBS keel::g1 keel::qp
+    LIBS keel::g1 keel::qp keel::test_controllers
     LABELS wbc
     ALLOC_COUNTER)
 endif()
@@ -35,34 +35,32 @@ endif()
 if(TARGET keel_g1 AND TARGET keel_qp)
   keel_add_gtest(keel_wbc_g1_robust_test
     SOURCES g1_robust_test.cpp
-    LIBS keel::g1 keel::qp
+    LIBS keel::g1 keel::qp keel::test_controllers
     LABELS wbc)
 endif()
 
 if(TARGET keel_g1 AND TARGET keel_qp)
   add_executable(keel_wbc_tick_timing tick_timing.cpp)
-  target_link_libraries(keel_wbc_tick_timing PRIVATE keel::g1 keel::qp keel::firmware)
+  target_link_libraries(keel_wbc_tick_timing PRIVATE keel::g1 keel::qp keel::firmware keel::test_controllers)
 endif()
 
 if(TARGET keel_tron1 AND TARGET keel_qp)
   keel_add_gtest(keel_wbc_tron1_test
     SOURCES tron1_stance_test.cpp
-    LIBS keel::tron1 keel::qp
+    LIBS keel::tron1 keel::qp keel::test_controllers
     LABELS wbc)
 endif()
 
-if(TARGET keel_g1 AND TARGET keel_qp)
-  add_library(keel_wbc_firmware_compile_check_g1 STATIC firmware_compile_check_g1.cpp)
-  target_link_libraries(keel_wbc_firmware_compile_check_g1 PRIVATE keel::g1 keel::qp keel::firmware_flags)
-  target_compile_options(keel_wbc_firmware_compile_check_g1 PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fstack-usage>)
-endif()
+# The G1 controller with every formulation under the firmware flags (-fno-exceptions -fno-rtti
+# -Werror, -fstack-usage): keel_test_controllers (host_tests/common/controllers), which the
+# tests below link instead of compiling their own copies.
 
 # Scalar = float against double on the recorded controller-tick states (generated dynamics and
 # controller torques; tolerances in the file header).
 if(TARGET keel_g1 AND TARGET keel_tron1 AND TARGET keel_qp)
   keel_add_gtest(keel_wbc_float_accuracy_test
     SOURCES float_accuracy_test.cpp
-    LIBS keel::g1 keel::tron1 keel::qp
+    LIBS keel::g1 keel::tron1 keel::qp keel::test_controllers
     LABELS wbc)
   target_include_directories(keel_wbc_float_accuracy_test PRIVATE
     ${PROJECT_SOURCE_DIR}/host_tests/firmware/recorded ${PROJECT_SOURCE_DIR}/host_tests/firmware/workloads)
@@ -72,7 +70,7 @@ endif()
 if(TARGET keel_g1 AND TARGET keel_qp)
   keel_add_gtest(keel_wbc_formulations_g1_test
     SOURCES formulations_g1_test.cpp
-    LIBS keel::g1 keel::qp
+    LIBS keel::g1 keel::qp keel::test_controllers
     LABELS wbc
     ALLOC_COUNTER)
 endif()

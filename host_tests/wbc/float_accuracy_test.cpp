@@ -47,6 +47,7 @@
 #include "g1_ticks.hpp"
 #include "tron1_ticks.hpp"
 #include "wbc_schedule.hpp"
+#include "controllers.hpp"
 
 namespace {
 
@@ -235,8 +236,8 @@ TickErr controllerErrors(CtrlD& cd, CtrlF& cf, const Init& in, int first_tick, i
 
 TEST(FloatAccuracy, Tron1ControllerTicks) {
   namespace rec = keel::firmware::recorded::tron1;
-  using CtrlD = keel::wbc::Controller<keel::wbc::Tron1Robot, QpSolver, keel::wbc::DirectForce, double>;
-  using CtrlF = keel::wbc::Controller<keel::wbc::Tron1Robot, QpSolver, keel::wbc::DirectForce, float>;
+  using CtrlD = keel::test::Tron1Controller<double>;  // both compiled once (controllers.hpp)
+  using CtrlF = keel::test::Tron1Controller<float>;
   auto cd = std::make_unique<CtrlD>();
   auto cf = std::make_unique<CtrlF>();
   const auto in = initialFromBits<ws::Tron1Initial>(rec::kInitial);
@@ -250,8 +251,8 @@ TEST(FloatAccuracy, Tron1ControllerTicks) {
 
 TEST(FloatAccuracy, G1ControllerTicksDoubleSupport) {
   namespace rec = keel::firmware::recorded::g1;
-  using CtrlD = keel::wbc::Controller<keel::wbc::G1Robot, QpSolver, keel::wbc::DirectForce, double>;
-  using CtrlF = keel::wbc::Controller<keel::wbc::G1Robot, QpSolver, keel::wbc::DirectForce, float>;
+  using CtrlD = keel::test::G1Controller<>;  // both compiled once (controllers.hpp)
+  using CtrlF = keel::test::G1Controller<keel::wbc::WeightedPolicy, keel::wbc::NullClock, float>;
   auto cd = std::make_unique<CtrlD>();
   auto cf = std::make_unique<CtrlF>();
   const auto in = initialFromBits<ws::G1Initial>(rec::kInitial);

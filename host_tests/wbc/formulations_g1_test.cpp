@@ -25,6 +25,7 @@
 #include <memory>
 
 #include "alloc_counter.hpp"
+#include "controllers.hpp"
 
 namespace {
 
@@ -40,7 +41,7 @@ using TangentVector = Eigen::Matrix<double, kNv, 1>;
 template <typename S, int N, int NEq, int NIn>
 using QpSolver = keel::qp::Solver<S, N, NEq, NIn>;
 template <template <class> class P>
-using CtrlT = w::Controller<G1Robot, QpSolver, w::DirectForce, double, w::NullClock, 6, P>;
+using CtrlT = keel::test::G1Controller<P>;  // compiled once (controllers.hpp)
 using CtrlW = CtrlT<w::WeightedPolicy>;
 using CtrlH = CtrlT<w::HierarchicalPolicy>;
 using CtrlI = CtrlT<w::WbicPolicy>;

@@ -11,6 +11,7 @@
 #include <random>
 
 #include "g1_stance.hpp"
+#include "controllers.hpp"
 
 namespace {
 
@@ -21,9 +22,7 @@ using OpFrame = g1::OpFrame;
 constexpr int kNj = g1::kNj, kNv = g1::kNv, kNq = g1::kNq;
 using ConfigVector = Eigen::Matrix<double, kNq, 1>;
 using TangentVector = Eigen::Matrix<double, kNv, 1>;
-template <typename S, int N, int NEq, int NIn>
-using QpSolver = keel::qp::Solver<S, N, NEq, NIn>;
-using Ctrl = keel::wbc::Controller<G1Robot, QpSolver>;
+using Ctrl = keel::test::G1Controller<>;  // compiled once (controllers.hpp)
 
 // --- the rows alone (2 joints: NV = 8) ------------------------------------------------------
 using JL = keel::wbc::JointLimitConstraint<double, 8, 1>;

@@ -18,6 +18,7 @@
 
 #include "alloc_counter.hpp"
 #include "g1_stance.hpp"
+#include "controllers.hpp"
 
 namespace {
 
@@ -29,10 +30,8 @@ constexpr int kNj = g1::kNj, kNv = g1::kNv, kNq = g1::kNq;
 using ConfigVector = Eigen::Matrix<double, kNq, 1>;
 using TangentVector = Eigen::Matrix<double, kNv, 1>;
 
-template <typename S, int N, int NEq, int NIn>
-using QpSolver = keel::qp::Solver<S, N, NEq, NIn>;
-using Ctrl = keel::wbc::Controller<G1Robot, QpSolver>;
-using CtrlCone = keel::wbc::Controller<G1Robot, QpSolver, keel::wbc::EdgeCone<4>>;
+using Ctrl = keel::test::G1Controller<>;  // compiled once (controllers.hpp)
+using CtrlCone = keel::wbc::Controller<G1Robot, keel::qp::Solver, keel::wbc::EdgeCone<4>>;
 
 /// FORMAT.md §6.1 nominal stance, pelvis placed so that the mean sole-point height is exactly 0.
 ConfigVector nominalStance() { return keel::test::g1NominalStance(0.0); }

@@ -15,18 +15,11 @@
 #include <vector>
 
 #include "../common/g1_stance.hpp"
+#include "controllers.hpp"
 
 namespace {
-struct MonotonicClock {
-  static std::int64_t nowNs() {
-    timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return std::int64_t(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-  }
-};
-template <typename S, int N, int NEq, int NIn>
-using QpSolver = keel::qp::Solver<S, N, NEq, NIn>;
-using Ctrl = keel::wbc::Controller<keel::wbc::G1Robot, QpSolver, keel::wbc::DirectForce, double, MonotonicClock>;
+// compiled once (controllers.hpp)
+using Ctrl = keel::test::G1Controller<keel::wbc::WeightedPolicy, keel::test::MonotonicClock>;
 namespace g1 = keel::g1;
 
 void report(const char* name, std::vector<double>& t) {

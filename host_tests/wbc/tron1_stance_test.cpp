@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "alloc_counter.hpp"
+#include "controllers.hpp"
 
 namespace {
 
@@ -18,9 +19,7 @@ using keel::wbc::ControllerStatus;
 constexpr int kNj = tr::kNj, kNv = tr::kNv, kNq = tr::kNq;
 using ConfigVector = Eigen::Matrix<double, kNq, 1>;
 using TangentVector = Eigen::Matrix<double, kNv, 1>;
-template <typename S, int N, int NEq, int NIn>
-using QpSolver = keel::qp::Solver<S, N, NEq, NIn>;
-using Ctrl = keel::wbc::Controller<keel::wbc::Tron1Robot, QpSolver>;
+using Ctrl = keel::test::Tron1Controller<>;  // compiled once (controllers.hpp)
 
 TEST(Tron1Stance, TicksSatisfyDynamicsAndContacts) {
   // Zero joint pose (knees bent 60°, feet under the hips), contact points placed on z = 0.

@@ -26,14 +26,13 @@
 
 #include "keel_sim/plant.hpp"
 #include "keel_sim/robot_presets.hpp"
+#include "../../common/controllers/controllers.hpp"
 #include "../../common/g1_stance.hpp"
 #include "wbc_schedule.hpp"
 
 namespace {
 
 namespace ws = keel::firmware::wbc_schedule;
-template <typename S, int N, int NEq, int NIn>
-using QpSolver = keel::qp::Solver<S, N, NEq, NIn>;
 
 std::uint32_t bits32(float x) {
   std::uint32_t b;
@@ -57,7 +56,7 @@ template <class Robot, class Init, class Configure, class Schedule>
 int record(const char* robot, const std::string& path, keel::sim::Plant& plant,
            const Eigen::Matrix<double, Robot::kNq, 1>& q0, const Init& init, Configure configure,
            Schedule schedule, int first, int count, const char* init_type, const char* what) {
-  using Ctrl = keel::wbc::Controller<Robot, QpSolver>;
+  using Ctrl = keel::wbc::Controller<Robot, keel::qp::Solver>;  // compiled once (controllers.hpp)
   constexpr int kNq = Robot::kNq, kNv = Robot::kNv, kNj = Robot::kNj;
   constexpr int kTauStride = 10;
   auto c = std::make_unique<Ctrl>();

@@ -138,57 +138,7 @@ class Controller {
 
   /// One tick. q: configuration (kNq), v: generalised velocity (kNv). Returns the output record
   /// (owned by the controller, valid until the next tick).
-  const Output& tick(const ConfigVector& q, const TangentVector& v) {
-    const std::int64_t t0 = Clock::nowNs();
-    out_.t_update_ns = out_.t_assemble_ns = out_.t_solve_ns = 0;
-    out_.torque_clamped = false;
-    out_.torque_excess = S(0);
-    out_.qp_iterations = 0;
-    out_.joints_outside_limits = 0;
-    out_.joint_limit_excess = S(0);
-    out_.joint_limit_warning = false;
-    // stale input: (q, v) bitwise equal to the previous tick's (a NaN never compares equal)
-    const bool same = have_last_ && q == q_last_ && v == v_last_;
-    out_.stale_ticks = same ? out_.stale_ticks + 1 : 0;
-    q_last_ = q;
-    v_last_ = v;
-    have_last_ = true;
-    // run-time torque-limit scale
-    const S s_req = torque_limits.scale;
-    const bool s_ok = std::isfinite(s_req) && s_req > S(0) && s_req <= S(1);
-    if (s_ok) scale_ = s_req;
-    out_.limits_changed = scale_ != out_.torque_limit_scale;
-    out_.torque_limit_scale = scale_;
-    ControllerStatus st = validate(q, v);
-    if (st == ControllerStatus::kOk && !s_ok) st = ControllerStatus::kBadLimits;
-    if (st == ControllerStatus::kOk && max_stale_ticks >= 0 && out_.stale_ticks > max_stale_ticks)
-      st = ControllerStatus::kStaleInput;
-    if (st == ControllerStatus::kOk) {
-      ConfigVector qn = q;
-      qn.template segment<4>(FloatingBaseLayout::kQuat).normalize();
-      Robot::update(data, qn, v);
-      const std::int64_t t1 = Clock::nowNs();
-      out_.t_update_ns = t1 - t0;
-      if (!allFinite(data.M) || !allFinite(data.nle)) st = ControllerStatus::kNonFiniteModel;
-      if (st == ControllerStatus::kOk) {
-        Eigen::Matrix<S, 3, 1> p_WC[kNc];
-        for (int c = 0; c < kNc; ++c) p_WC[c] = data.p_WF[contacts.contact_frame[c]];
-        contact_estimator.update(p_WC, contacts);
-        writeRows(qn, v);
-        st = formulation.solve(*this, v, out_);  // sets t_solve_ns (its solver calls)
-      }
-      out_.t_assemble_ns = Clock::nowNs() - t1 - out_.t_solve_ns;
-    }
-    if (st == ControllerStatus::kOk)
-      inverseDynamics();
-    else
-      fallback(v);
-    out_.status = st;
-    out_.fallback = st != ControllerStatus::kOk;
-    contacts.advance(dt);
-    out_.t_total_ns = Clock::nowNs() - t0;
-    return out_;
-  }
+  const Output& tick(const ConfigVector& q, const TangentVector& v);
 
   const Output& output() const { return out_; }
 
@@ -308,5 +258,66 @@ class Controller {
   S scale_ = S(1);  ///< last valid torque_limits.scale
   JointVector tau_decay_;
 };
+
+// tick() is defined out of the class body on purpose: it is then not an inline function, so an
+// explicit instantiation declaration (`extern template class Controller<…>;`) in a translation unit
+// suppresses its instantiation there, and with it the formulation's whole solve path (the bulk of
+// the compile time). host_tests/common/g1_controllers.hpp uses this to compile each G1 controller
+// once for all the tests instead of once per test file.
+template <class Robot, template <typename, int, int, int> class SolverT, class ForceModel, typename S,
+          class Clock, int NFrameTasks, template <class> class FormulationT>
+auto Controller<Robot, SolverT, ForceModel, S, Clock, NFrameTasks, FormulationT>::tick(const ConfigVector& q,
+                                                                                    const TangentVector& v)
+    -> const Output& {
+  const std::int64_t t0 = Clock::nowNs();
+  out_.t_update_ns = out_.t_assemble_ns = out_.t_solve_ns = 0;
+  out_.torque_clamped = false;
+  out_.torque_excess = S(0);
+  out_.qp_iterations = 0;
+  out_.joints_outside_limits = 0;
+  out_.joint_limit_excess = S(0);
+  out_.joint_limit_warning = false;
+  // stale input: (q, v) bitwise equal to the previous tick's (a NaN never compares equal)
+  const bool same = have_last_ && q == q_last_ && v == v_last_;
+  out_.stale_ticks = same ? out_.stale_ticks + 1 : 0;
+  q_last_ = q;
+  v_last_ = v;
+  have_last_ = true;
+  // run-time torque-limit scale
+  const S s_req = torque_limits.scale;
+  const bool s_ok = std::isfinite(s_req) && s_req > S(0) && s_req <= S(1);
+  if (s_ok) scale_ = s_req;
+  out_.limits_changed = scale_ != out_.torque_limit_scale;
+  out_.torque_limit_scale = scale_;
+  ControllerStatus st = validate(q, v);
+  if (st == ControllerStatus::kOk && !s_ok) st = ControllerStatus::kBadLimits;
+  if (st == ControllerStatus::kOk && max_stale_ticks >= 0 && out_.stale_ticks > max_stale_ticks)
+    st = ControllerStatus::kStaleInput;
+  if (st == ControllerStatus::kOk) {
+    ConfigVector qn = q;
+    qn.template segment<4>(FloatingBaseLayout::kQuat).normalize();
+    Robot::update(data, qn, v);
+    const std::int64_t t1 = Clock::nowNs();
+    out_.t_update_ns = t1 - t0;
+    if (!allFinite(data.M) || !allFinite(data.nle)) st = ControllerStatus::kNonFiniteModel;
+    if (st == ControllerStatus::kOk) {
+      Eigen::Matrix<S, 3, 1> p_WC[kNc];
+      for (int c = 0; c < kNc; ++c) p_WC[c] = data.p_WF[contacts.contact_frame[c]];
+      contact_estimator.update(p_WC, contacts);
+      writeRows(qn, v);
+      st = formulation.solve(*this, v, out_);  // sets t_solve_ns (its solver calls)
+    }
+    out_.t_assemble_ns = Clock::nowNs() - t1 - out_.t_solve_ns;
+  }
+  if (st == ControllerStatus::kOk)
+    inverseDynamics();
+  else
+    fallback(v);
+  out_.status = st;
+  out_.fallback = st != ControllerStatus::kOk;
+  contacts.advance(dt);
+  out_.t_total_ns = Clock::nowNs() - t0;
+  return out_;
+}
 
 }  // namespace keel::wbc
