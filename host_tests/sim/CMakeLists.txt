@@ -78,6 +78,11 @@ if(TARGET keel-sim)
   keel_fault_test(mass_plus20 --set fault=mass --set fault_value=0.2)
   keel_fault_test(mass_minus20 --set fault=mass --set fault_value=-0.2)
   keel_fault_test(qp_cap_100ms --set fault=qp_cap --set fault_ticks=100)
+  # Late contact: single_leg (hold 1 s, 7.3 s simulated, ~15 s CPU) with the right foot held 1 cm
+  # above the ground for 50 ms from the scheduled touch-down (faults.hpp).
+  add_test(NAME keel_fault_late_contact_50ms COMMAND keel-sim --robot g1 --scenario single_leg --set hold=1
+           --set fault=late_contact --set fault_time=5.06 --set fault_value=0.01 --set fault_ticks=50)
+  set_tests_properties(keel_fault_late_contact_50ms PROPERTIES LABELS "sim;fault" TIMEOUT 300)
 endif()
 
 # keel-record-ticks: re-records the controller-tick sequences the firmware images replay

@@ -19,7 +19,7 @@ bool wholeRun(const std::string& k) { return k == "friction" || k == "mass" || k
 FaultInjector::FaultInjector(const Settings& s, int nj, const double* effort)
     : nj_(nj), effort_(effort, effort + nj) {
   kind_ = s.str("fault", "none");
-  static const char* kinds[] = {"none", "dropout", "nan", "inf", "quat", "contact_loss", "torque_half",
+  static const char* kinds[] = {"none", "dropout", "nan", "inf", "quat", "contact_loss", "late_contact", "torque_half",
                                 "friction", "noise_delay", "mass", "qp_cap"};
   bool known = false;
   for (const char* k : kinds) known |= kind_ == k;
@@ -27,7 +27,7 @@ FaultInjector::FaultInjector(const Settings& s, int nj, const double* effort)
   double dflt_value = 0;
   long dflt_ticks = 10;
   if (kind_ == "quat") dflt_value = 0.01;
-  if (kind_ == "contact_loss") dflt_value = 0.01, dflt_ticks = 50;
+  if (kind_ == "contact_loss" || kind_ == "late_contact") dflt_value = 0.01, dflt_ticks = 50;
   if (kind_ == "torque_half") dflt_value = 0.5, dflt_ticks = 1000;
   if (kind_ == "friction") dflt_value = 0.3;
   if (kind_ == "mass") dflt_value = 0.2;
@@ -95,7 +95,7 @@ void FaultInjector::corruptSensing(long k, Eigen::Ref<Eigen::VectorXd> q, Eigen:
 }
 
 void FaultInjector::applyPlant(long k, Plant* plant) {
-  if (kind_ != "contact_loss") return;
+  if (kind_ != "contact_loss" && kind_ != "late_contact") return;
   // foot height: mean of the foot's sphere centres
   double z = 0;
   int n = 0;
@@ -176,7 +176,7 @@ void FaultInjector::finish(Result* r) const {
   bool status_ok = window_expected_ >= need;
   if (kind_ == "dropout") status_ok = status_ok && max_stale_seen_ == std::min<long>(n_, window_ticks_);
   if (kind_ == "torque_half") status_ok = limits_changed_ticks_ >= 1;
-  if (kind_ == "contact_loss" || wholeRun(kind_)) status_ok = r->fallback_ticks == 0;
+  if (kind_ == "contact_loss" || kind_ == "late_contact" || wholeRun(kind_)) status_ok = r->fallback_ticks == 0;
   r->pass = r->survived && viol_torque_ == 0 && non_finite_ == 0 && status_ok && recovered && r->viol_friction == 0 &&
             r->viol_unilateral == 0 && r->viol_torque == 0;
   r->criteria = "fault " + kind_ + ": " + crit;

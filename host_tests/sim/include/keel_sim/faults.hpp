@@ -9,6 +9,13 @@
 //   contact_loss  right foot pulled up by a plant-side vertical force at the     plant
 //                 ankle-roll link origin: a PD on the foot's height to +fault_value
 //                 (default 0.01 m) above its start, capped at fault_force (600 N)
+//   late_contact  the same plant-side hold of the right foot at +fault_value above its start
+//                 height, meant for the touch-down of `--scenario single_leg`: with fault_time
+//                 at the scheduled touch-down (tTouch, 5.06 s with hold=1) the controller
+//                 ramps the foot's contact up while the foot is still held in the air for
+//                 fault_ticks (the ground arrives late). The schedule is open loop (it does
+//                 not wait for the contact), so the weight shift back starts 0.2 s after
+//                 tTouch whether or not the foot is down.                           plant
 //   torque_half   torque_limits.scale := fault_value (default 0.5)              controller
 //   friction      plant μs = fault_value (default 0.3), μd = 0.8 μs; the controller keeps
 //                 its μ = 0.7; from t = 0 (the whole run)                     plant
