@@ -152,7 +152,8 @@ INSTANTIATE_TEST_SUITE_P(FuzzFindings, QpRegression,
                                            "optimal_stationarity_bounds_n5", "infeasible_unverified_n1",
                                            "infeasible_unverified_n3", "infeasible_unverified_y274_n3",
                                            "iterations_above_cap_n2", "badinput_semidefinite_h_n4",
-                                           "optimal_complementarity_warm_n2", "optimal_complementarity_cold_n3"));
+                                           "optimal_complementarity_warm_n2", "optimal_complementarity_cold_n3",
+                                           "optimal_eq_violated_floor_n2"));
 
 }  // namespace
 }  // namespace keel::qp::test

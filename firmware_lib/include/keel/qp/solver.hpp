@@ -237,6 +237,18 @@ class Solver {
     return dense_[id] ? detail::dot(dense_[id], x, n_)
                       : detail::sparseDot(val_ + off_[id], idx_ + off_[id], nnz_[id], x);
   }
+  /// Σ_j |a_ij|·|x_j| (the rounding bound of rowDot: |fl(a_iᵀx) − a_iᵀx| ≤ γ_n Σ_j |a_ij||x_j|).
+  Scalar rowAbsDot(int id, const Scalar* x) const {
+    Scalar s = 0;
+    if (dense_[id]) {
+      for (int k = 0; k < n_; ++k) s += std::fabs(dense_[id][k] * x[k]);
+    } else {
+      const Scalar* v = val_ + off_[id];
+      const std::int16_t* ix = idx_ + off_[id];
+      for (int k = 0; k < nnz_[id]; ++k) s += std::fabs(v[k] * x[ix[k]]);
+    }
+    return s;
+  }
   void zFromW();
   void resolve();                                        // (1) + refinement + sign repair
   void dropSign(int k);                                  // sign-repair drop, never past the cap

@@ -833,22 +833,33 @@ bool KEEL_QP_CLS::finalize(const ProblemType& qp, const Scalar* z, int m, const 
   // host_tests/qp/kkt_check.hpp). With known_viol ≥ 0 the rows outside W were checked by the
   // evaluate() at this very z (same per-row criterion), so only the rows of W are checked here.
   //
-  // A row's residual is computed as fl(a_iᵀz) − b_i, whose rounding error is bounded by
-  // γ‖a_i‖‖z‖, γ = 4(NMax+2)ε (the dot-product bound evaluate() uses, Higham 2002 §3.1): a
-  // residual below that cannot be verified either way, so each row check allows
-  // tol_primal·(1 + |b_i|) + γ‖a_i‖‖z‖. In double that term is ~1e-14‖a_i‖‖z‖, far below the
-  // defects this check catches (1e-5 and more); in float it is the floor that a backward-stable
-  // solve leaves on rows with b_i ≈ 0 and large ‖a_i‖‖z‖ (TRON1 friction rows with f ≈ 10² N:
-  // residuals 1.6e-5 to 4.1e-5 against tol_primal·(1 + |b_i|) = 1e-5).
+  // Each row check allows tol_primal·(1 + |b_i|) plus a floor (evaluated only for a row that
+  // fails the first term), γ = 4(NMax+2)ε:
+  //  * double: γ Σ_j |a_ij||z_j|, the rounding error of the residual fl(a_iᵀz) − b_i itself
+  //    (Higham 2002 §3.1, eq. 3.5). A larger residual is a real defect of the solve and is
+  //    reported as numerical_failure. Not the normwise γ‖a_i‖‖z‖: that lets one huge component
+  //    of z that the row does not touch excuse any residual (fuzzer finding 2026-12-14: H =
+  //    1e-16 I, z_1 = 7.7e13, an equality on z_0 alone violated by 1.6e-5 was accepted as
+  //    optimal; regressions/optimal_eq_violated_floor_n2).
+  //  * float: the normwise backward error γ‖a_i‖‖z‖ of a backward-stable solve. In float it
+  //    reaches tol_primal on the controller's own rows (TRON1 friction and no-slip rows next to
+  //    f ≈ 10² N: residuals 1.6e-5 to 4.1e-5 against tol_primal·(1 + |b_i|) = 1e-5), so the
+  //    float contract is "optimal to the solve's backward error" (README, single precision).
   bool ok = true;
   const int n = n_, nd = nd_, neq = neq_, nin = nin_;
-  const Scalar gam_zn = Scalar(4 * (NMax + 2)) * kEps * std::sqrt(detail::dot(z, z, n));
-  auto rowTol = [&](int i, Scalar b) { return tolp_ * (Scalar(1) + std::fabs(b)) + gam_zn * nrm_[i]; };
+  constexpr bool kNormwiseFloor = sizeof(Scalar) < sizeof(double);
+  const Scalar gam = Scalar(4 * (NMax + 2)) * kEps;
+  const Scalar gam_zn = kNormwiseFloor ? gam * std::sqrt(detail::dot(z, z, n)) : Scalar(0);
+  // |r| within tol_primal·(1 + |b|), or within it plus the row's floor (above)
+  auto within = [&](int i, Scalar r, Scalar b) {
+    const Scalar t = tolp_ * (Scalar(1) + std::fabs(b));
+    return r <= t || r <= t + (kNormwiseFloor ? gam_zn * nrm_[i] : gam * rowAbsDot(i, z));
+  };
   auto rowOk = [&](int i, Scalar ax) {
     const Scalar vh = ax - hi_[i], vl = lo_[i] - ax;
     const Scalar v = vh > vl ? vh : vl;
     const Scalar b = vh > vl ? hi_[i] : lo_[i];
-    ok = ok && (v <= 0 || v <= rowTol(i, b));
+    ok = ok && (v <= 0 || within(i, v, b));
     return v;
   };
   clearResult(res);
@@ -886,7 +897,7 @@ bool KEEL_QP_CLS::finalize(const ProblemType& qp, const Scalar* z, int m, const 
       viol = v > viol ? v : viol;
       // a row of W is active: |a_iᵀz − b_i| within the tolerance on its side (complementarity)
       const Scalar b = signedRhs(i, sg[s]);
-      ok = ok && std::fabs(sg[s] * ax - b) <= rowTol(i, b);
+      ok = ok && within(i, std::fabs(sg[s] * ax - b), b);
     }
   }
   res.primal_residual = viol;
