@@ -5,6 +5,7 @@
 #include <memory>
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 
 #include "g1_dynamics.hpp"
 
@@ -46,6 +47,25 @@ inline G1Config g1NominalStance(keel::g1::Data<double>& d, double penetration) {
 inline G1Config g1NominalStance(double penetration) {
   auto d = std::make_unique<keel::g1::Data<double>>();
   return g1NominalStance(*d, penetration);
+}
+
+/// Leg joint rates v(6:18) solved from J_sole v = 0 for both feet (12 equations, 12 leg joints),
+/// the other entries of v kept, so the state is consistent with the contacts (FORMAT.md §6.3).
+/// Set-up code only (heap workspace).
+inline void g1ProjectOntoSoles(const G1Config& q, Eigen::Matrix<double, keel::g1::kNv, 1>& v) {
+  using OpFrame = keel::g1::OpFrame;
+  auto d = std::make_unique<keel::g1::Data<double>>();
+  keel::g1::update(*d, q, v);
+  Eigen::Matrix<double, 12, 12> A;
+  Eigen::Matrix<double, 12, 1> b;
+  for (int s = 0; s < 2; ++s) {
+    const auto& J = d->J[OpFrame::left_sole + s];
+    A.middleRows<6>(6 * s) = J.middleCols<12>(6);
+    Eigen::Matrix<double, keel::g1::kNv, 1> vo = v;
+    vo.segment<12>(6).setZero();
+    b.segment<6>(6 * s) = -J * vo;
+  }
+  v.segment<12>(6) = A.fullPivLu().solve(b);
 }
 
 }  // namespace keel::test

@@ -25,6 +25,7 @@
 #include <memory>
 
 #include "alloc_counter.hpp"
+#include "g1_stance.hpp"
 
 namespace {
 
@@ -47,41 +48,8 @@ using CtrlI = CtrlT<w::WbicPolicy>;
 using CtrlL = CtrlT<w::WblcPolicy>;
 using CtrlM = CtrlT<w::MomentumPolicy>;
 
-ConfigVector nominalStance() {
-  ConfigVector q = ConfigVector::Zero();
-  q[2] = 0.7567;
-  q[6] = 1.0;
-  double* j = q.data() + 7;
-  j[0] = j[6] = -0.312;
-  j[3] = j[9] = 0.669;
-  j[4] = j[10] = -0.357;
-  j[15] = j[22] = 0.2;
-  j[16] = 0.2;
-  j[23] = -0.2;
-  j[18] = j[25] = 0.6;
-  auto d = std::make_unique<g1::Data<double>>();
-  g1::update(*d, q, TangentVector::Zero().eval());
-  double z = 0;
-  for (int c = 0; c < 8; ++c) z += d->p_WF[OpFrame::left_contact_0 + c].z();
-  q[2] -= z / 8;
-  return q;
-}
+ConfigVector nominalStance() { return keel::test::g1NominalStance(0.0); }
 
-/// Leg joint rates from J_sole v = 0 for both feet (state consistent with the contacts).
-void projectOntoContacts(const ConfigVector& q, TangentVector& v) {
-  auto d = std::make_unique<g1::Data<double>>();
-  g1::update(*d, q, v);
-  Eigen::Matrix<double, 12, 12> A;
-  Eigen::Matrix<double, 12, 1> b;
-  for (int s = 0; s < 2; ++s) {
-    const auto& J = d->J[OpFrame::left_sole + s];
-    A.middleRows<6>(6 * s) = J.middleCols<12>(6);
-    TangentVector vo = v;
-    vo.segment<12>(6).setZero();
-    b.segment<6>(6 * s) = -J * vo;
-  }
-  v.segment<12>(6) = A.fullPivLu().solve(b);
-}
 
 template <class C>
 void configure(C& c, const ConfigVector& q) {
@@ -108,7 +76,7 @@ void perturbedState(int k, ConfigVector& q, TangentVector& v) {
   for (int j = 15; j < kNj; ++j) q[7 + j] += 0.05 * std::sin(0.7 * j + k);
   v.setZero();
   for (int i = 0; i < kNv; ++i) v[i] = 0.05 * std::cos(1.3 * i + 0.4 * k);
-  projectOntoContacts(q, v);
+  keel::test::g1ProjectOntoSoles(q, v);
 }
 
 /// Full dynamics through RNEA: max |RNEA(q, v, v̇) − Sᵀτ − J_cᵀ f|.

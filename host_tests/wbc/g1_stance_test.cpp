@@ -37,22 +37,6 @@ using CtrlCone = keel::wbc::Controller<G1Robot, QpSolver, keel::wbc::EdgeCone<4>
 /// FORMAT.md §6.1 nominal stance, pelvis placed so that the mean sole-point height is exactly 0.
 ConfigVector nominalStance() { return keel::test::g1NominalStance(0.0); }
 
-/// Leg joint rates solved from J_sole v = 0 for both feet (12 equations, 12 leg joints), so the
-/// state is consistent with the contacts (FORMAT.md §6.3).
-void projectOntoContacts(const ConfigVector& q, TangentVector& v) {
-  auto d = std::make_unique<g1::Data<double>>();
-  g1::update(*d, q, v);
-  Eigen::Matrix<double, 12, 12> A;
-  Eigen::Matrix<double, 12, 1> b;
-  for (int s = 0; s < 2; ++s) {
-    const auto& J = d->J[OpFrame::left_sole + s];
-    A.middleRows<6>(6 * s) = J.middleCols<12>(6);
-    TangentVector vo = v;
-    vo.segment<12>(6).setZero();
-    b.segment<6>(6 * s) = -J * vo;
-  }
-  v.segment<12>(6) = A.fullPivLu().solve(b);
-}
 
 template <class C>
 void configure(C& c, const ConfigVector& q) {
@@ -197,7 +181,7 @@ TEST(G1Stance, PerturbedTicksSatisfyEveryConstraint) {
       q[7 + j] += 0.1 * u();
       v[6 + j] = 0.5 * u();
     }
-    projectOntoContacts(q, v);
+    keel::test::g1ProjectOntoSoles(q, v);
     const Eigen::Vector3d dc(0.03 * u(), 0.03 * u(), 0.02 * u());
     c->com.c_ref = cc->com.c_ref = Eigen::Vector3d(0.0306, 0.0001, 0.6691) + dc;
     tickAndCheck(*c, q, v);

@@ -25,6 +25,7 @@
 #include "keel/wbc/constraints/centroidal_dynamics.hpp"
 #include "keel/wbc/constraints/friction_cone.hpp"
 #include "keel/wbc/constraints/friction_pyramid.hpp"
+#include "keel/wbc/formulations/solve_qp.hpp"
 #include "keel/wbc/formulations/traits.hpp"
 #include "keel/wbc/formulations/weighted.hpp"
 #include "keel/wbc/status.hpp"
@@ -112,15 +113,8 @@ class MomentumPolicy {
     }
     formulation.finish(P);
     if (!ok) return ControllerStatus::kAssemblyOverflow;
-    const std::int64_t t0 = Traits::Clock::nowNs();
-    out.qp_status = solver.solve(P, c.qp_settings, result);
-    out.t_solve_ns = Traits::Clock::nowNs() - t0;
-    out.qp_iterations = result.iterations;
-    out.qp_primal_residual = result.primal_residual;
-    out.qp_dual_residual = result.dual_residual;
-    out.qp_objective = result.objective;
-    if (out.qp_status != keel::qp::Status::kOptimal) return ControllerStatus::kQpFailed;
-    if (!allFinite(result.z)) return ControllerStatus::kNonFiniteSolution;
+    const ControllerStatus st = solveQp<typename Traits::Clock>(solver, P, c.qp_settings, result, out);
+    if (st != ControllerStatus::kOk) return st;
     formulation.split(result.z, out.vdot, out.f);
     return ControllerStatus::kOk;
   }

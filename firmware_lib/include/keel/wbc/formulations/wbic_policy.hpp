@@ -21,6 +21,7 @@
 
 #include <keel/qp/types.hpp>
 
+#include "keel/wbc/formulations/solve_qp.hpp"
 #include "keel/wbc/formulations/relaxation_qp.hpp"
 #include "keel/wbc/formulations/task_stack.hpp"
 #include "keel/wbc/formulations/traits.hpp"
@@ -64,15 +65,8 @@ class WbicPolicy {
     ok = ok && Qp::addInequality(R.friction, qdd, P);
     ok = ok && Qp::addInequality(R.cop, qdd, P);
     if (!ok) return ControllerStatus::kAssemblyOverflow;
-    const std::int64_t t0 = Traits::Clock::nowNs();
-    out.qp_status = solver.solve(P, c.qp_settings, result);
-    out.t_solve_ns = Traits::Clock::nowNs() - t0;
-    out.qp_iterations = result.iterations;
-    out.qp_primal_residual = result.primal_residual;
-    out.qp_dual_residual = result.dual_residual;
-    out.qp_objective = result.objective;
-    if (out.qp_status != keel::qp::Status::kOptimal) return ControllerStatus::kQpFailed;
-    if (!allFinite(result.z)) return ControllerStatus::kNonFiniteSolution;
+    const ControllerStatus st = solveQp<typename Traits::Clock>(solver, P, c.qp_settings, result, out);
+    if (st != ControllerStatus::kOk) return st;
     Qp::split(result.z, qdd, out.vdot, out.f);
     return ControllerStatus::kOk;
   }

@@ -6,6 +6,7 @@
 
 #include <keel/qp/types.hpp>
 
+#include "keel/wbc/formulations/solve_qp.hpp"
 #include "keel/wbc/formulations/traits.hpp"
 #include "keel/wbc/formulations/weighted.hpp"
 #include "keel/wbc/status.hpp"
@@ -62,15 +63,8 @@ class WeightedPolicy {
     ok = ok && formulation.addInequality(R.joint_limits, P);
     formulation.finish(P);
     if (!ok) return ControllerStatus::kAssemblyOverflow;
-    const std::int64_t t0 = Traits::Clock::nowNs();
-    out.qp_status = solver.solve(problem, c.qp_settings, result);
-    out.t_solve_ns = Traits::Clock::nowNs() - t0;
-    out.qp_iterations = result.iterations;
-    out.qp_primal_residual = result.primal_residual;
-    out.qp_dual_residual = result.dual_residual;
-    out.qp_objective = result.objective;
-    if (out.qp_status != keel::qp::Status::kOptimal) return ControllerStatus::kQpFailed;
-    if (!allFinite(result.z.head(problem.n))) return ControllerStatus::kNonFiniteSolution;
+    const ControllerStatus st = solveQp<typename Traits::Clock>(solver, problem, c.qp_settings, result, out);
+    if (st != ControllerStatus::kOk) return st;
     formulation.split(result.z, out.vdot, out.f);
     return ControllerStatus::kOk;
   }
