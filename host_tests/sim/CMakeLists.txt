@@ -57,6 +57,13 @@ if(TARGET keel-sim)
   # momentum-based: stand (2 s, ~1.5 s CPU) and squat (5 s, ~6 s CPU).
   keel_sim_test(momentum_stand --scenario stand --formulation momentum --set duration=2)
   keel_sim_test(momentum_squat --scenario squat --formulation momentum)
+  # hierarchical QP, WBIC, WBLC (with their contact damping, formulations/task_stack.hpp): stand
+  # (2 s; ~2.9 / 2.1 / 2.6 s CPU) and squat (3 s: one full period of the sinusoid from t = 0.5 s;
+  # ~5.5 / 2.3 / 2.9 s CPU; all six ~18 s CPU).
+  foreach(f hqp wbic wblc)
+    keel_sim_test(${f}_stand --scenario stand --formulation ${f} --set duration=2)
+    keel_sim_test(${f}_squat --scenario squat --formulation ${f} --set duration=3)
+  endforeach()
 
   # Fault injection (issue 8, faults.hpp): a 2 s stand (3 s where noted), the fault at t = 1 s;
   # keel-sim exits 0 only when the fault's criteria hold (JSON "criteria" and "fault").

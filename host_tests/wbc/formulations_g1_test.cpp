@@ -183,8 +183,11 @@ TEST(G1Formulations, WbicProjectionRespectsPriorities) {
   ASSERT_EQ(c->tick(q, v).status, ControllerStatus::kOk);
   const auto& qdd = c->formulation.projection.qdd;
   const auto& R = c->rows;
-  // contact rows exact (12 independent rows), then CoM (3) and pelvis orientation (3): 18 ≤ 35
-  EXPECT_LT((R.no_slip.A_v * qdd - R.no_slip.lower).cwiseAbs().maxCoeff(), 1e-9);
+  // contact rows exact (12 independent rows), then CoM (3) and pelvis orientation (3): 18 ≤ 35;
+  // the contact target with the policy's contact damping: J_c q̈ = −J̇_c q̇ − K_d J_c q̇ (both
+  // feet in contact: every no-slip row is a motion row; here J_c q̇ = 0, ContactDamping below)
+  const Eigen::Matrix<double, 12, 1> xdd_c = R.no_slip.lower - c->formulation.contact_kd * (R.no_slip.A_v * v);
+  EXPECT_LT((R.no_slip.A_v * qdd - xdd_c).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_LT((R.com.A_v * qdd - R.com.b).cwiseAbs().maxCoeff(), 1e-8);
   EXPECT_LT((R.frame[0].A_v.topRows(3) * qdd - R.frame[0].b.head(3)).cwiseAbs().maxCoeff(), 1e-8);
   // the posture (29 rows in the remaining 17 dimensions) is not achievable: nonzero residual
@@ -292,9 +295,82 @@ TEST(G1Formulations, HierarchicalLowerLevelIsOptimalInTheNullSpace) {
   const Eigen::VectorXd grad = N.transpose() * (Ap.transpose() * R.posture.weight.asDiagonal() * res);
   const double gscale = (N.transpose() * Ap.transpose() * R.posture.weight.asDiagonal() * R.posture.b).norm();
   if (active == 0) EXPECT_LT(grad.norm(), 1e-6 * (1 + gscale)) << grad.norm() << " " << gscale;
-  // and the higher rows hold: level 0 exactly
-  EXPECT_LT((E.topRows<18>() * x - (Eigen::Matrix<double, 18, 1>() << R.dynamics.lower, R.no_slip.lower).finished())
+  // and the higher rows hold: level 0 exactly (the no-slip rows with the contact damping)
+  const Eigen::Matrix<double, 12, 1> xdd_c = R.no_slip.lower - c->formulation.contact_kd * (R.no_slip.A_v * v);
+  EXPECT_LT((E.topRows<18>() * x - (Eigen::Matrix<double, 18, 1>() << R.dynamics.lower, xdd_c).finished())
                 .cwiseAbs().maxCoeff(), 1e-9);
+}
+
+/// Contact damping (task_stack.hpp): from a state whose soles move (the contact-consistent
+/// perturbed state plus a sinking, rolling base), the prioritised formulations command the sole
+/// accelerations ẍ_c = J v̇ + J̇ v = −K_d J v (6-D, each foot; J, J̇v of the sole frames from the
+/// generated model, not the rows): exactly for HQP (level 0) and WBIC's projection, and as the
+/// target of WBLC's contact cost (its relaxation trades it: only the decay is checked there).
+/// With contact_kd = 0 the HQP gives ẍ_c = 0 (the rows' own target).
+template <class C>
+Eigen::Matrix<double, 12, 1> soleAccelerationError(C& c, double kd, const TangentVector* vdot_used) {
+  ConfigVector q;
+  TangentVector v;
+  perturbedState(3, q, v);
+  configure(c, q);
+  v[2] -= 0.02;  // base sinking [m/s] (base frame ≈ world here) and rolling [rad/s]
+  v[3] += 0.05;
+  q.segment<4>(3).normalize();
+  auto d = std::make_unique<g1::Data<double>>();
+  g1::update(*d, q, v);
+  const auto& out = c.tick(q, v);
+  EXPECT_EQ(out.status, ControllerStatus::kOk) << w::toString(out.status);
+  const TangentVector& vd = *vdot_used;  // read after the tick
+  Eigen::Matrix<double, 12, 1> e;
+  const int soles[2] = {OpFrame::left_sole, OpFrame::right_sole};
+  for (int g = 0; g < 2; ++g) {
+    const auto& J = d->J[soles[g]];
+    const Eigen::Matrix<double, 6, 1> xd = J * v;
+    EXPECT_GT(xd.norm(), 0.01) << g;  // the soles move
+    e.segment<6>(6 * g) = J * vd + d->Jdot_v[soles[g]] + kd * xd;
+  }
+  return e;
+}
+
+TEST(G1Formulations, ContactDamping) {
+  {
+    auto c = std::make_unique<CtrlH>();
+    const TangentVector* vd = &c->output().vdot;
+    const double kd = c->formulation.contact_kd;
+    EXPECT_GT(kd, 0.0);
+    EXPECT_LT(soleAccelerationError(*c, kd, vd).cwiseAbs().maxCoeff(), 1e-8);
+  }
+  {
+    auto c = std::make_unique<CtrlH>();
+    c->formulation.contact_kd = 0;
+    const TangentVector* vd = &c->output().vdot;
+    EXPECT_LT(soleAccelerationError(*c, 0.0, vd).cwiseAbs().maxCoeff(), 1e-8);
+  }
+  {
+    auto c = std::make_unique<CtrlI>();
+    const TangentVector* vd = &c->formulation.projection.qdd;
+    EXPECT_LT(soleAccelerationError(*c, c->formulation.contact_kd, vd).cwiseAbs().maxCoeff(), 1e-8);
+  }
+  {
+    auto c = std::make_unique<CtrlL>();
+    const TangentVector* vd = &c->formulation.projection.qdd;
+    EXPECT_LT(soleAccelerationError(*c, c->formulation.contact_kd, vd).cwiseAbs().maxCoeff(), 1e-8);
+    // the relaxed command: the sole accelerations oppose the sole velocities
+    ConfigVector q;
+    TangentVector v;
+    perturbedState(3, q, v);
+    v[2] -= 0.02;
+    v[3] += 0.05;
+    q.segment<4>(3).normalize();
+    auto d = std::make_unique<g1::Data<double>>();
+    g1::update(*d, q, v);
+    const int soles[2] = {OpFrame::left_sole, OpFrame::right_sole};
+    for (int g = 0; g < 2; ++g) {
+      const Eigen::Matrix<double, 6, 1> xd = d->J[soles[g]] * v;
+      const Eigen::Matrix<double, 6, 1> a = d->J[soles[g]] * c->output().vdot + d->Jdot_v[soles[g]];
+      EXPECT_LT(a.dot(xd), -0.5 * c->formulation.contact_kd * xd.squaredNorm()) << g;
+    }
+  }
 }
 
 TEST(G1Formulations, WeightedPolicyEqualsDirectAssembly) {

@@ -507,6 +507,21 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
   ctrl->frames[0].weight_orientation = s.get("w_pelvis_rot", push_defaults ? 100 : ctrl->frames[0].weight_orientation);
   if (sc.configure) sc.configure(*ctrl, in);
   ctrl->max_stale_ticks = faults.maxStaleTicks();
+  {  // formulation parameters for experiments (--set hqp_level_posture=3 ...); defaults unchanged
+    auto& F = ctrl->formulation;
+    if (s.has("hqp_level_posture")) F.hqp.level_posture = int(s.get("hqp_level_posture", 4));
+    if (s.has("hqp_level_com")) F.hqp.level_com = int(s.get("hqp_level_com", 3));
+    if (s.has("hqp_level_momentum")) F.hqp.level_momentum = int(s.get("hqp_level_momentum", 3));
+    if (s.has("hqp_level_frame")) F.hqp.level_frame[0] = int(s.get("hqp_level_frame", 3));
+    if (s.has("f_contact_kd")) {
+      F.hqp.contact_kd = F.wbic.contact_kd = F.wblc.contact_kd = s.get("f_contact_kd", 20);
+    }
+    if (s.has("wbic_w_base")) F.wbic.weight_base = s.get("wbic_w_base", 0);
+    if (s.has("wbic_w_force")) F.wbic.weight_force = s.get("wbic_w_force", 0);
+    if (s.has("wblc_w_force")) F.wblc.weight_force = s.get("wblc_w_force", 0);
+    if (s.has("wblc_w_contact")) F.wblc.weight_contact = s.get("wblc_w_contact", 0);
+    if (s.has("wblc_w_qdd")) F.wblc.weight_qdd = s.get("wblc_w_qdd", 0);
+  }
 
   simbody::VecX qp = q0, vp = simbody::VecX::Zero(kNv);
   plant.setState(qp, vp);
@@ -640,6 +655,14 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
                        h.level_iterations[l], h.level_residual[l]);
       }
       std::fprintf(stderr, "\n");
+      if (s.get("diag_joints", 0) != 0) {  // per joint: q − q_ref, q̇, posture target, v̇_j, τ
+        for (int j = 0; j < kNj; ++j)
+          std::fprintf(stderr, "  %-28s dq=% .4f qd=% .3f b=% .2f vd=% .2f tau=% .2f\n", g1::kJointNames[j],
+                       q_sense[7 + j] - ctrl->posture.q_ref[j], v_sense[6 + j], R.posture.b[j], out.vdot[6 + j],
+                       out.tau[j]);
+        std::fprintf(stderr, "  base vdot % .3f % .3f % .3f % .3f % .3f % .3f\n", out.vdot[0], out.vdot[1], out.vdot[2],
+                     out.vdot[3], out.vdot[4], out.vdot[5]);
+      }
     }
     // independent checks of the commanded solution
     double tau_ratio = 0;

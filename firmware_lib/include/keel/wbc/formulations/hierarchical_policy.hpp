@@ -3,6 +3,8 @@
 //
 //   0  physics equalities: floating-base dynamics (6) and contact no-slip / zero-wrench rows —
 //      solved exactly (minimum-norm least squares), so they hold to round-off whatever follows;
+//      the no-slip rows of groups in contact with the contact damping contact_kd (task_stack.hpp,
+//      "Contact damping": nothing below level 0 can act on the contact velocity);
 //   1  contact inequalities with slacks: friction pyramid, unilateral / ramped normal bounds, CoP;
 //   2  torque limits and joint-position limits (constraints/joint_limits.hpp) with slacks (a level
 //      of their own: one level's slacks are bounded in number, hierarchical_qp.hpp; when both
@@ -19,6 +21,7 @@
 #include <keel/qp/types.hpp>
 
 #include "keel/wbc/formulations/hierarchical_qp.hpp"
+#include "keel/wbc/formulations/task_stack.hpp"
 #include "keel/wbc/formulations/traits.hpp"
 #include "keel/wbc/status.hpp"
 
@@ -40,6 +43,10 @@ class HierarchicalPolicy {
   static constexpr int kSlackMax = 5 * kNc + kNc > 2 * kNj ? 5 * kNc + kNc : 2 * kNj;
   using Hqp = HierarchicalQp<S, kNx, kLevels, kRowsMax, kLevelRowsMax, kNIn, kSlackMax, SolverT>;
 
+  /// Contact-velocity damping added to the no-slip rows' targets, ẍ_c,des = −K_d J_c q̇ on the
+  /// groups in contact [1/s] (task_stack.hpp; level 0 here, "Contact damping": a prioritised contact task needs
+  /// it; 0 keeps the rows' own target).
+  S contact_kd = S(20);
   int level_momentum = 3, level_com = 3, level_posture = 4;
   int level_frame[kNft];
   Hqp hqp;
@@ -49,10 +56,12 @@ class HierarchicalPolicy {
   }
 
   template <class Ctrl, class VecV, class Output>
-  ControllerStatus solve(const Ctrl& c, const VecV&, Output& out) {
+  ControllerStatus solve(const Ctrl& c, const VecV& v, Output& out) {
     const auto& R = c.rows;
     hqp.begin();
-    bool ok = addEqualities(0, R.dynamics) && addEqualities(0, R.no_slip);
+    Eigen::Matrix<S, Ctrl::Rows::kNg * 6, 1> b_contact;  // no-slip targets with the contact damping
+    contactTargets(c, v, contact_kd, b_contact);
+    bool ok = addEqualities(0, R.dynamics) && addEqualities(0, R.no_slip, b_contact);
     ok = ok && addInequalities(1, R.friction) && addInequalities(1, R.cop) && addInequalities(2, R.torque) &&
               addInequalities(2, R.joint_limits);
     if (R.has_momentum) ok = ok && addTask(level_momentum, R.momentum);
@@ -100,8 +109,12 @@ class HierarchicalPolicy {
   }
   template <class Rows>
   bool addEqualities(int level, const Rows& c) {
+    return addEqualities(level, c, c.lower);
+  }
+  template <class Rows, class VecB>
+  bool addEqualities(int level, const Rows& c, const VecB& target) {
     for (int i = 0; i < c.rows; ++i)
-      if (!hqp.addEqualityRow(level, row(c, i), c.lower[i], S(1))) return false;
+      if (!hqp.addEqualityRow(level, row(c, i), target[i], S(1))) return false;
     return true;
   }
   template <class Rows>

@@ -44,14 +44,18 @@ class WbicPolicy {
   S weight_base = S(1e4);    ///< Q₂ on δ_f [1/(m/s²)²]
   S weight_force = S(1e-4);  ///< Q₁ on δf_r [1/N²]
   Eigen::Matrix<S, kNf, 1> f_ref = Eigen::Matrix<S, kNf, 1>::Zero();  ///< f_r,ref [N] (planner or 0)
+  /// Contact-velocity damping added to the no-slip rows' targets, ẍ_c,des = −K_d J_c q̇ on the
+  /// groups in contact [1/s] (task_stack.hpp, "Contact damping": a prioritised contact task needs
+  /// it; 0 keeps the rows' own target).
+  S contact_kd = S(20);
   DynamicallyConsistentProjection<S, kNv> projection;
   Problem problem;
   Result result;
   Solver solver;
 
   template <class Ctrl, class VecV, class Output>
-  ControllerStatus solve(const Ctrl& c, const VecV&, Output& out) {
-    if (!projectTaskStack(c, projection)) return ControllerStatus::kNonFiniteModel;
+  ControllerStatus solve(const Ctrl& c, const VecV& v, Output& out) {
+    if (!projectTaskStack(c, v, contact_kd, projection)) return ControllerStatus::kNonFiniteModel;
     if (!allFinite(projection.qdd)) return ControllerStatus::kNonFiniteSolution;
     const auto& R = c.rows;
     const auto& qdd = projection.qdd;

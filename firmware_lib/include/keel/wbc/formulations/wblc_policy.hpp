@@ -13,7 +13,8 @@
 //      plus the CoP rows, the joint-position-limit rows (constraints/joint_limits.hpp: on
 //      q̈_j = q̈_cmd,j + δq̈_j) and the zero-wrench rows of groups out of contact;
 //   3. τ from the actuated rows (the controller).
-// ẍ_c's target is the no-slip rows' right-hand side (−J̇ q̇ − K_d J q̇). DirectForce only.
+// ẍ_c's target is the no-slip rows' right-hand side (−J̇ q̇ − K_d J q̇) with the contact damping
+// contact_kd (task_stack.hpp, "Contact damping"), as in the projection. DirectForce only.
 #pragma once
 
 #include <keel/qp/types.hpp>
@@ -42,14 +43,18 @@ class WblcPolicy {
   S weight_force = S(1e-4);    ///< W_r [1/N²]
   S weight_contact = S(1e3);   ///< W_c [1/(m/s²)²]
   S weight_qdd = S(1);         ///< W_q [1/(m/s²)², 1/(rad/s²)²]
+  /// Contact-velocity damping added to the no-slip rows' targets, ẍ_c,des = −K_d J_c q̇ on the
+  /// groups in contact [1/s] (task_stack.hpp, "Contact damping": a prioritised contact task needs
+  /// it; 0 keeps the rows' own target).
+  S contact_kd = S(20);
   DynamicallyConsistentProjection<S, kNv> projection;
   Problem problem;
   Result result;
   Solver solver;
 
   template <class Ctrl, class VecV, class Output>
-  ControllerStatus solve(const Ctrl& c, const VecV&, Output& out) {
-    if (!projectTaskStack(c, projection)) return ControllerStatus::kNonFiniteModel;
+  ControllerStatus solve(const Ctrl& c, const VecV& v, Output& out) {
+    if (!projectTaskStack(c, v, contact_kd, projection)) return ControllerStatus::kNonFiniteModel;
     if (!allFinite(projection.qdd)) return ControllerStatus::kNonFiniteSolution;
     const auto& R = c.rows;
     const auto& qdd = projection.qdd;
@@ -62,7 +67,9 @@ class WblcPolicy {
     for (int g = 0; g < kNg; ++g)  // zero-wrench rows of the groups out of contact
       if (!c.no_slip.group_motion[g])
         ok = ok && Qp::addEquality(R.no_slip, c.no_slip.group_row0[g], c.no_slip.group_rows[g], qdd, P);
-    Qp::addMotionCost(R.no_slip.A_v, R.no_slip.lower, R.no_slip.rows, in_contact, weight_contact, qdd, P);
+    Eigen::Matrix<S, Ctrl::Rows::kNg * 6, 1> xdd_c;  // ẍ_c's target, with the contact damping
+    contactTargets(c, v, contact_kd, xdd_c);
+    Qp::addMotionCost(R.no_slip.A_v, xdd_c, R.no_slip.rows, in_contact, weight_contact, qdd, P);
     ok = ok && Qp::addInequality(R.friction, qdd, P);
     ok = ok && Qp::addInequality(R.torque, qdd, P);
     ok = ok && Qp::addInequality(R.cop, qdd, P);
