@@ -63,6 +63,11 @@ if(TARGET keel-sim)
   foreach(f hqp wbic wblc)
     keel_sim_test(${f}_stand --scenario stand --formulation ${f} --set duration=2)
     keel_sim_test(${f}_squat --scenario squat --formulation ${f} --set duration=3)
+    # single_leg with the swing foot's points unloaded freely before lift-off (f_min_swing=0; the
+    # scenario default 5 N per point asks for 20 N on the right foot with the CoM over the left
+    # sole: the strict priorities then tilt the torso ~20 deg and the feet slip, README) and a 1 s
+    # hold (default 5 s): ~15 / 10 / 10 s CPU (the plant dominates in single support).
+    keel_sim_test(${f}_single_leg --scenario single_leg --formulation ${f} --set f_min_swing=0 --set hold=1)
   endforeach()
 
   # Fault injection (issue 8, faults.hpp): a 2 s stand (3 s where noted), the fault at t = 1 s;

@@ -199,6 +199,44 @@ TEST(G1Formulations, WbicProjectionRespectsPriorities) {
   EXPECT_EQ((c->output().vdot.tail<kNj>() - qdd.tail<kNj>()).cwiseAbs().maxCoeff(), 0.0);
 }
 
+/// A task lying entirely in the null space of the higher ones adds nothing to the projection: a
+/// pose task on the right sole while its contact rows hold it (the single-leg lift-off tick)
+/// leaves q̈_cmd unchanged — its projected J M⁻¹ Jᵀ is round-off only and must not be inverted
+/// (task_projection.hpp). WBIC and WBLC (the same projection).
+template <class C>
+void redundantTaskCase(const char* name) {
+  SCOPED_TRACE(name);
+  ConfigVector q;
+  TangentVector v;
+  perturbedState(2, q, v);
+  auto a = std::make_unique<C>(), b = std::make_unique<C>();
+  configure(*a, q);
+  configure(*b, q);
+  auto d = std::make_unique<g1::Data<double>>();
+  ConfigVector qn = q;
+  qn.segment<4>(3).normalize();
+  g1::update(*d, qn, v);
+  auto& f = b->frames[1];
+  f.enabled = true;
+  f.frame = OpFrame::right_sole;
+  f.mode = w::FrameTaskMode::kPose;
+  f.weight_position = 100;
+  f.weight_orientation = 100;
+  f.p_ref = d->p_WF[OpFrame::right_sole] + Eigen::Vector3d(0, 0, 0.05);  // asks for a lift
+  f.R_ref = d->R_WF[OpFrame::right_sole];
+  ASSERT_EQ(a->tick(q, v).status, ControllerStatus::kOk);
+  ASSERT_EQ(b->tick(q, v).status, ControllerStatus::kOk) << w::toString(b->output().status);
+  const auto& qa = a->formulation.projection.qdd;
+  const auto& qb = b->formulation.projection.qdd;
+  EXPECT_LT((qa - qb).cwiseAbs().maxCoeff(), 1e-9 * (1 + qa.cwiseAbs().maxCoeff()));
+  EXPECT_EQ(a->formulation.projection.rank, b->formulation.projection.rank);
+}
+
+TEST(G1Formulations, ProjectionDropsTasksInTheNullSpaceOfHigherOnes) {
+  redundantTaskCase<CtrlI>("wbic");
+  redundantTaskCase<CtrlL>("wblc");
+}
+
 TEST(G1Formulations, HierarchicalHigherLevelsIgnoreLowerLevels) {
   ConfigVector q;
   TangentVector v;

@@ -10,7 +10,12 @@
 // A task arrives as rows A q̈ = b (b = ẍ_des − J̇ q̇, the TaskRows / ConstraintRows of common.hpp);
 // rows of zero weight are left out. (J M⁻¹ Jᵀ)⁺ is the pseudo-inverse of an R×R symmetric
 // positive semidefinite matrix by a fixed-size eigen-decomposition, eigenvalues below
-// rel_threshold·λ_max dropped (rows in the null space of the higher tasks, or dependent rows).
+// rel_threshold·λ₀ dropped (rows in the null space of the higher tasks, or dependent rows), with
+// λ₀ = max_i A_i M⁻¹ A_iᵀ the scale of the task's rows *before* the projection. (Relative to the
+// projected λ_max instead, a task lying entirely in the null space of the higher ones — the swing
+// foot's pose task in the tick it is switched on while its contact rows still hold the same foot
+// — has only round-off eigenvalues, ~1e-16·λ₀, and they were kept and inverted: q̈ ~ 1e14 on the
+// G1 at the single-leg lift-off, WBIC and WBLC failed there.)
 // Fixed-size throughout: R is the task's compile-time row capacity (unused rows are zero).
 #pragma once
 
@@ -27,7 +32,7 @@ class DynamicallyConsistentProjection {
   using MatV = Eigen::Matrix<S, NV, NV>;
   using VecV = Eigen::Matrix<S, NV, 1>;
 
-  S rel_threshold = S(1e-8);  ///< eigenvalues of J M⁻¹ Jᵀ below this × λ_max are dropped
+  S rel_threshold = S(1e-8);  ///< eigenvalues of J_pre M⁻¹ J_preᵀ below this × λ₀ are dropped
   MatV Minv;   ///< M⁻¹
   MatV N;      ///< null-space projector of the tasks so far
   VecV qdd;    ///< q̈_cmd so far [m/s², rad/s²]
@@ -63,10 +68,15 @@ class DynamicallyConsistentProjection {
     Lam = S(0.5) * (Lam + Lam.transpose()).eval();
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix<S, R, R>> es(Lam);
     const auto& lam = es.eigenvalues();
-    const S lmax = lam.cwiseAbs().maxCoeff();
+    S lam0 = S(0);  // max_i A_i M⁻¹ A_iᵀ over the used rows (unprojected scale)
+    for (int i = 0; i < rows; ++i) {
+      if (!use[i]) continue;
+      const S li = (A.row(i) * Minv * A.row(i).transpose()).value();
+      lam0 = li > lam0 ? li : lam0;
+    }
     Eigen::Matrix<S, R, 1> inv;
     for (int k = 0; k < R; ++k) {
-      const bool keep = lmax > S(0) && lam[k] > rel_threshold * lmax;
+      const bool keep = lam0 > S(0) && lam[k] > rel_threshold * lam0;
       inv[k] = keep ? S(1) / lam[k] : S(0);
       rank += keep ? 1 : 0;
     }
