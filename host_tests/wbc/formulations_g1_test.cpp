@@ -26,6 +26,7 @@
 
 #include "alloc_counter.hpp"
 #include "controllers.hpp"
+#include "g1_stance.hpp"
 
 namespace {
 
@@ -48,41 +49,8 @@ using CtrlI = CtrlT<w::WbicPolicy>;
 using CtrlL = CtrlT<w::WblcPolicy>;
 using CtrlM = CtrlT<w::MomentumPolicy>;
 
-ConfigVector nominalStance() {
-  ConfigVector q = ConfigVector::Zero();
-  q[2] = 0.7567;
-  q[6] = 1.0;
-  double* j = q.data() + 7;
-  j[0] = j[6] = -0.312;
-  j[3] = j[9] = 0.669;
-  j[4] = j[10] = -0.357;
-  j[15] = j[22] = 0.2;
-  j[16] = 0.2;
-  j[23] = -0.2;
-  j[18] = j[25] = 0.6;
-  auto d = std::make_unique<g1::Data<double>>();
-  g1::update(*d, q, TangentVector::Zero().eval());
-  double z = 0;
-  for (int c = 0; c < 8; ++c) z += d->p_WF[OpFrame::left_contact_0 + c].z();
-  q[2] -= z / 8;
-  return q;
-}
+ConfigVector nominalStance() { return keel::test::g1NominalStance(0.0); }
 
-/// Leg joint rates from J_sole v = 0 for both feet (state consistent with the contacts).
-void projectOntoContacts(const ConfigVector& q, TangentVector& v) {
-  auto d = std::make_unique<g1::Data<double>>();
-  g1::update(*d, q, v);
-  Eigen::Matrix<double, 12, 12> A;
-  Eigen::Matrix<double, 12, 1> b;
-  for (int s = 0; s < 2; ++s) {
-    const auto& J = d->J[OpFrame::left_sole + s];
-    A.middleRows<6>(6 * s) = J.middleCols<12>(6);
-    TangentVector vo = v;
-    vo.segment<12>(6).setZero();
-    b.segment<6>(6 * s) = -J * vo;
-  }
-  v.segment<12>(6) = A.fullPivLu().solve(b);
-}
 
 template <class C>
 void configure(C& c, const ConfigVector& q) {
@@ -109,7 +77,7 @@ void perturbedState(int k, ConfigVector& q, TangentVector& v) {
   for (int j = 15; j < kNj; ++j) q[7 + j] += 0.05 * std::sin(0.7 * j + k);
   v.setZero();
   for (int i = 0; i < kNv; ++i) v[i] = 0.05 * std::cos(1.3 * i + 0.4 * k);
-  projectOntoContacts(q, v);
+  keel::test::g1ProjectOntoSoles(q, v);
 }
 
 /// Full dynamics through RNEA: max |RNEA(q, v, v̇) − Sᵀτ − J_cᵀ f|.
@@ -216,8 +184,11 @@ TEST(G1Formulations, WbicProjectionRespectsPriorities) {
   ASSERT_EQ(c->tick(q, v).status, ControllerStatus::kOk);
   const auto& qdd = c->formulation.projection.qdd;
   const auto& R = c->rows;
-  // contact rows exact (12 independent rows), then CoM (3) and pelvis orientation (3): 18 ≤ 35
-  EXPECT_LT((R.no_slip.A_v * qdd - R.no_slip.lower).cwiseAbs().maxCoeff(), 1e-9);
+  // contact rows exact (12 independent rows), then CoM (3) and pelvis orientation (3): 18 ≤ 35;
+  // the contact target with the policy's contact damping: J_c q̈ = −J̇_c q̇ − K_d J_c q̇ (both
+  // feet in contact: every no-slip row is a motion row; here J_c q̇ = 0, ContactDamping below)
+  const Eigen::Matrix<double, 12, 1> xdd_c = R.no_slip.lower - c->formulation.contact_kd * (R.no_slip.A_v * v);
+  EXPECT_LT((R.no_slip.A_v * qdd - xdd_c).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_LT((R.com.A_v * qdd - R.com.b).cwiseAbs().maxCoeff(), 1e-8);
   EXPECT_LT((R.frame[0].A_v.topRows(3) * qdd - R.frame[0].b.head(3)).cwiseAbs().maxCoeff(), 1e-8);
   // the posture (29 rows in the remaining 17 dimensions) is not achievable: nonzero residual
@@ -227,6 +198,44 @@ TEST(G1Formulations, WbicProjectionRespectsPriorities) {
   EXPECT_LT(JcN.cwiseAbs().maxCoeff(), 1e-9);
   // the relaxation only corrects the floating base: joint accelerations are q̈_cmd's
   EXPECT_EQ((c->output().vdot.tail<kNj>() - qdd.tail<kNj>()).cwiseAbs().maxCoeff(), 0.0);
+}
+
+/// A task lying entirely in the null space of the higher ones adds nothing to the projection: a
+/// pose task on the right sole while its contact rows hold it (the single-leg lift-off tick)
+/// leaves q̈_cmd unchanged — its projected J M⁻¹ Jᵀ is round-off only and must not be inverted
+/// (task_projection.hpp). WBIC and WBLC (the same projection).
+template <class C>
+void redundantTaskCase(const char* name) {
+  SCOPED_TRACE(name);
+  ConfigVector q;
+  TangentVector v;
+  perturbedState(2, q, v);
+  auto a = std::make_unique<C>(), b = std::make_unique<C>();
+  configure(*a, q);
+  configure(*b, q);
+  auto d = std::make_unique<g1::Data<double>>();
+  ConfigVector qn = q;
+  qn.segment<4>(3).normalize();
+  g1::update(*d, qn, v);
+  auto& f = b->frames[1];
+  f.enabled = true;
+  f.frame = OpFrame::right_sole;
+  f.mode = w::FrameTaskMode::kPose;
+  f.weight_position = 100;
+  f.weight_orientation = 100;
+  f.p_ref = d->p_WF[OpFrame::right_sole] + Eigen::Vector3d(0, 0, 0.05);  // asks for a lift
+  f.R_ref = d->R_WF[OpFrame::right_sole];
+  ASSERT_EQ(a->tick(q, v).status, ControllerStatus::kOk);
+  ASSERT_EQ(b->tick(q, v).status, ControllerStatus::kOk) << w::toString(b->output().status);
+  const auto& qa = a->formulation.projection.qdd;
+  const auto& qb = b->formulation.projection.qdd;
+  EXPECT_LT((qa - qb).cwiseAbs().maxCoeff(), 1e-9 * (1 + qa.cwiseAbs().maxCoeff()));
+  EXPECT_EQ(a->formulation.projection.rank, b->formulation.projection.rank);
+}
+
+TEST(G1Formulations, ProjectionDropsTasksInTheNullSpaceOfHigherOnes) {
+  redundantTaskCase<CtrlI>("wbic");
+  redundantTaskCase<CtrlL>("wblc");
 }
 
 TEST(G1Formulations, HierarchicalHigherLevelsIgnoreLowerLevels) {
@@ -325,9 +334,82 @@ TEST(G1Formulations, HierarchicalLowerLevelIsOptimalInTheNullSpace) {
   const Eigen::VectorXd grad = N.transpose() * (Ap.transpose() * R.posture.weight.asDiagonal() * res);
   const double gscale = (N.transpose() * Ap.transpose() * R.posture.weight.asDiagonal() * R.posture.b).norm();
   if (active == 0) EXPECT_LT(grad.norm(), 1e-6 * (1 + gscale)) << grad.norm() << " " << gscale;
-  // and the higher rows hold: level 0 exactly
-  EXPECT_LT((E.topRows<18>() * x - (Eigen::Matrix<double, 18, 1>() << R.dynamics.lower, R.no_slip.lower).finished())
+  // and the higher rows hold: level 0 exactly (the no-slip rows with the contact damping)
+  const Eigen::Matrix<double, 12, 1> xdd_c = R.no_slip.lower - c->formulation.contact_kd * (R.no_slip.A_v * v);
+  EXPECT_LT((E.topRows<18>() * x - (Eigen::Matrix<double, 18, 1>() << R.dynamics.lower, xdd_c).finished())
                 .cwiseAbs().maxCoeff(), 1e-9);
+}
+
+/// Contact damping (task_stack.hpp): from a state whose soles move (the contact-consistent
+/// perturbed state plus a sinking, rolling base), the prioritised formulations command the sole
+/// accelerations ẍ_c = J v̇ + J̇ v = −K_d J v (6-D, each foot; J, J̇v of the sole frames from the
+/// generated model, not the rows): exactly for HQP (level 0) and WBIC's projection, and as the
+/// target of WBLC's contact cost (its relaxation trades it: only the decay is checked there).
+/// With contact_kd = 0 the HQP gives ẍ_c = 0 (the rows' own target).
+template <class C>
+Eigen::Matrix<double, 12, 1> soleAccelerationError(C& c, double kd, const TangentVector* vdot_used) {
+  ConfigVector q;
+  TangentVector v;
+  perturbedState(3, q, v);
+  configure(c, q);
+  v[2] -= 0.02;  // base sinking [m/s] (base frame ≈ world here) and rolling [rad/s]
+  v[3] += 0.05;
+  q.segment<4>(3).normalize();
+  auto d = std::make_unique<g1::Data<double>>();
+  g1::update(*d, q, v);
+  const auto& out = c.tick(q, v);
+  EXPECT_EQ(out.status, ControllerStatus::kOk) << w::toString(out.status);
+  const TangentVector& vd = *vdot_used;  // read after the tick
+  Eigen::Matrix<double, 12, 1> e;
+  const int soles[2] = {OpFrame::left_sole, OpFrame::right_sole};
+  for (int g = 0; g < 2; ++g) {
+    const auto& J = d->J[soles[g]];
+    const Eigen::Matrix<double, 6, 1> xd = J * v;
+    EXPECT_GT(xd.norm(), 0.01) << g;  // the soles move
+    e.segment<6>(6 * g) = J * vd + d->Jdot_v[soles[g]] + kd * xd;
+  }
+  return e;
+}
+
+TEST(G1Formulations, ContactDamping) {
+  {
+    auto c = std::make_unique<CtrlH>();
+    const TangentVector* vd = &c->output().vdot;
+    const double kd = c->formulation.contact_kd;
+    EXPECT_GT(kd, 0.0);
+    EXPECT_LT(soleAccelerationError(*c, kd, vd).cwiseAbs().maxCoeff(), 1e-8);
+  }
+  {
+    auto c = std::make_unique<CtrlH>();
+    c->formulation.contact_kd = 0;
+    const TangentVector* vd = &c->output().vdot;
+    EXPECT_LT(soleAccelerationError(*c, 0.0, vd).cwiseAbs().maxCoeff(), 1e-8);
+  }
+  {
+    auto c = std::make_unique<CtrlI>();
+    const TangentVector* vd = &c->formulation.projection.qdd;
+    EXPECT_LT(soleAccelerationError(*c, c->formulation.contact_kd, vd).cwiseAbs().maxCoeff(), 1e-8);
+  }
+  {
+    auto c = std::make_unique<CtrlL>();
+    const TangentVector* vd = &c->formulation.projection.qdd;
+    EXPECT_LT(soleAccelerationError(*c, c->formulation.contact_kd, vd).cwiseAbs().maxCoeff(), 1e-8);
+    // the relaxed command: the sole accelerations oppose the sole velocities
+    ConfigVector q;
+    TangentVector v;
+    perturbedState(3, q, v);
+    v[2] -= 0.02;
+    v[3] += 0.05;
+    q.segment<4>(3).normalize();
+    auto d = std::make_unique<g1::Data<double>>();
+    g1::update(*d, q, v);
+    const int soles[2] = {OpFrame::left_sole, OpFrame::right_sole};
+    for (int g = 0; g < 2; ++g) {
+      const Eigen::Matrix<double, 6, 1> xd = d->J[soles[g]] * v;
+      const Eigen::Matrix<double, 6, 1> a = d->J[soles[g]] * c->output().vdot + d->Jdot_v[soles[g]];
+      EXPECT_LT(a.dot(xd), -0.5 * c->formulation.contact_kd * xd.squaredNorm()) << g;
+    }
+  }
 }
 
 TEST(G1Formulations, WeightedPolicyEqualsDirectAssembly) {
