@@ -184,13 +184,13 @@ double kktCondition(const Ctrl& c) {
 }
 
 struct TickErr {
-  int ticks = 0, bad = 0;
+  int ticks = 0, bad = 0, other_w = 0;
   double tau_abs = 0, tau_rel = 0, z_rel = 0, z_bound_ratio = 0, kappa_min = 1e300, kappa_max = 0;
 };
 
 template <class CtrlD, class CtrlF, class Rec, class Init, class Configure, class Schedule>
 TickErr controllerErrors(CtrlD& cd, CtrlF& cf, const Init& in, int first_tick, int ticks, Configure configure,
-                         Schedule schedule) {
+                         Schedule schedule, int checked_from = 0, bool design_bound_needs_same_w = false) {
   configure(cd, in);
   configure(cf, in);
   ws::floatSettings(cf);
@@ -204,6 +204,7 @@ TickErr controllerErrors(CtrlD& cd, CtrlF& cf, const Init& in, int first_tick, i
     schedule(cf, in, first_tick + t);
     const auto& od = cd.tick(qf.template cast<double>(), vf.template cast<double>());
     const auto& of = cf.tick(qf, vf);
+    if (t < checked_from) continue;  // run-in: both controllers warm up on the same states
     ++e.ticks;
     EXPECT_EQ(od.status, keel::wbc::ControllerStatus::kOk) << "double, tick " << t;
     if (of.status != keel::wbc::ControllerStatus::kOk) {
@@ -220,7 +221,19 @@ TickErr controllerErrors(CtrlD& cd, CtrlF& cf, const Init& in, int first_tick, i
     const double kappa = kktCondition(cd);
     const double bound = 4.0 * kEpsF * kappa;
     EXPECT_LE(ez, bound) << "tick " << t << " κ(K) " << kappa;
-    EXPECT_LE(er, 8192.0 * kEpsF) << "tick " << t << ": |Δτ| " << ea << " N·m";
+    // (b) presumes both precisions end on the same working set; where float resolves a
+    // degenerate or near-zero-multiplier choice of rows differently (a multiplier within
+    // ε·max|μ| of 0, solver.hpp negativeMultiplier()), only the perturbation bound (a) applies.
+    const bool same_w = cd.formulation.result.working_set_size == cf.formulation.result.working_set_size;
+    if (!design_bound_needs_same_w || same_w) {
+      EXPECT_LE(er, 8192.0 * kEpsF) << "tick " << t << ": |Δτ| " << ea << " N·m";
+    } else {
+      ++e.other_w;
+      std::printf("tick %d: working sets %d (double) / %d (float): |Δτ| %.3e N·m (%.2e of max|τ|), "
+                  "‖Δz‖∞/‖z‖∞ %.2e = %.3f of 4εκ(K)\n",
+                  t, cd.formulation.result.working_set_size, cf.formulation.result.working_set_size, ea, er, ez,
+                  ez / bound);
+    }
     e.tau_abs = ea > e.tau_abs ? ea : e.tau_abs;
     e.tau_rel = er > e.tau_rel ? er : e.tau_rel;
     e.z_rel = ez > e.z_rel ? ez : e.z_rel;
@@ -228,9 +241,9 @@ TickErr controllerErrors(CtrlD& cd, CtrlF& cf, const Init& in, int first_tick, i
     e.kappa_min = kappa < e.kappa_min ? kappa : e.kappa_min;
     e.kappa_max = kappa > e.kappa_max ? kappa : e.kappa_max;
   }
-  std::printf("controller float vs double over %d ticks: %d not ok; max |Δτ| %.3e N·m, max |Δτ|/max|τ| %.3e, "
+  std::printf("controller float vs double over %d ticks: %d not ok, %d on another working set; max |Δτ| %.3e N·m, max |Δτ|/max|τ| %.3e, "
               "max ‖Δz‖∞/‖z‖∞ %.3e (≤ %.3f of 4εκ(K)), κ₂(K) in [%.2e, %.2e]\n",
-              e.ticks, e.bad, e.tau_abs, e.tau_rel, e.z_rel, e.z_bound_ratio, e.kappa_min, e.kappa_max);
+              e.ticks, e.bad, e.other_w, e.tau_abs, e.tau_rel, e.z_rel, e.z_bound_ratio, e.kappa_min, e.kappa_max);
   return e;
 }
 
@@ -262,6 +275,35 @@ TEST(FloatAccuracy, G1ControllerTicksDoubleSupport) {
       [](auto& c, const ws::G1Initial& i) { ws::g1Configure<keel::g1::OpFrame>(c, i); },
       [](auto& c, const ws::G1Initial& i, int k) { ws::g1Schedule<keel::g1::OpFrame>(c, i, k); });
   EXPECT_EQ(e.bad, 0);
+}
+
+}  // namespace
+
+namespace {
+
+// The G1 float controller through the right foot's lift-off ramp and single support (recorded
+// ticks 100–299, after the 100 double-support ticks of the test above as run-in). It failed from
+// tick 152 on (kInfeasible / kNumericalFailure: the unloaded foot's forces, computed as rounding
+// noise −D⁻¹A_fᵀμ ≈ 6e-2 N, made GI add the degenerate rows that pin them) until the held
+// points' force columns left the coupling rows (wbc/constraints/held_forces.hpp).
+TEST(FloatAccuracy, G1ControllerTicksRampAndSingleSupport) {
+  namespace rec = keel::firmware::recorded::g1;
+  using CtrlD = keel::test::G1Controller<>;
+  using CtrlF = keel::test::G1Controller<keel::wbc::WeightedPolicy, keel::wbc::NullClock, float>;
+  auto cd = std::make_unique<CtrlD>();
+  auto cf = std::make_unique<CtrlF>();
+  const auto in = initialFromBits<ws::G1Initial>(rec::kInitial);
+  static_assert(rec::kFirstTick + rec::kTicks > ws::kG1LiftOffTick + 100, "the window reaches single support");
+  const TickErr e = controllerErrors<CtrlD, CtrlF, G1Rec>(
+      *cd, *cf, in, rec::kFirstTick, rec::kTicks,
+      [](auto& c, const ws::G1Initial& i) { ws::g1Configure<keel::g1::OpFrame>(c, i); },
+      [](auto& c, const ws::G1Initial& i, int k) { ws::g1Schedule<keel::g1::OpFrame>(c, i, k); }, 100, true);
+  EXPECT_EQ(e.bad, 0);
+  EXPECT_EQ(e.ticks, rec::kTicks - 100);
+  // Single support must be reached: one foot's 4 sole points are held at zero force at the end.
+  int held = 0;
+  for (int c = 0; c < CtrlD::kNc; ++c) held += cd->contacts.forceHeldAtZero(c) ? 1 : 0;
+  EXPECT_EQ(held, 4);
 }
 
 }  // namespace

@@ -57,6 +57,7 @@
 #include "keel/wbc/constraints/floating_base_dynamics.hpp"
 #include "keel/wbc/constraints/friction_cone.hpp"
 #include "keel/wbc/constraints/friction_pyramid.hpp"
+#include "keel/wbc/constraints/held_forces.hpp"
 #include "keel/wbc/constraints/joint_limits.hpp"
 #include "keel/wbc/constraints/torque_limits.hpp"
 #include "keel/wbc/contact/contact_estimator.hpp"
@@ -216,6 +217,10 @@ class Controller {
     Eigen::Matrix<S, 3, 1> p_WC[kNc];
     for (int c = 0; c < kNc; ++c) p_WC[c] = data.p_WF[contacts.contact_frame[c]];
     cop.write(contacts, p_WC, R.cop);
+    // Points held at zero force leave the rows that couple forces to motion (held_forces.hpp).
+    dropHeldForceColumns(contacts, R.dynamics);
+    dropHeldForceColumns(contacts, R.torque);
+    dropHeldForceColumns(contacts, R.cop);
     joint_limits.write(q.template tail<kNj>(), v.template tail<kNj>(), Robot::kPosLower, Robot::kPosUpper,
                        R.joint_limits);
   }

@@ -60,6 +60,11 @@ class ContactSet {
     return contact[c].normalUpper();
   }
   S normalLower(int c) const { return contact[c].normalLower(); }
+  /// True when every force of contact c that the rows allow is zero: c is not in contact (held
+  /// by its [0, 0] bounds, or by its group's zero-wrench rows, constraints/contact_no_slip.hpp),
+  /// or its normal cap is 0 (a force ramp at its start or end). Such a point's force columns are
+  /// left out of the rows that couple the forces to the motion (constraints/held_forces.hpp).
+  bool forceHeldAtZero(int c) const { return !contact[c].inContact() || !(normalUpper(c) > S(0)); }
 };
 
 }  // namespace keel::wbc

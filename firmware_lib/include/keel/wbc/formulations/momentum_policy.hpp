@@ -23,6 +23,7 @@
 #include <keel/qp/types.hpp>
 
 #include "keel/wbc/constraints/centroidal_dynamics.hpp"
+#include "keel/wbc/constraints/held_forces.hpp"
 #include "keel/wbc/constraints/friction_cone.hpp"
 #include "keel/wbc/constraints/friction_pyramid.hpp"
 #include "keel/wbc/formulations/solve_qp.hpp"
@@ -101,6 +102,7 @@ class MomentumPolicy {
     if (R.has_posture) formulation.addTask(R.posture, P);
     formulation.addRegularisation(c.regularisation.weight_vdot, c.regularisation.weight_force, P);
     centroidal.write(c.data, c.contacts.contact_frame, centroidal_rows);
+    dropHeldForceColumns(c.contacts, centroidal_rows);  // constraints/held_forces.hpp
     bool ok = formulation.addEquality(centroidal_rows, P);
     ok = ok && formulation.addEquality(R.no_slip, P);
     c.friction.write(c.contacts, normal_rows, true);  // Σρ within the normal bounds
