@@ -18,6 +18,7 @@
 #   QUICK=1       smoke mode: stand 2 s, squat 3 s, single-leg/circle hold 1 s, hand reach 4 s,
 #                 pushes at 0 and 90 deg, no bisection, unless PUSH_DIRS / PUSH_STEPS are given
 #                 (~3 min of one core for all five instead of ~15-20 min)
+#   REUSE=1       do not rerun a case whose <out>/<formulation>/<tag>.json exists (re-tabulate)
 #   PIN           command prefix for every run, default "taskset -c 0" when taskset exists
 #
 # Output: <out>/<formulation>/<tag>.json (keel-sim's JSON line per run, .err its stderr),
@@ -33,6 +34,7 @@ out="$2"
 [ -x "$sim" ] || { echo "$0: $sim is not executable" >&2; exit 2; }
 FORMULATIONS="${FORMULATIONS:-weighted hqp wbic wblc momentum}"
 QUICK="${QUICK:-0}"
+REUSE="${REUSE:-0}"
 if [ "$QUICK" = 1 ]; then
   PUSH_DIRS="${PUSH_DIRS:-0 90}"
   PUSH_STEPS="${PUSH_STEPS:-0}"
@@ -61,9 +63,9 @@ t_start=$(date +%s)
 # field NAME JSON: a top-level scalar of keel-sim's JSON line (the first occurrence)
 field() { sed -n "s/^[^{]*{.*\"$1\":\([^,}]*\).*/\1/p" <<<"$2" | head -1 | tr -d '"'; }
 cpu() { sed -n 's/.*"tick_cpu_us":{"median":\([^,]*\),"p99":\([^,]*\),"max":\([^}]*\)}.*/\1 \2 \3/p' <<<"$1"; }
-viol() {  # torque + friction + unilateral + cop + clamped
+viol() {  # "V/C": V = torque + friction + unilateral + CoP violation ticks, C = clamped ticks
   sed -n 's/.*"violations":{"torque":\([0-9]*\),"friction":\([0-9]*\),"unilateral":\([0-9]*\),"cop":\([0-9]*\),"clamped":\([0-9]*\)}.*/\1 \2 \3 \4 \5/p' \
-    <<<"$1" | awk '{print $1+$2+$3+$4+$5}'
+    <<<"$1" | awk '{print $1+$2+$3+$4 "/" $5}'
 }
 
 # run FORMULATION TAG SCENARIO [keel-sim args]: one run, its JSON in $out/FORMULATION/TAG.json
@@ -73,9 +75,14 @@ run() {
   shift 3
   mkdir -p "$out/$f"
   local j="$out/$f/$tag.json"
-  # shellcheck disable=SC2086
-  $PIN "$sim" --robot g1 --scenario "$scenario" --formulation "$f" "$@" >"$j" 2>"$out/$f/$tag.err"
-  local rc=$?
+  local rc=0
+  if [ "$REUSE" = 1 ] && [ -s "$j" ]; then
+    rc=-1  # REUSE=1: the JSON of an earlier run
+  else
+    # shellcheck disable=SC2086
+    $PIN "$sim" --robot g1 --scenario "$scenario" --formulation "$f" "$@" >"$j" 2>"$out/$f/$tag.err"
+    rc=$?
+  fi
   last_json="$(tail -n1 "$j")"
   if [ $rc -ge 2 ] || [ -z "$last_json" ]; then
     echo "$0: keel-sim failed (rc $rc): --scenario $scenario --formulation $f $*" >&2
@@ -101,7 +108,7 @@ add_scenario_row() {  # add_scenario_row LABEL FORMULATION JSON
   local pass
   pass="$(field pass "$j")"
   [ "$pass" = true ] && pass=yes || pass=NO
-  scenario_rows+="$(printf '%-16s %-9s %-9s %-4s %8s %8.2f %8.2f %8s %6s %6s %8s %8s %8s' "$1" "$2" "$surv" \
+  scenario_rows+="$(printf '%-16s %-9s %-9s %-4s %8s %8.2f %8.2f %8s %8s %6s %8s %8s %8s' "$1" "$2" "$surv" \
     "$pass" "$com" "$(field max_torso_tilt_deg "$j")" "$(field max_foot_slip_mm "$j")" \
     "${track:--}" "$(viol "$j")" "$(field fallback_ticks "$j")" "${c[0]:--}" "${c[1]:--}" "${c[2]:--}")"$'\n'
 }
@@ -142,7 +149,7 @@ for f in $FORMULATIONS; do
     done
     # largest survived fraction, the smallest fallen one (* = not run, assumed), fallback ticks
     # and violations in the largest survived run
-    push_rows+="$(printf '%-5s %-9s %8.2f %8s %8.2f %8s %-5s %6s %6s' "$d" "$f" "${bound:-0}" "$lo" \
+    push_rows+="$(printf '%-5s %-9s %8.2f %8s %8.2f %8s %-5s %6s %8s' "$d" "$f" "${bound:-0}" "$lo" \
       "$(awk -v a="$lo" -v b="${bound:-0}" 'BEGIN{print a*b}')" "$hi$([ $hi_run = 1 ] || echo '*')" \
       "$([ "$(field pass "$j80")" = true ] && echo yes || echo NO)" "$fb" "$vi")"$'\n'
   done
@@ -151,21 +158,22 @@ done
 elapsed=$(($(date +%s) - t_start))
 {
   echo "compare_formulations.sh: commit $commit${dirty:+ (dirty worktree)}, $(date -u '+%Y-%m-%d %H:%M UTC'),"
-  echo "binary $sim, QUICK=$QUICK, PUSH_STEPS=$PUSH_STEPS, PIN='$PIN', $(nproc) cores, script ${elapsed} s"
+  echo "binary $sim, QUICK=$QUICK, REUSE=$REUSE, PUSH_STEPS=$PUSH_STEPS, PIN='$PIN', $(nproc) cores, script ${elapsed} s"
   echo
-  echo "cpu_* = thread CPU time of Controller::tick() per tick [us] (tick_cpu_us); viol = torque +"
-  echo "friction + unilateral + CoP + clamped ticks; fallbk = ticks with a status other than ok."
+  echo "cpu_* = thread CPU time of Controller::tick() per tick [us] (tick_cpu_us); v/clamp = ticks with a"
+  echo "torque, friction, unilateral or CoP violation / ticks whose torques the inverse-dynamics clamp cut"
+  echo "to s·tau_max (torque_clamped); fallbk = ticks with a status other than ok."
   echo "track_mm: squat pelvis height, swing_circle swing-foot circle, hand_reach hands."
   echo "survived NO@t: fell (pelvis < 0.45 m or torso tilt > 0.6 rad) at t."
   echo
-  printf '%-16s %-9s %-9s %-4s %8s %8s %8s %8s %6s %6s %8s %8s %8s\n' scenario formul. survived pass com_mm \
-    tilt_deg slip_mm track_mm viol fallbk cpu_med cpu_p99 cpu_max
+  printf '%-16s %-9s %-9s %-4s %8s %8s %8s %8s %8s %6s %8s %8s %8s\n' scenario formul. survived pass com_mm \
+    tilt_deg slip_mm track_mm v/clamp fallbk cpu_med cpu_p99 cpu_max
   printf '%s' "$scenario_rows"
   echo
   echo "pushes (0.1 s at the pelvis at t = 1 s, 3 s runs, push defaults): bisection on the fraction of the"
   echo "LIP bound, predicate 'survived'; bracket [0.8, 1.6] if 80 % survives else [0, 0.8], $PUSH_STEPS steps."
-  echo "fell_at: smallest fraction that fell (* = bracket end, not run). fb/viol: in the largest survived run."
-  printf '%-5s %-9s %8s %8s %8s %8s %-5s %6s %6s\n' dir formul. bound_Ns surv_frac surv_Ns fell_at 80%ok fb viol
+  echo "fell_at: smallest fraction that fell (* = bracket end, not run). fb, v/clamp: in the largest survived run."
+  printf '%-5s %-9s %8s %8s %8s %8s %-5s %6s %8s\n' dir formul. bound_Ns surv_frac surv_Ns fell_at 80%ok fb v/clamp
   printf '%s' "$push_rows"
 } >"$summary"
 cat "$summary"
