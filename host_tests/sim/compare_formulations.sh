@@ -17,7 +17,7 @@
 #   PUSH_STEPS    default 3
 #   QUICK=1       smoke mode: stand 2 s, squat 3 s, single-leg/circle hold 1 s, hand reach 4 s,
 #                 pushes at 0 and 90 deg, no bisection, unless PUSH_DIRS / PUSH_STEPS are given
-#                 (~3 min of one core for all five instead of ~15-20 min)
+#                 (215 s of one core for all five, the full run 1065 s)
 #   REUSE=1       do not rerun a case whose <out>/<formulation>/<tag>.json exists (re-tabulate)
 #   PIN           command prefix for every run, default "taskset -c 0" when taskset exists
 #
