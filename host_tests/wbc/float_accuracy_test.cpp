@@ -30,9 +30,9 @@
 //        relative, the relative residual 2¹³ε below which the solver treats a row as dependent
 //        (solver.hpp, Tolerances): nothing finer is resolved in float. (a) alone is vacuous here
 //        (4εκ₂(K) ≈ 0.5 for κ₂(K) ≈ 1e6), so (b) is the check that can fail.
-//    Only TRON1 is covered for (2): the G1 float controller fails in single support
-//    (README "Single precision"); the G1 ticks in double support before the right foot's
-//    force ramp (recorded ticks 0–99) are checked.
+//    TRON1: all 300 ticks. G1: the double-support ticks before the right foot's force ramp
+//    (recorded ticks 0–99), and the ramp and single support (100–299) with (b) on every tick
+//    whose final working sets have the same size in both precisions ((a) on all).
 #include <gtest/gtest.h>
 
 #include <Eigen/SVD>

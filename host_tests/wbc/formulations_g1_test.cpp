@@ -525,6 +525,74 @@ TEST(G1Formulations, EdgeContactRows) {
   edgeContactCase<CtrlM>("momentum", 1e-8);
 }
 
+/// Points whose force is held at zero — heel points out of contact in a flat-on-edge foot, a
+/// lifted foot (zero-wrench rows), a foot at the first tick of its touch-down ramp (cap 0) —
+/// carry exactly 0 N in every formulation, and their force columns are zero in the rows that
+/// couple forces to the motion (wbc/constraints/held_forces.hpp). With those columns in, the QP
+/// returned them as rounding noise −D⁻¹A_fᵀμ (≈ 1e-12 N in double, 6e-2 N in float). The full
+/// dynamics through RNEA still hold (the held forces multiply zero Jacobian columns nowhere).
+enum class Held { kEdge, kLifted, kTouchDown };
+/// exact = false: |f| ≤ 1e-9 N instead of bitwise 0 (HQP with a lifted foot: its level 0 solves
+/// the equalities, the zero-wrench rows among them, as a min-norm least-squares problem through a
+/// Householder QR of all 59 columns, which mixes the held forces with the others at rounding level).
+template <class C>
+void heldForcesCase(const char* name, Held how, bool exact = true) {
+  SCOPED_TRACE(name);
+  SCOPED_TRACE(static_cast<int>(how));
+  const ConfigVector q = nominalStance();
+  const TangentVector v = TangentVector::Zero();
+  auto c = std::make_unique<C>();
+  configure(*c, q);
+  c->com.c_ref.y() += 0.03;  // towards the left foot (the one that stays)
+  bool held_expected[8] = {};
+  if (how == Held::kEdge) {
+    c->contacts.contact[6].setInContact(false);
+    c->contacts.contact[7].setInContact(false);
+    held_expected[6] = held_expected[7] = true;
+  } else {
+    c->contacts.setGroupInContact(1, false);
+    if (how == Held::kTouchDown) c->contacts.touchDownGroup(1);  // in contact, cap ramping from 0
+    for (int k = 4; k < 8; ++k) held_expected[k] = true;
+  }
+  for (int k = 0; k < 8; ++k) ASSERT_EQ(c->contacts.forceHeldAtZero(k), held_expected[k]) << k;
+  if (how == Held::kTouchDown)
+    for (int k = 4; k < 8; ++k) ASSERT_TRUE(c->contacts.contact[k].inContact()) << k;
+  const auto& out = c->tick(q, v);
+  ASSERT_EQ(out.status, ControllerStatus::kOk) << w::toString(out.status) << " qp "
+                                               << keel::qp::toString(out.qp_status);
+  double fz_standing = 0;
+  for (int k = 0; k < 8; ++k) {
+    const auto dyn = c->rows.dynamics.A_f.template middleCols<3>(3 * k);
+    const auto trq = c->rows.torque.A_f.template middleCols<3>(3 * k);
+    if (held_expected[k]) {
+      for (int e = 0; e < 3; ++e) {
+        if (exact)
+          EXPECT_EQ(out.f[3 * k + e], 0.0) << "point " << k << " component " << e;
+        else
+          EXPECT_LE(std::abs(out.f[3 * k + e]), 1e-9) << "point " << k << " component " << e;
+      }
+      EXPECT_EQ(dyn.topRows(6).cwiseAbs().maxCoeff(), 0.0) << k;
+      EXPECT_EQ(trq.topRows(c->rows.torque.rows).cwiseAbs().maxCoeff(), 0.0) << k;
+    } else {
+      EXPECT_GT(dyn.topRows(6).cwiseAbs().maxCoeff(), 0.5) << k;  // −J_cᵀ: unit entries at least
+      fz_standing += out.f[3 * k + 2];
+    }
+  }
+  // the standing points carry the robot (Σ f_z = m (g + c̈_z); c̈_z ≈ −1 m/s² from the CoM task)
+  EXPECT_GT(fz_standing, 0.5 * G1Robot::kTotalMass * 9.81);
+  EXPECT_LT(dynamicsResidual(*c, q, v), 1e-8);
+}
+
+TEST(G1Formulations, HeldPointsCarryExactlyZeroForce) {
+  for (Held how : {Held::kEdge, Held::kLifted, Held::kTouchDown}) {
+    heldForcesCase<CtrlW>("weighted", how);
+    heldForcesCase<CtrlH>("hqp", how, how != Held::kLifted);
+    heldForcesCase<CtrlI>("wbic", how);
+    heldForcesCase<CtrlL>("wblc", how);
+    heldForcesCase<CtrlM>("momentum", how);
+  }
+}
+
 /// A run-time torque scale s = 0.25 (torque_limits.scale): every formulation's τ is within
 /// s·τ_max — through its torque rows (weighted, HQP, WBLC) or the controller's clamp (WBIC,
 /// momentum-based: clamped and reported) — and an invalid s (1.5) falls back with kBadLimits.

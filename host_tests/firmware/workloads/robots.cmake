@@ -37,18 +37,22 @@ endif()
 # KEEL_M7_FPU=sp) builds only the float images.
 #   tau tolerance against the recorder's double torques [N·m]: double 1e-6 (same code, other
 #   compiler flags and a cold first solve); float: KEEL_WBC_F32_TAU_TOL_<robot>.
-#   The float images are registered when they pass: TRON1 by default
-#   (KEEL_FIRMWARE_WITH_F32_WBC); the G1 float controller still fails in single support
-#   (README "Single precision"), so its image is behind KEEL_FIRMWARE_WITH_G1_F32_WBC (OFF).
+#   The float images: TRON1 and G1 (KEEL_FIRMWARE_WITH_F32_WBC, KEEL_FIRMWARE_WITH_G1_F32_WBC).
+#   The G1 float controller solves the lift-off ramp and single support since the held contact
+#   points' force columns leave the coupling rows (wbc/constraints/held_forces.hpp; before, 144 of
+#   the 200 ramp/single-support ticks failed). `./keel test` builds the G1 float image on the host
+#   and on the single-precision M7 (build-m7sp), not on aarch64 and the double-FPU M7 (CI time).
 # M7 comparison with the host: `close` lines within CLOSE_ULPS (the generated dynamics call
 # newlib's sin/cos, 1 ulp off glibc on a few % of the angles, and the QP propagates that).
 option(KEEL_FIRMWARE_WITH_F32_WBC "Build the float controller-tick images that pass (TRON1)" ON)
-option(KEEL_FIRMWARE_WITH_G1_F32_WBC "Also build the G1 float controller-tick image (fails in single support)" OFF)
+option(KEEL_FIRMWARE_WITH_G1_F32_WBC "Also build the G1 float controller-tick image" ON)
 # Float against the recorder's double torques: TRON1 measured 9.8e-5 N·m (max |τ| 14.1 N·m, so
 # 7e-6 relative, ≈ 58 ε_float); 1e-3 N·m is the float controller's torque_tolerance
 # (wbc_schedule::floatSettings).
 set(KEEL_WBC_F32_TAU_TOL_tron1 1e-3)
-set(KEEL_WBC_F32_TAU_TOL_g1 0.5)
+# G1: 2¹³·ε_float·max|τ| = 9.8e-4 · 33.9 N·m ≈ 0.03 N·m, the float solver's design resolution
+# (solver.hpp, Tolerances; max|τ| of the recorded window); measured 1.46e-3 N·m (6.8e-5 relative).
+set(KEEL_WBC_F32_TAU_TOL_g1 0.03)
 set(_keel_recorded ${CMAKE_CURRENT_SOURCE_DIR}/recorded)
 foreach(robot g1 tron1)
   if(TARGET keel_${robot} AND TARGET keel_qp AND EXISTS ${_keel_recorded}/${robot}_ticks.hpp)
