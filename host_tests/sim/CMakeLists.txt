@@ -31,18 +31,22 @@ if(TARGET keel-sim)
     set_tests_properties(keel_sim_${name} PROPERTIES LABELS sim TIMEOUT 300)
   endfunction()
   keel_sim_test(stand --scenario stand)
-  # 3 s runs, push of 80% of the LIP bound at t = 1 s, every 45 degrees. Sideways and backward
-  # (90-270 degrees) run with the push defaults (contact estimator, feet-flat tasks, CoM k_p 40 /
-  # k_d 12, pelvis orientation w 100; README). The forward diagonals 45 and 315 fail with those
-  # (1-2 QP failures when sole points re-attach at landing, README "Not met") and pass with the
-  # stance settings (CoM k_p 100 / k_d 20, no contact estimator, pelvis w 10), so they run with
-  # them: no single setting passes all eight directions yet.
-  foreach(dir 0 90 135 180 225 270)
+  # 3 s runs, push of 80% of the LIP bound at t = 1 s, every 45 degrees, all with the push
+  # defaults (contact estimator, feet-flat tasks, CoM k_p 40 / k_d 12, pelvis orientation w 100;
+  # README). The forward diagonals 45 and 315 used to need the stance settings (1-2 QP failures
+  # when sole points re-attached at landing with their caps at 0); since the held points' force
+  # columns leave the coupling rows (wbc/constraints/held_forces.hpp) they pass with the defaults.
+  foreach(dir 0 45 90 135 180 225 270 315)
     keel_sim_test(push_${dir} --scenario push --set dir=${dir} --set fraction=0.8)
   endforeach()
-  foreach(dir 45 315)
-    keel_sim_test(push_${dir} --scenario push --set dir=${dir} --set fraction=0.8 --set com_kp=100
-                  --set com_kd=20 --set contact_est=0 --set w_feet_flat=0 --set w_pelvis_rot=10)
+  # Single precision closing the loop (--set precision=float, keel_sim/precision_mirror.hpp): the
+  # float G1 controller drives the plant, a double one runs as the scenario's brain and shadow.
+  # Stand (10 s) and the four axis pushes pass the double criteria with float row tolerances; the
+  # diagonal pushes survive but have 3-7 fallback ticks (float QP at its iteration cap when sole
+  # points re-attach, README "Single precision"), so they are not registered.
+  keel_sim_test(float_stand --scenario stand --set precision=float)
+  foreach(dir 0 90 180 270)
+    keel_sim_test(float_push_${dir} --scenario push --set dir=${dir} --set fraction=0.8 --set precision=float)
   endforeach()
   # 5 s: 2.25 periods of the 0.5 Hz +-8 cm pelvis-height sinusoid.
   keel_sim_test(squat --scenario squat)

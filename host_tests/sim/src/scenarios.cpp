@@ -14,6 +14,7 @@
 #include <keel/wbc/controller.hpp>
 #include <keel/wbc/formulations/selectable_policy.hpp>
 #include <keel/wbc/robots/g1.hpp>
+#include <limits>
 #include <memory>
 #include <random>
 #include <sstream>
@@ -22,6 +23,8 @@
 #include "keel_sim/faults.hpp"
 #include "g1_workload.hpp"  // host_tests/timing: the recording format (G1RecordedTick)
 #include "keel_sim/plant.hpp"
+#include "keel_sim/precision_mirror.hpp"
+#include "controllers.hpp"  // the float G1 controller, compiled once (host_tests/common/controllers)
 #include "keel_sim/robot_presets.hpp"
 
 namespace keel::sim {
@@ -56,6 +59,31 @@ using QpSolver = FaultableSolver<S, N, NEq, NIn>;  // keel::qp::Solver + a force
 // The formulation is chosen at run time (`formulation` setting: weighted|hqp|wbic|wblc|momentum).
 using Ctrl = keel::wbc::Controller<keel::wbc::G1Robot, QpSolver, keel::wbc::DirectForce, double, MonotonicClock,
                                    6, keel::wbc::SelectablePolicy>;
+
+// --set precision=float: the float controller drives the plant (keel_sim/precision_mirror.hpp).
+using FloatCtrl = keel::test::G1Controller<keel::wbc::WeightedPolicy, keel::wbc::NullClock, float>;
+
+/// The float controller's output in the double record the loop's checks and logs read.
+void outputToDouble(const FloatCtrl::Output& f, Ctrl::Output* d) {
+  d->tau = f.tau.cast<double>();
+  d->status = f.status;
+  d->fallback = f.fallback;
+  d->torque_clamped = f.torque_clamped;
+  d->torque_excess = f.torque_excess;
+  d->joints_outside_limits = f.joints_outside_limits;
+  d->joint_limit_excess = f.joint_limit_excess;
+  d->joint_limit_warning = f.joint_limit_warning;
+  d->stale_ticks = f.stale_ticks;
+  d->torque_limit_scale = f.torque_limit_scale;
+  d->limits_changed = f.limits_changed;
+  d->qp_status = f.qp_status;
+  d->qp_iterations = f.qp_iterations;
+  d->qp_primal_residual = f.qp_primal_residual;
+  d->qp_dual_residual = f.qp_dual_residual;
+  d->qp_objective = f.qp_objective;
+  d->vdot = f.vdot.cast<double>();
+  d->f = f.f.cast<double>();
+}
 
 constexpr double kGravity = 9.81;
 
@@ -471,6 +499,29 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
     return false;
   }
   r->extra += std::string(",\"formulation\":\"") + keel::wbc::toString(ctrl->formulation.kind) + "\"";
+  // --set precision=float: the float controller drives the plant, the double one runs as the
+  // scenario's brain and as a shadow (precision_mirror.hpp). Weighted QP only (the float build's
+  // formulation); the qp_cap fault acts on the double controller's solver only, so it is refused.
+  const std::string precision = s.str("precision", "double");
+  if (precision != "double" && precision != "float") {
+    std::fprintf(stderr, "keel-sim: precision must be double or float, not %s\n", precision.c_str());
+    return false;
+  }
+  std::unique_ptr<FloatCtrl> fctrl;
+  if (precision == "float") {
+    if (ctrl->formulation.kind != keel::wbc::FormulationKind::kWeighted || s.str("fault", "") == "qp_cap") {
+      std::fprintf(stderr, "keel-sim: precision=float needs formulation=weighted and no qp_cap fault\n");
+      return false;
+    }
+    fctrl = std::make_unique<FloatCtrl>();
+    fctrl->qp_settings.tol_primal = 1e-5;  // as the float firmware images (wbc_schedule floatSettings)
+    fctrl->qp_settings.tol_dual = 1e-5;
+    fctrl->torque_tolerance = 1e-3f;
+  }
+  r->extra += ",\"precision\":\"" + precision + "\"";
+  auto out_f = std::make_unique<Ctrl::Output>();
+  double float_dtau_max = 0;
+  int float_status_differs = 0;
   auto d = std::make_unique<g1::Data<double>>();
   g1::update(*d, q0, TangentVector::Zero().eval());
   Initial in;
@@ -558,6 +609,7 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
   bool fell = false, pushed = false, slip_reset = false;
   Eigen::Vector3d push_f = Eigen::Vector3d::Zero();
   const double mup = 0.7 / std::sqrt(2.0), tol = 1e-6;
+  double fric_excess = -1e300, uni_excess = -1e300;  // max over the ok ticks [N] (JSON)
   for (int k = 0; k < ticks; ++k) {
     const double t = k * dt;
     simbody::VecX qs, vs;
@@ -621,9 +673,25 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
       const auto ph = ctrl->contacts.contact[4].phase();
       rr.right_down = (ph == keel::wbc::ContactPhase::kActive || ph == keel::wbc::ContactPhase::kRampUp) ? 1 : 0;
     }
+    if (fctrl) keel::sim::mirrorSettings(*ctrl, *fctrl);  // before both ticks: one contact schedule
     const double cpu0 = threadCpuUs();
-    const auto& out = ctrl->tick(q_sense, v_sense);
-    cpu_times.push_back(threadCpuUs() - cpu0);
+    const auto& out_d = ctrl->tick(q_sense, v_sense);
+    double cpu_us = threadCpuUs() - cpu0;
+    const Ctrl::Output* outp = &out_d;
+    if (fctrl) {
+      const std::int64_t w0 = MonotonicClock::nowNs();
+      const double c1 = threadCpuUs();
+      const auto& of = fctrl->tick(q_sense.cast<float>(), v_sense.cast<float>());
+      cpu_us = threadCpuUs() - c1;
+      outputToDouble(of, out_f.get());
+      out_f->t_total_ns = MonotonicClock::nowNs() - w0;
+      if (of.status != out_d.status) ++float_status_differs;
+      if (of.status == keel::wbc::ControllerStatus::kOk && out_d.status == keel::wbc::ControllerStatus::kOk)
+        float_dtau_max = std::max(float_dtau_max, (out_f->tau - out_d.tau).cwiseAbs().maxCoeff());
+      outp = out_f.get();
+    }
+    const auto& out = *outp;
+    cpu_times.push_back(cpu_us);
     if (!record_path.empty()) {
       std::memcpy(rec.tau, out.tau.data(), sizeof rec.tau);
       recording.push_back(rec);
@@ -690,18 +758,35 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
         last_det = det;
       }
       bool vt = false, vf = false, vu = false, vc = false;
-      for (int j = 0; j < kNj; ++j) vt |= std::abs(out.tau[j]) > g1::kEffortLimit[j] + tol;
+      // Row tolerances: double 1e-6 N. Float: what the float QP promises for an optimal solve
+      // (qp/solver.hpp finalize): tol_primal·(1 + |b|) + γ‖a‖‖z‖, γ = 4(n + 2)ε_float, z = [v̇; f]
+      // (n = 59), ‖a‖ = √(1 + μ'²) for a pyramid row, 1 for a normal-force bound.
+      double tol_f = tol, tol_u = tol, tol_u_rel = 0, tol_u_gam_zn = 0, tol_t = tol;
+      if (fctrl) {
+        const double gam = 4.0 * (kNv + 24 + 2) * double(std::numeric_limits<float>::epsilon());
+        const double zn = std::sqrt(out.vdot.squaredNorm() + out.f.squaredNorm());
+        tol_f = 1e-5 + gam * std::sqrt(1 + mup * mup) * zn;
+        tol_u = 1e-5 + gam * zn;
+        tol_u_rel = 1e-5;
+        tol_u_gam_zn = gam * zn;
+        tol_t = 1e-3;  // the float controller's torque_tolerance: above it τ is clamped (and counted)
+      }
+      for (int j = 0; j < kNj; ++j) vt |= std::abs(out.tau[j]) > g1::kEffortLimit[j] + tol_t;
       if (out.torque_clamped) ++r->clamped;
       V3 F = V3::Zero();
       for (int c = 0; c < 8; ++c) {
         const V3 f = out.f.segment<3>(3 * c);
         F += f;
         if (!active[c]) {
-          vu |= f.norm() > tol;
+          vu |= f.norm() > tol_u;
+          uni_excess = std::max(uni_excess, f.norm());
           continue;
         }
-        vf |= std::abs(f.x()) > mup * f.z() + tol || std::abs(f.y()) > mup * f.z() + tol;
-        vu |= f.z() < lows[c] - tol || f.z() > caps[c] + tol;
+        vf |= std::abs(f.x()) > mup * f.z() + tol_f || std::abs(f.y()) > mup * f.z() + tol_f;
+        vu |= f.z() < lows[c] - tol_u - tol_u_rel * std::abs(lows[c]) ||
+              f.z() > caps[c] + tol_u + tol_u_rel * (std::isfinite(caps[c]) ? std::abs(caps[c]) : 0.0);
+        fric_excess = std::max(fric_excess, std::max(std::abs(f.x()), std::abs(f.y())) - mup * f.z());
+        uni_excess = std::max(uni_excess, std::max(lows[c] - f.z(), f.z() - caps[c]));
       }
       if (F.z() > 1) {  // CoP from the commanded forces at the commanded contact points
         const auto& dc = ctrl->data;
@@ -722,10 +807,13 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
         const Eigen::Vector2d o = A.inverse() * (-n0);
         (void)num;
         const auto& hull = ctrl->cop.hull;
+        // float: the CoP rows' tolerance (a row is a moment [N·m], ‖a‖ ≤ 1 m for the G1's lever
+        // arms) over the total normal force, as a distance [m]
+        const double tol_c = fctrl ? (1e-5 + tol_u_gam_zn) / F.z() : tol;
         for (int e = 0; e < hull.size; ++e) {
           const Eigen::Vector2d a = hull.vertex[e], b = hull.vertex[(e + 1) % hull.size];
           const double dist = keel::wbc::cross2(a, b, o) / (b - a).norm();
-          vc |= dist < ctrl->cop.margin - tol;
+          vc |= dist < ctrl->cop.margin - tol_c;
         }
       }
       r->viol_torque += vt;
@@ -795,6 +883,18 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
                         recording.size();
     if (f) std::fclose(f);
     if (!ok) std::fprintf(stderr, "keel-sim: cannot write %s\n", record_path.c_str());
+  }
+  {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, ",\"max_friction_excess_N\":%.3g,\"max_unilateral_excess_N\":%.3g", fric_excess,
+                  uni_excess);
+    r->extra += buf;
+  }
+  if (fctrl) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, ",\"float_dtau_max\":%.4g,\"float_status_differs\":%d", float_dtau_max,
+                  float_status_differs);
+    r->extra += buf;
   }
   r->duration = r->ticks * dt;
   r->survived = !fell && r->ticks == ticks;

@@ -87,6 +87,8 @@ class Controller {
   using Sizes = WbcSizes<Robot, ForceModel>;
   static constexpr int kNq = Robot::kNq, kNv = Robot::kNv, kNj = Robot::kNj;
   static constexpr int kNc = Sizes::kNc, kNg = Sizes::kNg, kNf = 3 * kNc;
+  static constexpr int kNumFrameTasks = NFrameTasks;
+  using Scalar = S;
   static_assert(kNv == kNj + 6, "floating-base robots only");
   using Traits = FormulationTraits<Robot, SolverT, ForceModel, S, Clock, NFrameTasks>;
   using Formulation = FormulationT<Traits>;

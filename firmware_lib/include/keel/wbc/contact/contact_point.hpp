@@ -74,6 +74,24 @@ class ContactPoint {
   /// Ramp progress s ∈ [0, 1] (1 = fully loaded).
   S rampProgress() const { return s_; }
 
+  /// The same contact (parameters, phase, ramp progress, detached flag) from another precision,
+  /// e.g. a float controller following a double one's schedule (host_tests/sim precision=float).
+  template <typename T>
+  void assignFrom(const ContactPoint<T>& o) {
+    params.mu = S(o.params.mu);
+    params.f_min = S(o.params.f_min);
+    params.f_max = S(o.params.f_max);
+    params.f_ramp = S(o.params.f_ramp);
+    params.ramp_time = S(o.params.ramp_time);
+    params.R_WC = o.params.R_WC.template cast<S>();
+    phase_ = o.phase_;
+    s_ = S(o.s_);
+    down_force_ = S(o.down_force_);
+    detached_ = o.detached_;
+  }
+  template <typename>
+  friend class ContactPoint;
+
   /// Immediate switch, no ramp (initialisation, or a contact known at start-up).
   void setInContact(bool in_contact) {
     down_force_ = S(-1);
