@@ -40,7 +40,7 @@ endif()
 #   The float images: TRON1 and G1 (KEEL_FIRMWARE_WITH_F32_WBC, KEEL_FIRMWARE_WITH_G1_F32_WBC).
 #   The G1 float controller solves the lift-off ramp and single support since the held contact
 #   points' force columns leave the coupling rows (wbc/constraints/held_forces.hpp; before, 144 of
-#   the 200 ramp/single-support ticks failed). `./keel test` builds the G1 float image on the host
+#   the 200 ramp/single-support ticks failed). `./keel test` builds the float images on the host
 #   and on the single-precision M7 (build-m7sp), not on aarch64 and the double-FPU M7 (CI time).
 # M7 comparison with the host: `close` lines within CLOSE_ULPS (the generated dynamics call
 # newlib's sin/cos, 1 ulp off glibc on a few % of the angles, and the QP propagates that).
