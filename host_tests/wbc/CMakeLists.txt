@@ -7,21 +7,26 @@ keel_add_gtest(keel_wbc_contact_test
   SOURCES contact_ramp_test.cpp
   LIBS keel::firmware keel::deterministic
   LABELS wbc)
+# The synthetic-robot controllers the tests share (mock_controllers/mock_controllers.hpp), compiled
+# once under the firmware flags (-fno-exceptions -fno-rtti -Werror): also the check that the
+# controller headers compile as firmware, double and float, point forces and edge cones.
+add_library(keel_wbc_mock_controllers STATIC
+  mock_controllers/instantiate_mock.cpp mock_controllers/instantiate_mock_cone.cpp
+  mock_controllers/instantiate_mock_weak.cpp mock_controllers/instantiate_mock_f32_cone6.cpp)
+target_include_directories(keel_wbc_mock_controllers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                           ${CMAKE_CURRENT_SOURCE_DIR}/mock_controllers)
+target_link_libraries(keel_wbc_mock_controllers PUBLIC keel::firmware PRIVATE keel::firmware_flags)
+
 keel_add_gtest(keel_wbc_controller_mock_test
   SOURCES controller_mock_test.cpp
-  LIBS keel::firmware keel::deterministic
+  LIBS keel::firmware keel::deterministic keel_wbc_mock_controllers
   LABELS wbc
   ALLOC_COUNTER)
 # Fault statuses (issue 8): stale input, run-time torque-limit scale.
 keel_add_gtest(keel_wbc_controller_faults_test
   SOURCES controller_faults_test.cpp
-  LIBS keel::firmware keel::deterministic
+  LIBS keel::firmware keel::deterministic keel_wbc_mock_controllers
   LABELS wbc)
-
-# The controller headers must compile under the firmware flags (-fno-exceptions -fno-rtti -Werror).
-add_library(keel_wbc_firmware_compile_check STATIC firmware_compile_check.cpp)
-target_link_libraries(keel_wbc_firmware_compile_check PRIVATE keel::firmware keel::firmware_flags)
-target_include_directories(keel_wbc_firmware_compile_check PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # With the generated G1 dynamics and the QP solver: full controller ticks.
 if(TARGET keel_g1 AND TARGET keel_qp)

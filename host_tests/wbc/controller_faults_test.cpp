@@ -11,16 +11,15 @@
 #include <limits>
 #include <memory>
 
-#include "mock_robot.hpp"
-#include "test_solvers.hpp"
+#include "mock_controllers.hpp"
 
 namespace {
 
 using keel::test::MockRobot;
 using keel::test::SolverSwitch;
 using keel::wbc::ControllerStatus;
-using Ctrl = keel::wbc::Controller<MockRobot, keel::test::EqualityKktSolver>;
-using Weak = keel::wbc::Controller<keel::test::MockRobotWeak, keel::test::EqualityKktSolver>;
+using Ctrl = keel::test::MockController;
+using Weak = keel::test::MockControllerWeak;
 
 Ctrl::ConfigVector nominalQ() {
   Ctrl::ConfigVector q;

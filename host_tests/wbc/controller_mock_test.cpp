@@ -6,16 +6,15 @@
 #include <memory>
 
 #include "alloc_counter.hpp"
-#include "mock_robot.hpp"
-#include "test_solvers.hpp"
+#include "mock_controllers.hpp"
 
 namespace {
 
 using keel::test::MockRobot;
 using keel::test::SolverSwitch;
 using keel::wbc::ControllerStatus;
-using Ctrl = keel::wbc::Controller<MockRobot, keel::test::EqualityKktSolver>;
-using CtrlCone = keel::wbc::Controller<MockRobot, keel::test::EqualityKktSolver, keel::wbc::EdgeCone<4>>;
+using Ctrl = keel::test::MockController;
+using CtrlCone = keel::test::MockControllerCone;
 
 template <class C>
 std::unique_ptr<C> makeController() {
@@ -213,7 +212,7 @@ TEST(ControllerMock, TorqueClampingIsReported) {
   // The equality-only test solver ignores the torque rows; with 5 N·m limits the inverse-dynamics
   // torque exceeds them, and the controller must clamp and say so (a real QP never needs this).
   SwitchReset sr;
-  using Weak = keel::wbc::Controller<keel::test::MockRobotWeak, keel::test::EqualityKktSolver>;
+  using Weak = keel::test::MockControllerWeak;
   auto c = std::make_unique<Weak>();
   c->com.c_ref = Eigen::Vector3d(0.01, 0.0, 0.6);
   const auto& out = c->tick(nominalQ(), nominalV());

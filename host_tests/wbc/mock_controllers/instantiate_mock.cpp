@@ -1,0 +1,4 @@
+// keel::test::MockController (mock_controllers.hpp).
+#include "mock_controllers.hpp"
+
+template class keel::wbc::Controller<keel::test::MockRobot, keel::test::EqualityKktSolver>;
