@@ -41,11 +41,12 @@ if(TARGET keel-sim)
   endforeach()
   # Single precision closing the loop (--set precision=float, keel_sim/precision_mirror.hpp): the
   # float G1 controller drives the plant, a double one runs as the scenario's brain and shadow.
-  # Stand (10 s) and the four axis pushes pass the double criteria with float row tolerances; the
-  # diagonal pushes survive but have 3-7 fallback ticks (float QP at its iteration cap when sole
-  # points re-attach, README "Single precision"), so they are not registered.
+  # Stand (10 s) and all eight pushes pass the double criteria with float row tolerances. (The
+  # diagonal pushes had 3-7 fallback ticks, the float QP cycling between two near-twin rows to its
+  # iteration cap, until the solver stopped re-solving a working set it had re-solved before:
+  # qp/solver_impl.hpp, README "Single precision".)
   keel_sim_test(float_stand --scenario stand --set precision=float)
-  foreach(dir 0 90 180 270)
+  foreach(dir 0 45 90 135 180 225 270 315)
     keel_sim_test(float_push_${dir} --scenario push --set dir=${dir} --set fraction=0.8 --set precision=float)
   endforeach()
   # 5 s: 2.25 periods of the 0.5 Hz +-8 cm pelvis-height sinusoid.

@@ -594,7 +594,7 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
     std::fprintf(csv,
                  "t,com_x,com_y,com_z,ref_x,ref_y,ref_z,pelvis_z,fz_left,fz_right,fz_left_cmd,fz_right_cmd,"
                  "max_tau_ratio,slip,tick_us,status,qp_iter,track_err,tau_0,tau_1,tau_2,tau_3,tau_4,tau_5,"
-                 "push_fx,push_fy,tilt,qp_obj,com0_x,com0_y,com0_z,qp_status,tick_cpu_us\n");
+                 "push_fx,push_fy,tilt,qp_obj,com0_x,com0_y,com0_z,qp_status,tick_cpu_us,qp_primal,qp_dual\n");
 
   // --set record=FILE: what the controller read each tick and what it commanded
   // (keel::timing::G1RecordedTick, host_tests/timing/g1_workload.hpp), for the two-core replay.
@@ -860,13 +860,14 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
       for (int c = 0; c < 8; ++c) (c < 4 ? fzlc : fzrc) += out.f[3 * c + 2];
       std::fprintf(csv,
                    "%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.3f,%.3f,%.3f,%.3f,%.4f,%.6f,%.2f,%d,%d,%.6f,"
-                   "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.2f,%.2f,%.5f,%.4g,%.6f,%.6f,%.6f,%d,%.2f\n",
+                   "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.2f,%.2f,%.5f,%.4g,%.6f,%.6f,%.6f,%d,%.2f,%.3g,%.3g\n",
                    t, d->com.x(), d->com.y(), d->com.z(), ctrl->com.c_ref.x(), ctrl->com.c_ref.y(),
                    ctrl->com.c_ref.z(), d->p_WF[OpFrame::pelvis].z(), fzl, fzr, fzlc, fzrc, tau_ratio,
                    plant.maxFootSlip(), times.back(), int(out.status), out.qp_iterations, std::max(0.0, track),
                    out.tau[0], out.tau[1], out.tau[2], out.tau[3], out.tau[4], out.tau[5],
                    push_on ? push_f.x() : 0.0, push_on ? push_f.y() : 0.0, tilt(*d), out.qp_objective,
-                   in.com.x(), in.com.y(), in.com.z(), int(out.qp_status), cpu_times.back());
+                   in.com.x(), in.com.y(), in.com.z(), int(out.qp_status), cpu_times.back(),
+                   double(out.qp_primal_residual), double(out.qp_dual_residual));
     }
     if (fell) break;
     simbody::VecX tau = out.tau;

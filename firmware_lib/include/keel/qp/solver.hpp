@@ -17,6 +17,11 @@
 // rules. If the direction is purely dual (p linearly dependent on W) and no multiplier blocks,
 // the dual is unbounded and the primal is infeasible: the dual direction itself is a Farkas
 // certificate (returned in y, normalised so that σ(y) = −1, FORMAT.md §3.4).
+// That argument is for exact arithmetic. In rounding, the fresh re-solve of W this solver does
+// before it accepts an answer (drift removal, solve() loop) can undo a step: on near-twin rows in
+// float it re-violated the twin, and GI cycled between two working sets to the cap. A working set
+// already re-solved in this call is therefore not re-solved again (the last 8 are kept as
+// digests); the incremental iterate is returned if it verifies, else numerical failure.
 // A primal active-set method would need a feasible start (phase 1) and an anti-cycling rule;
 // interior-point methods cannot be warm-started well. GI needs neither and suits a fixed
 // per-tick budget. A hard iteration cap (run time ≤ compile time IterMax) bounds the work.
@@ -256,6 +261,7 @@ class Solver {
   Scalar evaluate(int& p, Scalar& psg, Scalar& pviol);
   void saveBest(Scalar worst);
   bool workingSetClean() const;
+  std::uint64_t workingSetSignature() const;             // digest of W (skips a repeated re-solve)
   void projectBestOntoEqualities();
   enum class Step : std::uint8_t { kDone, kInfeasible, kCap, kNumerical };
   Step giStep(int p, Scalar sg, Scalar viol, ResultType& res);

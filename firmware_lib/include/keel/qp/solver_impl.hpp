@@ -666,6 +666,23 @@ bool KEEL_QP_CLS::workingSetClean() const {
 }
 
 KEEL_QP_TPL
+std::uint64_t KEEL_QP_CLS::workingSetSignature() const {
+  // Order-independent digest of W's (row, side) pairs and its size (splitmix64 finaliser of
+  // each pair, summed). A collision only skips a re-solve; finalize() still verifies the answer.
+  std::uint64_t h = std::uint64_t(m_) * 0x9E3779B97F4A7C15ull;
+  for (int s = 0; s < m_; ++s) {
+    std::uint64_t x = std::uint64_t(sid_[s]) * 2u + (ssg_[s] > 0 ? 1u : 0u) + 1u;
+    x ^= x >> 30;
+    x *= 0xBF58476D1CE4E5B9ull;
+    x ^= x >> 27;
+    x *= 0x94D049BB133111EBull;
+    x ^= x >> 31;
+    h += x;
+  }
+  return h;
+}
+
+KEEL_QP_TPL
 void KEEL_QP_CLS::saveBest(Scalar worst) {
   bworst_ = worst;
   bm_ = m_;
@@ -1026,6 +1043,16 @@ Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, Resul
     }
     resolve();
     bool refined = true;
+    // The working sets re-solved in this attempt (the last kResolvedKept of them, as digests).
+    constexpr int kResolvedKept = 8;
+    std::uint64_t resolved_w[kResolvedKept] = {};
+    int n_resolved = 0;
+    auto resolvedBefore = [&](std::uint64_t sig) {
+      for (int r = 0; r < kResolvedKept && r < n_resolved; ++r)
+        if (resolved_w[r] == sig) return true;
+      return false;
+    };
+    resolved_w[n_resolved++ % kResolvedKept] = workingSetSignature();
     int steps_total = 0;
     bworst_ = kInf;
     bm_ = -1;
@@ -1049,11 +1076,24 @@ Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, Resul
         // tolerance and the signs are right. Otherwise (drift may have accumulated, and on
         // ill-conditioned problems a small KKT residual does not mean a small error in z) re-solve
         // (1) and look again.
+        // A W re-solved before in this solve is not re-solved again: that reproduces the iterate
+        // GI already left from. In float, on nearly dependent rows (two near-parallel CoP or
+        // friction rows of an unloading foot), the re-solve of W violates a row outside W by a few
+        // tolerances, GI swaps it in for its near-twin, the new W's incremental iterate is
+        // feasible, its re-solve violates the twin, and the pair repeats to the iteration cap
+        // (G1 push 135° in float: 2- and 4-step cycles, violations 5.3e-5…5.8e-5 against
+        // tol_primal = 1e-5, while double solves the same data in 5–22 iterations). The
+        // incremental iterate is then the answer if finalize() verifies it (below; otherwise the
+        // status is a numerical failure, never an unverified optimum).
         if (!refined && !(steps_total <= 4 && workingSetClean())) {
-          resolve();
-          refined = true;
-          done = false;
-          continue;
+          const std::uint64_t sig = workingSetSignature();
+          if (!resolvedBefore(sig)) {
+            resolve();
+            refined = true;
+            resolved_w[n_resolved++ % kResolvedKept] = sig;
+            done = false;
+            continue;
+          }
         }
         status = Status::kOptimal;
         break;
