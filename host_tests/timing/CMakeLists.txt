@@ -59,7 +59,9 @@ if(TARGET keel_g1 AND TARGET keel_qp)
   add_executable(keel_g1_tick_count tick_count.cpp)
   target_link_libraries(keel_g1_tick_count PRIVATE keel::g1 keel::qp keel::firmware keel::deterministic keel::test_controllers)
   find_program(KEEL_VALGRIND valgrind)
-  if(KEEL_VALGRIND)
+  # Not in the sanitizer build: valgrind cannot run ASan binaries, and instrumented code's
+  # instruction counts are not the product's.
+  if(KEEL_VALGRIND AND NOT KEEL_SANITIZE)
     add_test(NAME keel_timing_instruction_budgets
              COMMAND keel_g1_tick_count gate ${CMAKE_CURRENT_SOURCE_DIR}/instruction_budgets.txt
                      ${CMAKE_CURRENT_BINARY_DIR}/callgrind)
@@ -73,7 +75,10 @@ endif()
 # committed): keel-sim single_leg (hold 1.5 s) with a pelvis push of 30 % of the LIP bound at
 # 0.25 s: stand, push, weight shift, lift-off ramp, single support, touch-down ramp, shift back.
 if(TARGET keel_g1 AND TARGET keel_qp AND TARGET keel-sim)
-  add_executable(keel_g1_two_core_run two_core_run.cpp ${KEEL_HOST_TESTS_DIR}/common/alloc_replace.cpp)
+  add_executable(keel_g1_two_core_run two_core_run.cpp)
+  if(NOT KEEL_SANITIZE)  # the counting malloc replacement conflicts with ASan (gates skipped there)
+    target_sources(keel_g1_two_core_run PRIVATE ${KEEL_HOST_TESTS_DIR}/common/alloc_replace.cpp)
+  endif()
   target_link_libraries(keel_g1_two_core_run PRIVATE keel_test_support keel::g1 keel::qp keel::test_controllers keel::loop
                         keel::deterministic Threads::Threads)
   set(KEEL_G1_RECORDING ${CMAKE_CURRENT_BINARY_DIR}/g1_closed_loop.rec)

@@ -204,10 +204,17 @@ int main(int argc, char** argv) {
   std::printf("fidelity: %" PRIu64 " recorded ticks replayed off the clock, %" PRIu64 " torque vectors differ from "
               "keel-sim's (bitwise); %" PRIu64 " not-ok (fallback) ticks in one pass\n",
               compared, mismatched, replay_not_ok);
+#ifdef KEEL_SANITIZE
+  // The counting malloc replacement conflicts with ASan's allocator: not linked, gates skipped.
+  constexpr bool kCountAllocations = false;
+  std::printf("KEEL_SANITIZE build: allocation gates SKIPPED (no counting malloc replacement)\n");
+#else
+  constexpr bool kCountAllocations = true;
   if (!keel::test::allocCounterLinked()) {
     std::fprintf(stderr, "the allocation counter is not linked\n");
     return 2;
   }
+#endif
   const long n_rec = long(rec.size());
   const int ncpu = int(std::thread::hardware_concurrency());
   const int cpu_ctrl = ncpu > 1 ? ncpu - 1 : 0, cpu_feed = 0;
@@ -383,8 +390,10 @@ int main(int argc, char** argv) {
   check(double(counters.missed_slots) < 0.15 * double(slots), "missed slots < 15 % of the slots");
   check(std::abs(double(timing->period.percentile(0.5) - kT)) <= 0.01 * kT, "median period within 1 % of 1 ms");
   check(timing->step.percentile(0.5) < 500000, "median controller step < 500 us");
-  check(allocs == 0, "no allocation in the whole run (all threads)");
-  check(step.ticks_with_alloc == 0, "no tick allocated");
+  if (kCountAllocations) {
+    check(allocs == 0, "no allocation in the whole run (all threads)");
+    check(step.ticks_with_alloc == 0, "no tick allocated");
+  }
   check(double(step.not_ok) <= 0.01 * double(counters.ticks), "controller status ok in >= 99 % of the ticks");
   check(compared == std::uint64_t(n_rec) && mismatched == 0, "the replay reproduces keel-sim's torques bit for bit");
   check(double(log_ch->dropped()) < 0.01 * double(counters.ticks + 1), "log records lost < 1 %");

@@ -677,7 +677,7 @@ void noAlloc() {
 }
 
 TEST(G1Formulations, TicksDoNotAllocate) {
-  ASSERT_TRUE(keel::test::allocCounterLinked());
+  KEEL_REQUIRE_ALLOC_COUNTER();
   noAlloc<CtrlH>();
   noAlloc<CtrlI>();
   noAlloc<CtrlL>();
