@@ -16,12 +16,7 @@
 // foot's pose task in the tick it is switched on while its contact rows still hold the same foot
 // — has only round-off eigenvalues, ~1e-16·λ₀, and they were kept and inverted: q̈ ~ 1e14 on the
 // G1 at the single-leg lift-off, WBIC and WBLC failed there.)
-// Storage is fixed (no heap): the used rows of a task are gathered into an r×NV block of capacity
-// NV×NV (a task's rank is at most NV, and R ≤ NV is checked at compile time), and the r×r
-// eigen-decomposition runs on Eigen's dynamic-size-with-fixed-capacity types, so one instance of
-// the decomposition serves every task size (it used to be instantiated per task capacity R: 4 per
-// formulation on the G1, ~70 % of a WBIC/WBLC translation unit's compile time under GCC 12).
-// Dropped rows (zero weight) no longer enter Λ as zero rows; the kept spectrum is the same.
+// Fixed-size throughout: R is the task's compile-time row capacity (unused rows are zero).
 #pragma once
 
 #include <Eigen/Cholesky>
@@ -59,67 +54,42 @@ class DynamicallyConsistentProjection {
   /// targets b: q̈ ← q̈ + J̄_pre (b − A q̈), N ← N (I − J̄_pre J_pre).
   template <int R, class MatA, class VecB, class Use>
   void addTask(const MatA& A, const VecB& b, int rows, const Use& use) {
-    static_assert(R <= NV, "task row capacity above NV: gather storage is NV rows");
-    int r = 0;
-    for (int i = 0; i < rows && i < R; ++i) r += use[i] ? 1 : 0;
-    Jp_.resize(r, NV);
-    e_.resize(r);
-    S lam0 = S(0);  // max_i A_i M⁻¹ A_iᵀ over the used rows (unprojected scale)
-    int k = 0;
-    for (int i = 0; i < rows && i < R; ++i) {
+    Eigen::Matrix<S, R, NV> Jp;  // J_pre = A N (unused rows zero)
+    Eigen::Matrix<S, R, 1> e;
+    Jp.setZero();
+    e.setZero();
+    for (int i = 0; i < rows; ++i) {
       if (!use[i]) continue;
-      a_ = A.row(i);
-      lam0 = gatherRow(k++, S(b[i]), lam0);
+      Jp.row(i).noalias() = A.row(i) * N;
+      e[i] = b[i] - (A.row(i) * qdd).value();
     }
-    project(lam0);
+    const Eigen::Matrix<S, NV, R> MJt = Minv * Jp.transpose();
+    Eigen::Matrix<S, R, R> Lam = Jp * MJt;
+    Lam = S(0.5) * (Lam + Lam.transpose()).eval();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<S, R, R>> es(Lam);
+    const auto& lam = es.eigenvalues();
+    S lam0 = S(0);  // max_i A_i M⁻¹ A_iᵀ over the used rows (unprojected scale)
+    for (int i = 0; i < rows; ++i) {
+      if (!use[i]) continue;
+      const S li = (A.row(i) * Minv * A.row(i).transpose()).value();
+      lam0 = li > lam0 ? li : lam0;
+    }
+    Eigen::Matrix<S, R, 1> inv;
+    for (int k = 0; k < R; ++k) {
+      const bool keep = lam0 > S(0) && lam[k] > rel_threshold * lam0;
+      inv[k] = keep ? S(1) / lam[k] : S(0);
+      rank += keep ? 1 : 0;
+    }
+    const Eigen::Matrix<S, R, R> Lpinv = es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose();
+    const Eigen::Matrix<S, NV, R> Jbar = MJt * Lpinv;
+    qdd.noalias() += Jbar * e;
+    const MatV P = MatV::Identity() - Jbar * Jp;
+    const MatV Nn = N * P;
+    N = Nn;
   }
 
  private:
-  using RowsV = Eigen::Matrix<S, Eigen::Dynamic, NV, 0, NV, NV>;   // r×NV
-  using ColsV = Eigen::Matrix<S, NV, Eigen::Dynamic, 0, NV, NV>;   // NV×r
-  using MatR = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic, 0, NV, NV>;  // r×r
-  using VecR = Eigen::Matrix<S, Eigen::Dynamic, 1, 0, NV, 1>;     // r
-
-  /// Row k of J_pre = a N and e_k = b − a q̈; returns max(lam0, a M⁻¹ aᵀ).
-  S gatherRow(int k, S b, S lam0) {
-    Jp_.row(k).noalias() = a_ * N;
-    e_[k] = b - (a_ * qdd).value();
-    const S li = (a_ * Minv * a_.transpose()).value();
-    return li > lam0 ? li : lam0;
-  }
-
-  /// The projection step on the gathered rows (Jp_, e_), eq. 8–11 of Kim et al. 2019.
-  void project(S lam0) {
-    const int r = int(Jp_.rows());
-    if (r == 0) return;
-    MJt_.noalias() = Minv * Jp_.transpose();  // NV×r
-    Lam_.noalias() = Jp_ * MJt_;               // r×r
-    Lam_ = S(0.5) * (Lam_ + Lam_.transpose()).eval();
-    es_.compute(Lam_);
-    const auto& lam = es_.eigenvalues();
-    inv_.resize(r);
-    for (int k = 0; k < r; ++k) {
-      const bool keep = lam0 > S(0) && lam[k] > rel_threshold * lam0;
-      inv_[k] = keep ? S(1) / lam[k] : S(0);
-      rank += keep ? 1 : 0;
-    }
-    Lpinv_.noalias() = es_.eigenvectors() * inv_.asDiagonal() * es_.eigenvectors().transpose();
-    Jbar_.noalias() = MJt_ * Lpinv_;  // NV×r
-    qdd.noalias() += Jbar_ * e_;
-    P_ = MatV::Identity();
-    P_.noalias() -= Jbar_ * Jp_;
-    Nn_.noalias() = N * P_;
-    N = Nn_;
-  }
-
   Eigen::LLT<MatV> llt_;
-  Eigen::Matrix<S, 1, NV> a_;
-  RowsV Jp_;
-  VecR e_, inv_;
-  ColsV MJt_, Jbar_;
-  MatR Lam_, Lpinv_;
-  MatV P_, Nn_;
-  Eigen::SelfAdjointEigenSolver<MatR> es_;
 };
 
 }  // namespace keel::wbc
