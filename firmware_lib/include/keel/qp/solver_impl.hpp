@@ -1077,8 +1077,9 @@ Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, Resul
         // ill-conditioned problems a small KKT residual does not mean a small error in z) re-solve
         // (1) and look again.
         // A W re-solved before in this solve is not re-solved again: that reproduces the iterate
-        // GI already left from. In float, on nearly dependent rows (two near-parallel CoP or
-        // friction rows of an unloading foot), the re-solve of W violates a row outside W by a few
+        // GI already left from. In float, on nearly dependent rows (two near-parallel rows while
+        // the G1's right foot unloads; which constraints they are was not identified), the
+        // re-solve of W violates a row outside W by a few
         // tolerances, GI swaps it in for its near-twin, the new W's incremental iterate is
         // feasible, its re-solve violates the twin, and the pair repeats to the iteration cap
         // (G1 push 135° in float: 2- and 4-step cycles, violations 5.3e-5…5.8e-5 against
