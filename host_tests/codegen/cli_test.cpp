@@ -116,7 +116,7 @@ std::string joint(const std::string& name, const std::string& type, const std::s
 /// Writes `urdf` (and optionally a spec), runs --out into a fresh directory and checks the
 /// refusal: exit code 2, `expect` in the message, the file named, no output directory.
 void expectRefusal(const std::string& test, const std::string& urdf, const std::string& expect,
-                   const std::string& spec = "") {
+                   const std::string& spec = "", bool message_names_urdf = false) {
   const fs::path d = tmpDir("refuse_" + test);
   const fs::path u = d / (test + ".urdf");
   std::ofstream(u) << urdf;
@@ -126,7 +126,7 @@ void expectRefusal(const std::string& test, const std::string& urdf, const std::
     const fs::path s = d / (test + ".spec");
     std::ofstream(s) << spec;
     args += " --spec " + s.string();
-    named = s;
+    if (!message_names_urdf) named = s;
   }
   const fs::path out = d / "out";
   const RunResult r = run(args + " --out " + out.string());
@@ -205,6 +205,35 @@ TEST(CodegenRefuses, InertiaViolatesTriangleInequality) {
                       link("b", "<inertial><mass value=\"1\"/><inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.05\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>") +
                       joint("j", "revolute", "a", "b")),
                 "<link name=\"b\"> <inertial>: the principal moments violate the triangle inequality");
+}
+// A fixed base's own <inertial> is unused by the dynamics but still checked (fuzzer finding,
+// host_tests/fuzz/README.md): a zero placeholder is accepted, a non-physical one refused.
+TEST(CodegenRefuses, FixedBaseInertiaViolatesTriangleInequality) {
+  expectRefusal("basetriangle",
+                robot(link("a", "<inertial><mass value=\"2\"/><inertia ixx=\"0.02\" iyy=\"0.025\" izz=\"1.03\" ixy=\"0.001\" ixz=\"0\" iyz=\"0\"/></inertial>") +
+                      link("b", "<inertial><mass value=\"1\"/><inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>") +
+                      joint("j", "revolute", "a", "b")),
+                "<link name=\"a\"> <inertial> (welded to the fixed base, unused): the principal moments violate the triangle inequality",
+                "robot t\nbase fixed a\n", true);
+}
+TEST(CodegenRefuses, FixedBaseNegativeMass) {
+  expectRefusal("basemass",
+                robot(link("a", "<inertial><mass value=\"-1\"/><inertia ixx=\"0\" iyy=\"0\" izz=\"0\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>") +
+                      link("b", "<inertial><mass value=\"1\"/><inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>") +
+                      joint("j", "revolute", "a", "b")),
+                "<link name=\"a\"> <inertial> (welded to the fixed base, unused): the mass must be finite and non-negative",
+                "robot t\nbase fixed a\n", true);
+}
+TEST(Codegen, FixedBaseZeroInertialPlaceholderIsAccepted) {
+  const fs::path d = tmpDir("base_placeholder");
+  std::ofstream(d / "p.urdf") << robot(
+      link("a", "<inertial><mass value=\"0\"/><inertia ixx=\"0\" iyy=\"0\" izz=\"0\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>") +
+      link("b") + joint("j", "revolute", "a", "b"));
+  std::ofstream(d / "p.spec") << "robot t\nbase fixed a\n";
+  const RunResult r = run("--urdf " + (d / "p.urdf").string() + " --spec " + (d / "p.spec").string() + " --out " +
+                          (d / "out").string());
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(fs::exists(d / "out" / "t_dynamics.cpp")) << r.out;
 }
 TEST(CodegenRefuses, SpecUnknownLink) {
   expectRefusal("speclink", robot(link("a") + link("b") + joint("j", "revolute", "a", "b")),
