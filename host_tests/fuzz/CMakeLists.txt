@@ -7,7 +7,8 @@
 #   KEEL_FUZZ_SECONDS on a copy of the seed corpus in corpus/.
 # KEEL_FUZZ_REPLAY_DIR=<dir> (any host build with tests): every <name>.urdf (+ <name>.spec) the
 #   codegen fuzzer accepted (KEEL_FUZZ_ACCEPTED_DIR) is generated with keel_add_robot(), compiled
-#   and checked against Simbody by the robot parity test (labels simbody;parity;fuzz_replay).
+#   and checked against Simbody by the robot parity test (CTest names fz<hash>.*, labels
+#   simbody;parity).
 set(KEEL_FUZZ_SECONDS 60 CACHE STRING "Seconds per fuzzer in the CTest short runs")
 set(_src ${PROJECT_SOURCE_DIR})
 
@@ -44,6 +45,10 @@ if(KEEL_FUZZ)
 endif()
 
 if(KEEL_FUZZ_REPLAY_DIR AND COMMAND keel_add_robot)
+  # The parity test links GTest::gtest_main; imported targets are scoped to the directory that
+  # found them (host_tests/), and this folder is added from the top level.
+  find_package(GTest CONFIG REQUIRED)
+  include(GoogleTest)
   file(GLOB _accepted ${KEEL_FUZZ_REPLAY_DIR}/*.urdf)
   set(_i 0)
   foreach(u ${_accepted})
