@@ -45,10 +45,17 @@ include(KeelFlags)
 # Sanitizer build (issue 8): ASan + UBSan on every target, errors fatal. The allocation-counting
 # tests are reported SKIPPED there (their malloc replacement conflicts with ASan's allocator;
 # KEEL_REQUIRE_ALLOC_COUNTER in host_tests/common/alloc_counter.hpp). `./keel test` builds it in
-# build-asan/ next to the normal build.
+# build-asan/ with clang (host_tests/fuzz/README.md "Sanitizers": GCC 12's ASan needs ~5x the
+# compile time on the generated straight-line dynamics).
+# Two UBSan checks are left out, for compile time only: object-size and pointer-overflow put a
+# check on every Eigen element access; with them the generated G1 dynamics took 197 s to compile
+# (clang 14), without them 41 s. ASan reports every out-of-bounds access itself (stack, heap and
+# globals, more precisely than object-size); pointer-overflow (address arithmetic wrapping) is
+# the one class no longer checked.
 option(KEEL_SANITIZE "Build everything with -fsanitize=address,undefined (test builds only)" OFF)
 if(KEEL_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g1)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=object-size,pointer-overflow
+                      -fno-sanitize-recover=all -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -32,3 +32,11 @@ if(NOT TARGET keel_deterministic)
     $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-fno-exceptions -fno-rtti>)
   target_link_libraries(keel_firmware_flags INTERFACE keel_deterministic keel_warnings)
 endif()
+
+# C++17 template template argument matching (P0522R0): GCC applies it by default, clang 14 only
+# with this flag. Keel's controllers take the QP solver as `template <typename, int, int, int>
+# class SolverT`, and keel::qp::Solver has a fifth, defaulted parameter (the iteration capacity).
+# Clang builds: the sanitizer build (KEEL_SANITIZE) and the fuzzers (KEEL_FUZZ).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-frelaxed-template-template-args>)
+endif()
