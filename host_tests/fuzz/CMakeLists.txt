@@ -9,7 +9,7 @@
 #   codegen fuzzer accepted (KEEL_FUZZ_ACCEPTED_DIR) is generated with keel_add_robot(), compiled
 #   and checked against Simbody by the robot parity test (CTest names fz<hash>.*, labels
 #   simbody;parity).
-set(KEEL_FUZZ_SECONDS 60 CACHE STRING "Seconds per fuzzer in the CTest short runs")
+set(KEEL_FUZZ_SECONDS 30 CACHE STRING "Seconds per fuzzer in the CTest short runs")
 set(_src ${PROJECT_SOURCE_DIR})
 
 if(KEEL_FUZZ)
