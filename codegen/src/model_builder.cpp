@@ -44,38 +44,28 @@ MassProperties transformed(const MassProperties& m, const Pose& X_BL) {
   return r;
 }
 
-void checkInertial(const std::string& file, const UrdfLink& L) {
-  const std::string where = file + ": " + linkTag(L.name) + " <inertial>: ";
+/// Refuses a link's <inertial> that is not a physical body. A moving body needs m > 0 and a
+/// positive definite I_c. A link welded to a fixed base never enters the dynamics, so a zero mass
+/// with a zero inertia (the usual URDF placeholder of a world or mounting link) is accepted
+/// there; what is given must still be physical (finite, m ≥ 0, I_c positive semidefinite), so a
+/// wrong <inertial> is refused rather than silently dropped (a fuzzed fixed-base arm with
+/// izz = 1.03 > ixx + iyy = 0.045 on its base link was accepted before). Both: the principal
+/// moments within the triangle inequality.
+void checkInertial(const std::string& file, const UrdfLink& L, bool moving) {
+  const std::string where =
+      file + ": " + linkTag(L.name) + (moving ? " <inertial>: " : " <inertial> (welded to the fixed base, unused): ");
   const MassProperties& m = L.inertial;
-  if (!std::isfinite(m.mass) || m.mass <= 0)
+  if (moving && (!std::isfinite(m.mass) || m.mass <= 0))
     throw Refusal(where + "a moving body needs a positive mass (got " + std::to_string(m.mass) +
                   "); omit <inertial> for a massless link");
-  if (!m.I_c.allFinite() || !m.com.allFinite()) throw Refusal(where + "non-finite inertia or centre of mass");
-  Eigen::SelfAdjointEigenSolver<Mat3> es(m.I_c);
-  const Vec3 l = es.eigenvalues();
-  if (!(l.minCoeff() > 0)) throw Refusal(where + "the inertia tensor is not positive definite");
-  const double tol = 1e-9 * l.sum();
-  for (int k = 0; k < 3; ++k)
-    if (l[(k + 1) % 3] + l[(k + 2) % 3] < l[k] - tol)
-      throw Refusal(where + "the principal moments violate the triangle inequality (not a physical body)");
-}
-
-/// A link welded to a fixed base: its mass properties never enter the dynamics, so a zero mass
-/// with a zero inertia (the usual URDF placeholder of a world or mounting link) is accepted. What
-/// is given must still be physical — finite, m ≥ 0, I_c positive semidefinite, principal moments
-/// within the triangle inequality — so that a wrong <inertial> is refused rather than silently
-/// dropped (a fuzzed fixed-base arm with izz = 1.03 > ixx + iyy = 0.045 on its base link was
-/// accepted before).
-void checkWeldedInertial(const std::string& file, const UrdfLink& L) {
-  const std::string where = file + ": " + linkTag(L.name) + " <inertial> (welded to the fixed base, unused): ";
-  const MassProperties& m = L.inertial;
-  if (!std::isfinite(m.mass) || m.mass < 0)
+  if (!moving && (!std::isfinite(m.mass) || m.mass < 0))
     throw Refusal(where + "the mass must be finite and non-negative (got " + std::to_string(m.mass) + ")");
   if (!m.I_c.allFinite() || !m.com.allFinite()) throw Refusal(where + "non-finite inertia or centre of mass");
   Eigen::SelfAdjointEigenSolver<Mat3> es(m.I_c);
   const Vec3 l = es.eigenvalues();
   const double tol = 1e-9 * l.cwiseAbs().sum();
-  if (l.minCoeff() < -tol) throw Refusal(where + "the inertia tensor is not positive semidefinite");
+  if (moving && !(l.minCoeff() > 0)) throw Refusal(where + "the inertia tensor is not positive definite");
+  if (!moving && l.minCoeff() < -tol) throw Refusal(where + "the inertia tensor is not positive semidefinite");
   for (int k = 0; k < 3; ++k)
     if (l[(k + 1) % 3] + l[(k + 2) % 3] < l[k] - tol)
       throw Refusal(where + "the principal moments violate the triangle inequality (not a physical body)");
@@ -145,11 +135,7 @@ Model buildModel(const UrdfRobot& urdf, const Spec* spec) {
     model.links[it.link] = LinkFrame{L.name, it.body, it.X_BL};
     if (L.has_inertial) {
       const bool moving = model.floating || it.body != 0;
-      if (moving) {
-        checkInertial(F, L);
-      } else {
-        checkWeldedInertial(F, L);
-      }
+      checkInertial(F, L, moving);
       Body& B = model.bodies[it.body];
       B.mp = combine(B.mp, transformed(L.inertial, it.X_BL));
     }
