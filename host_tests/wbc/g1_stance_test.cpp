@@ -14,7 +14,9 @@
 #include <keel/qp/solver.hpp>
 #include <keel/wbc/controller.hpp>
 #include <keel/wbc/robots/g1.hpp>
+#include <algorithm>
 #include <memory>
+#include <vector>
 
 #include "alloc_counter.hpp"
 #include "g1_stance.hpp"
@@ -206,6 +208,90 @@ TEST(G1Stance, SingleSupportSwingForcesAreZero) {
   tickAndCheck(*c, q, v);
   EXPECT_EQ(c->formulation.problem.n_eq, 18);   // same dimensions as double support
   EXPECT_EQ(c->formulation.problem.n_in, 40 + 29 + 4 + 29);  // hull of the left foot: 4 edges, joint limits
+}
+
+/// Friction utilisation |f_t,c| / f_n,c of every point with f_n,c > 1 N.
+template <class C>
+std::vector<double> frictionUtilisation(const C& c) {
+  std::vector<double> u;
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d f = c.output().f.template segment<3>(3 * k);
+    if (f.z() > 1.0) u.push_back(f.head<2>().norm() / f.z());
+  }
+  return u;
+}
+
+TEST(G1Stance, LoadSharedTangentialForcesFollowTheNormalLoads) {
+  // A lateral CoM acceleration reference of 0.8 m/s² (at the reference position, at rest): a net
+  // tangential force m·c̈ ≈ 27 N, and the CoP ≈ z_c c̈ / g ≈ 5.5 cm towards the right foot, so
+  // the feet carry unequal loads. Isotropic force regularisation alone splits f_t
+  // about equally over the 8 points; with the load-shared term (regularisation.hpp) the split
+  // follows the previous tick's normal loads, so every loaded point uses about the same fraction
+  // of its friction (the state is held fixed, so the one-tick-late loads converge).
+  const ConfigVector q = nominalStance();
+  const TangentVector v = TangentVector::Zero();
+  auto d = std::make_unique<g1::Data<double>>();
+  g1::update(*d, q, v);
+  std::vector<double> u_off, u_on;
+  double foot_off[2], foot_on[2];  // per foot: |Σ f_t| / Σ f_n (a foot slides as one body)
+  for (double w : {0.0, 1e-2}) {
+    auto c = std::make_unique<Ctrl>();
+    configure(*c, q);
+    c->regularisation.weight_tangential_share = w;
+    c->com.c_ref = d->com;
+    c->com.cdd_ref = Eigen::Vector3d(0, 0.8, 0);
+    for (int k = 0; k < 5; ++k) tickAndCheck(*c, q, v);
+    (w == 0 ? u_off : u_on) = frictionUtilisation(*c);
+    double* foot = w == 0 ? foot_off : foot_on;
+    for (int g = 0; g < 2; ++g) {
+      Eigen::Vector3d F = Eigen::Vector3d::Zero();
+      for (int k = 4 * g; k < 4 * g + 4; ++k) F += c->output().f.segment<3>(3 * k);
+      foot[g] = F.head<2>().norm() / F.z();
+    }
+    // the unequal loads the test needs: one foot carries at least twice the other's load
+    double fl = 0, fr = 0;
+    for (int k = 0; k < 4; ++k) fl += c->output().f[3 * k + 2], fr += c->output().f[3 * (k + 4) + 2];
+    EXPECT_GT(std::max(fl, fr), 2 * std::min(fl, fr)) << "w " << w;
+  }
+  ASSERT_EQ(u_off.size(), 8u);
+  ASSERT_EQ(u_on.size(), 8u);
+  const double off_lo = *std::min_element(u_off.begin(), u_off.end());
+  const double off_hi = *std::max_element(u_off.begin(), u_off.end());
+  const double on_hi = *std::max_element(u_on.begin(), u_on.end());
+  // isotropic: equal f_t per point, so the least loaded point uses ~4x the friction fraction of
+  // the most loaded one, and the lighter foot ~2.5x that of the heavier one
+  EXPECT_GT(off_hi, 3 * off_lo);
+  EXPECT_GT(std::max(foot_off[0], foot_off[1]), 2 * std::min(foot_off[0], foot_off[1]));
+  // load-shared: both feet use the same fraction of their friction (measured 1.1 % apart). Within
+  // a foot, heel and toe still differ by ~10 %: f_t ∝ f_n is traded against the yaw moment the
+  // sole points' x offsets give the lateral forces (the pelvis-orientation task), not exact.
+  EXPECT_NEAR(foot_on[0], foot_on[1], 0.05 * std::max(foot_on[0], foot_on[1]));
+  EXPECT_LT(on_hi, 0.5 * off_hi);
+}
+
+TEST(G1Stance, TangentialShareBlockIsTheTangentProjector) {
+  // H gains 2 w (I − n nᵀ) in the point's force block (lower triangle), for a tilted normal; for
+  // n = e_z the off-diagonal entries stay exactly zero (the solver's diagonal-block scan).
+  using F = keel::wbc::WeightedFormulation<double, kNv, 8, keel::wbc::DirectForce, 18, 102>;
+  F form;
+  auto P = std::make_unique<F::Problem>();
+  form.begin(*P);
+  double w[8] = {0, 0, 0, 2.5, 0, 0, 0, 1.5};
+  Eigen::Vector3d n[8];
+  for (auto& x : n) x = Eigen::Vector3d::UnitZ();
+  n[3] = Eigen::Vector3d(0.3, -0.2, 1.0).normalized();
+  form.addTangentialShare(w, n, *P);
+  form.finish(*P);
+  const Eigen::Matrix3d P3 = P->H.block<3, 3>(kNv + 9, kNv + 9);
+  const Eigen::Matrix3d ref = 2 * 2.5 * (Eigen::Matrix3d::Identity() - n[3] * n[3].transpose());
+  EXPECT_LT((P3 - ref).cwiseAbs().maxCoeff(), 1e-15);
+  const Eigen::Matrix3d P7 = P->H.block<3, 3>(kNv + 21, kNv + 21);
+  const Eigen::Matrix3d ref7 = Eigen::Vector3d(3.0, 3.0, 0.0).asDiagonal();
+  EXPECT_EQ(P7, ref7);
+  // nothing else touched
+  P->H.block<3, 3>(kNv + 9, kNv + 9).setZero();
+  P->H.block<3, 3>(kNv + 21, kNv + 21).setZero();
+  EXPECT_EQ(P->H.cwiseAbs().maxCoeff(), 0.0);
 }
 
 TEST(G1Stance, RampDownReachesZeroWithoutJumps) {

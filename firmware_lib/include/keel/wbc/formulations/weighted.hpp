@@ -117,6 +117,23 @@ class WeightedFormulation {
     for (int i = NV; i < kNz; ++i) p.H(i, i) += S(2) * w_f;
   }
 
+  /// Add Σ_c w_c ‖(I − n_c n_cᵀ) f_c‖² (regularisation.hpp, load-shared tangential term):
+  /// w[c] ≥ 0 per point (0 skips it), n[c] the unit contact normal in W. DirectForce only (the
+  /// force variables are f); lower triangle (finish() mirrors it). For n = e_z the block is
+  /// diag(w, w, 0), so H keeps its diagonal force block (solver.hpp (1)).
+  void addTangentialShare(const S (&w)[NC], const Eigen::Matrix<S, 3, 1> (&n)[NC], Problem& p) const {
+    static_assert(ForceModel::kDirect, "the tangential share acts on point forces f");
+    for (int c = 0; c < NC; ++c) {
+      if (!(w[c] > S(0))) continue;
+      const int o = NV + 3 * c;
+      for (int j = 0; j < 3; ++j)
+        for (int i = j; i < 3; ++i) {
+          const S P_ij = (i == j ? S(1) : S(0)) - n[c][i] * n[c][j];
+          if (P_ij != S(0)) p.H(o + i, o + j) += S(2) * w[c] * P_ij;
+        }
+    }
+  }
+
   /// Append rows as equalities A z = lower (lower = upper). False if capacity is exceeded.
   template <int R>
   bool addEquality(const ConstraintRows<S, R, NV, kNf>& c, Problem& p) const {

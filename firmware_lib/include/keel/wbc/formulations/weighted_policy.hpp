@@ -55,6 +55,8 @@ class WeightedPolicy {
       if (R.has_frame[k]) formulation.addTask(R.frame[k], P);
     if (R.has_posture) formulation.addTask(R.posture, P);
     formulation.addRegularisation(c.regularisation.weight_vdot, c.regularisation.weight_force, P);
+    if constexpr (ForceModel::kDirect)
+      if (c.regularisation.weight_tangential_share > S(0)) addTangentialShare(c, out, P);
     bool ok = formulation.addEquality(R.dynamics, P);
     ok = ok && formulation.addEquality(R.no_slip, P);
     ok = ok && formulation.addInequality(R.friction, P);
@@ -66,10 +68,39 @@ class WeightedPolicy {
     const ControllerStatus st = solveQp<typename Traits::Clock>(solver, problem, c.qp_settings, result, out);
     if (st != ControllerStatus::kOk) return st;
     formulation.split(result.z, out.vdot, out.f);
+    have_solved_ = true;
     return ControllerStatus::kOk;
   }
 
  private:
+  /// w_c = w_t · f̄ / max(f_n,c, f_floor) from the previous tick's solved forces (out.f, still
+  /// last tick's here), over the points in contact (regularisation.hpp). After a fallback tick
+  /// or before the first solve the loads are not known and the term is left out.
+  template <class Ctrl, class Output>
+  void addTangentialShare(const Ctrl& c, const Output& out, Problem& P) const {
+    if (out.fallback || !have_solved_) return;
+    S fn[kNc], w[kNc];
+    Eigen::Matrix<S, 3, 1> n[kNc];
+    S sum = S(0);
+    int count = 0;
+    for (int k = 0; k < kNc; ++k) {
+      n[k] = c.contacts.contact[k].params.R_WC.col(2);
+      fn[k] = n[k].dot(out.f.template segment<3>(3 * k));
+      w[k] = S(0);
+      if (!c.contacts.contact[k].inContact()) continue;
+      sum += fn[k] > S(0) ? fn[k] : S(0);
+      ++count;
+    }
+    if (count == 0 || !(sum > S(0))) return;
+    const S mean = sum / S(count);
+    const S floor = c.regularisation.share_load_floor > S(0) ? c.regularisation.share_load_floor : S(1);
+    for (int k = 0; k < kNc; ++k)
+      if (c.contacts.contact[k].inContact())
+        w[k] = c.regularisation.weight_tangential_share * mean / (fn[k] > floor ? fn[k] : floor);
+    formulation.addTangentialShare(w, n, P);
+  }
+
+  bool have_solved_ = false;
   S cone_mu_[kNc];
   Eigen::Matrix<S, 3, 3> cone_R_[kNc];
 };
