@@ -53,6 +53,10 @@ if(TARGET keel-sim)
   keel_sim_test(squat --scenario squat)
   # 4 s: both hands 20 cm ahead (1.5 s min-jerk from t = 0.5 s), error measured from t = 2.5 s.
   keel_sim_test(hand_reach --scenario hand_reach)
+  # Weight shift, right foot 5 cm up, 5 s hold, down, shift back (11.9 s); and the 1 Hz 5 cm
+  # swing-foot circle in single support (3 s hold, 9.9 s): issue 4's criteria (README).
+  keel_sim_test(single_leg --scenario single_leg)
+  keel_sim_test(swing_circle --scenario swing_circle)
   # 3 s: plant torso +10 %, 50 % LIP-bound push at t = 1 s, forward / left / backward.
   foreach(dir 0 90 180)
     keel_sim_test(mismatch_${dir} --scenario mismatch --set dir=${dir})
@@ -68,11 +72,11 @@ if(TARGET keel-sim)
   foreach(f hqp wbic wblc)
     keel_sim_test(${f}_stand --scenario stand --formulation ${f} --set duration=2)
     keel_sim_test(${f}_squat --scenario squat --formulation ${f} --set duration=3)
-    # single_leg with the swing foot's points unloaded freely before lift-off (f_min_swing=0; the
-    # scenario default 5 N per point asks for 20 N on the right foot with the CoM over the left
-    # sole: the strict priorities then tilt the torso ~20 deg and the feet slip, README) and a 1 s
-    # hold (default 5 s): ~15 / 10 / 10 s CPU (the plant dominates in single support).
-    keel_sim_test(${f}_single_leg --scenario single_leg --formulation ${f} --set f_min_swing=0 --set hold=1)
+    # single_leg with the swing foot's points unloaded freely before lift-off (the scenario's
+    # f_min_swing is 0 for these three: 5 N per point asks for 20 N on the right foot with the CoM
+    # over the left sole, and the strict priorities then tilt the torso ~20 deg and the feet slip,
+    # README) and a 1 s hold (default 5 s): ~15 / 10 / 10 s CPU (the plant dominates in single support).
+    keel_sim_test(${f}_single_leg --scenario single_leg --formulation ${f} --set hold=1)
   endforeach()
 
   # Fault injection (issue 8, faults.hpp): a 2 s stand (3 s where noted), the fault at t = 1 s;

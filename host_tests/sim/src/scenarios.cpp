@@ -135,6 +135,7 @@ struct Scenario {
   bool push = false;
   double push_time = 1.0, push_duration = 0.1, push_dir_deg = 0, push_impulse = 0, push_fraction = 0.8;
   double max_com_err = 1e9, max_slip = 1e9, max_track_err = 1e9;  // pass criteria [m]
+  double w_share = 0;  // load-shared tangential regularisation w_t (regularisation.hpp) [1/N²]
   std::string criteria;
 };
 
@@ -198,8 +199,19 @@ struct SingleLeg {
   double tHold() const { return tUp() + T_lift; }
   double tDown() const { return tHold() + hold; }
   double tTouch() const { return tDown() + T_lift; }
-  double tBack() const { return tTouch() + 0.2; }
-  double end() const { return tBack() + T_back + 0.5; }
+  /// Touch-down search (touch_search = 1): when the nominal descent ends (tTouch) with the foot
+  /// still above the ground (it lags its reference), the reference keeps descending at
+  /// v_search until the sole (the controller's kinematics) is back within h_touch of its height
+  /// in the initial loaded stance, or for at most T_search; only then are the contacts switched
+  /// on. Switching them on with the foot in the air (or on one edge) makes the 6-D no-slip rows
+  /// hold it there while the ramp loads it, and it lands rocking and sliding.
+  bool touch_search = true;
+  double v_search = 0.02, h_touch = 0.5e-3, T_search = 0.3;  ///< [m/s], [m], [s]
+  double t_touched = -1;  ///< when the contacts were switched on [s] (< 0: not yet)
+  double tBackNominal() const { return tTouch() + 0.2; }
+  /// The shift back starts 0.2 s after the actual touch-down.
+  double tBack() const { return t_touched >= 0 ? t_touched + 0.2 : 1e9; }
+  double end() const { return tBackNominal() + (touch_search ? T_search : 0) + T_back + 0.5; }
 };
 
 Scenario makeSingleLeg(const Settings& s, bool circle) {
@@ -210,12 +222,26 @@ Scenario makeSingleLeg(const Settings& s, bool circle) {
   sl->circle_hz = s.get("circle_hz", 1.0);
   sl->swing_in = s.get("swing_in", 0.03);
   sl->lift_delay = s.get("lift_delay", 0.0);
-  sl->f_min_swing = s.get("f_min_swing", 5.0);
+  // f_min of the swing foot's points until lift-off: 5 N for the weighted and momentum-based QPs
+  // (the foot cannot unload and roll unobserved; with 0 the weighted QP falls back ~100 ticks),
+  // 0 for the strict priorities (hqp, wbic, wblc: 20 N on the right foot with the CoM over the
+  // left sole tilts the torso ~20 deg and the feet slip). Measured, README "Formulations".
+  const std::string form = s.str("formulation", "weighted");
+  const bool strict = form == "hqp" || form == "wbic" || form == "wblc";
+  sl->f_min_swing = s.get("f_min_swing", strict ? 0.0 : 5.0);
   sl->w_swing_rot = s.get("w_swing_rot", 100);
   sl->w_swing = s.get("w_swing", 100);
   sl->swing_kp = s.get("swing_kp", 100);
   sl->swing_kd = s.get("swing_kd", 20);
+  sl->touch_search = s.get("touch_search", 1) != 0;
+  sl->v_search = s.get("v_search", sl->v_search);
+  sl->h_touch = s.get("h_touch", sl->h_touch);
+  sl->T_search = s.get("T_search", sl->T_search);
   Scenario sc;
+  // The unloading foot carries ~5 N per point for ~0.5 s before lift-off: with the isotropic
+  // force regularisation alone it gets the same tangential force as the stance foot, sits on its
+  // friction limit and creeps (~3 mm); the load-shared term splits f_t in proportion to f_n.
+  sc.w_share = 1e-3;
   sc.duration = sl->end();
   sc.settle = 0.5;
   sc.max_com_err = 0.01;
@@ -228,12 +254,13 @@ Scenario makeSingleLeg(const Settings& s, bool circle) {
     sc.max_slip = 1e9;
   }
   auto state = std::make_shared<int>(0);  // 0 double, 1 lifting off, 2 swing, 3 touched down
-  const double w_leg_posture = s.get("w_leg_posture", 1.0);
+  const double w_leg_posture = s.get("w_leg_posture", 0.3);
   sc.configure = [sl, w_leg_posture](Ctrl& c, const Initial&) {
     // keep the swing foot loaded until its lift-off ramp (it cannot unload and roll unobserved)
     for (int k = 4; k < 8; ++k) c.contacts.contact[k].params.f_min = sl->f_min_swing;
     // the weight shift moves the leg roll joints by ~0.17 rad: a unit posture weight there costs
-    // ~1 cm of CoM error (w_com (k_p e)² ≈ Σ w_j (k_p,j Δq_j)²)
+    // ~1 cm of CoM error (w_com (k_p e)² ≈ Σ w_j (k_p,j Δq_j)²); 0.3 leaves ~7 mm (measured:
+    // 12.2 mm at 1.0, 7.2 mm at 0.3; with 1.0 the swing circle misses by 13.8 mm, 5.7 mm at 0.3)
     for (int j = 0; j < 12; ++j) c.posture.weight[j] = w_leg_posture;
   };
   sc.update = [sl, state, circle](Ctrl& c, const Initial& in, double t, const g1::Data<double>& d) {
@@ -305,7 +332,20 @@ Scenario makeSingleLeg(const Settings& s, bool circle) {
       if (circle && !on_circle) err = -1;
       if (!circle) err = -1;
       *state = 2;
-      if (t >= sl->tTouch()) {
+      bool touch = t >= sl->tTouch();
+      if (touch && sl->touch_search) {
+        // the sole pressed back to within h_touch of its height in the initial (loaded) stance
+        const double dz = d.p_WF[OpFrame::right_sole].z() - in.p_right.z();
+        const double ts = t - sl->tTouch();
+        if (dz > sl->h_touch && ts < sl->T_search) {
+          touch = false;
+          f.p_ref.z() = p.z() - sl->v_search * ts;
+          f.v_ref.z() = -sl->v_search;
+          f.a_ref.z() = 0;
+        }
+      }
+      if (touch) {
+        sl->t_touched = t;
         for (int k = 4; k < 8; ++k) c.contacts.contact[k].touchDown();
         f.enabled = false;
         *state = 3;
@@ -556,6 +596,7 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
   ctrl->joint_limits.horizon = s.get("jl_horizon", ctrl->joint_limits.horizon);
   ctrl->joint_limits.a_max = s.get("jl_amax", ctrl->joint_limits.a_max);
   ctrl->frames[0].weight_orientation = s.get("w_pelvis_rot", push_defaults ? 100 : ctrl->frames[0].weight_orientation);
+  ctrl->regularisation.weight_tangential_share = s.get("w_share", sc.w_share);
   if (sc.configure) sc.configure(*ctrl, in);
   ctrl->max_stale_ticks = faults.maxStaleTicks();
   {  // formulation parameters for experiments (--set hqp_level_posture=3 ...); defaults unchanged
@@ -608,7 +649,7 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
   cpu_times.reserve(ticks);
   bool fell = false, pushed = false, slip_reset = false;
   Eigen::Vector3d push_f = Eigen::Vector3d::Zero();
-  const double mup = 0.7 / std::sqrt(2.0), tol = 1e-6;
+  const double tol = 1e-6;
   double fric_excess = -1e300, uni_excess = -1e300;  // max over the ok ticks [N] (JSON)
   for (int k = 0; k < ticks; ++k) {
     const double t = k * dt;
@@ -647,10 +688,11 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
     double track = -1;
     updateFeetFlat(*ctrl, *d, w_feet_flat);
     if (sc.update) track = sc.update(*ctrl, in, t, *d);
-    double caps[8], lows[8];  // normal-force bounds in force during this tick
+    double caps[8], lows[8], mups[8];  // normal-force bounds and pyramid μ' = μ/√2 in force this tick
     for (int c = 0; c < 8; ++c) {
       caps[c] = ctrl->contacts.normalUpper(c);
       lows[c] = ctrl->contacts.normalLower(c);
+      mups[c] = ctrl->contacts.contact[c].params.mu / std::sqrt(2.0);
     }
     bool active[8];
     for (int c = 0; c < 8; ++c) active[c] = ctrl->contacts.groupInContact(c / 4);
@@ -765,7 +807,8 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
       if (fctrl) {
         const double gam = 4.0 * (kNv + 24 + 2) * double(std::numeric_limits<float>::epsilon());
         const double zn = std::sqrt(out.vdot.squaredNorm() + out.f.squaredNorm());
-        tol_f = 1e-5 + gam * std::sqrt(1 + mup * mup) * zn;
+        const double mup_max = *std::max_element(mups, mups + 8);
+        tol_f = 1e-5 + gam * std::sqrt(1 + mup_max * mup_max) * zn;
         tol_u = 1e-5 + gam * zn;
         tol_u_rel = 1e-5;
         tol_u_gam_zn = gam * zn;
@@ -782,6 +825,7 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
           uni_excess = std::max(uni_excess, f.norm());
           continue;
         }
+        const double mup = mups[c];
         vf |= std::abs(f.x()) > mup * f.z() + tol_f || std::abs(f.y()) > mup * f.z() + tol_f;
         vu |= f.z() < lows[c] - tol_u - tol_u_rel * std::abs(lows[c]) ||
               f.z() > caps[c] + tol_u + tol_u_rel * (std::isfinite(caps[c]) ? std::abs(caps[c]) : 0.0);
@@ -850,6 +894,21 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
         if (ctrl->com.weight[i] == 0) e[i] = 0;
       if (!sc.push) r->max_com_err = std::max(r->max_com_err, e.norm());
       if (track >= 0) r->max_track_err = std::max(r->max_track_err, track);
+    }
+    // --set diag_contacts=N: every N ticks, per sole sphere: plant force, commanded force and
+    // horizontal travel of the centre since the last tick it was printed (stderr)
+    if (const int dc = int(s.get("diag_contacts", 0)); dc > 0 && k % dc == 0) {
+      static std::vector<Eigen::Vector2d> last(8, Eigen::Vector2d::Zero());
+      const auto& pc = plant.contacts();
+      std::fprintf(stderr, "t=%.3f\n", t);
+      for (int c = 0; c < 8 && c < int(pc.size()); ++c) {
+        const Eigen::Vector2d xy = pc[c].center_W.head<2>();
+        std::fprintf(stderr, "  %d plant f=(% 7.2f % 7.2f % 7.2f) cmd f=(% 7.2f % 7.2f % 7.2f) dxy=(% .3f % .3f) mm z=%.2f mm\n",
+                     c, pc[c].force_W.x(), pc[c].force_W.y(), pc[c].force_W.z(), out.f[3 * c], out.f[3 * c + 1],
+                     out.f[3 * c + 2], 1e3 * (xy - last[c]).x(), 1e3 * (xy - last[c]).y(),
+                     1e3 * (pc[c].center_W.z() - pc[c].radius));
+        last[c] = xy;
+      }
     }
     r->max_tilt = std::max(r->max_tilt, tilt(*d));
     if (d->p_WF[OpFrame::pelvis].z() < 0.45 || tilt(*d) > 0.6) fell = true;

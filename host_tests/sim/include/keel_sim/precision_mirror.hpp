@@ -95,6 +95,8 @@ void mirrorSettings(const Src& d, Dst& f) {
   f.posture.qdd_ref = d.posture.qdd_ref.template cast<S>();
   f.regularisation.weight_vdot = S(d.regularisation.weight_vdot);
   f.regularisation.weight_force = S(d.regularisation.weight_force);
+  f.regularisation.weight_tangential_share = S(d.regularisation.weight_tangential_share);
+  f.regularisation.share_load_floor = S(d.regularisation.share_load_floor);
   f.no_slip.kd = S(d.no_slip.kd);
   f.torque_limits.scale = S(d.torque_limits.scale);
   f.cop.margin = S(d.cop.margin);
