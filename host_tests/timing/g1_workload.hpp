@@ -10,10 +10,12 @@
 //       1 → 0 requests a lift-off (ramp-down from the last solved normal forces), 0 → 1 a
 //       touch-down (ramp-up). A level, not an edge, so a skipped input never loses a switch.
 // The configuration (weights, gains, μ, f_min, CoP margin) is fixed by configureG1(), identical
-// to keel-sim's single_leg scenario (host_tests/sim/src/scenarios.cpp: baseConfigure, com_kp
-// 100, com_kd 20, cop_margin 5 mm, f_min_swing 5 N, swing pose weights 100/100). The replay of a
-// keel-sim recording checks that claim: its first pass must reproduce the recorded torques bit
-// for bit (two_core_run.cpp).
+// to keel-sim's single_leg scenario as it was before 0da9f5e (host_tests/sim/src/scenarios.cpp:
+// baseConfigure, com_kp 100, com_kd 20, cop_margin 5 mm, f_min_swing 5 N, swing pose weights
+// 100/100, leg posture weight 1, no load-shared tangential term — keel-sim's `--set
+// w_leg_posture=1 --set w_share=0`; kept so that the instruction budgets and hashes measure the
+// same workload). The replay of a keel-sim recording checks that claim: its first pass must
+// reproduce the recorded torques bit for bit (two_core_run.cpp; record_fixture.cmake).
 //
 // Two input sources:
 //   * syntheticInput(k): a deterministic 10 s sequence (double support, CoM shift over the left
