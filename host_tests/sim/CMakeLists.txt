@@ -21,6 +21,12 @@ if(TARGET keel_g1 AND TARGET keel_qp)
   target_link_libraries(keel-sim PRIVATE keel_sim_plant keel::g1 keel::qp keel::firmware keel::test_controllers)
   # --set record=FILE writes the two-core replay's input (host_tests/timing/g1_workload.hpp)
   target_include_directories(keel-sim PRIVATE ${KEEL_HOST_TESTS_DIR}/timing)
+  # --robot tron1: the gait layer's point-foot scenarios (tron1_scenarios.hpp)
+  if(TARGET keel_tron1)
+    target_sources(keel-sim PRIVATE src/tron1_scenarios.cpp)
+    target_link_libraries(keel-sim PRIVATE keel::tron1)
+    target_compile_definitions(keel-sim PRIVATE KEEL_SIM_HAVE_TRON1=1)
+  endif()
 endif()
 
 # Closed-loop scenarios with the issue-4 pass criteria (keel-sim exits 0 only when all hold).

@@ -3,6 +3,11 @@ keel_add_gtest(keel_wbc_geometry_test
   SOURCES convex_hull_test.cpp cop_test.cpp friction_test.cpp so3_test.cpp formulation_test.cpp
   LIBS keel::firmware keel::deterministic
   LABELS wbc)
+# Gait layer (wbc/gait): schedule, footstep rule, swing trajectories (issue 7, TRON1 stepping).
+keel_add_gtest(keel_wbc_gait_test
+  SOURCES gait_test.cpp
+  LIBS keel::firmware keel::deterministic
+  LABELS wbc)
 keel_add_gtest(keel_wbc_contact_test
   SOURCES contact_ramp_test.cpp
   LIBS keel::firmware keel::deterministic
@@ -50,6 +55,14 @@ if(TARGET keel_g1 AND TARGET keel_qp)
 endif()
 
 if(TARGET keel_tron1 AND TARGET keel_qp)
+  add_library(keel_wbc_gait_firmware STATIC gait_instantiate.cpp)
+  target_link_libraries(keel_wbc_gait_firmware PUBLIC keel::tron1 keel::qp keel::test_controllers
+                        PRIVATE keel::firmware_flags)
+  keel_add_gtest(keel_wbc_gait_tron1_test
+    SOURCES gait_tron1_test.cpp
+    LIBS keel::tron1 keel::qp keel::test_controllers keel_wbc_gait_firmware
+    LABELS wbc
+    ALLOC_COUNTER)
   keel_add_gtest(keel_wbc_tron1_test
     SOURCES tron1_stance_test.cpp
     LIBS keel::tron1 keel::qp keel::test_controllers

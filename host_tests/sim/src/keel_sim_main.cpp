@@ -1,4 +1,4 @@
-// keel-sim: the G1 whole-body controller (firmware_lib/include/keel/wbc) closing the loop on the
+// keel-sim: the G1 (and TRON1, tron1_scenarios.hpp) whole-body controller (firmware_lib/include/keel/wbc) closing the loop on the
 // Simbody plant (keel_sim_plant), at 1 kHz with zero-order hold.
 //
 //   keel-sim --robot g1 --scenario NAME [--set key=value ...] [--csv FILE] [--plot FILE.png]
@@ -14,6 +14,7 @@
 #include <string>
 
 #include "keel_sim/scenarios.hpp"
+#include "keel_sim/tron1_scenarios.hpp"
 
 int main(int argc, char** argv) {
   std::string robot = "g1", scenario = "stand", csv, plot;
@@ -50,15 +51,24 @@ int main(int argc, char** argv) {
           "keel-sim --robot g1 --scenario "
           "stand|push|squat|single_leg|swing_circle|hand_reach|mismatch|showcase\n"
           "         [--formulation weighted|hqp|wbic|wblc|momentum]\n"
-          "         [--set key=value ...] [--csv FILE] [--plot FILE.png]\n");
+          "         [--set key=value ...] [--csv FILE] [--plot FILE.png]\n"
+          "keel-sim --robot tron1 --scenario step_in_place|walk|turn|push [--set key=value ...] [--csv FILE]\n");
       return 0;
     } else {
       std::fprintf(stderr, "keel-sim: unknown argument %s\n", a.c_str());
       return 2;
     }
   }
+#ifdef KEEL_SIM_HAVE_TRON1
+  if (robot == "tron1") {
+    keel::sim::Result r;
+    if (!keel::sim::runTron1Scenario(scenario, settings, csv, &r)) return 2;
+    std::printf("%s\n", keel::sim::toJson(r).c_str());
+    return r.pass ? 0 : 1;
+  }
+#endif
   if (robot != "g1") {
-    std::fprintf(stderr, "keel-sim: only --robot g1 has scenarios\n");
+    std::fprintf(stderr, "keel-sim: --robot g1 or tron1\n");
     return 2;
   }
   if (scenario == "showcase") return keel::sim::runShowcase(settings);
