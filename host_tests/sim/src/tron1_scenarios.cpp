@@ -119,6 +119,7 @@ bool runTron1Scenario(const std::string& name, const Settings& s, const std::str
     return false;
   }
   duration = s.get("duration", duration);
+  t_eval = s.get("t_eval", t_eval);
   cmd.vx = s.has("vx") ? s.get("vx", 0) : cmd.vx;
   cmd.vy = s.get("vy", 0);
 
@@ -190,20 +191,23 @@ bool runTron1Scenario(const std::string& name, const Settings& s, const std::str
   g.feet.swing_slot[1] = 2;
   g.feet.base_frame = OpFrame::base;
   g.feet.base_slot = 0;
-  g.schedule.T_swing = s.get("T_swing", 0.32);
+  g.schedule.T_swing = s.get("T_swing", 0.28);
   g.schedule.T_double = s.get("T_double", 0.04);
-  g.schedule.t_start = s.get("t_start", 0.9);
+  g.schedule.t_start = s.get("t_start", 0.4);
   g.schedule.first_swing = 1;
   g.com_height = s.get("com_height", 0);
   g.com_weight_z = s.get("w_com_z", 100);
   g.com_weight_xy_stand = s.get("w_com_xy_stand", 100);
   g.com_weight_xy_walk = s.get("w_com_xy_walk", 0);
-  g.start_shift_time = s.get("shift_time", 0.8);
+  g.start_shift_time = s.get("shift_time", 0.3);
   g.swing_weight = s.get("w_swing", 100);
   g.swing_kp = s.get("swing_kp", 400);
   g.swing_kd = s.get("swing_kd", 40);
   g.base_weight = s.get("w_base", 10);
   g.target_freeze = s.get("freeze", 1.0);
+  g.transfer_delay = s.get("transfer_delay", 0.25);
+  g.velocity_integral_gain = s.get("vel_ki", 0.0);
+  g.velocity_integral_max = s.get("vel_int_max", 0.15);
   const double z_com = s.get("com_height", d->com.z());
   g.footstep.omega0 = std::sqrt(9.81 / s.get("lip_height", z_com));
   g.footstep.T_step = g.schedule.period();

@@ -60,16 +60,25 @@ struct CapturePointFootstep {
   /// at touch-down ψ_td [rad]; sigma: +1 left foot, −1 right foot.
   Footstep<S> place(const V2& c_xy, const V2& cd_xy, const V2& p_stance, S t_to_touchdown, const V2& v_des,
                     S yaw_td, S sigma) const {
+    return place(c_xy, cd_xy, p_stance, t_to_touchdown, v_des, yaw_td, sigma, yaw_td);
+  }
+
+  /// As above, with the velocity part of b, L/(e^{ω₀T} − 1), rotated to the heading yaw_v [rad]
+  /// instead of ψ_td (turning: the heading during the step that b sets, e.g. half-way through
+  /// it); the width part and the reach box stay at ψ_td.
+  Footstep<S> place(const V2& c_xy, const V2& cd_xy, const V2& p_stance, S t_to_touchdown, const V2& v_des,
+                    S yaw_td, S sigma, S yaw_v) const {
     Footstep<S> out;
     S tr = t_to_touchdown > S(0) ? t_to_touchdown : S(0);
     if (tr > max_time_to_go) tr = max_time_to_go;
     out.xi = c_xy + cd_xy / omega0;
     out.xi_td = p_stance + keel::math::exp(omega0 * tr) * (out.xi - p_stance);
     const S eT = keel::math::exp(omega0 * T_step);
-    const V2 b_h(v_des.x() * T_step / (eT - S(1)),
-                 v_des.y() * T_step / (eT - S(1)) - sigma * step_width / (eT + S(1)));
+    const V2 b_v = v_des * (T_step / (eT - S(1)));        // velocity part (heading frame at yaw_v)
+    const S b_w = -sigma * step_width / (eT + S(1));      // width part (lateral at yaw_td)
     const S cy = std::cos(yaw_td), sy = std::sin(yaw_td);
-    out.b = V2(cy * b_h.x() - sy * b_h.y(), sy * b_h.x() + cy * b_h.y());
+    const S cv = std::cos(yaw_v), sv = std::sin(yaw_v);
+    out.b = V2(cv * b_v.x() - sv * b_v.y() - sy * b_w, sv * b_v.x() + cv * b_v.y() + cy * b_w);
     const V2 p = out.xi_td - out.b;
     // clamp in the heading frame about the CoM
     const V2 d = p - c_xy;

@@ -14,8 +14,9 @@
 //   base         orientation task frames[base_slot]: upright, yaw ψ_ref integrated from the commanded
 //                yaw rate, ω_ref = (0, 0, ψ̇_cmd);
 //   centroidal   CoM task: height z_ref (weight com_weight_z); horizontally, before the first step the
-//                CoM shifts (min-jerk) over the first stance foot to the periodic capture-point offset
-//                (footstep_rule.hpp eq. (2)), weight com_weight_xy_stand; while stepping the horizontal
+//                capture point shifts (min-jerk, the CoM following the LIP) over the first stance foot
+//                to the periodic offset (footstep_rule.hpp eq. (2)), weight com_weight_xy_stand; while
+//                stepping the horizontal
 //                CoM is left to foot placement (weight com_weight_xy_walk, default 0: on a point foot
 //                the CoM cannot be steered horizontally in single support, c̈ = ω₀²(c − p) + k̇-terms;
 //                with a non-zero weight the reference is the LIP's own c̈ with ċ_ref = v_des, so it
@@ -82,6 +83,17 @@ class Gait {
   S swing_kp = S(400), swing_kd = S(40);  ///< swing-foot position gains [1/s²], [1/s]
   S base_weight = S(10);            ///< base orientation weight
   S target_freeze = S(1);           ///< swing phase after which the footstep is no longer re-planned
+  /// Fraction of the double support after the touch-down at which the support is taken to switch
+  /// to the new foot in the footstep rule's t_r (0: at the touch-down) [-]
+  S transfer_delay = S(0.5);
+  /// Stride-velocity integral: at every touch-down the CoM velocity averaged over the last stride
+  /// (two steps, so the lateral sway cancels), v̄ = (c_k − c_{k−2}) / (t_k − t_{k−2}), is compared
+  /// with the command in the heading frame and v_int += velocity_integral_gain (v̄ − v_des),
+  /// clamped to ±velocity_integral_max; the footstep rule is given v_des − v_int. It removes the
+  /// steady velocity bias of the LIP model (leg and trunk angular momentum, the rolling foot, the
+  /// double support) [-], [m/s].
+  S velocity_integral_gain = S(0);
+  S velocity_integral_max = S(0.15);
 
   /// Initialise at time t [s] from the measured state d (both feet on the ground): ground heights
   /// of the foot frames, heading ψ_ref = the base yaw, the CoM height, the start shift.
@@ -100,6 +112,9 @@ class Gait {
       c.frames[feet.swing_slot[i]].enabled = false;
     }
     c0_ = d.com;
+    c_sref_ = d.com.template head<2>();
+    v_int_.setZero();
+    n_td_ = 0;
     // start shift: the CoM over the first stance foot at the periodic DCM offset (at rest, ξ = c)
     const int st = 1 - schedule.first_swing;
     const S sigma_st = st == 0 ? S(1) : S(-1);
@@ -134,6 +149,7 @@ class Gait {
       if (!ph.swing) {
         if (swinging_[i]) {  // the swing ended: touch down (cap ramps up, no-slip on)
           c.contacts.touchDownGroup(g);
+          strideIntegral(c_xy, t, cmd);
           swinging_[i] = false;
           lifted_[i] = false;
         }
@@ -158,7 +174,16 @@ class Gait {
       const V2 p_st = d.p_WF[feet.foot_frame[st]].template head<2>();
       const S yaw_td = yaw_ref_ + yaw_rate_ * ph.t_to_touchdown;
       if (ph.phase < target_freeze) {
-        step_[i] = footstep.place(c_xy, cd_xy, p_st, ph.t_to_touchdown, cmd.v, yaw_td, i == 0 ? S(1) : S(-1));
+        // t_r to the load transfer: the CoP moves to the new foot during the double support
+        // (ramp up, then the other foot's ramp down); modelled as a switch transfer_delay after
+        // the touch-down
+        // The offset b sets the velocity of the step after this touch-down: it is rotated to the
+        // heading half-way through that step (turning feed-forward). The command is corrected by
+        // the stride-velocity integral (update's velocity_integral).
+        const S yaw_b = yaw_ref_ + yaw_rate_ * (ph.t_to_touchdown + S(0.5) * schedule.period());
+        const V2 v_cmd = cmd.v - v_int_;
+        step_[i] = footstep.place(c_xy, cd_xy, p_st, ph.t_to_touchdown + transfer_delay * schedule.T_double, v_cmd,
+                                  yaw_td, i == 0 ? S(1) : S(-1), yaw_b);
         target_[i] = step_[i].p;
       }
       const SwingSample<S> smp = swing[i].eval(ph.t_in_swing, target_[i]);
@@ -188,16 +213,24 @@ class Gait {
       V2 ref = c0_.template head<2>(), vref = V2::Zero(), aref = V2::Zero();
       const V2 p_mid =
           S(0.5) * (d.p_WF[feet.foot_frame[0]].template head<2>() + d.p_WF[feet.foot_frame[1]].template head<2>());
-      if (!stepping) {  // min-jerk shift over the first stance foot
+      if (!stepping) {
+        // Start shift, planned on the capture point (divergent component, Englsberger 2015): ξ_ref
+        // moves by a min-jerk blend to the periodic offset over the first stance foot, and the CoM
+        // reference follows the LIP's stable first-order dynamics ċ = ω₀ (ξ − c), integrated
+        // exactly per tick with ξ_ref held: c_ref ← ξ_ref + (c_ref − ξ_ref) e^{−ω₀ Δt}. The implied
+        // CoP ξ_ref − ξ̇_ref/ω₀ stays between the feet for shifts that are not too fast, and at the
+        // lift-off it is ξ (not c) that must be at the offset.
         const S T = start_shift_time > S(0) ? start_shift_time : S(1e-3);
         S tau = (t - t_shift0_) / T;
         tau = tau < S(0) ? S(0) : (tau > S(1) ? S(1) : tau);
         const bool in = t > t_shift0_ && t < t_shift0_ + T;
-        ref += tau * tau * tau * (S(10) + tau * (S(-15) + S(6) * tau)) * shift_;
-        if (in) {
-          vref = S(30) * tau * tau * (S(1) - tau) * (S(1) - tau) / T * shift_;
-          aref = S(60) * tau * (S(1) - tau) * (S(1) - S(2) * tau) / (T * T) * shift_;
-        }
+        const V2 xi_ref = c0_.template head<2>() + tau * tau * tau * (S(10) + tau * (S(-15) + S(6) * tau)) * shift_;
+        const V2 xid_ref = in ? V2(S(30) * tau * tau * (S(1) - tau) * (S(1) - tau) / T * shift_) : V2(V2::Zero());
+        const S w0 = footstep.omega0;
+        if (dt > S(0)) c_sref_ = xi_ref + (c_sref_ - xi_ref) * keel::math::exp(-w0 * dt);
+        ref = c_sref_;
+        vref = w0 * (xi_ref - c_sref_);
+        aref = w0 * (xid_ref - vref);
       } else {  // stopped: between the feet
         ref = p_mid;
       }
@@ -230,6 +263,7 @@ class Gait {
   }
 
   S yawRef() const { return yaw_ref_; }                 ///< ψ_ref [rad]
+  const V2& velocityIntegral() const { return v_int_; }  ///< v_int (heading frame) [m/s]
   const V2& target(int i) const { return target_[i]; }  ///< current footstep of foot i [m]
   const Footstep<S>& lastFootstep(int i) const { return step_[i]; }
   bool swinging(int i) const { return swinging_[i]; }
@@ -243,6 +277,24 @@ class Gait {
   }
 
  private:
+  /// The stride-velocity integral at a touch-down (see velocity_integral_gain).
+  void strideIntegral(const V2& c_xy, S t, const GaitCommand<S>& cmd) {
+    if (n_td_ >= 2 && t > t_td_[1]) {
+      const V2 vbar = (c_xy - c_td_[1]) / (t - t_td_[1]);
+      const S cy = std::cos(yaw_ref_), sy = std::sin(yaw_ref_);
+      const V2 vh(cy * vbar.x() + sy * vbar.y(), -sy * vbar.x() + cy * vbar.y());
+      v_int_ += velocity_integral_gain * (vh - cmd.v);
+      for (int k = 0; k < 2; ++k)
+        v_int_[k] = v_int_[k] > velocity_integral_max ? velocity_integral_max
+                                                      : (v_int_[k] < -velocity_integral_max ? -velocity_integral_max : v_int_[k]);
+    }
+    c_td_[1] = c_td_[0];
+    t_td_[1] = t_td_[0];
+    c_td_[0] = c_xy;
+    t_td_[0] = t;
+    if (n_td_ < 2) ++n_td_;
+  }
+
   /// Lift-off ramps are requested this long before the swing [s]: the ramp plus two ticks.
   S liftOffLead(const Ctrl& c) const {
     S rt = S(0);
@@ -281,6 +333,11 @@ class Gait {
   V3 c0_ = V3::Zero();
   V2 shift_ = V2::Zero();
   V2 target_[2] = {V2::Zero(), V2::Zero()};
+  V2 v_int_ = V2::Zero();
+  V2 c_sref_ = V2::Zero();  ///< CoM reference of the start shift [m]
+  V2 c_td_[2] = {V2::Zero(), V2::Zero()};
+  S t_td_[2] = {S(0), S(0)};
+  int n_td_ = 0;
   Footstep<S> step_[2];
   bool swinging_[2] = {false, false};
   bool lifted_[2] = {false, false};
