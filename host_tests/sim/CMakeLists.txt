@@ -81,6 +81,24 @@ if(TARGET keel-sim)
     keel_sim_test(${f}_single_leg --scenario single_leg --formulation ${f} --set f_min_swing=0 --set hold=1)
   endforeach()
 
+  # Issue 7, TRON1 point-foot stepping (gait layer, tron1_scenarios.cpp; README "TRON1"): keel-sim
+  # exits 0 only when the scenario's criteria hold (no fall, base height within 30 mm, step-averaged
+  # velocity error <= 0.1 m/s, heading error <= 5 deg at the end of the turn, no violations or
+  # fallback). Simulated 20 / 8 / 9 / 6 / 6 s, CPU ~20 / 8 / 9 / 4.5 / 4.5 s uncontended.
+  if(TARGET keel_tron1)
+    function(keel_sim_tron1_test name)
+      add_test(NAME keel_sim_tron1_${name} COMMAND keel-sim --robot tron1 ${ARGN})
+      set_tests_properties(keel_sim_tron1_${name} PROPERTIES LABELS sim TIMEOUT 300)
+    endfunction()
+    keel_sim_tron1_test(step_in_place --scenario step_in_place)
+    keel_sim_tron1_test(walk --scenario walk)
+    keel_sim_tron1_test(turn --scenario turn)
+    # 30 N for 0.1 s (3 N s) at t = 3 s, left and right (passes at all 16 phases of a stride sampled
+    # every 40 ms; 35 N fails at 2 of them per direction: README)
+    keel_sim_tron1_test(push_left --scenario push --set dir=90)
+    keel_sim_tron1_test(push_right --scenario push --set dir=270)
+  endif()
+
   # Fault injection (issue 8, faults.hpp): a 2 s stand (3 s where noted), the fault at t = 1 s;
   # keel-sim exits 0 only when the fault's criteria hold (JSON "criteria" and "fault").
   function(keel_fault_test name)

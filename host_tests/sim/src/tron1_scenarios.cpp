@@ -107,7 +107,7 @@ bool runTron1Scenario(const std::string& name, const Settings& s, const std::str
     duration = 6;
     push = true;
     push_time = s.get("push_time", 3.0);
-    push_force = s.get("push_force", 60);
+    push_force = s.get("push_force", 30);
     push_duration = s.get("push_duration", 0.1);
     push_dir = s.get("dir", 90);
     t_eval = 1.0;
@@ -201,8 +201,8 @@ bool runTron1Scenario(const std::string& name, const Settings& s, const std::str
   g.com_weight_xy_walk = s.get("w_com_xy_walk", 0);
   g.start_shift_time = s.get("shift_time", 0.3);
   g.swing_weight = s.get("w_swing", 100);
-  g.swing_kp = s.get("swing_kp", 400);
-  g.swing_kd = s.get("swing_kd", 40);
+  g.swing_kp = s.get("swing_kp", 900);
+  g.swing_kd = s.get("swing_kd", 60);
   g.base_weight = s.get("w_base", 10);
   g.target_freeze = s.get("freeze", 1.0);
   g.transfer_delay = s.get("transfer_delay", 0.25);
@@ -215,11 +215,13 @@ bool runTron1Scenario(const std::string& name, const Settings& s, const std::str
                                                         d->p_WF[OpFrame::right_contact].y()));
   g.footstep.max_forward = s.get("max_forward", 0.25);
   g.footstep.min_width = s.get("min_width", 0.1);
+  g.footstep.max_lateral = s.get("max_lateral", 0.3);
+  g.footstep.min_lateral = s.get("min_lateral", 0.02);
   for (int i = 0; i < 2; ++i) {
     g.swing[i].apex_height = s.get("apex", 0.06);
     g.swing[i].touchdown_height = s.get("td_height", -1e-3);
     g.swing[i].touchdown_velocity = s.get("td_velocity", 0);
-    g.swing[i].horizontal_end = s.get("h_end", 0.9);
+    g.swing[i].horizontal_end = s.get("h_end", 1.0);
   }
   g.start(c, *d, 0.0);
 
