@@ -52,7 +52,8 @@ int main(int argc, char** argv) {
           "stand|push|squat|single_leg|swing_circle|hand_reach|mismatch|showcase\n"
           "         [--formulation weighted|hqp|wbic|wblc|momentum]\n"
           "         [--set key=value ...] [--csv FILE] [--plot FILE.png]\n"
-          "keel-sim --robot tron1 --scenario step_in_place|walk|turn|push [--set key=value ...] [--csv FILE]\n");
+          "keel-sim --robot tron1 --scenario step_in_place|walk|turn|push [--set key=value ...] [--csv FILE]\n"
+          "keel-sim --robot g1 --scenario step_in_place   (the gait layer on the G1; experimental)\n");
       return 0;
     } else {
       std::fprintf(stderr, "keel-sim: unknown argument %s\n", a.c_str());
@@ -71,6 +72,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "keel-sim: --robot g1 or tron1\n");
     return 2;
   }
+#ifdef KEEL_SIM_HAVE_TRON1
+  if (scenario == "step_in_place") {  // the gait layer on the G1 (g1_gait_scenario.cpp)
+    keel::sim::Result r;
+    if (!keel::sim::runG1GaitScenario(scenario, settings, csv, &r)) return 2;
+    std::printf("%s\n", keel::sim::toJson(r).c_str());
+    return r.pass ? 0 : 1;
+  }
+#endif
   if (scenario == "showcase") return keel::sim::runShowcase(settings);
   keel::sim::Result r;
   if (!keel::sim::runScenario(scenario, settings, csv, plot, &r)) return 2;

@@ -12,4 +12,8 @@ namespace keel::sim {
 /// Runs a TRON1 scenario; csv: per-tick log file (empty: none). false on an unknown scenario.
 bool runTron1Scenario(const std::string& name, const Settings& s, const std::string& csv, Result* r);
 
+/// The same gait layer on the G1 (src/g1_gait_scenario.cpp): `step_in_place` only. false on
+/// another name.
+bool runG1GaitScenario(const std::string& name, const Settings& s, const std::string& csv, Result* r);
+
 }  // namespace keel::sim

@@ -57,6 +57,9 @@ struct GaitFeet {
   int swing_slot[2] = {1, 2};     ///< controller frame-task slots of the swing tasks
   int base_frame = 0;             ///< op frame of the base (orientation task)
   int base_slot = 0;              ///< controller frame-task slot of the base task
+  /// Point feet: in double support the support is a line, so the CoM reference along the heading
+  /// is the pendulum's own motion (see Gait::update). Flat feet (false): it is regulated to c0.
+  bool point_feet = true;
 };
 
 template <class Ctrl>
@@ -77,7 +80,7 @@ class Gait {
   S com_weight_z = S(100);          ///< CoM task weight, vertical
   S com_weight_xy_stand = S(100);   ///< CoM task weight, horizontal, before the first step / after the last
   S com_weight_xy_walk = S(0);      ///< CoM task weight, horizontal, while stepping
-  S start_shift_time = S(0.25);     ///< duration of the CoM shift before the first lift-off [s]
+  S start_shift_time = S(0.25);     ///< duration of the capture-point shift before the first lift-off [s]
   S swing_weight = S(100);          ///< swing-foot position weight
   S swing_weight_orientation = S(100);  ///< swing-foot orientation weight (kPose)
   S swing_kp = S(400), swing_kd = S(40);  ///< swing-foot position gains [1/s²], [1/s]
@@ -115,7 +118,7 @@ class Gait {
     c_sref_ = d.com.template head<2>();
     v_int_.setZero();
     n_td_ = 0;
-    // start shift: the CoM over the first stance foot at the periodic DCM offset (at rest, ξ = c)
+    // start shift: the capture point to the periodic DCM offset from the first stance foot
     const int st = 1 - schedule.first_swing;
     const S sigma_st = st == 0 ? S(1) : S(-1);
     const S eT = keel::math::exp(footstep.omega0 * footstep.T_step);
@@ -238,11 +241,13 @@ class Gait {
       // (c̈ = ω₀² (c − p) with p on the line). The forward component of the reference is the
       // pendulum's own motion (c, ċ measured, c̈ = ω₀² (c − p_mid)), so that row does not fight
       // it; the lateral component is the shift.
-      const V2 u(cy, sy);  // heading direction
-      const S w2 = footstep.omega0 * footstep.omega0;
-      ref += u * u.dot(c_xy - ref);
-      vref += u * u.dot(cd_xy - vref);
-      aref += u * u.dot(w2 * (c_xy - p_mid) - aref);
+      if (feet.point_feet) {
+        const V2 u(cy, sy);  // heading direction
+        const S w2 = footstep.omega0 * footstep.omega0;
+        ref += u * u.dot(c_xy - ref);
+        vref += u * u.dot(cd_xy - vref);
+        aref += u * u.dot(w2 * (c_xy - p_mid) - aref);
+      }
       c.com.c_ref.template head<2>() = ref;
       c.com.cd_ref.template head<2>() = vref;
       c.com.cdd_ref.template head<2>() = aref;
