@@ -87,7 +87,7 @@ class Gait {
   S base_weight = S(10);            ///< base orientation weight
   S target_freeze = S(1);           ///< swing phase after which the footstep is no longer re-planned
   /// Fraction of the double support after the touch-down at which the support is taken to switch
-  /// to the new foot in the footstep rule's t_r (0: at the touch-down) [-]
+  /// to the landed foot in the footstep rule's t_r (0: at the touch-down) [-]
   S transfer_delay = S(0.5);
   /// Stride-velocity integral: at every touch-down the CoM velocity averaged over the last stride
   /// (two steps, so the lateral sway cancels), v̄ = (c_k − c_{k−2}) / (t_k − t_{k−2}), is compared
@@ -177,7 +177,7 @@ class Gait {
       const V2 p_st = d.p_WF[feet.foot_frame[st]].template head<2>();
       const S yaw_td = yaw_ref_ + yaw_rate_ * ph.t_to_touchdown;
       if (ph.phase < target_freeze) {
-        // t_r to the load transfer: the CoP moves to the new foot during the double support
+        // t_r to the load transfer: the CoP moves to the landed foot during the double support
         // (ramp up, then the other foot's ramp down); modelled as a switch transfer_delay after
         // the touch-down
         // The offset b sets the velocity of the step after this touch-down: it is rotated to the
