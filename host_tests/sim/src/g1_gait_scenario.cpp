@@ -71,7 +71,7 @@ bool runG1GaitScenario(const std::string& name, const Settings& s, const std::st
   c.regularisation.weight_vdot = 1e-4;
   c.regularisation.weight_force = 1e-4;
   c.cop.margin = s.get("cop_margin", 0.005);
-  c.joint_limits.enabled = false;
+  c.joint_limits.enabled = s.get("joint_limits", 0) != 0;  // on: QP failures and a fall at 2.8 s
   c.frames[0].kr.setConstant(100);
   c.frames[0].kw.setConstant(20);
 
@@ -143,7 +143,13 @@ bool runG1GaitScenario(const std::string& name, const Settings& s, const std::st
     ++r->ticks;
     if (out.fallback) {
       if (r->fallback_ticks == 0 && s.get("verbose", 0) != 0)
+      {
         std::fprintf(stderr, "t=%.3f first fallback: %s\n", t, keel::wbc::toString(out.status));
+        for (int j = 0; j < g1::kNj; ++j)
+          if (q[7 + j] < g1::kPosLower[j] || q[7 + j] > g1::kPosUpper[j])
+            std::fprintf(stderr, "  joint %s q=%.4f limits [%.4f, %.4f]\n", g1::kJointNames[j], q[7 + j],
+                         g1::kPosLower[j], g1::kPosUpper[j]);
+      }
       ++r->fallback_ticks;
     } else {
       bool vt = false, vf = false, vu = false;
