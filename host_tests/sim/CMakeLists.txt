@@ -21,6 +21,12 @@ if(TARGET keel_g1 AND TARGET keel_qp)
   target_link_libraries(keel-sim PRIVATE keel_sim_plant keel::g1 keel::qp keel::firmware keel::test_controllers)
   # --set record=FILE writes the two-core replay's input (host_tests/timing/g1_workload.hpp)
   target_include_directories(keel-sim PRIVATE ${KEEL_HOST_TESTS_DIR}/timing)
+  # --robot tron1: the gait layer's point-foot scenarios (tron1_scenarios.hpp)
+  if(TARGET keel_tron1)
+    target_sources(keel-sim PRIVATE src/tron1_scenarios.cpp src/g1_gait_scenario.cpp)
+    target_link_libraries(keel-sim PRIVATE keel::tron1)
+    target_compile_definitions(keel-sim PRIVATE KEEL_SIM_HAVE_TRON1=1)
+  endif()
 endif()
 
 # Closed-loop scenarios with the issue-4 pass criteria (keel-sim exits 0 only when all hold).
@@ -78,6 +84,24 @@ if(TARGET keel-sim)
     # README) and a 1 s hold (default 5 s): ~15 / 10 / 10 s CPU (the plant dominates in single support).
     keel_sim_test(${f}_single_leg --scenario single_leg --formulation ${f} --set hold=1)
   endforeach()
+
+  # Issue 7, TRON1 point-foot stepping (gait layer, tron1_scenarios.cpp; README "TRON1"): keel-sim
+  # exits 0 only when the scenario's criteria hold (no fall, base height within 30 mm, step-averaged
+  # velocity error <= 0.1 m/s, heading error <= 5 deg at the end of the turn, no violations or
+  # fallback). Simulated 20 / 8 / 9 / 6 / 6 s, CPU ~20 / 8 / 9 / 4.5 / 4.5 s uncontended.
+  if(TARGET keel_tron1)
+    function(keel_sim_tron1_test name)
+      add_test(NAME keel_sim_tron1_${name} COMMAND keel-sim --robot tron1 ${ARGN})
+      set_tests_properties(keel_sim_tron1_${name} PROPERTIES LABELS sim TIMEOUT 300)
+    endfunction()
+    keel_sim_tron1_test(step_in_place --scenario step_in_place)
+    keel_sim_tron1_test(walk --scenario walk)
+    keel_sim_tron1_test(turn --scenario turn)
+    # 30 N for 0.1 s (3 N s) at t = 3 s, left and right (passes at all 16 phases of a stride sampled
+    # every 40 ms; 35 N fails at 2 of them per direction: README)
+    keel_sim_tron1_test(push_left --scenario push --set dir=90)
+    keel_sim_tron1_test(push_right --scenario push --set dir=270)
+  endif()
 
   # Fault injection (issue 8, faults.hpp): a 2 s stand (3 s where noted), the fault at t = 1 s;
   # keel-sim exits 0 only when the fault's criteria hold (JSON "criteria" and "fault").
