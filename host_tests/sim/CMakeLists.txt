@@ -101,6 +101,10 @@ if(TARGET keel-sim)
     # every 40 ms; 35 N fails at 2 of them per direction: README)
     keel_sim_tron1_test(push_left --scenario push --set dir=90)
     keel_sim_tron1_test(push_right --scenario push --set dir=270)
+    # The same gait layer stepping the G1 in place (g1_gait_scenario.cpp; flat feet, 0.3 s swings),
+    # 10 s, the TRON1's criteria with the pelvis height.
+    add_test(NAME keel_sim_g1_step_in_place COMMAND keel-sim --robot g1 --scenario step_in_place)
+    set_tests_properties(keel_sim_g1_step_in_place PROPERTIES LABELS sim TIMEOUT 300)
   endif()
 
   # Fault injection (issue 8, faults.hpp): a 2 s stand (3 s where noted), the fault at t = 1 s;

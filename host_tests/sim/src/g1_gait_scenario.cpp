@@ -3,7 +3,9 @@
 // 6-D swing-foot pose at the heading, CoP rows on). Criteria as the TRON1's: no fall, pelvis height
 // within 30 mm, step-averaged CoM velocity within 0.1 m/s of 0, no torque / friction / unilateral
 // violation of the commanded solution, no fallback tick. (The CoP of the commanded forces is not
-// checked here.) Experimental: it does not pass (README "TRON1", "Not done"), no CTest.
+// checked here: it is a QP constraint of every solved tick; the G1 scenarios' independent CoP
+// check is in scenarios.cpp.) CTest keel_sim_g1_step_in_place (host_tests/sim/README.md "TRON1",
+// "G1 stepping in place").
 #include <time.h>
 
 #include <Eigen/Geometry>
@@ -87,8 +89,11 @@ bool runG1GaitScenario(const std::string& name, const Settings& s, const std::st
   g.feet.base_frame = OpFrame::pelvis;
   g.feet.base_slot = 0;
   g.feet.point_feet = false;
-  g.schedule.T_swing = s.get("T_swing", 0.4);
-  g.schedule.T_double = s.get("T_double", 0.1);
+  // 0.3 s swings, 0.05 s double support: with 0.4 / 0.1 s the lateral sway grew until the swing
+  // foot's ankle roll hit its limit (303 fallback ticks, step-averaged velocity error 0.116 m/s);
+  // 0.28 / 0.30 / 0.32 s all pass (README)
+  g.schedule.T_swing = s.get("T_swing", 0.3);
+  g.schedule.T_double = s.get("T_double", 0.05);
   g.schedule.t_start = s.get("t_start", 0.8);
   g.start_shift_time = s.get("shift_time", 0.5);
   g.com_weight_xy_walk = s.get("w_com_xy_walk", 30);
@@ -110,7 +115,7 @@ bool runG1GaitScenario(const std::string& name, const Settings& s, const std::st
   }
   g.start(c, *d, 0.0);
   plant.setState(q0, simbody::VecX::Zero(g1::kNv));
-  const double dt = 1e-3, mup = 0.7 / std::sqrt(2.0), tol = 1e-6;
+  const double dt = 1e-3, mup = cp.mu / std::sqrt(2.0), tol = 1e-6;
   const int ticks = int(duration / dt + 0.5);
   FILE* csv = csv_path.empty() ? nullptr : std::fopen(csv_path.c_str(), "w");
   std::vector<double> wall, cpu;

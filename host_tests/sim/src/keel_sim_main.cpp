@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
           "         [--formulation weighted|hqp|wbic|wblc|momentum]\n"
           "         [--set key=value ...] [--csv FILE] [--plot FILE.png]\n"
           "keel-sim --robot tron1 --scenario step_in_place|walk|turn|push [--set key=value ...] [--csv FILE]\n"
-          "keel-sim --robot g1 --scenario step_in_place   (the gait layer on the G1; experimental)\n");
+          "keel-sim --robot g1 --scenario step_in_place   (the gait layer stepping the G1 in place)\n");
       return 0;
     } else {
       std::fprintf(stderr, "keel-sim: unknown argument %s\n", a.c_str());
