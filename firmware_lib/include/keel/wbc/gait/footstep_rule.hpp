@@ -29,6 +29,9 @@
 #include <Eigen/Core>
 #include <cmath>
 
+#include "keel/math/atan2.hpp"
+#include "keel/math/sincos.hpp"
+
 #include "keel/math/exp.hpp"
 
 namespace keel::wbc::gait {
@@ -76,8 +79,10 @@ struct CapturePointFootstep {
     const S eT = keel::math::exp(omega0 * T_step);
     const V2 b_v = v_des * (T_step / (eT - S(1)));        // velocity part (heading frame at yaw_v)
     const S b_w = -sigma * step_width / (eT + S(1));      // width part (lateral at yaw_td)
-    const S cy = std::cos(yaw_td), sy = std::sin(yaw_td);
-    const S cv = std::cos(yaw_v), sv = std::sin(yaw_v);
+    S sy, cy;
+    keel::math::sincos(yaw_td, sy, cy);
+    S sv, cv;
+    keel::math::sincos(yaw_v, sv, cv);
     out.b = V2(cv * b_v.x() - sv * b_v.y() - sy * b_w, sv * b_v.x() + cv * b_v.y() + cy * b_w);
     const V2 p = out.xi_td - out.b;
     // clamp in the heading frame about the CoM

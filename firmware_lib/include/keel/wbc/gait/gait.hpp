@@ -33,6 +33,9 @@
 #include <Eigen/Core>
 #include <cmath>
 
+#include "keel/math/atan2.hpp"
+#include "keel/math/sincos.hpp"
+
 #include "keel/wbc/contact/contact_point.hpp"
 #include "keel/wbc/gait/contact_schedule.hpp"
 #include "keel/wbc/gait/footstep_rule.hpp"
@@ -102,7 +105,7 @@ class Gait {
   /// of the foot frames, heading ψ_ref = the base yaw, the CoM height, the start shift.
   void start(Ctrl& c, const Data& d, S t) {
     const M3& R = d.R_WF[feet.base_frame];
-    yaw_ref_ = std::atan2(R(1, 0), R(0, 0));
+    yaw_ref_ = keel::math::atan2(R(1, 0), R(0, 0));
     yaw_rate_ = S(0);
     t_last_ = t;
     if (!(com_height > S(0))) com_height = d.com.z();
@@ -124,7 +127,8 @@ class Gait {
     const S eT = keel::math::exp(footstep.omega0 * footstep.T_step);
     const V2 p_st = d.p_WF[feet.foot_frame[st]].template head<2>();
     const V2 d_st = p_st - c0_.template head<2>();
-    const S cy = std::cos(yaw_ref_), sy = std::sin(yaw_ref_);
+    S sy, cy;
+    keel::math::sincos(yaw_ref_, sy, cy);
     const S ly = -sy * d_st.x() + cy * d_st.y();  // lateral offset of the stance foot
     const S shift = ly - sigma_st * footstep.step_width / (eT + S(1));
     shift_ = V2(-sy * shift, cy * shift);
@@ -141,7 +145,8 @@ class Gait {
     if (dt > S(0)) yaw_ref_ += yaw_rate_ * dt;
     const V2 c_xy = d.com.template head<2>();
     const V2 cd_xy = d.hg.template head<2>() / c.momentum.mass;
-    const S cy = std::cos(yaw_ref_), sy = std::sin(yaw_ref_);
+    S sy, cy;
+    keel::math::sincos(yaw_ref_, sy, cy);
     const V2 v_des_W(cy * cmd.v.x() - sy * cmd.v.y(), sy * cmd.v.x() + cy * cmd.v.y());
     const S lead = liftOffLead(c);
     int stance = -1;  // single-support foot, −1 in double support
@@ -275,7 +280,8 @@ class Gait {
 
   /// R_z(ψ).
   static M3 rotZ(S yaw) {
-    const S cy = std::cos(yaw), sy = std::sin(yaw);
+    S sy, cy;
+    keel::math::sincos(yaw, sy, cy);
     M3 R;
     R << cy, -sy, S(0), sy, cy, S(0), S(0), S(0), S(1);
     return R;
@@ -286,7 +292,8 @@ class Gait {
   void strideIntegral(const V2& c_xy, S t, const GaitCommand<S>& cmd) {
     if (n_td_ >= 2 && t > t_td_[1]) {
       const V2 vbar = (c_xy - c_td_[1]) / (t - t_td_[1]);
-      const S cy = std::cos(yaw_ref_), sy = std::sin(yaw_ref_);
+      S sy, cy;
+      keel::math::sincos(yaw_ref_, sy, cy);
       const V2 vh(cy * vbar.x() + sy * vbar.y(), -sy * vbar.x() + cy * vbar.y());
       v_int_ += velocity_integral_gain * (vh - cmd.v);
       for (int k = 0; k < 2; ++k)
