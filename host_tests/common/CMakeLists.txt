@@ -10,9 +10,7 @@ if(TARGET keel_g1 AND TARGET keel_tron1 AND TARGET keel_qp)
   if(NOT KEEL_TARGET_TESTS_ONLY)
     list(APPEND _instances
       controllers/instantiate_g1_weighted_timed.cpp controllers/instantiate_g1_float.cpp
-      controllers/instantiate_g1_hierarchical.cpp controllers/instantiate_g1_wbic.cpp
-      controllers/instantiate_g1_wblc.cpp controllers/instantiate_g1_momentum.cpp
-      controllers/instantiate_tron1.cpp)
+      controllers/instantiate_g1_selectable.cpp controllers/instantiate_tron1.cpp)
   endif()
   add_library(keel_test_controllers STATIC ${_instances})
   target_include_directories(keel_test_controllers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/controllers)

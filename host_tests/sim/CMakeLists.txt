@@ -72,6 +72,9 @@ if(TARGET keel-sim)
   # momentum-based: stand (2 s, ~1.5 s CPU) and squat (5 s, ~6 s CPU).
   keel_sim_test(momentum_stand --scenario stand --formulation momentum --set duration=2)
   keel_sim_test(momentum_squat --scenario squat --formulation momentum)
+  # single_leg with the load-shared term on the cone-edge intensities (momentum_policy.hpp;
+  # without it the feet slip 3.0 mm), 1 s hold: ~6 s CPU.
+  keel_sim_test(momentum_single_leg --scenario single_leg --formulation momentum --set hold=1)
   # hierarchical QP, WBIC, WBLC (with their contact damping, formulations/task_stack.hpp): stand
   # (2 s; ~2.9 / 2.1 / 2.6 s CPU) and squat (3 s: one full period of the sinusoid from t = 0.5 s;
   # ~5.5 / 2.3 / 2.9 s CPU; all six ~18 s CPU).

@@ -23,6 +23,7 @@
 #include <keel/wbc/formulations/wblc_policy.hpp>
 #include <keel/wbc/robots/g1.hpp>
 #include <memory>
+#include <random>
 
 #include "alloc_counter.hpp"
 #include "controllers.hpp"
@@ -41,13 +42,24 @@ using TangentVector = Eigen::Matrix<double, kNv, 1>;
 
 template <typename S, int N, int NEq, int NIn>
 using QpSolver = keel::qp::Solver<S, N, NEq, NIn>;
-template <template <class> class P>
-using CtrlT = keel::test::G1Controller<P>;  // compiled once (controllers.hpp)
-using CtrlW = CtrlT<w::WeightedPolicy>;
-using CtrlH = CtrlT<w::HierarchicalPolicy>;
-using CtrlI = CtrlT<w::WbicPolicy>;
-using CtrlL = CtrlT<w::WblcPolicy>;
-using CtrlM = CtrlT<w::MomentumPolicy>;
+using CtrlW = keel::test::G1Controller<>;  // compiled once (controllers.hpp)
+
+/// The other formulations run in keel-sim's controller (all five policies, selected at run time;
+/// compiled once, controllers.hpp) with the kind fixed; policy() is the selected one.
+template <w::FormulationKind K>
+struct CtrlK : keel::test::G1SelectableController {
+  CtrlK() { formulation.kind = K; }
+  auto& policy() {
+    if constexpr (K == w::FormulationKind::kHierarchical) return formulation.hqp;
+    else if constexpr (K == w::FormulationKind::kWbic) return formulation.wbic;
+    else if constexpr (K == w::FormulationKind::kWblc) return formulation.wblc;
+    else return formulation.momentum;
+  }
+};
+using CtrlH = CtrlK<w::FormulationKind::kHierarchical>;
+using CtrlI = CtrlK<w::FormulationKind::kWbic>;
+using CtrlL = CtrlK<w::FormulationKind::kWblc>;
+using CtrlM = CtrlK<w::FormulationKind::kMomentum>;
 
 ConfigVector nominalStance() { return keel::test::g1NominalStance(0.0); }
 
@@ -168,11 +180,66 @@ TEST(G1Formulations, MomentumCentroidalDynamicsHold) {
   }
   const Eigen::Matrix<double, 6, 1> hdot = d->Ag * out.vdot + d->Ag_dot_v;
   EXPECT_LT((hdot - wrench).cwiseAbs().maxCoeff(), 1e-9) << (hdot - wrench).transpose();
-  const auto& z = c->formulation.result.z;
+  const auto& z = c->policy().result.z;
   for (int i = kNv; i < kNv + 32; ++i) EXPECT_GE(z[i], -1e-9) << i;
   // Newton: Σ f + m g = m c̈ with c̈ = J_com v̇ + J̇_com v (a second, independent route)
   const Eigen::Vector3d cdd = d->Jcom * out.vdot + d->Jcom_dot_v;
   EXPECT_LT((wrench.head<3>() - g1::kTotalMass * cdd).cwiseAbs().maxCoeff(), 1e-8);
+}
+
+TEST(G1Formulations, EdgeIntensityNormSplitsIntoNormalAndTangential) {
+  // The identity behind the momentum policy's load-shared term (momentum_policy.hpp): for the
+  // 4-edge pyramid, the least-norm intensities ρ = Uᵀ(UUᵀ)⁻¹ f of a force inside the cone have
+  // ‖ρ‖² = f_n²/4 + ‖f_t‖²/(2μ²), for any μ and contact frame. Checked on random forces and frames
+  // against the pseudo-inverse computed here.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 50; ++trial) {
+    const double mu = 0.3 + 0.5 * (u(rng) + 1);
+    const Eigen::Matrix3d R = Eigen::Quaterniond(Eigen::Vector4d(u(rng), u(rng), u(rng), u(rng)).normalized())
+                                  .toRotationMatrix();
+    const Eigen::Matrix<double, 3, 4> U = w::frictionConeEdges<double, 4>(mu, R);
+    const double fn = 10 + 100 * (u(rng) + 1);
+    const Eigen::Vector2d ft_c = 0.5 * mu * fn * Eigen::Vector2d(u(rng), u(rng)) / std::sqrt(2.0);  // inside
+    const Eigen::Vector3d f = R * Eigen::Vector3d(ft_c.x(), ft_c.y(), fn);
+    const Eigen::Matrix<double, 4, 1> rho = U.transpose() * (U * U.transpose()).inverse() * f;
+    ASSERT_LT((U * rho - f).cwiseAbs().maxCoeff(), 1e-9 * fn);
+    EXPECT_GT(rho.minCoeff(), 0.0) << trial;
+    const double ref = fn * fn / 4 + ft_c.squaredNorm() / (2 * mu * mu);
+    EXPECT_NEAR(rho.squaredNorm(), ref, 1e-12 * ref) << trial;
+  }
+}
+
+TEST(G1Formulations, MomentumLoadSharedTangentialForcesFollowTheNormalLoads) {
+  // As the weighted QP's test (g1_stance_test.cpp): a lateral CoM acceleration reference of
+  // 0.8 m/s² at rest, so the feet carry unequal loads and a net tangential force ≈ 27 N. With the
+  // uniform ρ regularisation the lighter foot uses a much larger fraction of its friction; with
+  // the load-shared term (2μ² w_c on every ρ of point c) both feet use the same fraction.
+  const ConfigVector q = nominalStance();
+  const TangentVector v = TangentVector::Zero();
+  auto d = std::make_unique<g1::Data<double>>();
+  g1::update(*d, q, v);
+  double foot_off[2], foot_on[2];  // per foot: |Σ f_t| / Σ f_n
+  for (double wt : {0.0, 1e-2}) {
+    auto c = std::make_unique<CtrlM>();
+    configure(*c, q);
+    c->regularisation.weight_tangential_share = wt;
+    c->com.c_ref = d->com;
+    c->com.cdd_ref = Eigen::Vector3d(0, 0.8, 0);
+    for (int k = 0; k < 5; ++k) ASSERT_EQ(c->tick(q, v).status, ControllerStatus::kOk);
+    checkPhysics(*c, q, v, 1e-8);
+    double* foot = wt == 0 ? foot_off : foot_on;
+    double fz[2];
+    for (int g = 0; g < 2; ++g) {
+      Eigen::Vector3d F = Eigen::Vector3d::Zero();
+      for (int k = 4 * g; k < 4 * g + 4; ++k) F += c->output().f.segment<3>(3 * k);
+      foot[g] = F.head<2>().norm() / F.z();
+      fz[g] = F.z();
+    }
+    EXPECT_GT(std::max(fz[0], fz[1]), 2 * std::min(fz[0], fz[1])) << "w " << wt;  // unequal loads
+  }
+  EXPECT_GT(std::max(foot_off[0], foot_off[1]), 2 * std::min(foot_off[0], foot_off[1]));
+  EXPECT_NEAR(foot_on[0], foot_on[1], 0.05 * std::max(foot_on[0], foot_on[1]));
 }
 
 TEST(G1Formulations, WbicProjectionRespectsPriorities) {
@@ -182,19 +249,19 @@ TEST(G1Formulations, WbicProjectionRespectsPriorities) {
   perturbedState(2, q, v);
   configure(*c, q);
   ASSERT_EQ(c->tick(q, v).status, ControllerStatus::kOk);
-  const auto& qdd = c->formulation.projection.qdd;
+  const auto& qdd = c->policy().projection.qdd;
   const auto& R = c->rows;
   // contact rows exact (12 independent rows), then CoM (3) and pelvis orientation (3): 18 ≤ 35;
   // the contact target with the policy's contact damping: J_c q̈ = −J̇_c q̇ − K_d J_c q̇ (both
   // feet in contact: every no-slip row is a motion row; here J_c q̇ = 0, ContactDamping below)
-  const Eigen::Matrix<double, 12, 1> xdd_c = R.no_slip.lower - c->formulation.contact_kd * (R.no_slip.A_v * v);
+  const Eigen::Matrix<double, 12, 1> xdd_c = R.no_slip.lower - c->policy().contact_kd * (R.no_slip.A_v * v);
   EXPECT_LT((R.no_slip.A_v * qdd - xdd_c).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_LT((R.com.A_v * qdd - R.com.b).cwiseAbs().maxCoeff(), 1e-8);
   EXPECT_LT((R.frame[0].A_v.topRows(3) * qdd - R.frame[0].b.head(3)).cwiseAbs().maxCoeff(), 1e-8);
   // the posture (29 rows in the remaining 17 dimensions) is not achievable: nonzero residual
   EXPECT_GT((R.posture.A_v * qdd - R.posture.b).norm(), 1e-6);
   // N spans the remaining freedom: J_c N = 0
-  const Eigen::Matrix<double, 12, kNv> JcN = R.no_slip.A_v * c->formulation.projection.N;
+  const Eigen::Matrix<double, 12, kNv> JcN = R.no_slip.A_v * c->policy().projection.N;
   EXPECT_LT(JcN.cwiseAbs().maxCoeff(), 1e-9);
   // the relaxation only corrects the floating base: joint accelerations are q̈_cmd's
   EXPECT_EQ((c->output().vdot.tail<kNj>() - qdd.tail<kNj>()).cwiseAbs().maxCoeff(), 0.0);
@@ -227,10 +294,10 @@ void redundantTaskCase(const char* name) {
   f.R_ref = d->R_WF[OpFrame::right_sole];
   ASSERT_EQ(a->tick(q, v).status, ControllerStatus::kOk);
   ASSERT_EQ(b->tick(q, v).status, ControllerStatus::kOk) << w::toString(b->output().status);
-  const auto& qa = a->formulation.projection.qdd;
-  const auto& qb = b->formulation.projection.qdd;
+  const auto& qa = a->policy().projection.qdd;
+  const auto& qb = b->policy().projection.qdd;
   EXPECT_LT((qa - qb).cwiseAbs().maxCoeff(), 1e-9 * (1 + qa.cwiseAbs().maxCoeff()));
-  EXPECT_EQ(a->formulation.projection.rank, b->formulation.projection.rank);
+  EXPECT_EQ(a->policy().projection.rank, b->policy().projection.rank);
 }
 
 TEST(G1Formulations, ProjectionDropsTasksInTheNullSpaceOfHigherOnes) {
@@ -250,8 +317,8 @@ TEST(G1Formulations, HierarchicalHigherLevelsIgnoreLowerLevels) {
   b->posture.kp.setConstant(400);
   ASSERT_EQ(a->tick(q, v).status, ControllerStatus::kOk);
   ASSERT_EQ(b->tick(q, v).status, ControllerStatus::kOk);
-  const auto& ha = a->formulation.hqp;
-  const auto& hb = b->formulation.hqp;
+  const auto& ha = a->policy().hqp;
+  const auto& hb = b->policy().hqp;
   // level 0 (dynamics, contacts) exact; level 3 (CoM, pelvis: 6 rows, feasible) achieved
   EXPECT_LT(ha.level_residual[0], 1e-9);
   EXPECT_LT(hb.level_residual[0], 1e-9);
@@ -280,9 +347,9 @@ TEST(G1Formulations, HierarchicalLowerLevelIsOptimalInTheNullSpace) {
   perturbedState(4, q, v);
   auto c = std::make_unique<CtrlH>();
   configure(*c, q);
-  c->formulation.hqp.record_level = 4;  // the posture level
+  c->policy().hqp.record_level = 4;  // the posture level
   ASSERT_EQ(c->tick(q, v).status, ControllerStatus::kOk);
-  const auto& h = c->formulation.hqp;
+  const auto& h = c->policy().hqp;
   ASSERT_TRUE(h.level_qp[4]);
   const auto& P = h.recorded_problem;
   const auto& Rz = h.recorded_result;
@@ -335,7 +402,7 @@ TEST(G1Formulations, HierarchicalLowerLevelIsOptimalInTheNullSpace) {
   const double gscale = (N.transpose() * Ap.transpose() * R.posture.weight.asDiagonal() * R.posture.b).norm();
   if (active == 0) EXPECT_LT(grad.norm(), 1e-6 * (1 + gscale)) << grad.norm() << " " << gscale;
   // and the higher rows hold: level 0 exactly (the no-slip rows with the contact damping)
-  const Eigen::Matrix<double, 12, 1> xdd_c = R.no_slip.lower - c->formulation.contact_kd * (R.no_slip.A_v * v);
+  const Eigen::Matrix<double, 12, 1> xdd_c = R.no_slip.lower - c->policy().contact_kd * (R.no_slip.A_v * v);
   EXPECT_LT((E.topRows<18>() * x - (Eigen::Matrix<double, 18, 1>() << R.dynamics.lower, xdd_c).finished())
                 .cwiseAbs().maxCoeff(), 1e-9);
 }
@@ -375,25 +442,25 @@ TEST(G1Formulations, ContactDamping) {
   {
     auto c = std::make_unique<CtrlH>();
     const TangentVector* vd = &c->output().vdot;
-    const double kd = c->formulation.contact_kd;
+    const double kd = c->policy().contact_kd;
     EXPECT_GT(kd, 0.0);
     EXPECT_LT(soleAccelerationError(*c, kd, vd).cwiseAbs().maxCoeff(), 1e-8);
   }
   {
     auto c = std::make_unique<CtrlH>();
-    c->formulation.contact_kd = 0;
+    c->policy().contact_kd = 0;
     const TangentVector* vd = &c->output().vdot;
     EXPECT_LT(soleAccelerationError(*c, 0.0, vd).cwiseAbs().maxCoeff(), 1e-8);
   }
   {
     auto c = std::make_unique<CtrlI>();
-    const TangentVector* vd = &c->formulation.projection.qdd;
-    EXPECT_LT(soleAccelerationError(*c, c->formulation.contact_kd, vd).cwiseAbs().maxCoeff(), 1e-8);
+    const TangentVector* vd = &c->policy().projection.qdd;
+    EXPECT_LT(soleAccelerationError(*c, c->policy().contact_kd, vd).cwiseAbs().maxCoeff(), 1e-8);
   }
   {
     auto c = std::make_unique<CtrlL>();
-    const TangentVector* vd = &c->formulation.projection.qdd;
-    EXPECT_LT(soleAccelerationError(*c, c->formulation.contact_kd, vd).cwiseAbs().maxCoeff(), 1e-8);
+    const TangentVector* vd = &c->policy().projection.qdd;
+    EXPECT_LT(soleAccelerationError(*c, c->policy().contact_kd, vd).cwiseAbs().maxCoeff(), 1e-8);
     // the relaxed command: the sole accelerations oppose the sole velocities
     ConfigVector q;
     TangentVector v;
@@ -407,7 +474,7 @@ TEST(G1Formulations, ContactDamping) {
     for (int g = 0; g < 2; ++g) {
       const Eigen::Matrix<double, 6, 1> xd = d->J[soles[g]] * v;
       const Eigen::Matrix<double, 6, 1> a = d->J[soles[g]] * c->output().vdot + d->Jdot_v[soles[g]];
-      EXPECT_LT(a.dot(xd), -0.5 * c->formulation.contact_kd * xd.squaredNorm()) << g;
+      EXPECT_LT(a.dot(xd), -0.5 * c->policy().contact_kd * xd.squaredNorm()) << g;
     }
   }
 }

@@ -47,18 +47,10 @@ using ConfigVector = Eigen::Matrix<double, kNq, 1>;
 using TangentVector = Eigen::Matrix<double, kNv, 1>;
 using V3 = Eigen::Vector3d;
 
-struct MonotonicClock {
-  static std::int64_t nowNs() {
-    timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return std::int64_t(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-  }
-};
-template <typename S, int N, int NEq, int NIn>
-using QpSolver = FaultableSolver<S, N, NEq, NIn>;  // keel::qp::Solver + a forced-cap switch (faults.hpp)
-// The formulation is chosen at run time (`formulation` setting: weighted|hqp|wbic|wblc|momentum).
-using Ctrl = keel::wbc::Controller<keel::wbc::G1Robot, QpSolver, keel::wbc::DirectForce, double, MonotonicClock,
-                                   6, keel::wbc::SelectablePolicy>;
+using keel::test::MonotonicClock;
+// The formulation is chosen at run time (`formulation` setting: weighted|hqp|wbic|wblc|momentum);
+// the QP can be forced to its cap (FaultableSolver). Compiled once, in keel_test_controllers.
+using Ctrl = keel::test::G1SelectableController;
 
 // --set precision=float: the float controller drives the plant (keel_sim/precision_mirror.hpp).
 using FloatCtrl = keel::test::G1Controller<keel::wbc::WeightedPolicy, keel::wbc::NullClock, float>;

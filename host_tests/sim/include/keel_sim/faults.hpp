@@ -25,7 +25,7 @@
 //                 plant only; the controller keeps the nominal model           plant
 //   qp_cap        the QP stopped at its iteration cap for fault_ticks (default 100): the
 //                 solver runs with max_iter = 0 and no warm start and its status is reported
-//                 as iteration_limit (FaultableSolver below). Forced, because in the stand the
+//                 as iteration_limit (FaultableSolver, faultable_solver.hpp). Forced, because in the stand the
 //                 real solver needs 0 GI iterations (the equality-constrained minimum already
 //                 satisfies every inequality), so no run-time cap can make it fail there.
 //                 The controller's reaction (kQpFailed → fallback law) is what is tested.  controller
@@ -43,31 +43,15 @@
 #include <string>
 #include <vector>
 
+#include "faultable_solver.hpp"
 #include "keel_sim/plant.hpp"
 #include "keel_sim/scenarios.hpp"
 
 namespace keel::sim {
 
-/// keel::qp::Solver that, while QpFault::force_cap is set, solves with max_iter = 0 and no warm
-/// start and reports kIterationLimit (its result z is the solver's best iterate at the cap).
-struct QpFault {
-  static inline bool force_cap = false;
-};
-template <typename S, int N, int NEq, int NIn>
-class FaultableSolver : public keel::qp::Solver<S, N, NEq, NIn> {
-  using Base = keel::qp::Solver<S, N, NEq, NIn>;
-
- public:
-  keel::qp::Status solve(const typename Base::ProblemType& p, const keel::qp::Settings& s,
-                         typename Base::ResultType& r) {
-    if (!QpFault::force_cap) return Base::solve(p, s, r);
-    keel::qp::Settings capped = s;
-    capped.max_iter = 0;
-    capped.warm_start = false;
-    if (Base::solve(p, capped, r) == keel::qp::Status::kOptimal) r.status = keel::qp::Status::kIterationLimit;
-    return r.status;
-  }
-};
+/// The forced-cap solver of keel-sim's controller (host_tests/common/controllers/faultable_solver.hpp).
+using keel::test::FaultableSolver;
+using keel::test::QpFault;
 
 class FaultInjector {
  public:

@@ -17,6 +17,20 @@
 // momentum damping k̇_d = −K_k k (C_h,ang = weight_angular). Motion tasks (frames, posture) are
 // weighted as configured in the controller; the CoM task itself is replaced by the momentum
 // objective. No torque-limit rows (as in the paper); τ beyond a limit is clamped and reported.
+//
+// Load-shared regularisation (regularisation.weight_tangential_share = w_t > 0, as the weighted
+// QP's term; tasks/regularisation.hpp): Σ_c 2μ_c² w_c ‖ρ_c‖² with the weighted QP's per-point
+// w_c = w_t f̄ / max(f_n,c, f_floor) (load_share.hpp, last tick's loads). Diagonal, so the solver
+// keeps its diagonal force block. Why it shares the tangential load like the weighted QP's
+// w_c ‖(I − nnᵀ) f_c‖²: for the 4-edge pyramid u_i = (μ d_i, 1), d_i unit at 45° + i·90°
+// (friction_cone.hpp), f_n = Σ ρ_i and f_t = μ Σ ρ_i d_i, and since Σ d_i = 0, Σ d_i d_iᵀ = 2I
+// the least ‖ρ_c‖² giving (f_n, f_t) is ρ_i = f_n/4 + d_i·f_t/(2μ), with
+// ‖ρ_c‖² = f_n²/4 + ‖f_t‖²/(2μ²) (while every ρ_i > 0, i.e. inside the pyramid). The tangential part is therefore exactly w_c ‖f_t,c‖², and the
+// normal part, (μ²/2) w_c f_n,c², has gradient μ² w_t f̄ at f_n,c = last tick's load: the same for
+// every point, so it does not pull the normal distribution towards any point (it only makes it
+// keep its proportions from tick to tick, where the tasks leave it free). The exact tangential
+// term would be a dense 4×4 block per point (ρ_1 ρ_3 and ρ_2 ρ_4 couple) and a 67-variable dense
+// Cholesky instead of 35.
 // Assembly and solve reuse WeightedFormulation with the edge-cone force model.
 #pragma once
 
@@ -26,6 +40,7 @@
 #include "keel/wbc/constraints/held_forces.hpp"
 #include "keel/wbc/constraints/friction_cone.hpp"
 #include "keel/wbc/constraints/friction_pyramid.hpp"
+#include "keel/wbc/formulations/load_share.hpp"
 #include "keel/wbc/formulations/solve_qp.hpp"
 #include "keel/wbc/formulations/traits.hpp"
 #include "keel/wbc/formulations/weighted.hpp"
@@ -39,6 +54,7 @@ class MomentumPolicy {
  public:
   using S = typename Traits::S;
   using Cone = EdgeCone<4>;
+  static_assert(Cone::kCoords == 4, "addLoadShare's factor 2μ² is the 4-edge pyramid's");
   static constexpr int kNv = Traits::kNv, kNc = Traits::kNc, kNg = Traits::kNg, kNf = Traits::kNf;
   static constexpr int kNEq = 6 + 6 * kNg, kNIn = 2 * kNc + Traits::kNj;
   using Formulation = WeightedFormulation<S, kNv, kNc, Cone, kNEq, kNIn>;
@@ -101,6 +117,7 @@ class MomentumPolicy {
       if (R.has_frame[k]) formulation.addTask(R.frame[k], P);
     if (R.has_posture) formulation.addTask(R.posture, P);
     formulation.addRegularisation(c.regularisation.weight_vdot, c.regularisation.weight_force, P);
+    if (c.regularisation.weight_tangential_share > S(0)) addLoadShare(c, out, P);
     centroidal.write(c.data, c.contacts.contact_frame, centroidal_rows);
     dropHeldForceColumns(c.contacts, centroidal_rows);  // constraints/held_forces.hpp
     bool ok = formulation.addEquality(centroidal_rows, P);
@@ -118,10 +135,24 @@ class MomentumPolicy {
     const ControllerStatus st = solveQp<typename Traits::Clock>(solver, P, c.qp_settings, result, out);
     if (st != ControllerStatus::kOk) return st;
     formulation.split(result.z, out.vdot, out.f);
+    have_solved_ = true;
     return ControllerStatus::kOk;
   }
 
  private:
+  /// 2μ_c² w_c on every ρ of point c, w_c from last tick's loads (out.f, still last tick's here);
+  /// left out after a fallback tick and before the first solve (load_share.hpp).
+  template <class Ctrl, class Output>
+  void addLoadShare(const Ctrl& c, const Output& out, Problem& P) const {
+    if (out.fallback || !have_solved_) return;
+    S w[kNc];
+    Eigen::Matrix<S, 3, 1> n[kNc];
+    if (!loadShareWeights(c.contacts, c.regularisation, out.f, w, n)) return;
+    for (int k = 0; k < kNc; ++k) w[k] *= S(2) * cone_mu_[k] * cone_mu_[k];
+    formulation.addForceDiagonal(w, P);
+  }
+
+  bool have_solved_ = false;
   S cone_mu_[kNc];
   Eigen::Matrix<S, 3, 3> cone_R_[kNc];
 };

@@ -134,6 +134,16 @@ class WeightedFormulation {
     }
   }
 
+  /// Add Σ_c w_c ‖x_c‖² over each contact's force variables x_c (kK of them; w[c] ≥ 0, 0 skips
+  /// it): diagonal, so H keeps its diagonal force block. The momentum-based policy's load-shared
+  /// term on the cone-edge intensities (momentum_policy.hpp).
+  void addForceDiagonal(const S (&w)[NC], Problem& p) const {
+    for (int c = 0; c < NC; ++c) {
+      if (!(w[c] > S(0))) continue;
+      for (int e = 0; e < kK; ++e) p.H(NV + kK * c + e, NV + kK * c + e) += S(2) * w[c];
+    }
+  }
+
   /// Append rows as equalities A z = lower (lower = upper). False if capacity is exceeded.
   template <int R>
   bool addEquality(const ConstraintRows<S, R, NV, kNf>& c, Problem& p) const {

@@ -6,6 +6,7 @@
 
 #include <keel/qp/types.hpp>
 
+#include "keel/wbc/formulations/load_share.hpp"
 #include "keel/wbc/formulations/solve_qp.hpp"
 #include "keel/wbc/formulations/traits.hpp"
 #include "keel/wbc/formulations/weighted.hpp"
@@ -73,31 +74,15 @@ class WeightedPolicy {
   }
 
  private:
-  /// w_c = w_t · f̄ / max(f_n,c, f_floor) from the previous tick's solved forces (out.f, still
-  /// last tick's here), over the points in contact (regularisation.hpp). After a fallback tick
-  /// or before the first solve the loads are not known and the term is left out.
+  /// The load-shared tangential term with last tick's loads (out.f, still last tick's here;
+  /// load_share.hpp). After a fallback tick or before the first solve the loads are not known
+  /// and the term is left out.
   template <class Ctrl, class Output>
   void addTangentialShare(const Ctrl& c, const Output& out, Problem& P) const {
     if (out.fallback || !have_solved_) return;
-    S fn[kNc], w[kNc];
+    S w[kNc];
     Eigen::Matrix<S, 3, 1> n[kNc];
-    S sum = S(0);
-    int count = 0;
-    for (int k = 0; k < kNc; ++k) {
-      n[k] = c.contacts.contact[k].params.R_WC.col(2);
-      fn[k] = n[k].dot(out.f.template segment<3>(3 * k));
-      w[k] = S(0);
-      if (!c.contacts.contact[k].inContact()) continue;
-      sum += fn[k] > S(0) ? fn[k] : S(0);
-      ++count;
-    }
-    if (count == 0 || !(sum > S(0))) return;
-    const S mean = sum / S(count);
-    const S floor = c.regularisation.share_load_floor > S(0) ? c.regularisation.share_load_floor : S(1);
-    for (int k = 0; k < kNc; ++k)
-      if (c.contacts.contact[k].inContact())
-        w[k] = c.regularisation.weight_tangential_share * mean / (fn[k] > floor ? fn[k] : floor);
-    formulation.addTangentialShare(w, n, P);
+    if (loadShareWeights(c.contacts, c.regularisation, out.f, w, n)) formulation.addTangentialShare(w, n, P);
   }
 
   bool have_solved_ = false;

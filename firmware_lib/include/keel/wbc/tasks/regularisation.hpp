@@ -4,8 +4,9 @@
 // formulation puts it at the lowest priority. The force term acts on the formulation's force
 // variables (f, or the cone coefficients β).
 //
-// Load-shared tangential regularisation (optional, weight_tangential_share > 0; weighted QP with
-// DirectForce): Σ_c w_c ‖(I − n_c n_cᵀ) f_c‖² with w_c = w_t · f̄ / max(f_n,c, f_floor), f_n,c the
+// Load-shared tangential regularisation (optional, weight_tangential_share > 0; the weighted QP
+// with DirectForce, and the momentum-based policy as an equivalent diagonal term on its cone-edge
+// intensities, momentum_policy.hpp): Σ_c w_c ‖(I − n_c n_cᵀ) f_c‖² with w_c = w_t · f̄ / max(f_n,c, f_floor), f_n,c the
 // normal force of point c on the previous solved tick and f̄ their mean over the points in
 // contact. With the isotropic term alone, min Σ‖f_t,c‖² subject to Σ f_t,c = F_t splits the
 // tangential load equally over the points, whatever their normal loads: a lightly loaded foot
