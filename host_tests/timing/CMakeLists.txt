@@ -5,10 +5,27 @@ if(TARGET keel_g1 AND TARGET keel_qp)
   # keel_g1_torque_hash: hash of 10 s of commanded G1 torques (torque_hash.hpp), printed.
   add_executable(keel_g1_torque_hash torque_hash_main.cpp)
   target_link_libraries(keel_g1_torque_hash PRIVATE keel::g1 keel::qp keel::firmware keel::deterministic keel::test_controllers)
-  add_test(NAME keel_timing_torque_hash COMMAND keel_g1_torque_hash)
-  set_tests_properties(keel_timing_torque_hash PROPERTIES LABELS "timing;determinism")
+  # On a cross target with the host build's binary at hand (KEEL_HOST_TORQUE_HASH, `./keel cross`
+  # passes it for aarch64): the target's 10 s hash and torque bit patterns must equal the host's
+  # (compare_torque_hash.cmake); otherwise the program runs alone (exit status: every tick kOk).
+  set(KEEL_HOST_TORQUE_HASH "" CACHE FILEPATH
+      "cross builds: the host build's keel_g1_torque_hash, compared bitwise with the target's (empty: no comparison)")
+  if(CMAKE_CROSSCOMPILING AND KEEL_HOST_TORQUE_HASH)
+    add_test(NAME keel_timing_torque_hash_vs_host
+             COMMAND ${CMAKE_COMMAND} -DHOST=${KEEL_HOST_TORQUE_HASH} -DTARGET=$<TARGET_FILE:keel_g1_torque_hash>
+                     "-DEMULATOR=${CMAKE_CROSSCOMPILING_EMULATOR}" -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_torque_hash.cmake)
+    set_tests_properties(keel_timing_torque_hash_vs_host PROPERTIES LABELS "timing;determinism" TIMEOUT 600)
+  else()
+    add_test(NAME keel_timing_torque_hash COMMAND keel_g1_torque_hash)
+    set_tests_properties(keel_timing_torque_hash PROPERTIES LABELS "timing;determinism")
+  endif()
   keel_add_gtest(keel_timing_determinism_test SOURCES torque_hash_test.cpp
                  LIBS keel::g1 keel::qp keel::deterministic keel::test_controllers LABELS determinism)
+  if(KEEL_TARGET_TESTS_ONLY)
+    # Under QEMU a G1 tick costs ~2.3 ms: the in-process run-to-run check runs 3 s there (the
+    # 10 s sequence is keel_timing_torque_hash_vs_host's, bitwise against the host).
+    target_compile_definitions(keel_timing_determinism_test PRIVATE KEEL_TORQUE_HASH_TICKS=3000)
+  endif()
 endif()
 if(KEEL_TARGET_TESTS_ONLY)
   return()

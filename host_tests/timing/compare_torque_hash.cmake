@@ -3,8 +3,13 @@
 # identical (bitwise: the lines carry the IEEE-754 bit patterns).
 #   cmake -DHOST=<host binary> -DTARGET=<cross binary> [-DEMULATOR="qemu-aarch64;-L;/usr/aarch64-linux-gnu"]
 #         -P compare_torque_hash.cmake
-# Used by the host CTest keel_timing_torque_hash_aarch64 (KEEL_AARCH64_BUILD_DIR) and callable
-# from CI after both builds.
+# Used by the cross CTest keel_timing_torque_hash_vs_host (KEEL_HOST_TORQUE_HASH; `./keel cross`
+# sets it for aarch64), by the host CTest keel_timing_torque_hash_aarch64 (KEEL_AARCH64_BUILD_DIR),
+# and callable by hand after both builds.
+if(NOT EXISTS "${HOST}")
+  message(FATAL_ERROR "host binary ${HOST} not found: build it first "
+                      "(cmake --build <host build> --target keel_g1_torque_hash)")
+endif()
 if(NOT EXISTS "${TARGET}")
   message(FATAL_ERROR "cross binary ${TARGET} not found: build it first "
                       "(cmake --build <aarch64 build> --target keel_g1_torque_hash)")

@@ -8,21 +8,30 @@
 
 namespace {
 
+#ifndef KEEL_TORQUE_HASH_TICKS
+#define KEEL_TORQUE_HASH_TICKS 10000  // 10 s, the whole synthetic sequence
+#endif
+// Cross targets under QEMU run 3 s here (host_tests/timing/CMakeLists.txt): double support only;
+// their full 10 s sequence is compared bitwise with the host's by keel_timing_torque_hash_vs_host.
+constexpr long kTicks = KEEL_TORQUE_HASH_TICKS;
+
 TEST(TorqueHash, TenSecondsBitwiseIdenticalRunToRun) {
-  const keel::timing::TorqueHashResult a = keel::timing::torqueHash();
+  const keel::timing::TorqueHashResult a = keel::timing::torqueHash(kTicks);
   (void)keel::timing::torqueHash(1234);  // a shorter run in between
-  const keel::timing::TorqueHashResult b = keel::timing::torqueHash();
+  const keel::timing::TorqueHashResult b = keel::timing::torqueHash(kTicks);
   std::printf("[ hash ] 0x%016llx, ticks %ld (double %ld, single %ld, switch %ld), not ok %ld, GI iterations %ld\n",
               static_cast<unsigned long long>(a.hash), a.ticks, a.by_kind[0], a.by_kind[1], a.by_kind[2],
               a.not_ok, a.qp_iterations);
   EXPECT_EQ(a.hash, b.hash);
   EXPECT_EQ(a.qp_iterations, b.qp_iterations);
   for (int j = 0; j < keel::timing::kNj; ++j) EXPECT_EQ(a.tau_last[j], b.tau_last[j]) << j;
-  // The workload is what it claims: every kind of tick, all solved (no fallback torques).
-  EXPECT_EQ(a.ticks, 10000);
+  // The workload is what it claims: every kind of tick (in the 10 s sequence), all solved.
+  EXPECT_EQ(a.ticks, kTicks);
   EXPECT_GT(a.by_kind[0], 1000);
-  EXPECT_GT(a.by_kind[1], 1000);
-  EXPECT_GT(a.by_kind[2], 50);
+  if (kTicks == 10000) {
+    EXPECT_GT(a.by_kind[1], 1000);
+    EXPECT_GT(a.by_kind[2], 50);
+  }
   EXPECT_EQ(a.not_ok, 0);
 }
 
