@@ -68,4 +68,17 @@ inline void g1ProjectOntoSoles(const G1Config& q, Eigen::Matrix<double, keel::g1
   v.segment<12>(6) = A.fullPivLu().solve(b);
 }
 
+/// Per foot g of the G1's 8 sole points (left 0–3, right 4–7) from the world-frame point forces
+/// f (24) [N]: the friction utilisation |Σ f_t| / Σ f_n (a foot slides as one body) and the
+/// normal load Σ f_n [N].
+template <class VecF>
+void g1FootLoads(const VecF& f, double (&utilisation)[2], double (&normal)[2]) {
+  for (int g = 0; g < 2; ++g) {
+    Eigen::Vector3d F = Eigen::Vector3d::Zero();
+    for (int k = 4 * g; k < 4 * g + 4; ++k) F += f.template segment<3>(3 * k);
+    utilisation[g] = F.template head<2>().norm() / F.z();
+    normal[g] = F.z();
+  }
+}
+
 }  // namespace keel::test

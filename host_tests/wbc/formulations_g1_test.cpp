@@ -228,14 +228,8 @@ TEST(G1Formulations, MomentumLoadSharedTangentialForcesFollowTheNormalLoads) {
     c->com.cdd_ref = Eigen::Vector3d(0, 0.8, 0);
     for (int k = 0; k < 5; ++k) ASSERT_EQ(c->tick(q, v).status, ControllerStatus::kOk);
     checkPhysics(*c, q, v, 1e-8);
-    double* foot = wt == 0 ? foot_off : foot_on;
     double fz[2];
-    for (int g = 0; g < 2; ++g) {
-      Eigen::Vector3d F = Eigen::Vector3d::Zero();
-      for (int k = 4 * g; k < 4 * g + 4; ++k) F += c->output().f.segment<3>(3 * k);
-      foot[g] = F.head<2>().norm() / F.z();
-      fz[g] = F.z();
-    }
+    keel::test::g1FootLoads(c->output().f, wt == 0 ? foot_off : foot_on, fz);
     EXPECT_GT(std::max(fz[0], fz[1]), 2 * std::min(fz[0], fz[1])) << "w " << wt;  // unequal loads
   }
   EXPECT_GT(std::max(foot_off[0], foot_off[1]), 2 * std::min(foot_off[0], foot_off[1]));

@@ -242,16 +242,9 @@ TEST(G1Stance, LoadSharedTangentialForcesFollowTheNormalLoads) {
     c->com.cdd_ref = Eigen::Vector3d(0, 0.8, 0);
     for (int k = 0; k < 5; ++k) tickAndCheck(*c, q, v);
     (w == 0 ? u_off : u_on) = frictionUtilisation(*c);
-    double* foot = w == 0 ? foot_off : foot_on;
-    for (int g = 0; g < 2; ++g) {
-      Eigen::Vector3d F = Eigen::Vector3d::Zero();
-      for (int k = 4 * g; k < 4 * g + 4; ++k) F += c->output().f.segment<3>(3 * k);
-      foot[g] = F.head<2>().norm() / F.z();
-    }
-    // the unequal loads the test needs: one foot carries at least twice the other's load
-    double fl = 0, fr = 0;
-    for (int k = 0; k < 4; ++k) fl += c->output().f[3 * k + 2], fr += c->output().f[3 * (k + 4) + 2];
-    EXPECT_GT(std::max(fl, fr), 2 * std::min(fl, fr)) << "w " << w;
+    double fz[2];  // the unequal loads the test needs: one foot carries at least twice the other's
+    keel::test::g1FootLoads(c->output().f, w == 0 ? foot_off : foot_on, fz);
+    EXPECT_GT(std::max(fz[0], fz[1]), 2 * std::min(fz[0], fz[1])) << "w " << w;
   }
   ASSERT_EQ(u_off.size(), 8u);
   ASSERT_EQ(u_on.size(), 8u);
