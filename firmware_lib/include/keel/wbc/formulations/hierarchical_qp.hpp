@@ -180,6 +180,30 @@ class HierarchicalQp {
   }
 
  private:
+  /// Sparse row × Z. The task and inequality rows are mostly zeros (a friction-pyramid row has 3
+  /// non-zeros of NX = 59, a joint-limit or posture row 1), and forming C Z and A Z densely,
+  /// Σ_c C_ic Z_cj over all NX columns for every row and null-space column, was a third of the
+  /// hierarchical QP's instructions (G1 stand, callgrind). gatherNonZeros keeps the row's
+  /// non-zero entries in column order; sparseDot sums exactly the dense sum's non-zero terms in
+  /// the dense order, so the result is bitwise the dense one: the skipped terms are (±0)·Z_cj = ±0
+  /// (Z is finite: an orthonormal basis), the sum starts at +0 and is never −0 (in round to
+  /// nearest, a sum is −0 only when both operands are), and s + (±0) = s for s ≠ −0.
+  template <class Row>
+  int gatherNonZeros(const Row& r) {
+    int nnz = 0;
+    for (int c = 0; c < NX; ++c)
+      if (r[c] != S(0)) {
+        nz_val_[nnz] = r[c];
+        nz_col_[nnz++] = c;
+      }
+    return nnz;
+  }
+  S sparseDot(int nnz, int j) const {
+    S s = S(0);
+    for (int t = 0; t < nnz; ++t) s += nz_val_[t] * Z(nz_col_[t], j);
+    return s;
+  }
+
   /// Ā (m×nz) into Ab_ and b̄ into bb_ for the rows of level k; returns m.
   int gatherLevel(int k) {
     int m = 0;
@@ -192,11 +216,8 @@ class HierarchicalQp {
     for (int i = 0; i < m; ++i) {
       const int row = rows_[i];
       const S sw = std::sqrt(w[row]);
-      for (int j = 0; j < nz; ++j) {
-        S s = S(0);
-        for (int c = 0; c < NX; ++c) s += A(row, c) * Z(c, j);
-        Ab_(i, j) = sw * s;
-      }
+      const int nnz = gatherNonZeros(A.row(row));  // sparseDots: bitwise the dense sum
+      for (int j = 0; j < nz; ++j) Ab_(i, j) = sw * sparseDot(nnz, j);
       bb_[i] = sw * (b[row] - (A.row(row) * x).value());
     }
     return m;
@@ -313,11 +334,8 @@ class HierarchicalQp {
     for (int i = 0; i < n_in; ++i) {
       if (in_level[i] > k) continue;
       const S cx = (C.row(i) * x).value();
-      for (int j = 0; j < nz; ++j) {
-        S s = S(0);
-        for (int c = 0; c < NX; ++c) s += C(i, c) * Z(c, j);
-        p.C(row_count, j) = s;
-      }
+      const int nnz = gatherNonZeros(C.row(i));  // a friction row has 3 of NX, a joint-limit row 1
+      for (int j = 0; j < nz; ++j) p.C(row_count, j) = sparseDot(nnz, j);
       for (int j = nz; j < p.n; ++j) p.C(row_count, j) = S(0);
       if (in_level[i] == k) {
         p.C(row_count, nz + own) = S(1);
@@ -388,6 +406,8 @@ class HierarchicalQp {
 
   int rows_[NLevelRowsMax > 0 ? NLevelRowsMax : 1] = {};
   int own_row_[NSlackMax > 0 ? NSlackMax : 1] = {};
+  S nz_val_[NX] = {};  ///< gatherNonZeros: the row's non-zero entries …
+  int nz_col_[NX] = {};  ///< … and their columns, increasing
   int rank_ = 0, level_rank_last_ = 0;
   Eigen::Matrix<S, NLevelRowsMax, NX> Ab_;
   Eigen::Matrix<S, NLevelRowsMax, 1> bb_;
