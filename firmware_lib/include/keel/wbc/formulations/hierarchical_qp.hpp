@@ -232,12 +232,17 @@ class HierarchicalQp {
     rank_ = m > 0 ? int(qr_.rank()) : 0;
     if (rank_ > nz) rank_ = nz;
   }
-  /// Householder reflector k of the QR (acts on coordinates k..nz−1): y ← H_k y.
+  /// Householder reflector k of the QR (acts on coordinates k..nz−1): y ← H_k y. A reflector
+  /// with τ = 0 is the identity and is skipped: Āᵀ is zero-padded to NLevelRowsMax columns, so
+  /// every reflector past the level's m rows has τ = 0 (Eigen's makeHouseholder on a zero column),
+  /// and applying them was most of shrinkNullSpace's NX·nz·nz work (G1 stand: m = 6–29 of up to
+  /// 59). (Applying one changes y only by y − (±0), the same value up to the sign of a zero entry.)
   template <class Vec>
   void applyReflector(int k, Vec& y) const {
     const int len = nz - k;
     if (len <= 1) return;
     const S tau = qr_.hCoeffs()[k];
+    if (tau == S(0)) return;
     S s = y[k];
     for (int i = 1; i < len; ++i) s += qr_.matrixQR()(k + i, k) * y[k + i];
     s *= tau;
