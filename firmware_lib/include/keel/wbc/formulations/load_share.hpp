@@ -8,20 +8,22 @@
 namespace keel::wbc {
 
 /// w_c = w_t · f̄ / max(f_n,c, f_floor) for every point c in contact (0 for the others), with
-/// f_n,c = n_c · f_c from the previous tick's solved forces f_prev (3·NC, world frame [N]),
-/// n_c = R_WC e_z the unit contact normal in W, and f̄ the mean of max(f_n,c, 0) over the points
-/// in contact [N]. f_floor = share_load_floor (≤ 0: 1 N). w_t [1/N²].
-/// False when the loads are not known (no point in contact, or none loaded); the caller also
-/// skips the term after a fallback tick and before its first solve (f_prev is not a solution then).
-template <typename S, int NC, class Contacts, class Reg, class VecF>
-bool loadShareWeights(const Contacts& contacts, const Reg& reg, const VecF& f_prev, S (&w)[NC],
+/// f_n,c = n_c · f_c from the previous tick's solved forces (out.f, 3·NC, world frame [N]; still
+/// last tick's when a policy assembles), n_c = R_WC e_z the unit contact normal in W, and f̄ the
+/// mean of max(f_n,c, 0) over the points in contact [N]. f_floor = share_load_floor (≤ 0: 1 N).
+/// w_t [1/N²]. False, and the term is to be left out, when the loads are not known: after a
+/// fallback tick (out.f is not a solution), before the first solve (out.f is zero: no loaded
+/// point), or with no point in contact.
+template <typename S, int NC, class Contacts, class Reg, class Output>
+bool loadShareWeights(const Contacts& contacts, const Reg& reg, const Output& out, S (&w)[NC],
                       Eigen::Matrix<S, 3, 1> (&n)[NC]) {
+  if (out.fallback) return false;
   S fn[NC];
   S sum = S(0);
   int count = 0;
   for (int k = 0; k < NC; ++k) {
     n[k] = contacts.contact[k].params.R_WC.col(2);
-    fn[k] = n[k].dot(f_prev.template segment<3>(3 * k));
+    fn[k] = n[k].dot(out.f.template segment<3>(3 * k));
     w[k] = S(0);
     if (!contacts.contact[k].inContact()) continue;
     sum += fn[k] > S(0) ? fn[k] : S(0);

@@ -135,24 +135,21 @@ class MomentumPolicy {
     const ControllerStatus st = solveQp<typename Traits::Clock>(solver, P, c.qp_settings, result, out);
     if (st != ControllerStatus::kOk) return st;
     formulation.split(result.z, out.vdot, out.f);
-    have_solved_ = true;
     return ControllerStatus::kOk;
   }
 
  private:
-  /// 2μ_c² w_c on every ρ of point c, w_c from last tick's loads (out.f, still last tick's here);
-  /// left out after a fallback tick and before the first solve (load_share.hpp).
+  /// 2μ_c² w_c on every ρ of point c, w_c from last tick's loads (load_share.hpp: left out when
+  /// they are not known).
   template <class Ctrl, class Output>
   void addLoadShare(const Ctrl& c, const Output& out, Problem& P) const {
-    if (out.fallback || !have_solved_) return;
     S w[kNc];
-    Eigen::Matrix<S, 3, 1> n[kNc];
-    if (!loadShareWeights(c.contacts, c.regularisation, out.f, w, n)) return;
+    Eigen::Matrix<S, 3, 1> n[kNc];  // unused here (the term is the same along every edge)
+    if (!loadShareWeights(c.contacts, c.regularisation, out, w, n)) return;
     for (int k = 0; k < kNc; ++k) w[k] *= S(2) * cone_mu_[k] * cone_mu_[k];
     formulation.addForceDiagonal(w, P);
   }
 
-  bool have_solved_ = false;
   S cone_mu_[kNc];
   Eigen::Matrix<S, 3, 3> cone_R_[kNc];
 };

@@ -69,23 +69,19 @@ class WeightedPolicy {
     const ControllerStatus st = solveQp<typename Traits::Clock>(solver, problem, c.qp_settings, result, out);
     if (st != ControllerStatus::kOk) return st;
     formulation.split(result.z, out.vdot, out.f);
-    have_solved_ = true;
     return ControllerStatus::kOk;
   }
 
  private:
-  /// The load-shared tangential term with last tick's loads (out.f, still last tick's here;
-  /// load_share.hpp). After a fallback tick or before the first solve the loads are not known
-  /// and the term is left out.
+  /// The load-shared tangential term with last tick's loads (load_share.hpp: left out when they
+  /// are not known).
   template <class Ctrl, class Output>
   void addTangentialShare(const Ctrl& c, const Output& out, Problem& P) const {
-    if (out.fallback || !have_solved_) return;
     S w[kNc];
     Eigen::Matrix<S, 3, 1> n[kNc];
-    if (loadShareWeights(c.contacts, c.regularisation, out.f, w, n)) formulation.addTangentialShare(w, n, P);
+    if (loadShareWeights(c.contacts, c.regularisation, out, w, n)) formulation.addTangentialShare(w, n, P);
   }
 
-  bool have_solved_ = false;
   S cone_mu_[kNc];
   Eigen::Matrix<S, 3, 3> cone_R_[kNc];
 };
