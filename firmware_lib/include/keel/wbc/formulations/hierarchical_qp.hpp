@@ -27,8 +27,9 @@
 // rows exactly, which is feasible since the level is feasible up to the O(ε) bias. A level with a
 // larger slack (truly infeasible rows) keeps its w*, as in Bellicoso et al.
 //
-// Null-space basis without allocation: Āᵀ Π = Q R by a fixed-size column-pivoting Householder QR
-// (Golub & Van Loan, Matrix Computations, 4th ed., §5.4.1), rank r from |R_ii| > threshold·|R_11|;
+// Null-space basis without allocation: Āᵀ Π = Q R by a column-pivoting Householder QR of the
+// nz × m block in use (col_piv_qr.hpp; Golub & Van Loan, Matrix Computations, 4th ed., §5.4.1),
+// rank r from |R_ii| > threshold·max|R_kk|;
 // null(Ā) = Q[:, r:nz]. Z·Q is formed by applying the r..nz Householder reflectors to Z from the
 // right (never forming Q), Q y by applying them to y from the left. The minimum-norm solution:
 // with y = (Qᵀu)[0:r], Ā u = Π [R11 R12]ᵀ y, so y solves (R11 R11ᵀ + R12 R12ᵀ) y = [R11 R12] Πᵀ b̄
@@ -42,11 +43,11 @@
 // each with its own solver so that warm starts carry from tick to tick).
 #pragma once
 
-#include <Eigen/Cholesky>
-#include <Eigen/QR>
+#include <Eigen/Core>
 #include <keel/qp/types.hpp>
 
 #include "keel/wbc/common.hpp"
+#include "keel/wbc/formulations/col_piv_qr.hpp"
 
 namespace keel::wbc {
 
@@ -222,60 +223,50 @@ class HierarchicalQp {
     }
     return m;
   }
-  /// QR with column pivoting of Āᵀ (nz×m, zero-padded to NX×NLevelRowsMax).
+  /// QR with column pivoting of Āᵀ (nz×m; only that block is factored).
   void factorLevel(int m) {
-    AbT_.setZero();
+    auto& AbT = qr_.input();
     for (int i = 0; i < m; ++i)
-      for (int j = 0; j < nz; ++j) AbT_(j, i) = Ab_(i, j);
-    qr_.setThreshold(rank_threshold);
-    qr_.compute(AbT_);
-    rank_ = m > 0 ? int(qr_.rank()) : 0;
+      for (int j = 0; j < nz; ++j) AbT(j, i) = Ab_(i, j);
+    qr_.factor(nz, m, rank_threshold);
+    rank_ = m > 0 ? qr_.rank() : 0;
     if (rank_ > nz) rank_ = nz;
   }
   /// Householder reflector k of the QR (acts on coordinates k..nz−1): y ← H_k y. A reflector
-  /// with τ = 0 is the identity and is skipped: Āᵀ is zero-padded to NLevelRowsMax columns, so
-  /// every reflector past the level's m rows has τ = 0 (Eigen's makeHouseholder on a zero column),
-  /// and applying them was most of shrinkNullSpace's NX·nz·nz work (G1 stand: m = 6–29 of up to
-  /// 59). (Applying one changes y only by y − (±0), the same value up to the sign of a zero entry.)
+  /// with τ = 0 is the identity and is skipped.
   template <class Vec>
   void applyReflector(int k, Vec& y) const {
     const int len = nz - k;
     if (len <= 1) return;
-    const S tau = qr_.hCoeffs()[k];
+    const S tau = qr_.tau(k);
     if (tau == S(0)) return;
     S s = y[k];
-    for (int i = 1; i < len; ++i) s += qr_.matrixQR()(k + i, k) * y[k + i];
+    for (int i = 1; i < len; ++i) s += qr_.at(k + i, k) * y[k + i];
     s *= tau;
     y[k] -= s;
-    for (int i = 1; i < len; ++i) y[k + i] -= s * qr_.matrixQR()(k + i, k);
+    for (int i = 1; i < len; ++i) y[k + i] -= s * qr_.at(k + i, k);
   }
-  int numReflectors() const { return nz < NLevelRowsMax ? nz : NLevelRowsMax; }
+  /// min(nz, m): the reflectors of the factorisation (Q = H_0 … H_{steps−1}).
+  int numReflectors() const { return qr_.steps(); }
   /// du = Ā⁺ b̄ (minimum-norm least squares).
   void minNormSolve(int m, VecX& du) {
     du.setZero();
     const int r = rank_;
     if (r == 0) return;
-    const auto& QR = qr_.matrixQR();
     // Πᵀ b̄ : row i of Āᵀ's column permutation
     Eigen::Matrix<S, NLevelRowsMax, 1> pb;
-    for (int i = 0; i < NLevelRowsMax; ++i) pb[i] = S(0);
-    for (int i = 0; i < NLevelRowsMax; ++i) {
-      const int src = int(qr_.colsPermutation().indices()[i]);
-      pb[i] = src < m ? bb_[src] : S(0);
-    }
+    for (int i = 0; i < m; ++i) pb[i] = bb_[qr_.perm(i)];
     // G y = h with G = R11 R11ᵀ + R12 R12ᵀ (r×r), h = [R11 R12] Πᵀ b̄ ; R = upper part of QR
-    Eigen::Matrix<S, NX, NX> G;
+    Eigen::Matrix<S, NX, NX> G;  // only the leading r×r block is written and read
     VecX h;
-    G.setZero();
-    h.setZero();
     for (int i = 0; i < r; ++i) {
       for (int j = 0; j <= i; ++j) {
         S s = S(0);
-        for (int c = i; c < NLevelRowsMax; ++c) s += QR(i, c) * QR(j, c);  // R(i,c) = 0 for c < i
+        for (int c = i; c < m; ++c) s += qr_.at(i, c) * qr_.at(j, c);  // R(i,c) = 0 for c < i
         G(i, j) = G(j, i) = s;
       }
       S t = S(0);
-      for (int c = i; c < NLevelRowsMax; ++c) t += QR(i, c) * pb[c];
+      for (int c = i; c < m; ++c) t += qr_.at(i, c) * pb[c];
       h[i] = t;
     }
     // Cholesky on the leading r×r block (bounded loops, no allocation)
@@ -383,10 +374,12 @@ class HierarchicalQp {
     int own = 0;
     for (int i = 0; i < n_in; ++i) own += in_level[i] == k ? 1 : 0;
     p.n = nz + own;
-    p.H.setZero();
     int rows = 0;
-    fillCommon(k, m, p, rows, own);
+    fillCommon(k, m, p, rows, own);  // H's lower triangle, leading nz×nz block
+    // The slack block: H = blkdiag(H_uu, I), lower triangle of the n×n block in use (the solver
+    // reads nothing else, qp/solver.hpp; zeroing all kNs×kNs was 109 kB of stores per level).
     for (int j = nz; j < nz + own; ++j) {
+      for (int i = 0; i < j; ++i) p.H(j, i) = S(0);
       p.H(j, j) = S(1);
       p.g[j] = S(0);
     }
@@ -416,8 +409,7 @@ class HierarchicalQp {
   int rank_ = 0, level_rank_last_ = 0;
   Eigen::Matrix<S, NLevelRowsMax, NX> Ab_;
   Eigen::Matrix<S, NLevelRowsMax, 1> bb_;
-  Eigen::Matrix<S, NX, NLevelRowsMax> AbT_;
-  Eigen::ColPivHouseholderQR<Eigen::Matrix<S, NX, NLevelRowsMax>> qr_;
+  ColPivQr<S, NX, NLevelRowsMax> qr_;  ///< of Āᵀ (nz × m)
   TaskProblem task_problem_;
   TaskResult task_result_;
   TaskSolver task_solver_[NLevels];
