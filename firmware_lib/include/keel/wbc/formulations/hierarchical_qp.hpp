@@ -130,6 +130,7 @@ class HierarchicalQp {
     x.setZero();
     Z.setIdentity();
     nz = NX;
+    refreshZt();
     slack.setZero();
     bool ineq_above = false;
     for (int k = 0; k < NLevels; ++k) {
@@ -159,7 +160,7 @@ class HierarchicalQp {
       // x ← x + Z u
       for (int i = 0; i < NX; ++i) {
         S s = S(0);
-        for (int j = 0; j < nz; ++j) s += Z(i, j) * du[j];
+        for (int j = 0; j < nz; ++j) s += Zt_(i, j) * du[j];  // = Z(i, j), contiguous
         x[i] += s;
       }
       // residual of this level
@@ -199,10 +200,22 @@ class HierarchicalQp {
       }
     return nnz;
   }
-  S sparseDot(int nnz, int j) const {
-    S s = S(0);
-    for (int t = 0; t < nnz; ++t) s += nz_val_[t] * Z(nz_col_[t], j);
-    return s;
+  /// out[j] = Σ_t val_t Z(c_t, j) for j < nz, t in column order (the gathered row times Z), each
+  /// sum starting at +0: per element the same operations in the same order as one sparse dot per
+  /// column, so bitwise the same; as one axpy per non-zero over a row of Zt_ (Z row-major) the
+  /// compiler can run the elementwise loop in SIMD lanes without reordering anything.
+  void rowTimesZ(int nnz, S* out) const {
+    for (int j = 0; j < nz; ++j) out[j] = S(0);
+    for (int t = 0; t < nnz; ++t) {
+      const S a = nz_val_[t];
+      const S* __restrict zr = Zt_.data() + nz_col_[t] * NX;
+      for (int j = 0; j < nz; ++j) out[j] += a * zr[j];
+    }
+  }
+  /// Zt_ ← Z (the first nz columns), after every change of Z.
+  void refreshZt() {
+    for (int i = 0; i < NX; ++i)
+      for (int j = 0; j < nz; ++j) Zt_(i, j) = Z(i, j);
   }
 
   /// Ā (m×nz) into Ab_ and b̄ into bb_ for the rows of level k; returns m.
@@ -217,8 +230,10 @@ class HierarchicalQp {
     for (int i = 0; i < m; ++i) {
       const int row = rows_[i];
       const S sw = std::sqrt(w[row]);
-      const int nnz = gatherNonZeros(A.row(row));  // sparseDots: bitwise the dense sum
-      for (int j = 0; j < nz; ++j) Ab_(i, j) = sw * sparseDot(nnz, j);
+      const int nnz = gatherNonZeros(A.row(row));  // rowTimesZ: bitwise the dense sum
+      S az[NX];
+      rowTimesZ(nnz, az);
+      for (int j = 0; j < nz; ++j) Ab_(i, j) = sw * az[j];
       bb_[i] = sw * (b[row] - (A.row(row) * x).value());
     }
     return m;
@@ -295,17 +310,40 @@ class HierarchicalQp {
     for (int k = numReflectors() - 1; k >= 0; --k) applyReflector(k, du);  // du = Q [y; 0]
   }
   /// Z[:, :nz] ← (Z Q)[:, r:nz]; nz ← nz − r.
+  /// Z Q = Z H_0 H_1 …: reflector k acts on columns k … nz−1 of every row, zᵢ ← zᵢ − τ(zᵢ·v)vᵀ.
+  /// Applied to all rows at once, column by column (Z is column-major): s = Z[:, k] + Σ_c v_c
+  /// Z[:, k+c], s ← τ s, Z[:, k+c] −= v_c s. Per row these are applyReflector's operations in
+  /// its order (bitwise the same as one row at a time), as elementwise loops over contiguous
+  /// columns that the compiler can run in SIMD lanes.
   void shrinkNullSpace() {
     const int nr = numReflectors();
-    for (int i = 0; i < NX; ++i) {  // row i of Z times Q = (Qᵀ zᵢ)ᵀ: apply reflectors in order
-      VecX zi;
-      for (int j = 0; j < NX; ++j) zi[j] = j < nz ? Z(i, j) : S(0);
-      for (int k = 0; k < nr; ++k) applyReflector(k, zi);
-      for (int j = 0; j < nz - rank_; ++j) Z(i, j) = zi[rank_ + j];
-      for (int j = nz - rank_; j < NX; ++j) Z(i, j) = S(0);
+    for (int k = 0; k < nr; ++k) {
+      const int len = nz - k;
+      if (len <= 1) continue;
+      const S tau = qr_.tau(k);
+      if (tau == S(0)) continue;
+      S s[NX];
+      const S* zk = Z.data() + k * NX;
+      for (int i = 0; i < NX; ++i) s[i] = zk[i];
+      for (int c = 1; c < len; ++c) {
+        const S vc = qr_.at(k + c, k);
+        const S* __restrict zc = Z.data() + (k + c) * NX;
+        for (int i = 0; i < NX; ++i) s[i] += vc * zc[i];
+      }
+      for (int i = 0; i < NX; ++i) s[i] *= tau;
+      S* zkw = Z.data() + k * NX;
+      for (int i = 0; i < NX; ++i) zkw[i] -= s[i];
+      for (int c = 1; c < len; ++c) {
+        const S vc = qr_.at(k + c, k);
+        S* __restrict zc = Z.data() + (k + c) * NX;
+        for (int i = 0; i < NX; ++i) zc[i] -= s[i] * vc;
+      }
     }
+    for (int j = 0; j < nz - rank_; ++j) Z.col(j) = Z.col(rank_ + j);
+    for (int j = nz - rank_; j < NX; ++j) Z.col(j).setZero();
     level_rank_last_ = rank_;
     nz -= rank_;
+    refreshZt();
   }
   /// The level's cost in u: H_uu = ĀᵀĀ + ε I, g_u = −Āᵀ b̄. Rows of higher (and own) inequalities.
   template <class P>
@@ -331,7 +369,9 @@ class HierarchicalQp {
       if (in_level[i] > k) continue;
       const S cx = (C.row(i) * x).value();
       const int nnz = gatherNonZeros(C.row(i));  // a friction row has 3 of NX, a joint-limit row 1
-      for (int j = 0; j < nz; ++j) p.C(row_count, j) = sparseDot(nnz, j);
+      S cz[NX];
+      rowTimesZ(nnz, cz);
+      for (int j = 0; j < nz; ++j) p.C(row_count, j) = cz[j];
       for (int j = nz; j < p.n; ++j) p.C(row_count, j) = S(0);
       if (in_level[i] == k) {
         p.C(row_count, nz + own) = S(1);
@@ -410,6 +450,7 @@ class HierarchicalQp {
   Eigen::Matrix<S, NLevelRowsMax, NX> Ab_;
   Eigen::Matrix<S, NLevelRowsMax, 1> bb_;
   ColPivQr<S, NX, NLevelRowsMax> qr_;  ///< of Āᵀ (nz × m)
+  Eigen::Matrix<S, NX, NX, Eigen::RowMajor> Zt_;  ///< Z, row-major (rowTimesZ)
   TaskProblem task_problem_;
   TaskResult task_result_;
   TaskSolver task_solver_[NLevels];
