@@ -83,9 +83,10 @@ class DynamicallyConsistentProjection {
     const Eigen::Matrix<S, R, R> Lpinv = es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose();
     const Eigen::Matrix<S, NV, R> Jbar = MJt * Lpinv;
     qdd.noalias() += Jbar * e;
-    const MatV P = MatV::Identity() - Jbar * Jp;
-    const MatV Nn = N * P;
-    N = Nn;
+    // N ← N (I − J̄ J_pre) = N − (N J̄) J_pre: a rank-R update, 2·NV²·R multiply-adds instead of
+    // NV³ + NV²·R for forming I − J̄ J_pre and the product (G1: R = 3 … 29 against NV = 35).
+    const Eigen::Matrix<S, NV, R> NJbar = N * Jbar;
+    N.noalias() -= NJbar * Jp;
   }
 
  private:
