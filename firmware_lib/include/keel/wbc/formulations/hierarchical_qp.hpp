@@ -323,16 +323,17 @@ class HierarchicalQp {
       const S tau = qr_.tau(k);
       if (tau == S(0)) continue;
       S s[NX];
-      const S* zk = Z.data() + k * NX;
+      S* zk = Z.data() + k * NX;
       for (int i = 0; i < NX; ++i) s[i] = zk[i];
       for (int c = 1; c < len; ++c) {
         const S vc = qr_.at(k + c, k);
         const S* __restrict zc = Z.data() + (k + c) * NX;
         for (int i = 0; i < NX; ++i) s[i] += vc * zc[i];
       }
-      for (int i = 0; i < NX; ++i) s[i] *= tau;
-      S* zkw = Z.data() + k * NX;
-      for (int i = 0; i < NX; ++i) zkw[i] -= s[i];
+      for (int i = 0; i < NX; ++i) {
+        s[i] *= tau;
+        zk[i] -= s[i];
+      }
       for (int c = 1; c < len; ++c) {
         const S vc = qr_.at(k + c, k);
         S* __restrict zc = Z.data() + (k + c) * NX;
