@@ -9,21 +9,72 @@
 # Works from a Keel checkout (add_subdirectory) and from an installed Keel (find_package(keel)).
 include_guard(GLOBAL)
 
-# KEEL_DYNAMICS_ARCH_FLAGS: extra instruction-set flags for the generated dynamics libraries only
-# (e.g. "-mavx2" on an x86-64 host). Empty by default: portable binaries.
-# ABI-safe: keel::deterministic defines EIGEN_DONT_VECTORIZE, which sets Eigen's static alignment
-# to 0 whatever the ISA, so Data<S> has the same layout in every TU. On the G1 the VEX (3-operand)
-# encoding removes ~20 % of the instructions of the body-local recursions (register copies), and
-# -mavx2 gave bitwise the default build's results (every output of update/rnea/crba/nle on 1000
-# states). Do NOT use -march=native or -mfma: GCC 12's SLP vectoriser then emits vfmaddsub in the
-# G1 code despite -ffp-contract=off, and the results are no longer bitwise.
-set(KEEL_DYNAMICS_ARCH_FLAGS "" CACHE STRING "Extra ISA flags for the generated dynamics (e.g. -mavx2); empty = portable")
-function(keel_apply_dynamics_arch_flags target)
-  if(KEEL_DYNAMICS_ARCH_FLAGS AND NOT CMAKE_CROSSCOMPILING)
+# KEEL_DYNAMICS_ARCH_FLAGS: extra compile flags for the generated dynamics libraries only (the
+# controller, the QP solver and the tests keep the project's flags).
+#   auto (default)  native x86-64 builds: -mavx2 when the build machine's CPU and OS support AVX2
+#                   (a probe is run at configure time, result cached in KEEL_HOST_HAS_AVX2), and
+#                   GCC's SLP vectoriser off (-fno-tree-slp-vectorize; clang: -fno-slp-vectorize).
+#                   Cross builds, other CPUs, KEEL_DETERMINISTIC=OFF: nothing.
+#   none            nothing: the flags of the rest of the build (portable x86-64 baseline binaries)
+#   anything else   used as given (e.g. "-mavx2"); not applied when cross-compiling.
+# Why (keel_dynamics_bench medians, G1, GCC 12 -O3, pinned, Intel Xeon 2.6 GHz VM, 2026-12-15):
+# the straight-line body recursions are long SSA chains with far more live values than registers.
+# The VEX (3-operand) encoding of -mavx2 removes the register copies of SSE2's destructive
+# 2-operand form (rnea 11.5 k -> 8.9 k instructions, crba 12.9 k -> 9.9 k); the SLP vectoriser
+# packs pairs of scalar chains into vectors and pays for it in shuffles: with it on, -mavx2 made
+# centerOfMass 6 % and centerOfMassDrift 11 % slower. With both (auto) against none:
+# crba 1.59 -> 0.93 us, centerOfMass 0.86 -> 0.68, frameJacobians4 0.93 -> 0.78,
+# frameJacobianDrifts4 1.01 -> 0.89, centroidalMap 1.89 -> 1.27, centroidalMomentum 3.14 -> 2.66,
+# fused update 4.89 -> 4.34; rnea (1.15) and nonLinearEffects (1.15) unchanged.
+# Results stay bitwise: no FMA (-mavx2 does not imply -mfma; -ffp-contract=off), no reassociation,
+# only the encoding and the vector packing change. host_tests/codegen's reference vectors and the
+# aarch64 torque hash (keel_timing_torque_hash_vs_host) compare the host build with the cross
+# builds bitwise. ABI-safe: keel::deterministic defines EIGEN_DONT_VECTORIZE, which sets Eigen's
+# static alignment to 0 whatever the ISA, so Data<S> has the same layout in every TU.
+# Do NOT use -march=native or -mfma: GCC 12's SLP vectoriser then emits vfmaddsub in the G1 code
+# despite -ffp-contract=off, and the results are no longer bitwise.
+set(KEEL_DYNAMICS_ARCH_FLAGS "auto" CACHE STRING
+    "Extra flags for the generated dynamics: auto (AVX2 if the build machine has it, no SLP), none, or flags")
+
+function(keel_resolve_dynamics_arch_flags out)
+  set(flags "")
+  if(KEEL_DYNAMICS_ARCH_FLAGS STREQUAL "auto")
+    if(NOT CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$"
+       AND CMAKE_CXX_COMPILER_ID MATCHES "^(GNU|Clang)$" AND NOT (DEFINED KEEL_DETERMINISTIC AND NOT KEEL_DETERMINISTIC))
+      if(NOT DEFINED KEEL_HOST_HAS_AVX2)
+        set(probe_dir "${CMAKE_BINARY_DIR}/CMakeFiles/keel_avx2_probe")
+        file(WRITE "${probe_dir}/probe.cpp"
+             "int main() { __builtin_cpu_init(); return __builtin_cpu_supports(\"avx2\") ? 0 : 1; }\n")
+        try_run(run_rc compile_ok "${probe_dir}" "${probe_dir}/probe.cpp" COMPILE_DEFINITIONS -mavx2)
+        if(compile_ok AND "${run_rc}" STREQUAL "0")
+          set(has ON)
+        else()
+          set(has OFF)
+        endif()
+        set(KEEL_HOST_HAS_AVX2 ${has} CACHE BOOL "The build machine's CPU and OS support AVX2 (probed once)")
+        message(STATUS "Keel: build machine supports AVX2: ${has}")
+      endif()
+      if(KEEL_HOST_HAS_AVX2)
+        list(APPEND flags -mavx2)
+      endif()
+      if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+        list(APPEND flags -fno-tree-slp-vectorize)
+      else()
+        list(APPEND flags -fno-slp-vectorize)
+      endif()
+    endif()
+  elseif(NOT KEEL_DYNAMICS_ARCH_FLAGS STREQUAL "none" AND KEEL_DYNAMICS_ARCH_FLAGS AND NOT CMAKE_CROSSCOMPILING)
     if(DEFINED KEEL_DETERMINISTIC AND NOT KEEL_DETERMINISTIC)
       message(FATAL_ERROR "KEEL_DYNAMICS_ARCH_FLAGS needs KEEL_DETERMINISTIC=ON (EIGEN_DONT_VECTORIZE keeps the ABI)")
     endif()
     separate_arguments(flags NATIVE_COMMAND "${KEEL_DYNAMICS_ARCH_FLAGS}")
+  endif()
+  set(${out} "${flags}" PARENT_SCOPE)
+endfunction()
+
+function(keel_apply_dynamics_arch_flags target)
+  keel_resolve_dynamics_arch_flags(flags)
+  if(flags)
     target_compile_options(${target} PRIVATE ${flags})
   endif()
 endfunction()
