@@ -39,6 +39,13 @@ void emitKinematics(Code& c) {
     c.line(std::string("const ") + M3 + " R_" + r + " = " + M3 + "::Identity();");
   }
   c.zeros.insert("p_" + r);
+  // cos and sin of every revolute joint first (see emitJointSinCos in emit_local.cpp: the call
+  // would otherwise spill every value live across it, in the middle of the recursion).
+  for (std::size_t b = 1; b < m.bodies.size(); ++b) {
+    const Joint& J = m.joints[m.bodies[b].joint];
+    if (J.type != JointType::Prismatic)
+      c.line("const SinCos<S> sc_" + J.name + " = keel::math::sinCos(q[" + idx(J.q) + "]);");
+  }
   for (std::size_t b = 1; b < m.bodies.size(); ++b) {
     const Body& B = m.bodies[b];
     const Joint& J = m.joints[B.joint];
@@ -57,7 +64,6 @@ void emitKinematics(Code& c) {
       c.def(V3, "p_" + n, {c.ref("p_" + P), c.colComb("R_" + P, B.X_PJ.p), c.scale(c.colComb(T, J.axis), qi)});
       continue;
     }
-    c.line("const SinCos<S> sc_" + jn + " = keel::math::sinCos(" + qi + ");");
     const std::string cq = "sc_" + jn + ".c", sq = "sc_" + jn + ".s";
     const std::string R = "R_" + n;
     if (J.axis_index >= 0) {

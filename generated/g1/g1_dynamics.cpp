@@ -27,8 +27,36 @@ template <typename S>
   // ---- kinematics: R_<body> = R_W<body>, p_<body> = p_Base<body>_W
   w.p_WB = Vec3<S>{{q[0], q[1], q[2]}};
   w.R_pelvis = keel::spatial::rotationFromQuaternion<S>(q[3], q[4], q[5], q[6]);
-  // left_hip_pitch_joint (revolute about +y): pelvis -> left_hip_pitch_link
   const SinCos<S> sc_left_hip_pitch_joint = keel::math::sinCos(q[7]);
+  const SinCos<S> sc_left_hip_roll_joint = keel::math::sinCos(q[8]);
+  const SinCos<S> sc_left_hip_yaw_joint = keel::math::sinCos(q[9]);
+  const SinCos<S> sc_left_knee_joint = keel::math::sinCos(q[10]);
+  const SinCos<S> sc_left_ankle_pitch_joint = keel::math::sinCos(q[11]);
+  const SinCos<S> sc_left_ankle_roll_joint = keel::math::sinCos(q[12]);
+  const SinCos<S> sc_right_hip_pitch_joint = keel::math::sinCos(q[13]);
+  const SinCos<S> sc_right_hip_roll_joint = keel::math::sinCos(q[14]);
+  const SinCos<S> sc_right_hip_yaw_joint = keel::math::sinCos(q[15]);
+  const SinCos<S> sc_right_knee_joint = keel::math::sinCos(q[16]);
+  const SinCos<S> sc_right_ankle_pitch_joint = keel::math::sinCos(q[17]);
+  const SinCos<S> sc_right_ankle_roll_joint = keel::math::sinCos(q[18]);
+  const SinCos<S> sc_waist_yaw_joint = keel::math::sinCos(q[19]);
+  const SinCos<S> sc_waist_roll_joint = keel::math::sinCos(q[20]);
+  const SinCos<S> sc_waist_pitch_joint = keel::math::sinCos(q[21]);
+  const SinCos<S> sc_left_shoulder_pitch_joint = keel::math::sinCos(q[22]);
+  const SinCos<S> sc_left_shoulder_roll_joint = keel::math::sinCos(q[23]);
+  const SinCos<S> sc_left_shoulder_yaw_joint = keel::math::sinCos(q[24]);
+  const SinCos<S> sc_left_elbow_joint = keel::math::sinCos(q[25]);
+  const SinCos<S> sc_left_wrist_roll_joint = keel::math::sinCos(q[26]);
+  const SinCos<S> sc_left_wrist_pitch_joint = keel::math::sinCos(q[27]);
+  const SinCos<S> sc_left_wrist_yaw_joint = keel::math::sinCos(q[28]);
+  const SinCos<S> sc_right_shoulder_pitch_joint = keel::math::sinCos(q[29]);
+  const SinCos<S> sc_right_shoulder_roll_joint = keel::math::sinCos(q[30]);
+  const SinCos<S> sc_right_shoulder_yaw_joint = keel::math::sinCos(q[31]);
+  const SinCos<S> sc_right_elbow_joint = keel::math::sinCos(q[32]);
+  const SinCos<S> sc_right_wrist_roll_joint = keel::math::sinCos(q[33]);
+  const SinCos<S> sc_right_wrist_pitch_joint = keel::math::sinCos(q[34]);
+  const SinCos<S> sc_right_wrist_yaw_joint = keel::math::sinCos(q[35]);
+  // left_hip_pitch_joint (revolute about +y): pelvis -> left_hip_pitch_link
   w.R_left_hip_pitch_link.col(1) = w.R_pelvis.col(1);
   w.R_left_hip_pitch_link.col(2) = w.R_pelvis.col(2) * sc_left_hip_pitch_joint.c + w.R_pelvis.col(0) * sc_left_hip_pitch_joint.s;
   w.R_left_hip_pitch_link.col(0) = w.R_pelvis.col(0) * sc_left_hip_pitch_joint.c - w.R_pelvis.col(2) * sc_left_hip_pitch_joint.s;
@@ -38,13 +66,11 @@ template <typename S>
   T_left_hip_roll_link.col(0) = (w.R_left_hip_pitch_link.col(0) * S(0.98474394479503113) + w.R_left_hip_pitch_link.col(2) * S(0.17400966406932891));
   T_left_hip_roll_link.col(1) = (w.R_left_hip_pitch_link.col(1));
   T_left_hip_roll_link.col(2) = (w.R_left_hip_pitch_link.col(0) * S(-0.17400966406932891) + w.R_left_hip_pitch_link.col(2) * S(0.98474394479503113));
-  const SinCos<S> sc_left_hip_roll_joint = keel::math::sinCos(q[8]);
   w.R_left_hip_roll_link.col(0) = T_left_hip_roll_link.col(0);
   w.R_left_hip_roll_link.col(1) = T_left_hip_roll_link.col(1) * sc_left_hip_roll_joint.c + T_left_hip_roll_link.col(2) * sc_left_hip_roll_joint.s;
   w.R_left_hip_roll_link.col(2) = T_left_hip_roll_link.col(2) * sc_left_hip_roll_joint.c - T_left_hip_roll_link.col(1) * sc_left_hip_roll_joint.s;
   w.p_left_hip_roll_link = w.p_left_hip_pitch_link + (w.R_left_hip_pitch_link.col(1) * S(0.051999999999999998) + w.R_left_hip_pitch_link.col(2) * S(-0.030464999999999999));
   // left_hip_yaw_joint (revolute about +z): left_hip_roll_link -> left_hip_yaw_link
-  const SinCos<S> sc_left_hip_yaw_joint = keel::math::sinCos(q[9]);
   w.R_left_hip_yaw_link.col(2) = w.R_left_hip_roll_link.col(2);
   w.R_left_hip_yaw_link.col(0) = w.R_left_hip_roll_link.col(0) * sc_left_hip_yaw_joint.c + w.R_left_hip_roll_link.col(1) * sc_left_hip_yaw_joint.s;
   w.R_left_hip_yaw_link.col(1) = w.R_left_hip_roll_link.col(1) * sc_left_hip_yaw_joint.c - w.R_left_hip_roll_link.col(0) * sc_left_hip_yaw_joint.s;
@@ -54,25 +80,21 @@ template <typename S>
   T_left_knee_link.col(0) = (w.R_left_hip_yaw_link.col(0) * S(0.98474394479503113) + w.R_left_hip_yaw_link.col(2) * S(-0.17400966406932891));
   T_left_knee_link.col(1) = (w.R_left_hip_yaw_link.col(1));
   T_left_knee_link.col(2) = (w.R_left_hip_yaw_link.col(0) * S(0.17400966406932891) + w.R_left_hip_yaw_link.col(2) * S(0.98474394479503113));
-  const SinCos<S> sc_left_knee_joint = keel::math::sinCos(q[10]);
   w.R_left_knee_link.col(1) = T_left_knee_link.col(1);
   w.R_left_knee_link.col(2) = T_left_knee_link.col(2) * sc_left_knee_joint.c + T_left_knee_link.col(0) * sc_left_knee_joint.s;
   w.R_left_knee_link.col(0) = T_left_knee_link.col(0) * sc_left_knee_joint.c - T_left_knee_link.col(2) * sc_left_knee_joint.s;
   w.p_left_knee_link = w.p_left_hip_yaw_link + (w.R_left_hip_yaw_link.col(0) * S(-0.078272999999999995) + w.R_left_hip_yaw_link.col(1) * S(0.0021489) + w.R_left_hip_yaw_link.col(2) * S(-0.17734));
   // left_ankle_pitch_joint (revolute about +y): left_knee_link -> left_ankle_pitch_link
-  const SinCos<S> sc_left_ankle_pitch_joint = keel::math::sinCos(q[11]);
   w.R_left_ankle_pitch_link.col(1) = w.R_left_knee_link.col(1);
   w.R_left_ankle_pitch_link.col(2) = w.R_left_knee_link.col(2) * sc_left_ankle_pitch_joint.c + w.R_left_knee_link.col(0) * sc_left_ankle_pitch_joint.s;
   w.R_left_ankle_pitch_link.col(0) = w.R_left_knee_link.col(0) * sc_left_ankle_pitch_joint.c - w.R_left_knee_link.col(2) * sc_left_ankle_pitch_joint.s;
   w.p_left_ankle_pitch_link = w.p_left_knee_link + (w.R_left_knee_link.col(1) * S(-9.4444999999999994e-05) + w.R_left_knee_link.col(2) * S(-0.30001));
   // left_ankle_roll_joint (revolute about +x): left_ankle_pitch_link -> left_ankle_roll_link
-  const SinCos<S> sc_left_ankle_roll_joint = keel::math::sinCos(q[12]);
   w.R_left_ankle_roll_link.col(0) = w.R_left_ankle_pitch_link.col(0);
   w.R_left_ankle_roll_link.col(1) = w.R_left_ankle_pitch_link.col(1) * sc_left_ankle_roll_joint.c + w.R_left_ankle_pitch_link.col(2) * sc_left_ankle_roll_joint.s;
   w.R_left_ankle_roll_link.col(2) = w.R_left_ankle_pitch_link.col(2) * sc_left_ankle_roll_joint.c - w.R_left_ankle_pitch_link.col(1) * sc_left_ankle_roll_joint.s;
   w.p_left_ankle_roll_link = w.p_left_ankle_pitch_link + (w.R_left_ankle_pitch_link.col(2) * S(-0.017558000000000001));
   // right_hip_pitch_joint (revolute about +y): pelvis -> right_hip_pitch_link
-  const SinCos<S> sc_right_hip_pitch_joint = keel::math::sinCos(q[13]);
   w.R_right_hip_pitch_link.col(1) = w.R_pelvis.col(1);
   w.R_right_hip_pitch_link.col(2) = w.R_pelvis.col(2) * sc_right_hip_pitch_joint.c + w.R_pelvis.col(0) * sc_right_hip_pitch_joint.s;
   w.R_right_hip_pitch_link.col(0) = w.R_pelvis.col(0) * sc_right_hip_pitch_joint.c - w.R_pelvis.col(2) * sc_right_hip_pitch_joint.s;
@@ -82,13 +104,11 @@ template <typename S>
   T_right_hip_roll_link.col(0) = (w.R_right_hip_pitch_link.col(0) * S(0.98474394479503113) + w.R_right_hip_pitch_link.col(2) * S(0.17400966406932891));
   T_right_hip_roll_link.col(1) = (w.R_right_hip_pitch_link.col(1));
   T_right_hip_roll_link.col(2) = (w.R_right_hip_pitch_link.col(0) * S(-0.17400966406932891) + w.R_right_hip_pitch_link.col(2) * S(0.98474394479503113));
-  const SinCos<S> sc_right_hip_roll_joint = keel::math::sinCos(q[14]);
   w.R_right_hip_roll_link.col(0) = T_right_hip_roll_link.col(0);
   w.R_right_hip_roll_link.col(1) = T_right_hip_roll_link.col(1) * sc_right_hip_roll_joint.c + T_right_hip_roll_link.col(2) * sc_right_hip_roll_joint.s;
   w.R_right_hip_roll_link.col(2) = T_right_hip_roll_link.col(2) * sc_right_hip_roll_joint.c - T_right_hip_roll_link.col(1) * sc_right_hip_roll_joint.s;
   w.p_right_hip_roll_link = w.p_right_hip_pitch_link + (w.R_right_hip_pitch_link.col(1) * S(-0.051999999999999998) + w.R_right_hip_pitch_link.col(2) * S(-0.030464999999999999));
   // right_hip_yaw_joint (revolute about +z): right_hip_roll_link -> right_hip_yaw_link
-  const SinCos<S> sc_right_hip_yaw_joint = keel::math::sinCos(q[15]);
   w.R_right_hip_yaw_link.col(2) = w.R_right_hip_roll_link.col(2);
   w.R_right_hip_yaw_link.col(0) = w.R_right_hip_roll_link.col(0) * sc_right_hip_yaw_joint.c + w.R_right_hip_roll_link.col(1) * sc_right_hip_yaw_joint.s;
   w.R_right_hip_yaw_link.col(1) = w.R_right_hip_roll_link.col(1) * sc_right_hip_yaw_joint.c - w.R_right_hip_roll_link.col(0) * sc_right_hip_yaw_joint.s;
@@ -98,36 +118,30 @@ template <typename S>
   T_right_knee_link.col(0) = (w.R_right_hip_yaw_link.col(0) * S(0.98474394479503113) + w.R_right_hip_yaw_link.col(2) * S(-0.17400966406932891));
   T_right_knee_link.col(1) = (w.R_right_hip_yaw_link.col(1));
   T_right_knee_link.col(2) = (w.R_right_hip_yaw_link.col(0) * S(0.17400966406932891) + w.R_right_hip_yaw_link.col(2) * S(0.98474394479503113));
-  const SinCos<S> sc_right_knee_joint = keel::math::sinCos(q[16]);
   w.R_right_knee_link.col(1) = T_right_knee_link.col(1);
   w.R_right_knee_link.col(2) = T_right_knee_link.col(2) * sc_right_knee_joint.c + T_right_knee_link.col(0) * sc_right_knee_joint.s;
   w.R_right_knee_link.col(0) = T_right_knee_link.col(0) * sc_right_knee_joint.c - T_right_knee_link.col(2) * sc_right_knee_joint.s;
   w.p_right_knee_link = w.p_right_hip_yaw_link + (w.R_right_hip_yaw_link.col(0) * S(-0.078272999999999995) + w.R_right_hip_yaw_link.col(1) * S(-0.0021489) + w.R_right_hip_yaw_link.col(2) * S(-0.17734));
   // right_ankle_pitch_joint (revolute about +y): right_knee_link -> right_ankle_pitch_link
-  const SinCos<S> sc_right_ankle_pitch_joint = keel::math::sinCos(q[17]);
   w.R_right_ankle_pitch_link.col(1) = w.R_right_knee_link.col(1);
   w.R_right_ankle_pitch_link.col(2) = w.R_right_knee_link.col(2) * sc_right_ankle_pitch_joint.c + w.R_right_knee_link.col(0) * sc_right_ankle_pitch_joint.s;
   w.R_right_ankle_pitch_link.col(0) = w.R_right_knee_link.col(0) * sc_right_ankle_pitch_joint.c - w.R_right_knee_link.col(2) * sc_right_ankle_pitch_joint.s;
   w.p_right_ankle_pitch_link = w.p_right_knee_link + (w.R_right_knee_link.col(1) * S(9.4444999999999994e-05) + w.R_right_knee_link.col(2) * S(-0.30001));
   // right_ankle_roll_joint (revolute about +x): right_ankle_pitch_link -> right_ankle_roll_link
-  const SinCos<S> sc_right_ankle_roll_joint = keel::math::sinCos(q[18]);
   w.R_right_ankle_roll_link.col(0) = w.R_right_ankle_pitch_link.col(0);
   w.R_right_ankle_roll_link.col(1) = w.R_right_ankle_pitch_link.col(1) * sc_right_ankle_roll_joint.c + w.R_right_ankle_pitch_link.col(2) * sc_right_ankle_roll_joint.s;
   w.R_right_ankle_roll_link.col(2) = w.R_right_ankle_pitch_link.col(2) * sc_right_ankle_roll_joint.c - w.R_right_ankle_pitch_link.col(1) * sc_right_ankle_roll_joint.s;
   w.p_right_ankle_roll_link = w.p_right_ankle_pitch_link + (w.R_right_ankle_pitch_link.col(2) * S(-0.017558000000000001));
   // waist_yaw_joint (revolute about +z): pelvis -> waist_yaw_link
-  const SinCos<S> sc_waist_yaw_joint = keel::math::sinCos(q[19]);
   w.R_waist_yaw_link.col(2) = w.R_pelvis.col(2);
   w.R_waist_yaw_link.col(0) = w.R_pelvis.col(0) * sc_waist_yaw_joint.c + w.R_pelvis.col(1) * sc_waist_yaw_joint.s;
   w.R_waist_yaw_link.col(1) = w.R_pelvis.col(1) * sc_waist_yaw_joint.c - w.R_pelvis.col(0) * sc_waist_yaw_joint.s;
   // waist_roll_joint (revolute about +x): waist_yaw_link -> waist_roll_link
-  const SinCos<S> sc_waist_roll_joint = keel::math::sinCos(q[20]);
   w.R_waist_roll_link.col(0) = w.R_waist_yaw_link.col(0);
   w.R_waist_roll_link.col(1) = w.R_waist_yaw_link.col(1) * sc_waist_roll_joint.c + w.R_waist_yaw_link.col(2) * sc_waist_roll_joint.s;
   w.R_waist_roll_link.col(2) = w.R_waist_yaw_link.col(2) * sc_waist_roll_joint.c - w.R_waist_yaw_link.col(1) * sc_waist_roll_joint.s;
   w.p_waist_roll_link = (w.R_waist_yaw_link.col(0) * S(-0.0039635) + w.R_waist_yaw_link.col(2) * S(0.043999999999999997));
   // waist_pitch_joint (revolute about +y): waist_roll_link -> torso_link
-  const SinCos<S> sc_waist_pitch_joint = keel::math::sinCos(q[21]);
   w.R_torso_link.col(1) = w.R_waist_roll_link.col(1);
   w.R_torso_link.col(2) = w.R_waist_roll_link.col(2) * sc_waist_pitch_joint.c + w.R_waist_roll_link.col(0) * sc_waist_pitch_joint.s;
   w.R_torso_link.col(0) = w.R_waist_roll_link.col(0) * sc_waist_pitch_joint.c - w.R_waist_roll_link.col(2) * sc_waist_pitch_joint.s;
@@ -137,7 +151,6 @@ template <typename S>
   T_left_shoulder_pitch_link.col(0) = (w.R_torso_link.col(0) * S(0.99999998013693969) + w.R_torso_link.col(1) * S(-0.00019158999853865032) + w.R_torso_link.col(2) * S(-5.4948999972347917e-05));
   T_left_shoulder_pitch_link.col(1) = (w.R_torso_link.col(0) * S(0.00019931412428081187) + w.R_torso_link.col(1) * S(0.96124587436941389) + w.R_torso_link.col(2) * S(0.27569245416162719));
   T_left_shoulder_pitch_link.col(2) = (w.R_torso_link.col(0) * S(-4.173657985922152e-10) + w.R_torso_link.col(1) * S(-0.27569245963764316) + w.R_torso_link.col(2) * S(0.96124589346272193));
-  const SinCos<S> sc_left_shoulder_pitch_joint = keel::math::sinCos(q[22]);
   w.R_left_shoulder_pitch_link.col(1) = T_left_shoulder_pitch_link.col(1);
   w.R_left_shoulder_pitch_link.col(2) = T_left_shoulder_pitch_link.col(2) * sc_left_shoulder_pitch_joint.c + T_left_shoulder_pitch_link.col(0) * sc_left_shoulder_pitch_joint.s;
   w.R_left_shoulder_pitch_link.col(0) = T_left_shoulder_pitch_link.col(0) * sc_left_shoulder_pitch_joint.c - T_left_shoulder_pitch_link.col(2) * sc_left_shoulder_pitch_joint.s;
@@ -147,37 +160,31 @@ template <typename S>
   T_left_shoulder_roll_link.col(0) = (w.R_left_shoulder_pitch_link.col(0));
   T_left_shoulder_roll_link.col(1) = (w.R_left_shoulder_pitch_link.col(1) * S(0.96126243473093342) + w.R_left_shoulder_pitch_link.col(2) * S(-0.27563477932793234));
   T_left_shoulder_roll_link.col(2) = (w.R_left_shoulder_pitch_link.col(1) * S(0.27563477932793234) + w.R_left_shoulder_pitch_link.col(2) * S(0.96126243473093342));
-  const SinCos<S> sc_left_shoulder_roll_joint = keel::math::sinCos(q[23]);
   w.R_left_shoulder_roll_link.col(0) = T_left_shoulder_roll_link.col(0);
   w.R_left_shoulder_roll_link.col(1) = T_left_shoulder_roll_link.col(1) * sc_left_shoulder_roll_joint.c + T_left_shoulder_roll_link.col(2) * sc_left_shoulder_roll_joint.s;
   w.R_left_shoulder_roll_link.col(2) = T_left_shoulder_roll_link.col(2) * sc_left_shoulder_roll_joint.c - T_left_shoulder_roll_link.col(1) * sc_left_shoulder_roll_joint.s;
   w.p_left_shoulder_roll_link = w.p_left_shoulder_pitch_link + (w.R_left_shoulder_pitch_link.col(1) * S(0.037999999999999999) + w.R_left_shoulder_pitch_link.col(2) * S(-0.013831));
   // left_shoulder_yaw_joint (revolute about +z): left_shoulder_roll_link -> left_shoulder_yaw_link
-  const SinCos<S> sc_left_shoulder_yaw_joint = keel::math::sinCos(q[24]);
   w.R_left_shoulder_yaw_link.col(2) = w.R_left_shoulder_roll_link.col(2);
   w.R_left_shoulder_yaw_link.col(0) = w.R_left_shoulder_roll_link.col(0) * sc_left_shoulder_yaw_joint.c + w.R_left_shoulder_roll_link.col(1) * sc_left_shoulder_yaw_joint.s;
   w.R_left_shoulder_yaw_link.col(1) = w.R_left_shoulder_roll_link.col(1) * sc_left_shoulder_yaw_joint.c - w.R_left_shoulder_roll_link.col(0) * sc_left_shoulder_yaw_joint.s;
   w.p_left_shoulder_yaw_link = w.p_left_shoulder_roll_link + (w.R_left_shoulder_roll_link.col(1) * S(0.0062399999999999999) + w.R_left_shoulder_roll_link.col(2) * S(-0.1032));
   // left_elbow_joint (revolute about +y): left_shoulder_yaw_link -> left_elbow_link
-  const SinCos<S> sc_left_elbow_joint = keel::math::sinCos(q[25]);
   w.R_left_elbow_link.col(1) = w.R_left_shoulder_yaw_link.col(1);
   w.R_left_elbow_link.col(2) = w.R_left_shoulder_yaw_link.col(2) * sc_left_elbow_joint.c + w.R_left_shoulder_yaw_link.col(0) * sc_left_elbow_joint.s;
   w.R_left_elbow_link.col(0) = w.R_left_shoulder_yaw_link.col(0) * sc_left_elbow_joint.c - w.R_left_shoulder_yaw_link.col(2) * sc_left_elbow_joint.s;
   w.p_left_elbow_link = w.p_left_shoulder_yaw_link + (w.R_left_shoulder_yaw_link.col(0) * S(0.015782999999999998) + w.R_left_shoulder_yaw_link.col(2) * S(-0.080518000000000006));
   // left_wrist_roll_joint (revolute about +x): left_elbow_link -> left_wrist_roll_link
-  const SinCos<S> sc_left_wrist_roll_joint = keel::math::sinCos(q[26]);
   w.R_left_wrist_roll_link.col(0) = w.R_left_elbow_link.col(0);
   w.R_left_wrist_roll_link.col(1) = w.R_left_elbow_link.col(1) * sc_left_wrist_roll_joint.c + w.R_left_elbow_link.col(2) * sc_left_wrist_roll_joint.s;
   w.R_left_wrist_roll_link.col(2) = w.R_left_elbow_link.col(2) * sc_left_wrist_roll_joint.c - w.R_left_elbow_link.col(1) * sc_left_wrist_roll_joint.s;
   w.p_left_wrist_roll_link = w.p_left_elbow_link + (w.R_left_elbow_link.col(0) * S(0.10000000000000001) + w.R_left_elbow_link.col(1) * S(0.00188791) + w.R_left_elbow_link.col(2) * S(-0.01));
   // left_wrist_pitch_joint (revolute about +y): left_wrist_roll_link -> left_wrist_pitch_link
-  const SinCos<S> sc_left_wrist_pitch_joint = keel::math::sinCos(q[27]);
   w.R_left_wrist_pitch_link.col(1) = w.R_left_wrist_roll_link.col(1);
   w.R_left_wrist_pitch_link.col(2) = w.R_left_wrist_roll_link.col(2) * sc_left_wrist_pitch_joint.c + w.R_left_wrist_roll_link.col(0) * sc_left_wrist_pitch_joint.s;
   w.R_left_wrist_pitch_link.col(0) = w.R_left_wrist_roll_link.col(0) * sc_left_wrist_pitch_joint.c - w.R_left_wrist_roll_link.col(2) * sc_left_wrist_pitch_joint.s;
   w.p_left_wrist_pitch_link = w.p_left_wrist_roll_link + (w.R_left_wrist_roll_link.col(0) * S(0.037999999999999999));
   // left_wrist_yaw_joint (revolute about +z): left_wrist_pitch_link -> left_wrist_yaw_link
-  const SinCos<S> sc_left_wrist_yaw_joint = keel::math::sinCos(q[28]);
   w.R_left_wrist_yaw_link.col(2) = w.R_left_wrist_pitch_link.col(2);
   w.R_left_wrist_yaw_link.col(0) = w.R_left_wrist_pitch_link.col(0) * sc_left_wrist_yaw_joint.c + w.R_left_wrist_pitch_link.col(1) * sc_left_wrist_yaw_joint.s;
   w.R_left_wrist_yaw_link.col(1) = w.R_left_wrist_pitch_link.col(1) * sc_left_wrist_yaw_joint.c - w.R_left_wrist_pitch_link.col(0) * sc_left_wrist_yaw_joint.s;
@@ -187,7 +194,6 @@ template <typename S>
   T_right_shoulder_pitch_link.col(0) = (w.R_torso_link.col(0) * S(0.99999998013693969) + w.R_torso_link.col(1) * S(0.00019158999853865032) + w.R_torso_link.col(2) * S(-5.4948999972347917e-05));
   T_right_shoulder_pitch_link.col(1) = (w.R_torso_link.col(0) * S(-0.00019931412428081187) + w.R_torso_link.col(1) * S(0.96124587436941389) + w.R_torso_link.col(2) * S(-0.27569245416162719));
   T_right_shoulder_pitch_link.col(2) = (w.R_torso_link.col(0) * S(-4.173657985922152e-10) + w.R_torso_link.col(1) * S(0.27569245963764316) + w.R_torso_link.col(2) * S(0.96124589346272193));
-  const SinCos<S> sc_right_shoulder_pitch_joint = keel::math::sinCos(q[29]);
   w.R_right_shoulder_pitch_link.col(1) = T_right_shoulder_pitch_link.col(1);
   w.R_right_shoulder_pitch_link.col(2) = T_right_shoulder_pitch_link.col(2) * sc_right_shoulder_pitch_joint.c + T_right_shoulder_pitch_link.col(0) * sc_right_shoulder_pitch_joint.s;
   w.R_right_shoulder_pitch_link.col(0) = T_right_shoulder_pitch_link.col(0) * sc_right_shoulder_pitch_joint.c - T_right_shoulder_pitch_link.col(2) * sc_right_shoulder_pitch_joint.s;
@@ -197,37 +203,31 @@ template <typename S>
   T_right_shoulder_roll_link.col(0) = (w.R_right_shoulder_pitch_link.col(0));
   T_right_shoulder_roll_link.col(1) = (w.R_right_shoulder_pitch_link.col(1) * S(0.96126243473093342) + w.R_right_shoulder_pitch_link.col(2) * S(0.27563477932793234));
   T_right_shoulder_roll_link.col(2) = (w.R_right_shoulder_pitch_link.col(1) * S(-0.27563477932793234) + w.R_right_shoulder_pitch_link.col(2) * S(0.96126243473093342));
-  const SinCos<S> sc_right_shoulder_roll_joint = keel::math::sinCos(q[30]);
   w.R_right_shoulder_roll_link.col(0) = T_right_shoulder_roll_link.col(0);
   w.R_right_shoulder_roll_link.col(1) = T_right_shoulder_roll_link.col(1) * sc_right_shoulder_roll_joint.c + T_right_shoulder_roll_link.col(2) * sc_right_shoulder_roll_joint.s;
   w.R_right_shoulder_roll_link.col(2) = T_right_shoulder_roll_link.col(2) * sc_right_shoulder_roll_joint.c - T_right_shoulder_roll_link.col(1) * sc_right_shoulder_roll_joint.s;
   w.p_right_shoulder_roll_link = w.p_right_shoulder_pitch_link + (w.R_right_shoulder_pitch_link.col(1) * S(-0.037999999999999999) + w.R_right_shoulder_pitch_link.col(2) * S(-0.013831));
   // right_shoulder_yaw_joint (revolute about +z): right_shoulder_roll_link -> right_shoulder_yaw_link
-  const SinCos<S> sc_right_shoulder_yaw_joint = keel::math::sinCos(q[31]);
   w.R_right_shoulder_yaw_link.col(2) = w.R_right_shoulder_roll_link.col(2);
   w.R_right_shoulder_yaw_link.col(0) = w.R_right_shoulder_roll_link.col(0) * sc_right_shoulder_yaw_joint.c + w.R_right_shoulder_roll_link.col(1) * sc_right_shoulder_yaw_joint.s;
   w.R_right_shoulder_yaw_link.col(1) = w.R_right_shoulder_roll_link.col(1) * sc_right_shoulder_yaw_joint.c - w.R_right_shoulder_roll_link.col(0) * sc_right_shoulder_yaw_joint.s;
   w.p_right_shoulder_yaw_link = w.p_right_shoulder_roll_link + (w.R_right_shoulder_roll_link.col(1) * S(-0.0062399999999999999) + w.R_right_shoulder_roll_link.col(2) * S(-0.1032));
   // right_elbow_joint (revolute about +y): right_shoulder_yaw_link -> right_elbow_link
-  const SinCos<S> sc_right_elbow_joint = keel::math::sinCos(q[32]);
   w.R_right_elbow_link.col(1) = w.R_right_shoulder_yaw_link.col(1);
   w.R_right_elbow_link.col(2) = w.R_right_shoulder_yaw_link.col(2) * sc_right_elbow_joint.c + w.R_right_shoulder_yaw_link.col(0) * sc_right_elbow_joint.s;
   w.R_right_elbow_link.col(0) = w.R_right_shoulder_yaw_link.col(0) * sc_right_elbow_joint.c - w.R_right_shoulder_yaw_link.col(2) * sc_right_elbow_joint.s;
   w.p_right_elbow_link = w.p_right_shoulder_yaw_link + (w.R_right_shoulder_yaw_link.col(0) * S(0.015782999999999998) + w.R_right_shoulder_yaw_link.col(2) * S(-0.080518000000000006));
   // right_wrist_roll_joint (revolute about +x): right_elbow_link -> right_wrist_roll_link
-  const SinCos<S> sc_right_wrist_roll_joint = keel::math::sinCos(q[33]);
   w.R_right_wrist_roll_link.col(0) = w.R_right_elbow_link.col(0);
   w.R_right_wrist_roll_link.col(1) = w.R_right_elbow_link.col(1) * sc_right_wrist_roll_joint.c + w.R_right_elbow_link.col(2) * sc_right_wrist_roll_joint.s;
   w.R_right_wrist_roll_link.col(2) = w.R_right_elbow_link.col(2) * sc_right_wrist_roll_joint.c - w.R_right_elbow_link.col(1) * sc_right_wrist_roll_joint.s;
   w.p_right_wrist_roll_link = w.p_right_elbow_link + (w.R_right_elbow_link.col(0) * S(0.10000000000000001) + w.R_right_elbow_link.col(1) * S(-0.00188791) + w.R_right_elbow_link.col(2) * S(-0.01));
   // right_wrist_pitch_joint (revolute about +y): right_wrist_roll_link -> right_wrist_pitch_link
-  const SinCos<S> sc_right_wrist_pitch_joint = keel::math::sinCos(q[34]);
   w.R_right_wrist_pitch_link.col(1) = w.R_right_wrist_roll_link.col(1);
   w.R_right_wrist_pitch_link.col(2) = w.R_right_wrist_roll_link.col(2) * sc_right_wrist_pitch_joint.c + w.R_right_wrist_roll_link.col(0) * sc_right_wrist_pitch_joint.s;
   w.R_right_wrist_pitch_link.col(0) = w.R_right_wrist_roll_link.col(0) * sc_right_wrist_pitch_joint.c - w.R_right_wrist_roll_link.col(2) * sc_right_wrist_pitch_joint.s;
   w.p_right_wrist_pitch_link = w.p_right_wrist_roll_link + (w.R_right_wrist_roll_link.col(0) * S(0.037999999999999999));
   // right_wrist_yaw_joint (revolute about +z): right_wrist_pitch_link -> right_wrist_yaw_link
-  const SinCos<S> sc_right_wrist_yaw_joint = keel::math::sinCos(q[35]);
   w.R_right_wrist_yaw_link.col(2) = w.R_right_wrist_pitch_link.col(2);
   w.R_right_wrist_yaw_link.col(0) = w.R_right_wrist_pitch_link.col(0) * sc_right_wrist_yaw_joint.c + w.R_right_wrist_pitch_link.col(1) * sc_right_wrist_yaw_joint.s;
   w.R_right_wrist_yaw_link.col(1) = w.R_right_wrist_pitch_link.col(1) * sc_right_wrist_yaw_joint.c - w.R_right_wrist_pitch_link.col(0) * sc_right_wrist_yaw_joint.s;
@@ -3570,6 +3570,35 @@ template <typename S>
 template <typename S>
 [[gnu::noinline]] void nleLocal(Data<S>& d, const ConfigVector<S>& q, const TangentVector<S>& v) {
   // ---- RNEA in body coordinates (RBDA table 5.1): nle = C v + g (a = 0)
+  const SinCos<S> Lsc_left_hip_pitch_joint = keel::math::sinCos(q[7]);
+  const SinCos<S> Lsc_left_hip_roll_joint = keel::math::sinCos(q[8]);
+  const SinCos<S> Lsc_left_hip_yaw_joint = keel::math::sinCos(q[9]);
+  const SinCos<S> Lsc_left_knee_joint = keel::math::sinCos(q[10]);
+  const SinCos<S> Lsc_left_ankle_pitch_joint = keel::math::sinCos(q[11]);
+  const SinCos<S> Lsc_left_ankle_roll_joint = keel::math::sinCos(q[12]);
+  const SinCos<S> Lsc_right_hip_pitch_joint = keel::math::sinCos(q[13]);
+  const SinCos<S> Lsc_right_hip_roll_joint = keel::math::sinCos(q[14]);
+  const SinCos<S> Lsc_right_hip_yaw_joint = keel::math::sinCos(q[15]);
+  const SinCos<S> Lsc_right_knee_joint = keel::math::sinCos(q[16]);
+  const SinCos<S> Lsc_right_ankle_pitch_joint = keel::math::sinCos(q[17]);
+  const SinCos<S> Lsc_right_ankle_roll_joint = keel::math::sinCos(q[18]);
+  const SinCos<S> Lsc_waist_yaw_joint = keel::math::sinCos(q[19]);
+  const SinCos<S> Lsc_waist_roll_joint = keel::math::sinCos(q[20]);
+  const SinCos<S> Lsc_waist_pitch_joint = keel::math::sinCos(q[21]);
+  const SinCos<S> Lsc_left_shoulder_pitch_joint = keel::math::sinCos(q[22]);
+  const SinCos<S> Lsc_left_shoulder_roll_joint = keel::math::sinCos(q[23]);
+  const SinCos<S> Lsc_left_shoulder_yaw_joint = keel::math::sinCos(q[24]);
+  const SinCos<S> Lsc_left_elbow_joint = keel::math::sinCos(q[25]);
+  const SinCos<S> Lsc_left_wrist_roll_joint = keel::math::sinCos(q[26]);
+  const SinCos<S> Lsc_left_wrist_pitch_joint = keel::math::sinCos(q[27]);
+  const SinCos<S> Lsc_left_wrist_yaw_joint = keel::math::sinCos(q[28]);
+  const SinCos<S> Lsc_right_shoulder_pitch_joint = keel::math::sinCos(q[29]);
+  const SinCos<S> Lsc_right_shoulder_roll_joint = keel::math::sinCos(q[30]);
+  const SinCos<S> Lsc_right_shoulder_yaw_joint = keel::math::sinCos(q[31]);
+  const SinCos<S> Lsc_right_elbow_joint = keel::math::sinCos(q[32]);
+  const SinCos<S> Lsc_right_wrist_roll_joint = keel::math::sinCos(q[33]);
+  const SinCos<S> Lsc_right_wrist_pitch_joint = keel::math::sinCos(q[34]);
+  const SinCos<S> Lsc_right_wrist_yaw_joint = keel::math::sinCos(q[35]);
   const S Lgz_x = S(19.620000000000001) * (q[3] * q[5] - q[6] * q[4]);
   const S Lgz_y = S(19.620000000000001) * (q[4] * q[5] + q[6] * q[3]);
   const S Lgz_z = S(9.8100000000000005) - S(19.620000000000001) * (q[3] * q[3] + q[4] * q[4]);
@@ -3585,7 +3614,6 @@ template <typename S>
   const S Ln_pelvis_x = v[4] * Lk_pelvis_z - (v[5] * Lk_pelvis_y) + (S(0.076030060304142652) * Lf_pelvis_y);
   const S Ln_pelvis_y = v[5] * Lk_pelvis_x - (v[3] * Lk_pelvis_z) - (S(0.076030060304142652) * Lf_pelvis_x);
   const S Ln_pelvis_z = v[3] * Lk_pelvis_y - (v[4] * Lk_pelvis_x);
-  const SinCos<S> Lsc_left_hip_pitch_joint = keel::math::sinCos(q[7]);
   const S Lwp_left_hip_pitch_link_x = Lsc_left_hip_pitch_joint.c * v[3] - (Lsc_left_hip_pitch_joint.s * v[5]);
   const S Lwp_left_hip_pitch_link_z = Lsc_left_hip_pitch_joint.s * v[3] + Lsc_left_hip_pitch_joint.c * v[5];
   const S Lvp_left_hip_pitch_link_x = Lsc_left_hip_pitch_joint.c * (v[0] - (S(0.1027) * v[4]) - (S(0.064451999999999995) * v[5])) - (Lsc_left_hip_pitch_joint.s * (v[2] + S(0.064451999999999995) * v[3]));
@@ -3610,7 +3638,6 @@ template <typename S>
   const S Ln_left_hip_pitch_link_x = S(0.0018109999999999999) * Lal_left_hip_pitch_link_x - (S(3.4400000000000003e-05) * Lal_left_hip_pitch_link_z) + Lw_left_hip_pitch_link_y * Lk_left_hip_pitch_link_z - (Lwp_left_hip_pitch_link_z * Lk_left_hip_pitch_link_y) + S(0.047791) * Lf_left_hip_pitch_link_z + (S(0.02606) * Lf_left_hip_pitch_link_y);
   const S Ln_left_hip_pitch_link_y = S(3.68e-05) * Lal_left_hip_pitch_link_x + S(0.00017100000000000001) * Lal_left_hip_pitch_link_z + Lwp_left_hip_pitch_link_z * Lk_left_hip_pitch_link_x - (Lwp_left_hip_pitch_link_x * Lk_left_hip_pitch_link_z) - (S(0.02606) * Lf_left_hip_pitch_link_x) - (S(0.0027409999999999999) * Lf_left_hip_pitch_link_z);
   const S Ln_left_hip_pitch_link_z = S(0.0012811999999999999) * Lal_left_hip_pitch_link_z - (S(3.4400000000000003e-05) * Lal_left_hip_pitch_link_x) + Lwp_left_hip_pitch_link_x * Lk_left_hip_pitch_link_y - (Lw_left_hip_pitch_link_y * Lk_left_hip_pitch_link_x) + S(0.0027409999999999999) * Lf_left_hip_pitch_link_y - (S(0.047791) * Lf_left_hip_pitch_link_x);
-  const SinCos<S> Lsc_left_hip_roll_joint = keel::math::sinCos(q[8]);
   const S Lwp_left_hip_roll_linkp_x = S(0.98474394479503113) * Lwp_left_hip_pitch_link_x + S(0.17400966406932891) * Lwp_left_hip_pitch_link_z;
   const S Lwp_left_hip_roll_linkp_z = S(0.98474394479503113) * Lwp_left_hip_pitch_link_z - (S(0.17400966406932891) * Lwp_left_hip_pitch_link_x);
   const S Lwp_left_hip_roll_link_y = Lsc_left_hip_roll_joint.c * Lw_left_hip_pitch_link_y + Lsc_left_hip_roll_joint.s * Lwp_left_hip_roll_linkp_z;
@@ -3646,7 +3673,6 @@ template <typename S>
   const S Ln_left_hip_roll_link_x = S(0.0023773000000000002) * Lalp_left_hip_roll_linkp_x - (S(3.8e-06) * Lal_left_hip_roll_link_y) - (S(0.00039080000000000001) * Lal_left_hip_roll_link_z) + Lwp_left_hip_roll_link_y * Lk_left_hip_roll_link_z - (Lwp_left_hip_roll_link_z * Lk_left_hip_roll_link_y) + (S(0.087933999999999998) * Lf_left_hip_roll_link_y) - (S(0.0010449999999999999) * Lf_left_hip_roll_link_z);
   const S Ln_left_hip_roll_link_y = S(0.0024123) * Lal_left_hip_roll_link_y - (S(3.8e-06) * Lalp_left_hip_roll_linkp_x) + S(1.84e-05) * Lal_left_hip_roll_link_z + Lwp_left_hip_roll_link_z * Lk_left_hip_roll_link_x - (Lw_left_hip_roll_link_x * Lk_left_hip_roll_link_z) - (S(0.087933999999999998) * Lf_left_hip_roll_link_x) - (S(0.029812000000000002) * Lf_left_hip_roll_link_z);
   const S Ln_left_hip_roll_link_z = S(1.84e-05) * Lal_left_hip_roll_link_y - (S(0.00039080000000000001) * Lalp_left_hip_roll_linkp_x) + S(0.0016595) * Lal_left_hip_roll_link_z + Lw_left_hip_roll_link_x * Lk_left_hip_roll_link_y - (Lwp_left_hip_roll_link_y * Lk_left_hip_roll_link_x) + S(0.029812000000000002) * Lf_left_hip_roll_link_y + (S(0.0010449999999999999) * Lf_left_hip_roll_link_x);
-  const SinCos<S> Lsc_left_hip_yaw_joint = keel::math::sinCos(q[9]);
   const S Lwp_left_hip_yaw_link_x = Lsc_left_hip_yaw_joint.c * Lw_left_hip_roll_link_x + Lsc_left_hip_yaw_joint.s * Lwp_left_hip_roll_link_y;
   const S Lwp_left_hip_yaw_link_y = Lsc_left_hip_yaw_joint.c * Lwp_left_hip_roll_link_y - (Lsc_left_hip_yaw_joint.s * Lw_left_hip_roll_link_x);
   const S Lvp_left_hip_yaw_link_x = Lsc_left_hip_yaw_joint.c * (Lvp_left_hip_roll_linkp_x - (S(0.12411999999999999) * Lwp_left_hip_roll_link_y)) + Lsc_left_hip_yaw_joint.s * (Lvp_left_hip_roll_link_y + S(0.025000999999999999) * Lwp_left_hip_roll_link_z + (S(0.12411999999999999) * Lw_left_hip_roll_link_x));
@@ -3674,7 +3700,6 @@ template <typename S>
   const S Ln_left_hip_yaw_link_x = S(0.0057774000000000002) * Lal_left_hip_yaw_link_x - (S(0.00054109999999999998) * Lal_left_hip_yaw_link_y) - (S(0.0023947999999999999) * Lal_left_hip_roll_link_z) + Lwp_left_hip_yaw_link_y * Lk_left_hip_yaw_link_z - (Lw_left_hip_yaw_link_z * Lk_left_hip_yaw_link_y) + (S(0.15078) * Lf_left_hip_yaw_link_y) - (S(0.010980999999999999) * Lf_left_hip_yaw_link_z);
   const S Ln_left_hip_yaw_link_y = S(0.0076124000000000001) * Lal_left_hip_yaw_link_y - (S(0.00054109999999999998) * Lal_left_hip_yaw_link_x) - (S(0.00070719999999999995) * Lal_left_hip_roll_link_z) + Lw_left_hip_yaw_link_z * Lk_left_hip_yaw_link_x - (Lwp_left_hip_yaw_link_x * Lk_left_hip_yaw_link_z) + (S(0.057709000000000003) * Lf_left_hip_yaw_link_z) - (S(0.15078) * Lf_left_hip_yaw_link_x);
   const S Ln_left_hip_yaw_link_z = -(S(0.0023947999999999999) * Lal_left_hip_yaw_link_x) - (S(0.00070719999999999995) * Lal_left_hip_yaw_link_y) + S(0.0031489999999999999) * Lal_left_hip_roll_link_z + Lwp_left_hip_yaw_link_x * Lk_left_hip_yaw_link_y - (Lwp_left_hip_yaw_link_y * Lk_left_hip_yaw_link_x) + (S(0.010980999999999999) * Lf_left_hip_yaw_link_x) - (S(0.057709000000000003) * Lf_left_hip_yaw_link_y);
-  const SinCos<S> Lsc_left_knee_joint = keel::math::sinCos(q[10]);
   const S Lwp_left_knee_linkp_x = S(0.98474394479503113) * Lwp_left_hip_yaw_link_x - (S(0.17400966406932891) * Lw_left_hip_yaw_link_z);
   const S Lwp_left_knee_linkp_z = S(0.17400966406932891) * Lwp_left_hip_yaw_link_x + S(0.98474394479503113) * Lw_left_hip_yaw_link_z;
   const S Lwp_left_knee_link_x = Lsc_left_knee_joint.c * Lwp_left_knee_linkp_x - (Lsc_left_knee_joint.s * Lwp_left_knee_linkp_z);
@@ -3710,7 +3735,6 @@ template <typename S>
   const S Ln_left_knee_link_x = S(0.011329000000000001) * Lal_left_knee_link_x + S(4.8199999999999999e-05) * Lal_left_hip_yaw_link_y - (S(4.49e-05) * Lal_left_knee_link_z) + Lw_left_knee_link_y * Lk_left_knee_link_z - (Lwp_left_knee_link_z * Lk_left_knee_link_y) + S(0.0039639999999999996) * Lf_left_knee_link_z + (S(0.12073999999999999) * Lf_left_knee_link_y);
   const S Ln_left_knee_link_y = S(4.8199999999999999e-05) * Lal_left_knee_link_x + S(0.011277000000000001) * Lal_left_hip_yaw_link_y - (S(0.00071460000000000002) * Lal_left_knee_link_z) + Lwp_left_knee_link_z * Lk_left_knee_link_x - (Lwp_left_knee_link_x * Lk_left_knee_link_z) - (S(0.12073999999999999) * Lf_left_knee_link_x) - (S(0.005457) * Lf_left_knee_link_z);
   const S Ln_left_knee_link_z = -(S(4.49e-05) * Lal_left_knee_link_x) - (S(0.00071460000000000002) * Lal_left_hip_yaw_link_y) + S(0.0015168) * Lal_left_knee_link_z + Lwp_left_knee_link_x * Lk_left_knee_link_y - (Lw_left_knee_link_y * Lk_left_knee_link_x) + S(0.005457) * Lf_left_knee_link_y - (S(0.0039639999999999996) * Lf_left_knee_link_x);
-  const SinCos<S> Lsc_left_ankle_pitch_joint = keel::math::sinCos(q[11]);
   const S Lwp_left_ankle_pitch_link_x = Lsc_left_ankle_pitch_joint.c * Lwp_left_knee_link_x - (Lsc_left_ankle_pitch_joint.s * Lwp_left_knee_link_z);
   const S Lwp_left_ankle_pitch_link_z = Lsc_left_ankle_pitch_joint.s * Lwp_left_knee_link_x + Lsc_left_ankle_pitch_joint.c * Lwp_left_knee_link_z;
   const S Lvp_left_ankle_pitch_link_x = Lsc_left_ankle_pitch_joint.c * (Lvp_left_knee_link_x + (S(9.4444999999999994e-05) * Lwp_left_knee_link_z) - (S(0.30001) * Lw_left_knee_link_y)) - (Lsc_left_ankle_pitch_joint.s * (Lvp_left_knee_link_z - (S(9.4444999999999994e-05) * Lwp_left_knee_link_x)));
@@ -3738,7 +3762,6 @@ template <typename S>
   const S Ln_left_ankle_pitch_link_x = S(8.3999999999999992e-06) * Lal_left_ankle_pitch_link_x - (S(2.9000000000000002e-06) * Lal_left_ankle_pitch_link_z) + Lw_left_ankle_pitch_link_y * Lk_left_ankle_pitch_link_z - (Lwp_left_ankle_pitch_link_z * Lk_left_ankle_pitch_link_y) - (S(0.011136999999999999) * Lf_left_ankle_pitch_link_y);
   const S Ln_left_ankle_pitch_link_y = S(1.8899999999999999e-05) * Lal_left_hip_yaw_link_y + Lwp_left_ankle_pitch_link_z * Lk_left_ankle_pitch_link_x - (Lwp_left_ankle_pitch_link_x * Lk_left_ankle_pitch_link_z) + S(0.011136999999999999) * Lf_left_ankle_pitch_link_x + (S(0.0072690000000000003) * Lf_left_ankle_pitch_link_z);
   const S Ln_left_ankle_pitch_link_z = S(1.26e-05) * Lal_left_ankle_pitch_link_z - (S(2.9000000000000002e-06) * Lal_left_ankle_pitch_link_x) + Lwp_left_ankle_pitch_link_x * Lk_left_ankle_pitch_link_y - (Lw_left_ankle_pitch_link_y * Lk_left_ankle_pitch_link_x) - (S(0.0072690000000000003) * Lf_left_ankle_pitch_link_y);
-  const SinCos<S> Lsc_left_ankle_roll_joint = keel::math::sinCos(q[12]);
   const S Lwp_left_ankle_roll_link_y = Lsc_left_ankle_roll_joint.c * Lw_left_ankle_pitch_link_y + Lsc_left_ankle_roll_joint.s * Lwp_left_ankle_pitch_link_z;
   const S Lwp_left_ankle_roll_link_z = Lsc_left_ankle_roll_joint.c * Lwp_left_ankle_pitch_link_z - (Lsc_left_ankle_roll_joint.s * Lw_left_ankle_pitch_link_y);
   const S Lvp_left_ankle_roll_link_x = Lvp_left_ankle_pitch_link_x - (S(0.017558000000000001) * Lw_left_ankle_pitch_link_y);
@@ -3766,7 +3789,6 @@ template <typename S>
   const S Ln_left_ankle_roll_link_x = S(0.0002231) * Lal_left_ankle_pitch_link_x + S(1.9999999999999999e-07) * Lal_left_ankle_roll_link_y + S(8.9099999999999997e-05) * Lal_left_ankle_roll_link_z + Lwp_left_ankle_roll_link_y * Lk_left_ankle_roll_link_z - (Lwp_left_ankle_roll_link_z * Lk_left_ankle_roll_link_y) + (S(0.016424999999999999) * Lf_left_ankle_roll_link_y);
   const S Ln_left_ankle_roll_link_y = S(1.9999999999999999e-07) * Lal_left_ankle_pitch_link_x + S(0.0016161000000000001) * Lal_left_ankle_roll_link_y - (S(9.9999999999999995e-08) * Lal_left_ankle_roll_link_z) + Lwp_left_ankle_roll_link_z * Lk_left_ankle_roll_link_x - (Lw_left_ankle_roll_link_x * Lk_left_ankle_roll_link_z) - (S(0.016424999999999999) * Lf_left_ankle_roll_link_x) - (S(0.026505000000000001) * Lf_left_ankle_roll_link_z);
   const S Ln_left_ankle_roll_link_z = S(8.9099999999999997e-05) * Lal_left_ankle_pitch_link_x - (S(9.9999999999999995e-08) * Lal_left_ankle_roll_link_y) + S(0.0016666999999999999) * Lal_left_ankle_roll_link_z + Lw_left_ankle_roll_link_x * Lk_left_ankle_roll_link_y - (Lwp_left_ankle_roll_link_y * Lk_left_ankle_roll_link_x) + S(0.026505000000000001) * Lf_left_ankle_roll_link_y;
-  const SinCos<S> Lsc_right_hip_pitch_joint = keel::math::sinCos(q[13]);
   const S Lwp_right_hip_pitch_link_x = Lsc_right_hip_pitch_joint.c * v[3] - (Lsc_right_hip_pitch_joint.s * v[5]);
   const S Lwp_right_hip_pitch_link_z = Lsc_right_hip_pitch_joint.s * v[3] + Lsc_right_hip_pitch_joint.c * v[5];
   const S Lvp_right_hip_pitch_link_x = Lsc_right_hip_pitch_joint.c * (v[0] + (S(0.064451999999999995) * v[5]) - (S(0.1027) * v[4])) - (Lsc_right_hip_pitch_joint.s * (v[2] - (S(0.064451999999999995) * v[3])));
@@ -3791,7 +3813,6 @@ template <typename S>
   const S Ln_right_hip_pitch_link_x = S(0.0018109999999999999) * Lal_right_hip_pitch_link_x - (S(3.4400000000000003e-05) * Lal_right_hip_pitch_link_z) + Lw_right_hip_pitch_link_y * Lk_right_hip_pitch_link_z - (Lwp_right_hip_pitch_link_z * Lk_right_hip_pitch_link_y) + (S(0.02606) * Lf_right_hip_pitch_link_y) - (S(0.047791) * Lf_right_hip_pitch_link_z);
   const S Ln_right_hip_pitch_link_y = -(S(3.68e-05) * Lal_right_hip_pitch_link_x) - (S(0.00017100000000000001) * Lal_right_hip_pitch_link_z) + Lwp_right_hip_pitch_link_z * Lk_right_hip_pitch_link_x - (Lwp_right_hip_pitch_link_x * Lk_right_hip_pitch_link_z) - (S(0.02606) * Lf_right_hip_pitch_link_x) - (S(0.0027409999999999999) * Lf_right_hip_pitch_link_z);
   const S Ln_right_hip_pitch_link_z = S(0.0012811999999999999) * Lal_right_hip_pitch_link_z - (S(3.4400000000000003e-05) * Lal_right_hip_pitch_link_x) + Lwp_right_hip_pitch_link_x * Lk_right_hip_pitch_link_y - (Lw_right_hip_pitch_link_y * Lk_right_hip_pitch_link_x) + S(0.0027409999999999999) * Lf_right_hip_pitch_link_y + (S(0.047791) * Lf_right_hip_pitch_link_x);
-  const SinCos<S> Lsc_right_hip_roll_joint = keel::math::sinCos(q[14]);
   const S Lwp_right_hip_roll_linkp_x = S(0.98474394479503113) * Lwp_right_hip_pitch_link_x + S(0.17400966406932891) * Lwp_right_hip_pitch_link_z;
   const S Lwp_right_hip_roll_linkp_z = S(0.98474394479503113) * Lwp_right_hip_pitch_link_z - (S(0.17400966406932891) * Lwp_right_hip_pitch_link_x);
   const S Lwp_right_hip_roll_link_y = Lsc_right_hip_roll_joint.c * Lw_right_hip_pitch_link_y + Lsc_right_hip_roll_joint.s * Lwp_right_hip_roll_linkp_z;
@@ -3827,7 +3848,6 @@ template <typename S>
   const S Ln_right_hip_roll_link_x = S(0.0023773000000000002) * Lalp_right_hip_roll_linkp_x + S(3.8e-06) * Lal_right_hip_roll_link_y - (S(0.00039080000000000001) * Lal_right_hip_roll_link_z) + Lwp_right_hip_roll_link_y * Lk_right_hip_roll_link_z - (Lwp_right_hip_roll_link_z * Lk_right_hip_roll_link_y) + S(0.0010449999999999999) * Lf_right_hip_roll_link_z + (S(0.087933999999999998) * Lf_right_hip_roll_link_y);
   const S Ln_right_hip_roll_link_y = S(3.8e-06) * Lalp_right_hip_roll_linkp_x + S(0.0024123) * Lal_right_hip_roll_link_y - (S(1.84e-05) * Lal_right_hip_roll_link_z) + Lwp_right_hip_roll_link_z * Lk_right_hip_roll_link_x - (Lw_right_hip_roll_link_x * Lk_right_hip_roll_link_z) - (S(0.087933999999999998) * Lf_right_hip_roll_link_x) - (S(0.029812000000000002) * Lf_right_hip_roll_link_z);
   const S Ln_right_hip_roll_link_z = -(S(0.00039080000000000001) * Lalp_right_hip_roll_linkp_x) - (S(1.84e-05) * Lal_right_hip_roll_link_y) + S(0.0016595) * Lal_right_hip_roll_link_z + Lw_right_hip_roll_link_x * Lk_right_hip_roll_link_y - (Lwp_right_hip_roll_link_y * Lk_right_hip_roll_link_x) + S(0.029812000000000002) * Lf_right_hip_roll_link_y - (S(0.0010449999999999999) * Lf_right_hip_roll_link_x);
-  const SinCos<S> Lsc_right_hip_yaw_joint = keel::math::sinCos(q[15]);
   const S Lwp_right_hip_yaw_link_x = Lsc_right_hip_yaw_joint.c * Lw_right_hip_roll_link_x + Lsc_right_hip_yaw_joint.s * Lwp_right_hip_roll_link_y;
   const S Lwp_right_hip_yaw_link_y = Lsc_right_hip_yaw_joint.c * Lwp_right_hip_roll_link_y - (Lsc_right_hip_yaw_joint.s * Lw_right_hip_roll_link_x);
   const S Lvp_right_hip_yaw_link_x = Lsc_right_hip_yaw_joint.c * (Lvp_right_hip_roll_linkp_x - (S(0.12411999999999999) * Lwp_right_hip_roll_link_y)) + Lsc_right_hip_yaw_joint.s * (Lvp_right_hip_roll_link_y + S(0.025000999999999999) * Lwp_right_hip_roll_link_z + (S(0.12411999999999999) * Lw_right_hip_roll_link_x));
@@ -3855,7 +3875,6 @@ template <typename S>
   const S Ln_right_hip_yaw_link_x = S(0.0057774000000000002) * Lal_right_hip_yaw_link_x + S(0.00054109999999999998) * Lal_right_hip_yaw_link_y - (S(0.0023947999999999999) * Lal_right_hip_roll_link_z) + Lwp_right_hip_yaw_link_y * Lk_right_hip_yaw_link_z - (Lw_right_hip_yaw_link_z * Lk_right_hip_yaw_link_y) + S(0.010980999999999999) * Lf_right_hip_yaw_link_z + (S(0.15078) * Lf_right_hip_yaw_link_y);
   const S Ln_right_hip_yaw_link_y = S(0.00054109999999999998) * Lal_right_hip_yaw_link_x + S(0.0076124000000000001) * Lal_right_hip_yaw_link_y + S(0.00070719999999999995) * Lal_right_hip_roll_link_z + Lw_right_hip_yaw_link_z * Lk_right_hip_yaw_link_x - (Lwp_right_hip_yaw_link_x * Lk_right_hip_yaw_link_z) + (S(0.057709000000000003) * Lf_right_hip_yaw_link_z) - (S(0.15078) * Lf_right_hip_yaw_link_x);
   const S Ln_right_hip_yaw_link_z = S(0.00070719999999999995) * Lal_right_hip_yaw_link_y - (S(0.0023947999999999999) * Lal_right_hip_yaw_link_x) + S(0.0031489999999999999) * Lal_right_hip_roll_link_z + Lwp_right_hip_yaw_link_x * Lk_right_hip_yaw_link_y - (Lwp_right_hip_yaw_link_y * Lk_right_hip_yaw_link_x) - (S(0.057709000000000003) * Lf_right_hip_yaw_link_y) - (S(0.010980999999999999) * Lf_right_hip_yaw_link_x);
-  const SinCos<S> Lsc_right_knee_joint = keel::math::sinCos(q[16]);
   const S Lwp_right_knee_linkp_x = S(0.98474394479503113) * Lwp_right_hip_yaw_link_x - (S(0.17400966406932891) * Lw_right_hip_yaw_link_z);
   const S Lwp_right_knee_linkp_z = S(0.17400966406932891) * Lwp_right_hip_yaw_link_x + S(0.98474394479503113) * Lw_right_hip_yaw_link_z;
   const S Lwp_right_knee_link_x = Lsc_right_knee_joint.c * Lwp_right_knee_linkp_x - (Lsc_right_knee_joint.s * Lwp_right_knee_linkp_z);
@@ -3891,7 +3910,6 @@ template <typename S>
   const S Ln_right_knee_link_x = S(0.011329000000000001) * Lal_right_knee_link_x - (S(4.8199999999999999e-05) * Lal_right_hip_yaw_link_y) + S(4.49e-05) * Lal_right_knee_link_z + Lw_right_knee_link_y * Lk_right_knee_link_z - (Lwp_right_knee_link_z * Lk_right_knee_link_y) + (S(0.12073999999999999) * Lf_right_knee_link_y) - (S(0.0039639999999999996) * Lf_right_knee_link_z);
   const S Ln_right_knee_link_y = S(0.011277000000000001) * Lal_right_hip_yaw_link_y - (S(4.8199999999999999e-05) * Lal_right_knee_link_x) + S(0.00071460000000000002) * Lal_right_knee_link_z + Lwp_right_knee_link_z * Lk_right_knee_link_x - (Lwp_right_knee_link_x * Lk_right_knee_link_z) - (S(0.12073999999999999) * Lf_right_knee_link_x) - (S(0.005457) * Lf_right_knee_link_z);
   const S Ln_right_knee_link_z = S(4.49e-05) * Lal_right_knee_link_x + S(0.00071460000000000002) * Lal_right_hip_yaw_link_y + S(0.0015168) * Lal_right_knee_link_z + Lwp_right_knee_link_x * Lk_right_knee_link_y - (Lw_right_knee_link_y * Lk_right_knee_link_x) + S(0.005457) * Lf_right_knee_link_y + (S(0.0039639999999999996) * Lf_right_knee_link_x);
-  const SinCos<S> Lsc_right_ankle_pitch_joint = keel::math::sinCos(q[17]);
   const S Lwp_right_ankle_pitch_link_x = Lsc_right_ankle_pitch_joint.c * Lwp_right_knee_link_x - (Lsc_right_ankle_pitch_joint.s * Lwp_right_knee_link_z);
   const S Lwp_right_ankle_pitch_link_z = Lsc_right_ankle_pitch_joint.s * Lwp_right_knee_link_x + Lsc_right_ankle_pitch_joint.c * Lwp_right_knee_link_z;
   const S Lvp_right_ankle_pitch_link_x = Lsc_right_ankle_pitch_joint.c * (Lvp_right_knee_link_x - (S(0.30001) * Lw_right_knee_link_y) - (S(9.4444999999999994e-05) * Lwp_right_knee_link_z)) - (Lsc_right_ankle_pitch_joint.s * (Lvp_right_knee_link_z + S(9.4444999999999994e-05) * Lwp_right_knee_link_x));
@@ -3919,7 +3937,6 @@ template <typename S>
   const S Ln_right_ankle_pitch_link_x = S(8.3999999999999992e-06) * Lal_right_ankle_pitch_link_x - (S(2.9000000000000002e-06) * Lal_right_ankle_pitch_link_z) + Lw_right_ankle_pitch_link_y * Lk_right_ankle_pitch_link_z - (Lwp_right_ankle_pitch_link_z * Lk_right_ankle_pitch_link_y) - (S(0.011136999999999999) * Lf_right_ankle_pitch_link_y);
   const S Ln_right_ankle_pitch_link_y = S(1.8899999999999999e-05) * Lal_right_hip_yaw_link_y + Lwp_right_ankle_pitch_link_z * Lk_right_ankle_pitch_link_x - (Lwp_right_ankle_pitch_link_x * Lk_right_ankle_pitch_link_z) + S(0.011136999999999999) * Lf_right_ankle_pitch_link_x + (S(0.0072690000000000003) * Lf_right_ankle_pitch_link_z);
   const S Ln_right_ankle_pitch_link_z = S(1.26e-05) * Lal_right_ankle_pitch_link_z - (S(2.9000000000000002e-06) * Lal_right_ankle_pitch_link_x) + Lwp_right_ankle_pitch_link_x * Lk_right_ankle_pitch_link_y - (Lw_right_ankle_pitch_link_y * Lk_right_ankle_pitch_link_x) - (S(0.0072690000000000003) * Lf_right_ankle_pitch_link_y);
-  const SinCos<S> Lsc_right_ankle_roll_joint = keel::math::sinCos(q[18]);
   const S Lwp_right_ankle_roll_link_y = Lsc_right_ankle_roll_joint.c * Lw_right_ankle_pitch_link_y + Lsc_right_ankle_roll_joint.s * Lwp_right_ankle_pitch_link_z;
   const S Lwp_right_ankle_roll_link_z = Lsc_right_ankle_roll_joint.c * Lwp_right_ankle_pitch_link_z - (Lsc_right_ankle_roll_joint.s * Lw_right_ankle_pitch_link_y);
   const S Lvp_right_ankle_roll_link_x = Lvp_right_ankle_pitch_link_x - (S(0.017558000000000001) * Lw_right_ankle_pitch_link_y);
@@ -3947,7 +3964,6 @@ template <typename S>
   const S Ln_right_ankle_roll_link_x = S(0.0002231) * Lal_right_ankle_pitch_link_x - (S(1.9999999999999999e-07) * Lal_right_ankle_roll_link_y) + S(8.9099999999999997e-05) * Lal_right_ankle_roll_link_z + Lwp_right_ankle_roll_link_y * Lk_right_ankle_roll_link_z - (Lwp_right_ankle_roll_link_z * Lk_right_ankle_roll_link_y) + (S(0.016424999999999999) * Lf_right_ankle_roll_link_y);
   const S Ln_right_ankle_roll_link_y = S(0.0016161000000000001) * Lal_right_ankle_roll_link_y - (S(1.9999999999999999e-07) * Lal_right_ankle_pitch_link_x) + S(9.9999999999999995e-08) * Lal_right_ankle_roll_link_z + Lwp_right_ankle_roll_link_z * Lk_right_ankle_roll_link_x - (Lw_right_ankle_roll_link_x * Lk_right_ankle_roll_link_z) - (S(0.016424999999999999) * Lf_right_ankle_roll_link_x) - (S(0.026505000000000001) * Lf_right_ankle_roll_link_z);
   const S Ln_right_ankle_roll_link_z = S(8.9099999999999997e-05) * Lal_right_ankle_pitch_link_x + S(9.9999999999999995e-08) * Lal_right_ankle_roll_link_y + S(0.0016666999999999999) * Lal_right_ankle_roll_link_z + Lw_right_ankle_roll_link_x * Lk_right_ankle_roll_link_y - (Lwp_right_ankle_roll_link_y * Lk_right_ankle_roll_link_x) + S(0.026505000000000001) * Lf_right_ankle_roll_link_y;
-  const SinCos<S> Lsc_waist_yaw_joint = keel::math::sinCos(q[19]);
   const S Lwp_waist_yaw_link_x = Lsc_waist_yaw_joint.c * v[3] + Lsc_waist_yaw_joint.s * v[4];
   const S Lwp_waist_yaw_link_y = Lsc_waist_yaw_joint.c * v[4] - (Lsc_waist_yaw_joint.s * v[3]);
   const S Lvp_waist_yaw_link_x = Lsc_waist_yaw_joint.c * v[0] + Lsc_waist_yaw_joint.s * v[1];
@@ -3971,7 +3987,6 @@ template <typename S>
   const S Ln_waist_yaw_link_x = S(0.00010673) * Lal_waist_yaw_link_x + S(2.7030000000000002e-06) * Lal_waist_yaw_link_y + Lwp_waist_yaw_link_y * Lk_waist_yaw_link_z - (Lw_waist_yaw_link_z * Lk_waist_yaw_link_y) + S(0.000233) * Lf_waist_yaw_link_z - (S(0.018034000000000001) * Lf_waist_yaw_link_y);
   const S Ln_waist_yaw_link_y = S(2.7030000000000002e-06) * Lal_waist_yaw_link_x + S(0.00010422) * Lal_waist_yaw_link_y + Lw_waist_yaw_link_z * Lk_waist_yaw_link_x - (Lwp_waist_yaw_link_x * Lk_waist_yaw_link_z) + S(0.018034000000000001) * Lf_waist_yaw_link_x - (S(0.0034940000000000001) * Lf_waist_yaw_link_z);
   const S Ln_waist_yaw_link_z = -(S(7.6310000000000003e-06) * Lal_waist_yaw_link_x) - (S(2.0100000000000001e-07) * Lal_waist_yaw_link_y) + Lwp_waist_yaw_link_x * Lk_waist_yaw_link_y - (Lwp_waist_yaw_link_y * Lk_waist_yaw_link_x) + S(0.0034940000000000001) * Lf_waist_yaw_link_y - (S(0.000233) * Lf_waist_yaw_link_x);
-  const SinCos<S> Lsc_waist_roll_joint = keel::math::sinCos(q[20]);
   const S Lwp_waist_roll_link_y = Lsc_waist_roll_joint.c * Lwp_waist_yaw_link_y + Lsc_waist_roll_joint.s * Lw_waist_yaw_link_z;
   const S Lwp_waist_roll_link_z = Lsc_waist_roll_joint.c * Lw_waist_yaw_link_z - (Lsc_waist_roll_joint.s * Lwp_waist_yaw_link_y);
   const S Lvp_waist_roll_link_x = Lvp_waist_yaw_link_x + S(0.043999999999999997) * Lwp_waist_yaw_link_y;
@@ -3999,7 +4014,6 @@ template <typename S>
   const S Ln_waist_roll_link_x = S(7.0790000000000003e-06) * Lal_waist_yaw_link_x + Lwp_waist_roll_link_y * Lk_waist_roll_link_z - (Lwp_waist_roll_link_z * Lk_waist_roll_link_y) + S(2.3e-05) * Lf_waist_roll_link_z;
   const S Ln_waist_roll_link_y = S(6.3389999999999998e-06) * Lal_waist_roll_link_y + Lwp_waist_roll_link_z * Lk_waist_roll_link_x - (Lw_waist_roll_link_x * Lk_waist_roll_link_z);
   const S Ln_waist_roll_link_z = S(8.2449999999999998e-06) * Lal_waist_roll_link_z + Lw_waist_roll_link_x * Lk_waist_roll_link_y - (Lwp_waist_roll_link_y * Lk_waist_roll_link_x) - (S(2.3e-05) * Lf_waist_roll_link_x);
-  const SinCos<S> Lsc_waist_pitch_joint = keel::math::sinCos(q[21]);
   const S Lwp_torso_link_x = Lsc_waist_pitch_joint.c * Lw_waist_roll_link_x - (Lsc_waist_pitch_joint.s * Lwp_waist_roll_link_z);
   const S Lwp_torso_link_z = Lsc_waist_pitch_joint.s * Lw_waist_roll_link_x + Lsc_waist_pitch_joint.c * Lwp_waist_roll_link_z;
   const S Lvp_torso_link_x = Lsc_waist_pitch_joint.c * Lvp_waist_roll_link_x - (Lsc_waist_pitch_joint.s * Lvp_waist_roll_link_z);
@@ -4025,7 +4039,6 @@ template <typename S>
   const S Ln_torso_link_x = S(0.12164651964290055) * Lal_torso_link_x + S(3.1110210297586289e-05) * Lal_waist_roll_link_y - (S(0.0037428195854218842) * Lal_torso_link_z) + Lw_torso_link_y * Lk_torso_link_z - (Lwp_torso_link_z * Lk_torso_link_y) + S(0.00033972674939235003) * Lf_torso_link_z - (S(0.18459714519636691) * Lf_torso_link_y);
   const S Ln_torso_link_y = S(3.1110210297586289e-05) * Lal_torso_link_x + S(0.10977258485702901) * Lal_waist_roll_link_y - (S(1.5429925458139434e-05) * Lal_torso_link_z) + Lwp_torso_link_z * Lk_torso_link_x - (Lwp_torso_link_x * Lk_torso_link_z) + S(0.18459714519636691) * Lf_torso_link_x - (S(0.0020313344633491109) * Lf_torso_link_z);
   const S Ln_torso_link_z = -(S(0.0037428195854218842) * Lal_torso_link_x) - (S(1.5429925458139434e-05) * Lal_waist_roll_link_y) + S(0.027521919415353129) * Lal_torso_link_z + Lwp_torso_link_x * Lk_torso_link_y - (Lw_torso_link_y * Lk_torso_link_x) + S(0.0020313344633491109) * Lf_torso_link_y - (S(0.00033972674939235003) * Lf_torso_link_x);
-  const SinCos<S> Lsc_left_shoulder_pitch_joint = keel::math::sinCos(q[22]);
   const S Lwp_left_shoulder_pitch_linkp_x = S(0.99999998013693969) * Lwp_torso_link_x - (S(0.00019158999853865032) * Lw_torso_link_y) - (S(5.4948999972347917e-05) * Lwp_torso_link_z);
   const S Lwp_left_shoulder_pitch_linkp_y = S(0.00019931412428081187) * Lwp_torso_link_x + S(0.96124587436941389) * Lw_torso_link_y + S(0.27569245416162719) * Lwp_torso_link_z;
   const S Lwp_left_shoulder_pitch_linkp_z = -(S(4.173657985922152e-10) * Lwp_torso_link_x) - (S(0.27569245963764316) * Lw_torso_link_y) + S(0.96124589346272193) * Lwp_torso_link_z;
@@ -4063,7 +4076,6 @@ template <typename S>
   const S Ln_left_shoulder_pitch_link_x = S(0.00042910000000000002) * Lal_left_shoulder_pitch_link_x - (S(9.2e-06) * Lalp_left_shoulder_pitch_linkp_y) + S(6.3999999999999997e-06) * Lal_left_shoulder_pitch_link_z + Lw_left_shoulder_pitch_link_y * Lk_left_shoulder_pitch_link_z - (Lwp_left_shoulder_pitch_link_z * Lk_left_shoulder_pitch_link_y) + S(0.035892) * Lf_left_shoulder_pitch_link_z + (S(0.011627999999999999) * Lf_left_shoulder_pitch_link_y);
   const S Ln_left_shoulder_pitch_link_y = S(0.00045300000000000001) * Lalp_left_shoulder_pitch_linkp_y - (S(9.2e-06) * Lal_left_shoulder_pitch_link_x) + S(2.26e-05) * Lal_left_shoulder_pitch_link_z + Lwp_left_shoulder_pitch_link_z * Lk_left_shoulder_pitch_link_x - (Lwp_left_shoulder_pitch_link_x * Lk_left_shoulder_pitch_link_z) - (S(0.011627999999999999) * Lf_left_shoulder_pitch_link_x);
   const S Ln_left_shoulder_pitch_link_z = S(6.3999999999999997e-06) * Lal_left_shoulder_pitch_link_x + S(2.26e-05) * Lalp_left_shoulder_pitch_linkp_y + S(0.00042299999999999998) * Lal_left_shoulder_pitch_link_z + Lwp_left_shoulder_pitch_link_x * Lk_left_shoulder_pitch_link_y - (Lw_left_shoulder_pitch_link_y * Lk_left_shoulder_pitch_link_x) - (S(0.035892) * Lf_left_shoulder_pitch_link_x);
-  const SinCos<S> Lsc_left_shoulder_roll_joint = keel::math::sinCos(q[23]);
   const S Lwp_left_shoulder_roll_linkp_y = S(0.96126243473093342) * Lw_left_shoulder_pitch_link_y - (S(0.27563477932793234) * Lwp_left_shoulder_pitch_link_z);
   const S Lwp_left_shoulder_roll_linkp_z = S(0.27563477932793234) * Lw_left_shoulder_pitch_link_y + S(0.96126243473093342) * Lwp_left_shoulder_pitch_link_z;
   const S Lwp_left_shoulder_roll_link_y = Lsc_left_shoulder_roll_joint.c * Lwp_left_shoulder_roll_linkp_y + Lsc_left_shoulder_roll_joint.s * Lwp_left_shoulder_roll_linkp_z;
@@ -4099,7 +4111,6 @@ template <typename S>
   const S Ln_left_shoulder_roll_link_x = S(0.0006177) * Lal_left_shoulder_pitch_link_x - (S(9.9999999999999995e-07) * Lal_left_shoulder_roll_link_y) + S(8.6999999999999997e-06) * Lal_left_shoulder_roll_link_z + Lwp_left_shoulder_roll_link_y * Lk_left_shoulder_roll_link_z - (Lwp_left_shoulder_roll_link_z * Lk_left_shoulder_roll_link_y) + S(0.0072699999999999996) * Lf_left_shoulder_roll_link_z + (S(0.063242999999999994) * Lf_left_shoulder_roll_link_y);
   const S Ln_left_shoulder_roll_link_y = S(0.0006912) * Lal_left_shoulder_roll_link_y - (S(9.9999999999999995e-07) * Lal_left_shoulder_pitch_link_x) - (S(5.3000000000000001e-06) * Lal_left_shoulder_roll_link_z) + Lwp_left_shoulder_roll_link_z * Lk_left_shoulder_roll_link_x - (Lw_left_shoulder_roll_link_x * Lk_left_shoulder_roll_link_z) + (S(0.00022700000000000002) * Lf_left_shoulder_roll_link_z) - (S(0.063242999999999994) * Lf_left_shoulder_roll_link_x);
   const S Ln_left_shoulder_roll_link_z = S(8.6999999999999997e-06) * Lal_left_shoulder_pitch_link_x - (S(5.3000000000000001e-06) * Lal_left_shoulder_roll_link_y) + S(0.00038939999999999998) * Lal_left_shoulder_roll_link_z + Lw_left_shoulder_roll_link_x * Lk_left_shoulder_roll_link_y - (Lwp_left_shoulder_roll_link_y * Lk_left_shoulder_roll_link_x) - (S(0.00022700000000000002) * Lf_left_shoulder_roll_link_y) - (S(0.0072699999999999996) * Lf_left_shoulder_roll_link_x);
-  const SinCos<S> Lsc_left_shoulder_yaw_joint = keel::math::sinCos(q[24]);
   const S Lwp_left_shoulder_yaw_link_x = Lsc_left_shoulder_yaw_joint.c * Lw_left_shoulder_roll_link_x + Lsc_left_shoulder_yaw_joint.s * Lwp_left_shoulder_roll_link_y;
   const S Lwp_left_shoulder_yaw_link_y = Lsc_left_shoulder_yaw_joint.c * Lwp_left_shoulder_roll_link_y - (Lsc_left_shoulder_yaw_joint.s * Lw_left_shoulder_roll_link_x);
   const S Lvp_left_shoulder_yaw_link_x = Lsc_left_shoulder_yaw_joint.c * (Lvp_left_shoulder_roll_linkp_x - (S(0.1032) * Lwp_left_shoulder_roll_link_y) - (S(0.0062399999999999999) * Lwp_left_shoulder_roll_link_z)) + Lsc_left_shoulder_yaw_joint.s * (Lvp_left_shoulder_roll_link_y + (S(0.1032) * Lw_left_shoulder_roll_link_x));
@@ -4127,7 +4138,6 @@ template <typename S>
   const S Ln_left_shoulder_yaw_link_x = S(0.00099879999999999999) * Lal_left_shoulder_yaw_link_x + S(7.9000000000000006e-06) * Lal_left_shoulder_yaw_link_y + S(0.00014119999999999999) * Lal_left_shoulder_roll_link_z + Lwp_left_shoulder_yaw_link_y * Lk_left_shoulder_yaw_link_z - (Lw_left_shoulder_yaw_link_z * Lk_left_shoulder_yaw_link_y) + (S(0.072009000000000004) * Lf_left_shoulder_yaw_link_y) - (S(0.0029489999999999998) * Lf_left_shoulder_yaw_link_z);
   const S Ln_left_shoulder_yaw_link_y = S(7.9000000000000006e-06) * Lal_left_shoulder_yaw_link_x + S(0.0010605) * Lal_left_shoulder_yaw_link_y - (S(2.8600000000000001e-05) * Lal_left_shoulder_roll_link_z) + Lw_left_shoulder_yaw_link_z * Lk_left_shoulder_yaw_link_x - (Lwp_left_shoulder_yaw_link_x * Lk_left_shoulder_yaw_link_z) - (S(0.072009000000000004) * Lf_left_shoulder_yaw_link_x) - (S(0.010773) * Lf_left_shoulder_yaw_link_z);
   const S Ln_left_shoulder_yaw_link_z = S(0.00014119999999999999) * Lal_left_shoulder_yaw_link_x - (S(2.8600000000000001e-05) * Lal_left_shoulder_yaw_link_y) + S(0.00043540000000000001) * Lal_left_shoulder_roll_link_z + Lwp_left_shoulder_yaw_link_x * Lk_left_shoulder_yaw_link_y - (Lwp_left_shoulder_yaw_link_y * Lk_left_shoulder_yaw_link_x) + S(0.010773) * Lf_left_shoulder_yaw_link_y + (S(0.0029489999999999998) * Lf_left_shoulder_yaw_link_x);
-  const SinCos<S> Lsc_left_elbow_joint = keel::math::sinCos(q[25]);
   const S Lwp_left_elbow_link_x = Lsc_left_elbow_joint.c * Lwp_left_shoulder_yaw_link_x - (Lsc_left_elbow_joint.s * Lw_left_shoulder_yaw_link_z);
   const S Lwp_left_elbow_link_z = Lsc_left_elbow_joint.s * Lwp_left_shoulder_yaw_link_x + Lsc_left_elbow_joint.c * Lw_left_shoulder_yaw_link_z;
   const S Lvp_left_elbow_link_x = Lsc_left_elbow_joint.c * (Lvp_left_shoulder_yaw_link_x - (S(0.080518000000000006) * Lwp_left_shoulder_yaw_link_y)) - (Lsc_left_elbow_joint.s * (Lvp_left_shoulder_yaw_link_z - (S(0.015782999999999998) * Lwp_left_shoulder_yaw_link_y)));
@@ -4155,7 +4165,6 @@ template <typename S>
   const S Ln_left_elbow_link_x = S(0.00028909999999999998) * Lal_left_elbow_link_x + S(6.5300000000000002e-05) * Lal_left_shoulder_yaw_link_y + S(1.7200000000000001e-05) * Lal_left_elbow_link_z + Lw_left_elbow_link_y * Lk_left_elbow_link_z - (Lwp_left_elbow_link_z * Lk_left_elbow_link_y) + S(0.0044539999999999996) * Lf_left_elbow_link_z + (S(0.010062) * Lf_left_elbow_link_y);
   const S Ln_left_elbow_link_y = S(6.5300000000000002e-05) * Lal_left_elbow_link_x + S(0.00041520000000000001) * Lal_left_shoulder_yaw_link_y - (S(5.5999999999999997e-06) * Lal_left_elbow_link_z) + Lwp_left_elbow_link_z * Lk_left_elbow_link_x - (Lwp_left_elbow_link_x * Lk_left_elbow_link_z) - (S(0.010062) * Lf_left_elbow_link_x) - (S(0.064956) * Lf_left_elbow_link_z);
   const S Ln_left_elbow_link_z = S(1.7200000000000001e-05) * Lal_left_elbow_link_x - (S(5.5999999999999997e-06) * Lal_left_shoulder_yaw_link_y) + S(0.00041970000000000001) * Lal_left_elbow_link_z + Lwp_left_elbow_link_x * Lk_left_elbow_link_y - (Lw_left_elbow_link_y * Lk_left_elbow_link_x) + S(0.064956) * Lf_left_elbow_link_y - (S(0.0044539999999999996) * Lf_left_elbow_link_x);
-  const SinCos<S> Lsc_left_wrist_roll_joint = keel::math::sinCos(q[26]);
   const S Lwp_left_wrist_roll_link_y = Lsc_left_wrist_roll_joint.c * Lw_left_elbow_link_y + Lsc_left_wrist_roll_joint.s * Lwp_left_elbow_link_z;
   const S Lwp_left_wrist_roll_link_z = Lsc_left_wrist_roll_joint.c * Lwp_left_elbow_link_z - (Lsc_left_wrist_roll_joint.s * Lw_left_elbow_link_y);
   const S Lvp_left_wrist_roll_link_x = Lvp_left_elbow_link_x - (S(0.01) * Lw_left_elbow_link_y) - (S(0.00188791) * Lwp_left_elbow_link_z);
@@ -4183,7 +4192,6 @@ template <typename S>
   const S Ln_left_wrist_roll_link_x = S(4.8215440230000001e-05) * Lal_left_elbow_link_x - (S(4.2451102099999998e-06) * Lal_left_wrist_roll_link_y) + S(5.1059899999999997e-09) * Lal_left_wrist_roll_link_z + Lwp_left_wrist_roll_link_y * Lk_left_wrist_roll_link_z - (Lwp_left_wrist_roll_link_z * Lk_left_wrist_roll_link_y) + S(0.00053759094000000005) * Lf_left_wrist_roll_link_z - (S(4.8864000000000001e-07) * Lf_left_wrist_roll_link_y);
   const S Ln_left_wrist_roll_link_y = S(3.7228990929999999e-05) * Lal_left_wrist_roll_link_y - (S(4.2451102099999998e-06) * Lal_left_elbow_link_x) - (S(1.2352500000000001e-09) * Lal_left_wrist_roll_link_z) + Lwp_left_wrist_roll_link_z * Lk_left_wrist_roll_link_x - (Lw_left_wrist_roll_link_x * Lk_left_wrist_roll_link_z) + S(4.8864000000000001e-07) * Lf_left_wrist_roll_link_x - (S(0.017139447780000001) * Lf_left_wrist_roll_link_z);
   const S Ln_left_wrist_roll_link_z = S(5.1059899999999997e-09) * Lal_left_elbow_link_x - (S(1.2352500000000001e-09) * Lal_left_wrist_roll_link_y) + S(5.4821065410000003e-05) * Lal_left_wrist_roll_link_z + Lw_left_wrist_roll_link_x * Lk_left_wrist_roll_link_y - (Lwp_left_wrist_roll_link_y * Lk_left_wrist_roll_link_x) + S(0.017139447780000001) * Lf_left_wrist_roll_link_y - (S(0.00053759094000000005) * Lf_left_wrist_roll_link_x);
-  const SinCos<S> Lsc_left_wrist_pitch_joint = keel::math::sinCos(q[27]);
   const S Lwp_left_wrist_pitch_link_x = Lsc_left_wrist_pitch_joint.c * Lw_left_wrist_roll_link_x - (Lsc_left_wrist_pitch_joint.s * Lwp_left_wrist_roll_link_z);
   const S Lwp_left_wrist_pitch_link_z = Lsc_left_wrist_pitch_joint.s * Lw_left_wrist_roll_link_x + Lsc_left_wrist_pitch_joint.c * Lwp_left_wrist_roll_link_z;
   const S Lvp_left_wrist_pitch_link_x = Lsc_left_wrist_pitch_joint.c * Lvp_left_wrist_roll_link_x - (Lsc_left_wrist_pitch_joint.s * (Lvp_left_wrist_roll_link_z - (S(0.037999999999999999) * Lwp_left_wrist_roll_link_y)));
@@ -4211,7 +4219,6 @@ template <typename S>
   const S Ln_left_wrist_pitch_link_x = S(0.00016579646273) * Lal_left_wrist_pitch_link_x - (S(1.231206746e-05) * Lal_left_wrist_roll_link_y) + S(1.231699194e-05) * Lal_left_wrist_pitch_link_z + Lw_left_wrist_pitch_link_y * Lk_left_wrist_pitch_link_z - (Lwp_left_wrist_pitch_link_z * Lk_left_wrist_pitch_link_y) + (S(0.0011165809599999997) * Lf_left_wrist_pitch_link_y) - (S(0.00111685314) * Lf_left_wrist_pitch_link_z);
   const S Ln_left_wrist_pitch_link_y = S(0.00042954057410000003) * Lal_left_wrist_roll_link_y - (S(1.231206746e-05) * Lal_left_wrist_pitch_link_x) + S(8.1417711999999998e-07) * Lal_left_wrist_pitch_link_z + Lwp_left_wrist_pitch_link_z * Lk_left_wrist_pitch_link_x - (Lwp_left_wrist_pitch_link_x * Lk_left_wrist_pitch_link_z) - (S(0.0011165809599999997) * Lf_left_wrist_pitch_link_x) - (S(0.022999898370000001) * Lf_left_wrist_pitch_link_z);
   const S Ln_left_wrist_pitch_link_z = S(1.231699194e-05) * Lal_left_wrist_pitch_link_x + S(8.1417711999999998e-07) * Lal_left_wrist_roll_link_y + S(0.00042953697654000002) * Lal_left_wrist_pitch_link_z + Lwp_left_wrist_pitch_link_x * Lk_left_wrist_pitch_link_y - (Lw_left_wrist_pitch_link_y * Lk_left_wrist_pitch_link_x) + S(0.022999898370000001) * Lf_left_wrist_pitch_link_y + (S(0.00111685314) * Lf_left_wrist_pitch_link_x);
-  const SinCos<S> Lsc_left_wrist_yaw_joint = keel::math::sinCos(q[28]);
   const S Lwp_left_wrist_yaw_link_x = Lsc_left_wrist_yaw_joint.c * Lwp_left_wrist_pitch_link_x + Lsc_left_wrist_yaw_joint.s * Lw_left_wrist_pitch_link_y;
   const S Lwp_left_wrist_yaw_link_y = Lsc_left_wrist_yaw_joint.c * Lw_left_wrist_pitch_link_y - (Lsc_left_wrist_yaw_joint.s * Lwp_left_wrist_pitch_link_x);
   const S Lvp_left_wrist_yaw_link_x = Lsc_left_wrist_yaw_joint.c * Lvp_left_wrist_pitch_link_x + Lsc_left_wrist_yaw_joint.s * (Lvp_left_wrist_pitch_link_y + S(0.045999999999999999) * Lwp_left_wrist_pitch_link_z);
@@ -4239,7 +4246,6 @@ template <typename S>
   const S Ln_left_wrist_yaw_link_x = S(0.00015044517917257633) * Lal_left_wrist_yaw_link_x + S(3.7602754090026117e-05) * Lal_left_wrist_yaw_link_y - (S(2.9549415859057686e-06) * Lal_left_wrist_pitch_link_z) + Lwp_left_wrist_yaw_link_y * Lk_left_wrist_yaw_link_z - (Lw_left_wrist_yaw_link_z * Lk_left_wrist_yaw_link_y) + S(0.00019174529120036596) * Lf_left_wrist_yaw_link_z - (S(0.0016174161391889757) * Lf_left_wrist_yaw_link_y);
   const S Ln_left_wrist_yaw_link_y = S(3.7602754090026117e-05) * Lal_left_wrist_yaw_link_x + S(0.00064311326853337398) * Lal_left_wrist_yaw_link_y + S(3.7754842412915682e-06) * Lal_left_wrist_pitch_link_z + Lw_left_wrist_yaw_link_z * Lk_left_wrist_yaw_link_x - (Lwp_left_wrist_yaw_link_x * Lk_left_wrist_yaw_link_z) + S(0.0016174161391889757) * Lf_left_wrist_yaw_link_x - (S(0.070824430201051378) * Lf_left_wrist_yaw_link_z);
   const S Ln_left_wrist_yaw_link_z = S(3.7754842412915682e-06) * Lal_left_wrist_yaw_link_y - (S(2.9549415859057686e-06) * Lal_left_wrist_yaw_link_x) + S(0.00056011394750397122) * Lal_left_wrist_pitch_link_z + Lwp_left_wrist_yaw_link_x * Lk_left_wrist_yaw_link_y - (Lwp_left_wrist_yaw_link_y * Lk_left_wrist_yaw_link_x) + S(0.070824430201051378) * Lf_left_wrist_yaw_link_y - (S(0.00019174529120036596) * Lf_left_wrist_yaw_link_x);
-  const SinCos<S> Lsc_right_shoulder_pitch_joint = keel::math::sinCos(q[29]);
   const S Lwp_right_shoulder_pitch_linkp_x = S(0.99999998013693969) * Lwp_torso_link_x + S(0.00019158999853865032) * Lw_torso_link_y - (S(5.4948999972347917e-05) * Lwp_torso_link_z);
   const S Lwp_right_shoulder_pitch_linkp_y = S(0.96124587436941389) * Lw_torso_link_y - (S(0.00019931412428081187) * Lwp_torso_link_x) - (S(0.27569245416162719) * Lwp_torso_link_z);
   const S Lwp_right_shoulder_pitch_linkp_z = S(0.27569245963764316) * Lw_torso_link_y - (S(4.173657985922152e-10) * Lwp_torso_link_x) + S(0.96124589346272193) * Lwp_torso_link_z;
@@ -4277,7 +4283,6 @@ template <typename S>
   const S Ln_right_shoulder_pitch_link_x = S(0.00042910000000000002) * Lal_right_shoulder_pitch_link_x + S(9.2e-06) * Lalp_right_shoulder_pitch_linkp_y + S(6.3999999999999997e-06) * Lal_right_shoulder_pitch_link_z + Lw_right_shoulder_pitch_link_y * Lk_right_shoulder_pitch_link_z - (Lwp_right_shoulder_pitch_link_z * Lk_right_shoulder_pitch_link_y) + (S(0.011627999999999999) * Lf_right_shoulder_pitch_link_y) - (S(0.035892) * Lf_right_shoulder_pitch_link_z);
   const S Ln_right_shoulder_pitch_link_y = S(9.2e-06) * Lal_right_shoulder_pitch_link_x + S(0.00045300000000000001) * Lalp_right_shoulder_pitch_linkp_y - (S(2.26e-05) * Lal_right_shoulder_pitch_link_z) + Lwp_right_shoulder_pitch_link_z * Lk_right_shoulder_pitch_link_x - (Lwp_right_shoulder_pitch_link_x * Lk_right_shoulder_pitch_link_z) - (S(0.011627999999999999) * Lf_right_shoulder_pitch_link_x);
   const S Ln_right_shoulder_pitch_link_z = S(6.3999999999999997e-06) * Lal_right_shoulder_pitch_link_x - (S(2.26e-05) * Lalp_right_shoulder_pitch_linkp_y) + S(0.00042299999999999998) * Lal_right_shoulder_pitch_link_z + Lwp_right_shoulder_pitch_link_x * Lk_right_shoulder_pitch_link_y - (Lw_right_shoulder_pitch_link_y * Lk_right_shoulder_pitch_link_x) + (S(0.035892) * Lf_right_shoulder_pitch_link_x);
-  const SinCos<S> Lsc_right_shoulder_roll_joint = keel::math::sinCos(q[30]);
   const S Lwp_right_shoulder_roll_linkp_y = S(0.96126243473093342) * Lw_right_shoulder_pitch_link_y + S(0.27563477932793234) * Lwp_right_shoulder_pitch_link_z;
   const S Lwp_right_shoulder_roll_linkp_z = S(0.96126243473093342) * Lwp_right_shoulder_pitch_link_z - (S(0.27563477932793234) * Lw_right_shoulder_pitch_link_y);
   const S Lwp_right_shoulder_roll_link_y = Lsc_right_shoulder_roll_joint.c * Lwp_right_shoulder_roll_linkp_y + Lsc_right_shoulder_roll_joint.s * Lwp_right_shoulder_roll_linkp_z;
@@ -4313,7 +4318,6 @@ template <typename S>
   const S Ln_right_shoulder_roll_link_x = S(0.0006177) * Lal_right_shoulder_pitch_link_x + S(9.9999999999999995e-07) * Lal_right_shoulder_roll_link_y + S(8.6999999999999997e-06) * Lal_right_shoulder_roll_link_z + Lwp_right_shoulder_roll_link_y * Lk_right_shoulder_roll_link_z - (Lwp_right_shoulder_roll_link_z * Lk_right_shoulder_roll_link_y) + (S(0.063242999999999994) * Lf_right_shoulder_roll_link_y) - (S(0.0072699999999999996) * Lf_right_shoulder_roll_link_z);
   const S Ln_right_shoulder_roll_link_y = S(9.9999999999999995e-07) * Lal_right_shoulder_pitch_link_x + S(0.0006912) * Lal_right_shoulder_roll_link_y + S(5.3000000000000001e-06) * Lal_right_shoulder_roll_link_z + Lwp_right_shoulder_roll_link_z * Lk_right_shoulder_roll_link_x - (Lw_right_shoulder_roll_link_x * Lk_right_shoulder_roll_link_z) + (S(0.00022700000000000002) * Lf_right_shoulder_roll_link_z) - (S(0.063242999999999994) * Lf_right_shoulder_roll_link_x);
   const S Ln_right_shoulder_roll_link_z = S(8.6999999999999997e-06) * Lal_right_shoulder_pitch_link_x + S(5.3000000000000001e-06) * Lal_right_shoulder_roll_link_y + S(0.00038939999999999998) * Lal_right_shoulder_roll_link_z + Lw_right_shoulder_roll_link_x * Lk_right_shoulder_roll_link_y - (Lwp_right_shoulder_roll_link_y * Lk_right_shoulder_roll_link_x) + (S(0.0072699999999999996) * Lf_right_shoulder_roll_link_x) - (S(0.00022700000000000002) * Lf_right_shoulder_roll_link_y);
-  const SinCos<S> Lsc_right_shoulder_yaw_joint = keel::math::sinCos(q[31]);
   const S Lwp_right_shoulder_yaw_link_x = Lsc_right_shoulder_yaw_joint.c * Lw_right_shoulder_roll_link_x + Lsc_right_shoulder_yaw_joint.s * Lwp_right_shoulder_roll_link_y;
   const S Lwp_right_shoulder_yaw_link_y = Lsc_right_shoulder_yaw_joint.c * Lwp_right_shoulder_roll_link_y - (Lsc_right_shoulder_yaw_joint.s * Lw_right_shoulder_roll_link_x);
   const S Lvp_right_shoulder_yaw_link_x = Lsc_right_shoulder_yaw_joint.c * (Lvp_right_shoulder_roll_linkp_x + (S(0.0062399999999999999) * Lwp_right_shoulder_roll_link_z) - (S(0.1032) * Lwp_right_shoulder_roll_link_y)) + Lsc_right_shoulder_yaw_joint.s * (Lvp_right_shoulder_roll_link_y + (S(0.1032) * Lw_right_shoulder_roll_link_x));
@@ -4341,7 +4345,6 @@ template <typename S>
   const S Ln_right_shoulder_yaw_link_x = S(0.00099879999999999999) * Lal_right_shoulder_yaw_link_x - (S(7.9000000000000006e-06) * Lal_right_shoulder_yaw_link_y) + S(0.00014119999999999999) * Lal_right_shoulder_roll_link_z + Lwp_right_shoulder_yaw_link_y * Lk_right_shoulder_yaw_link_z - (Lw_right_shoulder_yaw_link_z * Lk_right_shoulder_yaw_link_y) + S(0.0029489999999999998) * Lf_right_shoulder_yaw_link_z + (S(0.072009000000000004) * Lf_right_shoulder_yaw_link_y);
   const S Ln_right_shoulder_yaw_link_y = S(0.0010605) * Lal_right_shoulder_yaw_link_y - (S(7.9000000000000006e-06) * Lal_right_shoulder_yaw_link_x) + S(2.8600000000000001e-05) * Lal_right_shoulder_roll_link_z + Lw_right_shoulder_yaw_link_z * Lk_right_shoulder_yaw_link_x - (Lwp_right_shoulder_yaw_link_x * Lk_right_shoulder_yaw_link_z) - (S(0.072009000000000004) * Lf_right_shoulder_yaw_link_x) - (S(0.010773) * Lf_right_shoulder_yaw_link_z);
   const S Ln_right_shoulder_yaw_link_z = S(0.00014119999999999999) * Lal_right_shoulder_yaw_link_x + S(2.8600000000000001e-05) * Lal_right_shoulder_yaw_link_y + S(0.00043540000000000001) * Lal_right_shoulder_roll_link_z + Lwp_right_shoulder_yaw_link_x * Lk_right_shoulder_yaw_link_y - (Lwp_right_shoulder_yaw_link_y * Lk_right_shoulder_yaw_link_x) + S(0.010773) * Lf_right_shoulder_yaw_link_y - (S(0.0029489999999999998) * Lf_right_shoulder_yaw_link_x);
-  const SinCos<S> Lsc_right_elbow_joint = keel::math::sinCos(q[32]);
   const S Lwp_right_elbow_link_x = Lsc_right_elbow_joint.c * Lwp_right_shoulder_yaw_link_x - (Lsc_right_elbow_joint.s * Lw_right_shoulder_yaw_link_z);
   const S Lwp_right_elbow_link_z = Lsc_right_elbow_joint.s * Lwp_right_shoulder_yaw_link_x + Lsc_right_elbow_joint.c * Lw_right_shoulder_yaw_link_z;
   const S Lvp_right_elbow_link_x = Lsc_right_elbow_joint.c * (Lvp_right_shoulder_yaw_link_x - (S(0.080518000000000006) * Lwp_right_shoulder_yaw_link_y)) - (Lsc_right_elbow_joint.s * (Lvp_right_shoulder_yaw_link_z - (S(0.015782999999999998) * Lwp_right_shoulder_yaw_link_y)));
@@ -4369,7 +4372,6 @@ template <typename S>
   const S Ln_right_elbow_link_x = S(0.00028909999999999998) * Lal_right_elbow_link_x - (S(6.5300000000000002e-05) * Lal_right_shoulder_yaw_link_y) + S(1.7200000000000001e-05) * Lal_right_elbow_link_z + Lw_right_elbow_link_y * Lk_right_elbow_link_z - (Lwp_right_elbow_link_z * Lk_right_elbow_link_y) + (S(0.010062) * Lf_right_elbow_link_y) - (S(0.0044539999999999996) * Lf_right_elbow_link_z);
   const S Ln_right_elbow_link_y = S(0.00041520000000000001) * Lal_right_shoulder_yaw_link_y - (S(6.5300000000000002e-05) * Lal_right_elbow_link_x) + S(5.5999999999999997e-06) * Lal_right_elbow_link_z + Lwp_right_elbow_link_z * Lk_right_elbow_link_x - (Lwp_right_elbow_link_x * Lk_right_elbow_link_z) - (S(0.010062) * Lf_right_elbow_link_x) - (S(0.064956) * Lf_right_elbow_link_z);
   const S Ln_right_elbow_link_z = S(1.7200000000000001e-05) * Lal_right_elbow_link_x + S(5.5999999999999997e-06) * Lal_right_shoulder_yaw_link_y + S(0.00041970000000000001) * Lal_right_elbow_link_z + Lwp_right_elbow_link_x * Lk_right_elbow_link_y - (Lw_right_elbow_link_y * Lk_right_elbow_link_x) + S(0.064956) * Lf_right_elbow_link_y + (S(0.0044539999999999996) * Lf_right_elbow_link_x);
-  const SinCos<S> Lsc_right_wrist_roll_joint = keel::math::sinCos(q[33]);
   const S Lwp_right_wrist_roll_link_y = Lsc_right_wrist_roll_joint.c * Lw_right_elbow_link_y + Lsc_right_wrist_roll_joint.s * Lwp_right_elbow_link_z;
   const S Lwp_right_wrist_roll_link_z = Lsc_right_wrist_roll_joint.c * Lwp_right_elbow_link_z - (Lsc_right_wrist_roll_joint.s * Lw_right_elbow_link_y);
   const S Lvp_right_wrist_roll_link_x = Lvp_right_elbow_link_x + (S(0.00188791) * Lwp_right_elbow_link_z) - (S(0.01) * Lw_right_elbow_link_y);
@@ -4397,7 +4399,6 @@ template <typename S>
   const S Ln_right_wrist_roll_link_x = S(4.8215440230000001e-05) * Lal_right_elbow_link_x + S(4.2451102099999998e-06) * Lal_right_wrist_roll_link_y + S(5.1059899999999997e-09) * Lal_right_wrist_roll_link_z + Lwp_right_wrist_roll_link_y * Lk_right_wrist_roll_link_z - (Lwp_right_wrist_roll_link_z * Lk_right_wrist_roll_link_y) - (S(0.00053759094000000005) * Lf_right_wrist_roll_link_z) - (S(4.8864000000000001e-07) * Lf_right_wrist_roll_link_y);
   const S Ln_right_wrist_roll_link_y = S(4.2451102099999998e-06) * Lal_right_elbow_link_x + S(3.7228990929999999e-05) * Lal_right_wrist_roll_link_y + S(1.2352500000000001e-09) * Lal_right_wrist_roll_link_z + Lwp_right_wrist_roll_link_z * Lk_right_wrist_roll_link_x - (Lw_right_wrist_roll_link_x * Lk_right_wrist_roll_link_z) + S(4.8864000000000001e-07) * Lf_right_wrist_roll_link_x - (S(0.017139447780000001) * Lf_right_wrist_roll_link_z);
   const S Ln_right_wrist_roll_link_z = S(5.1059899999999997e-09) * Lal_right_elbow_link_x + S(1.2352500000000001e-09) * Lal_right_wrist_roll_link_y + S(5.4821065410000003e-05) * Lal_right_wrist_roll_link_z + Lw_right_wrist_roll_link_x * Lk_right_wrist_roll_link_y - (Lwp_right_wrist_roll_link_y * Lk_right_wrist_roll_link_x) + S(0.017139447780000001) * Lf_right_wrist_roll_link_y + (S(0.00053759094000000005) * Lf_right_wrist_roll_link_x);
-  const SinCos<S> Lsc_right_wrist_pitch_joint = keel::math::sinCos(q[34]);
   const S Lwp_right_wrist_pitch_link_x = Lsc_right_wrist_pitch_joint.c * Lw_right_wrist_roll_link_x - (Lsc_right_wrist_pitch_joint.s * Lwp_right_wrist_roll_link_z);
   const S Lwp_right_wrist_pitch_link_z = Lsc_right_wrist_pitch_joint.s * Lw_right_wrist_roll_link_x + Lsc_right_wrist_pitch_joint.c * Lwp_right_wrist_roll_link_z;
   const S Lvp_right_wrist_pitch_link_x = Lsc_right_wrist_pitch_joint.c * Lvp_right_wrist_roll_link_x - (Lsc_right_wrist_pitch_joint.s * (Lvp_right_wrist_roll_link_z - (S(0.037999999999999999) * Lwp_right_wrist_roll_link_y)));
@@ -4425,7 +4426,6 @@ template <typename S>
   const S Ln_right_wrist_pitch_link_x = S(0.00016579646273) * Lal_right_wrist_pitch_link_x + S(1.231206746e-05) * Lal_right_wrist_roll_link_y + S(1.231699194e-05) * Lal_right_wrist_pitch_link_z + Lw_right_wrist_pitch_link_y * Lk_right_wrist_pitch_link_z - (Lwp_right_wrist_pitch_link_z * Lk_right_wrist_pitch_link_y) + S(0.00111685314) * Lf_right_wrist_pitch_link_z + (S(0.0011165809599999997) * Lf_right_wrist_pitch_link_y);
   const S Ln_right_wrist_pitch_link_y = S(1.231206746e-05) * Lal_right_wrist_pitch_link_x + S(0.00042954057410000003) * Lal_right_wrist_roll_link_y - (S(8.1417711999999998e-07) * Lal_right_wrist_pitch_link_z) + Lwp_right_wrist_pitch_link_z * Lk_right_wrist_pitch_link_x - (Lwp_right_wrist_pitch_link_x * Lk_right_wrist_pitch_link_z) - (S(0.0011165809599999997) * Lf_right_wrist_pitch_link_x) - (S(0.022999898370000001) * Lf_right_wrist_pitch_link_z);
   const S Ln_right_wrist_pitch_link_z = S(1.231699194e-05) * Lal_right_wrist_pitch_link_x - (S(8.1417711999999998e-07) * Lal_right_wrist_roll_link_y) + S(0.00042953697654000002) * Lal_right_wrist_pitch_link_z + Lwp_right_wrist_pitch_link_x * Lk_right_wrist_pitch_link_y - (Lw_right_wrist_pitch_link_y * Lk_right_wrist_pitch_link_x) + S(0.022999898370000001) * Lf_right_wrist_pitch_link_y - (S(0.00111685314) * Lf_right_wrist_pitch_link_x);
-  const SinCos<S> Lsc_right_wrist_yaw_joint = keel::math::sinCos(q[35]);
   const S Lwp_right_wrist_yaw_link_x = Lsc_right_wrist_yaw_joint.c * Lwp_right_wrist_pitch_link_x + Lsc_right_wrist_yaw_joint.s * Lw_right_wrist_pitch_link_y;
   const S Lwp_right_wrist_yaw_link_y = Lsc_right_wrist_yaw_joint.c * Lw_right_wrist_pitch_link_y - (Lsc_right_wrist_yaw_joint.s * Lwp_right_wrist_pitch_link_x);
   const S Lvp_right_wrist_yaw_link_x = Lsc_right_wrist_yaw_joint.c * Lvp_right_wrist_pitch_link_x + Lsc_right_wrist_yaw_joint.s * (Lvp_right_wrist_pitch_link_y + S(0.045999999999999999) * Lwp_right_wrist_pitch_link_z);
@@ -4877,6 +4877,35 @@ template <typename S>
 template <typename S>
 [[gnu::noinline]] void gravityLocal(Data<S>& d, const ConfigVector<S>& q) {
   // ---- RNEA in body coordinates (RBDA table 5.1): g (v = 0, a = 0)
+  const SinCos<S> Lsc_left_hip_pitch_joint = keel::math::sinCos(q[7]);
+  const SinCos<S> Lsc_left_hip_roll_joint = keel::math::sinCos(q[8]);
+  const SinCos<S> Lsc_left_hip_yaw_joint = keel::math::sinCos(q[9]);
+  const SinCos<S> Lsc_left_knee_joint = keel::math::sinCos(q[10]);
+  const SinCos<S> Lsc_left_ankle_pitch_joint = keel::math::sinCos(q[11]);
+  const SinCos<S> Lsc_left_ankle_roll_joint = keel::math::sinCos(q[12]);
+  const SinCos<S> Lsc_right_hip_pitch_joint = keel::math::sinCos(q[13]);
+  const SinCos<S> Lsc_right_hip_roll_joint = keel::math::sinCos(q[14]);
+  const SinCos<S> Lsc_right_hip_yaw_joint = keel::math::sinCos(q[15]);
+  const SinCos<S> Lsc_right_knee_joint = keel::math::sinCos(q[16]);
+  const SinCos<S> Lsc_right_ankle_pitch_joint = keel::math::sinCos(q[17]);
+  const SinCos<S> Lsc_right_ankle_roll_joint = keel::math::sinCos(q[18]);
+  const SinCos<S> Lsc_waist_yaw_joint = keel::math::sinCos(q[19]);
+  const SinCos<S> Lsc_waist_roll_joint = keel::math::sinCos(q[20]);
+  const SinCos<S> Lsc_waist_pitch_joint = keel::math::sinCos(q[21]);
+  const SinCos<S> Lsc_left_shoulder_pitch_joint = keel::math::sinCos(q[22]);
+  const SinCos<S> Lsc_left_shoulder_roll_joint = keel::math::sinCos(q[23]);
+  const SinCos<S> Lsc_left_shoulder_yaw_joint = keel::math::sinCos(q[24]);
+  const SinCos<S> Lsc_left_elbow_joint = keel::math::sinCos(q[25]);
+  const SinCos<S> Lsc_left_wrist_roll_joint = keel::math::sinCos(q[26]);
+  const SinCos<S> Lsc_left_wrist_pitch_joint = keel::math::sinCos(q[27]);
+  const SinCos<S> Lsc_left_wrist_yaw_joint = keel::math::sinCos(q[28]);
+  const SinCos<S> Lsc_right_shoulder_pitch_joint = keel::math::sinCos(q[29]);
+  const SinCos<S> Lsc_right_shoulder_roll_joint = keel::math::sinCos(q[30]);
+  const SinCos<S> Lsc_right_shoulder_yaw_joint = keel::math::sinCos(q[31]);
+  const SinCos<S> Lsc_right_elbow_joint = keel::math::sinCos(q[32]);
+  const SinCos<S> Lsc_right_wrist_roll_joint = keel::math::sinCos(q[33]);
+  const SinCos<S> Lsc_right_wrist_pitch_joint = keel::math::sinCos(q[34]);
+  const SinCos<S> Lsc_right_wrist_yaw_joint = keel::math::sinCos(q[35]);
   const S Lgz_x = S(19.620000000000001) * (q[3] * q[5] - q[6] * q[4]);
   const S Lgz_y = S(19.620000000000001) * (q[4] * q[5] + q[6] * q[3]);
   const S Lgz_z = S(9.8100000000000005) - S(19.620000000000001) * (q[3] * q[3] + q[4] * q[4]);
@@ -4885,7 +4914,6 @@ template <typename S>
   const S Lf_pelvis_z = S(3.8140000000000001) * Lgz_z;
   const S Ln_pelvis_x = (S(0.076030060304142652) * Lf_pelvis_y);
   const S Ln_pelvis_y = -(S(0.076030060304142652) * Lf_pelvis_x);
-  const SinCos<S> Lsc_left_hip_pitch_joint = keel::math::sinCos(q[7]);
   const S Lap_left_hip_pitch_link_x = Lsc_left_hip_pitch_joint.c * Lgz_x - (Lsc_left_hip_pitch_joint.s * Lgz_z);
   const S Lap_left_hip_pitch_link_z = Lsc_left_hip_pitch_joint.s * Lgz_x + Lsc_left_hip_pitch_joint.c * Lgz_z;
   const S Lf_left_hip_pitch_link_x = S(1.3500000000000001) * Lap_left_hip_pitch_link_x;
@@ -4894,7 +4922,6 @@ template <typename S>
   const S Ln_left_hip_pitch_link_x = S(0.047791) * Lf_left_hip_pitch_link_z + (S(0.02606) * Lf_left_hip_pitch_link_y);
   const S Ln_left_hip_pitch_link_y = -(S(0.02606) * Lf_left_hip_pitch_link_x) - (S(0.0027409999999999999) * Lf_left_hip_pitch_link_z);
   const S Ln_left_hip_pitch_link_z = S(0.0027409999999999999) * Lf_left_hip_pitch_link_y - (S(0.047791) * Lf_left_hip_pitch_link_x);
-  const SinCos<S> Lsc_left_hip_roll_joint = keel::math::sinCos(q[8]);
   const S Lap_left_hip_roll_linkp_x = S(0.98474394479503113) * Lap_left_hip_pitch_link_x + S(0.17400966406932891) * Lap_left_hip_pitch_link_z;
   const S Lap_left_hip_roll_linkp_z = S(0.98474394479503113) * Lap_left_hip_pitch_link_z - (S(0.17400966406932891) * Lap_left_hip_pitch_link_x);
   const S Lap_left_hip_roll_link_y = Lsc_left_hip_roll_joint.c * Lgz_y + Lsc_left_hip_roll_joint.s * Lap_left_hip_roll_linkp_z;
@@ -4905,7 +4932,6 @@ template <typename S>
   const S Ln_left_hip_roll_link_x = (S(0.087933999999999998) * Lf_left_hip_roll_link_y) - (S(0.0010449999999999999) * Lf_left_hip_roll_link_z);
   const S Ln_left_hip_roll_link_y = -(S(0.087933999999999998) * Lf_left_hip_roll_link_x) - (S(0.029812000000000002) * Lf_left_hip_roll_link_z);
   const S Ln_left_hip_roll_link_z = S(0.029812000000000002) * Lf_left_hip_roll_link_y + (S(0.0010449999999999999) * Lf_left_hip_roll_link_x);
-  const SinCos<S> Lsc_left_hip_yaw_joint = keel::math::sinCos(q[9]);
   const S Lap_left_hip_yaw_link_x = Lsc_left_hip_yaw_joint.c * Lap_left_hip_roll_linkp_x + Lsc_left_hip_yaw_joint.s * Lap_left_hip_roll_link_y;
   const S Lap_left_hip_yaw_link_y = Lsc_left_hip_yaw_joint.c * Lap_left_hip_roll_link_y - (Lsc_left_hip_yaw_joint.s * Lap_left_hip_roll_linkp_x);
   const S Lf_left_hip_yaw_link_x = S(1.702) * Lap_left_hip_yaw_link_x;
@@ -4914,7 +4940,6 @@ template <typename S>
   const S Ln_left_hip_yaw_link_x = (S(0.15078) * Lf_left_hip_yaw_link_y) - (S(0.010980999999999999) * Lf_left_hip_yaw_link_z);
   const S Ln_left_hip_yaw_link_y = (S(0.057709000000000003) * Lf_left_hip_yaw_link_z) - (S(0.15078) * Lf_left_hip_yaw_link_x);
   const S Ln_left_hip_yaw_link_z = (S(0.010980999999999999) * Lf_left_hip_yaw_link_x) - (S(0.057709000000000003) * Lf_left_hip_yaw_link_y);
-  const SinCos<S> Lsc_left_knee_joint = keel::math::sinCos(q[10]);
   const S Lap_left_knee_linkp_x = S(0.98474394479503113) * Lap_left_hip_yaw_link_x - (S(0.17400966406932891) * Lap_left_hip_roll_link_z);
   const S Lap_left_knee_linkp_z = S(0.17400966406932891) * Lap_left_hip_yaw_link_x + S(0.98474394479503113) * Lap_left_hip_roll_link_z;
   const S Lap_left_knee_link_x = Lsc_left_knee_joint.c * Lap_left_knee_linkp_x - (Lsc_left_knee_joint.s * Lap_left_knee_linkp_z);
@@ -4925,7 +4950,6 @@ template <typename S>
   const S Ln_left_knee_link_x = S(0.0039639999999999996) * Lf_left_knee_link_z + (S(0.12073999999999999) * Lf_left_knee_link_y);
   const S Ln_left_knee_link_y = -(S(0.12073999999999999) * Lf_left_knee_link_x) - (S(0.005457) * Lf_left_knee_link_z);
   const S Ln_left_knee_link_z = S(0.005457) * Lf_left_knee_link_y - (S(0.0039639999999999996) * Lf_left_knee_link_x);
-  const SinCos<S> Lsc_left_ankle_pitch_joint = keel::math::sinCos(q[11]);
   const S Lap_left_ankle_pitch_link_x = Lsc_left_ankle_pitch_joint.c * Lap_left_knee_link_x - (Lsc_left_ankle_pitch_joint.s * Lap_left_knee_link_z);
   const S Lap_left_ankle_pitch_link_z = Lsc_left_ankle_pitch_joint.s * Lap_left_knee_link_x + Lsc_left_ankle_pitch_joint.c * Lap_left_knee_link_z;
   const S Lf_left_ankle_pitch_link_x = S(0.073999999999999996) * Lap_left_ankle_pitch_link_x;
@@ -4934,7 +4958,6 @@ template <typename S>
   const S Ln_left_ankle_pitch_link_x = -(S(0.011136999999999999) * Lf_left_ankle_pitch_link_y);
   const S Ln_left_ankle_pitch_link_y = S(0.011136999999999999) * Lf_left_ankle_pitch_link_x + (S(0.0072690000000000003) * Lf_left_ankle_pitch_link_z);
   const S Ln_left_ankle_pitch_link_z = -(S(0.0072690000000000003) * Lf_left_ankle_pitch_link_y);
-  const SinCos<S> Lsc_left_ankle_roll_joint = keel::math::sinCos(q[12]);
   const S Lap_left_ankle_roll_link_y = Lsc_left_ankle_roll_joint.c * Lap_left_hip_yaw_link_y + Lsc_left_ankle_roll_joint.s * Lap_left_ankle_pitch_link_z;
   const S Lap_left_ankle_roll_link_z = Lsc_left_ankle_roll_joint.c * Lap_left_ankle_pitch_link_z - (Lsc_left_ankle_roll_joint.s * Lap_left_hip_yaw_link_y);
   const S Lf_left_ankle_roll_link_x = S(0.60799999999999998) * Lap_left_ankle_pitch_link_x;
@@ -4943,7 +4966,6 @@ template <typename S>
   const S Ln_left_ankle_roll_link_x = (S(0.016424999999999999) * Lf_left_ankle_roll_link_y);
   const S Ln_left_ankle_roll_link_y = -(S(0.016424999999999999) * Lf_left_ankle_roll_link_x) - (S(0.026505000000000001) * Lf_left_ankle_roll_link_z);
   const S Ln_left_ankle_roll_link_z = S(0.026505000000000001) * Lf_left_ankle_roll_link_y;
-  const SinCos<S> Lsc_right_hip_pitch_joint = keel::math::sinCos(q[13]);
   const S Lap_right_hip_pitch_link_x = Lsc_right_hip_pitch_joint.c * Lgz_x - (Lsc_right_hip_pitch_joint.s * Lgz_z);
   const S Lap_right_hip_pitch_link_z = Lsc_right_hip_pitch_joint.s * Lgz_x + Lsc_right_hip_pitch_joint.c * Lgz_z;
   const S Lf_right_hip_pitch_link_x = S(1.3500000000000001) * Lap_right_hip_pitch_link_x;
@@ -4952,7 +4974,6 @@ template <typename S>
   const S Ln_right_hip_pitch_link_x = (S(0.02606) * Lf_right_hip_pitch_link_y) - (S(0.047791) * Lf_right_hip_pitch_link_z);
   const S Ln_right_hip_pitch_link_y = -(S(0.02606) * Lf_right_hip_pitch_link_x) - (S(0.0027409999999999999) * Lf_right_hip_pitch_link_z);
   const S Ln_right_hip_pitch_link_z = S(0.0027409999999999999) * Lf_right_hip_pitch_link_y + (S(0.047791) * Lf_right_hip_pitch_link_x);
-  const SinCos<S> Lsc_right_hip_roll_joint = keel::math::sinCos(q[14]);
   const S Lap_right_hip_roll_linkp_x = S(0.98474394479503113) * Lap_right_hip_pitch_link_x + S(0.17400966406932891) * Lap_right_hip_pitch_link_z;
   const S Lap_right_hip_roll_linkp_z = S(0.98474394479503113) * Lap_right_hip_pitch_link_z - (S(0.17400966406932891) * Lap_right_hip_pitch_link_x);
   const S Lap_right_hip_roll_link_y = Lsc_right_hip_roll_joint.c * Lgz_y + Lsc_right_hip_roll_joint.s * Lap_right_hip_roll_linkp_z;
@@ -4963,7 +4984,6 @@ template <typename S>
   const S Ln_right_hip_roll_link_x = S(0.0010449999999999999) * Lf_right_hip_roll_link_z + (S(0.087933999999999998) * Lf_right_hip_roll_link_y);
   const S Ln_right_hip_roll_link_y = -(S(0.087933999999999998) * Lf_right_hip_roll_link_x) - (S(0.029812000000000002) * Lf_right_hip_roll_link_z);
   const S Ln_right_hip_roll_link_z = S(0.029812000000000002) * Lf_right_hip_roll_link_y - (S(0.0010449999999999999) * Lf_right_hip_roll_link_x);
-  const SinCos<S> Lsc_right_hip_yaw_joint = keel::math::sinCos(q[15]);
   const S Lap_right_hip_yaw_link_x = Lsc_right_hip_yaw_joint.c * Lap_right_hip_roll_linkp_x + Lsc_right_hip_yaw_joint.s * Lap_right_hip_roll_link_y;
   const S Lap_right_hip_yaw_link_y = Lsc_right_hip_yaw_joint.c * Lap_right_hip_roll_link_y - (Lsc_right_hip_yaw_joint.s * Lap_right_hip_roll_linkp_x);
   const S Lf_right_hip_yaw_link_x = S(1.702) * Lap_right_hip_yaw_link_x;
@@ -4972,7 +4992,6 @@ template <typename S>
   const S Ln_right_hip_yaw_link_x = S(0.010980999999999999) * Lf_right_hip_yaw_link_z + (S(0.15078) * Lf_right_hip_yaw_link_y);
   const S Ln_right_hip_yaw_link_y = (S(0.057709000000000003) * Lf_right_hip_yaw_link_z) - (S(0.15078) * Lf_right_hip_yaw_link_x);
   const S Ln_right_hip_yaw_link_z = -(S(0.057709000000000003) * Lf_right_hip_yaw_link_y) - (S(0.010980999999999999) * Lf_right_hip_yaw_link_x);
-  const SinCos<S> Lsc_right_knee_joint = keel::math::sinCos(q[16]);
   const S Lap_right_knee_linkp_x = S(0.98474394479503113) * Lap_right_hip_yaw_link_x - (S(0.17400966406932891) * Lap_right_hip_roll_link_z);
   const S Lap_right_knee_linkp_z = S(0.17400966406932891) * Lap_right_hip_yaw_link_x + S(0.98474394479503113) * Lap_right_hip_roll_link_z;
   const S Lap_right_knee_link_x = Lsc_right_knee_joint.c * Lap_right_knee_linkp_x - (Lsc_right_knee_joint.s * Lap_right_knee_linkp_z);
@@ -4983,7 +5002,6 @@ template <typename S>
   const S Ln_right_knee_link_x = (S(0.12073999999999999) * Lf_right_knee_link_y) - (S(0.0039639999999999996) * Lf_right_knee_link_z);
   const S Ln_right_knee_link_y = -(S(0.12073999999999999) * Lf_right_knee_link_x) - (S(0.005457) * Lf_right_knee_link_z);
   const S Ln_right_knee_link_z = S(0.005457) * Lf_right_knee_link_y + (S(0.0039639999999999996) * Lf_right_knee_link_x);
-  const SinCos<S> Lsc_right_ankle_pitch_joint = keel::math::sinCos(q[17]);
   const S Lap_right_ankle_pitch_link_x = Lsc_right_ankle_pitch_joint.c * Lap_right_knee_link_x - (Lsc_right_ankle_pitch_joint.s * Lap_right_knee_link_z);
   const S Lap_right_ankle_pitch_link_z = Lsc_right_ankle_pitch_joint.s * Lap_right_knee_link_x + Lsc_right_ankle_pitch_joint.c * Lap_right_knee_link_z;
   const S Lf_right_ankle_pitch_link_x = S(0.073999999999999996) * Lap_right_ankle_pitch_link_x;
@@ -4992,7 +5010,6 @@ template <typename S>
   const S Ln_right_ankle_pitch_link_x = -(S(0.011136999999999999) * Lf_right_ankle_pitch_link_y);
   const S Ln_right_ankle_pitch_link_y = S(0.011136999999999999) * Lf_right_ankle_pitch_link_x + (S(0.0072690000000000003) * Lf_right_ankle_pitch_link_z);
   const S Ln_right_ankle_pitch_link_z = -(S(0.0072690000000000003) * Lf_right_ankle_pitch_link_y);
-  const SinCos<S> Lsc_right_ankle_roll_joint = keel::math::sinCos(q[18]);
   const S Lap_right_ankle_roll_link_y = Lsc_right_ankle_roll_joint.c * Lap_right_hip_yaw_link_y + Lsc_right_ankle_roll_joint.s * Lap_right_ankle_pitch_link_z;
   const S Lap_right_ankle_roll_link_z = Lsc_right_ankle_roll_joint.c * Lap_right_ankle_pitch_link_z - (Lsc_right_ankle_roll_joint.s * Lap_right_hip_yaw_link_y);
   const S Lf_right_ankle_roll_link_x = S(0.60799999999999998) * Lap_right_ankle_pitch_link_x;
@@ -5001,7 +5018,6 @@ template <typename S>
   const S Ln_right_ankle_roll_link_x = (S(0.016424999999999999) * Lf_right_ankle_roll_link_y);
   const S Ln_right_ankle_roll_link_y = -(S(0.016424999999999999) * Lf_right_ankle_roll_link_x) - (S(0.026505000000000001) * Lf_right_ankle_roll_link_z);
   const S Ln_right_ankle_roll_link_z = S(0.026505000000000001) * Lf_right_ankle_roll_link_y;
-  const SinCos<S> Lsc_waist_yaw_joint = keel::math::sinCos(q[19]);
   const S Lap_waist_yaw_link_x = Lsc_waist_yaw_joint.c * Lgz_x + Lsc_waist_yaw_joint.s * Lgz_y;
   const S Lap_waist_yaw_link_y = Lsc_waist_yaw_joint.c * Lgz_y - (Lsc_waist_yaw_joint.s * Lgz_x);
   const S Lf_waist_yaw_link_x = S(0.214) * Lap_waist_yaw_link_x;
@@ -5010,7 +5026,6 @@ template <typename S>
   const S Ln_waist_yaw_link_x = S(0.000233) * Lf_waist_yaw_link_z - (S(0.018034000000000001) * Lf_waist_yaw_link_y);
   const S Ln_waist_yaw_link_y = S(0.018034000000000001) * Lf_waist_yaw_link_x - (S(0.0034940000000000001) * Lf_waist_yaw_link_z);
   const S Ln_waist_yaw_link_z = S(0.0034940000000000001) * Lf_waist_yaw_link_y - (S(0.000233) * Lf_waist_yaw_link_x);
-  const SinCos<S> Lsc_waist_roll_joint = keel::math::sinCos(q[20]);
   const S Lap_waist_roll_link_y = Lsc_waist_roll_joint.c * Lap_waist_yaw_link_y + Lsc_waist_roll_joint.s * Lgz_z;
   const S Lap_waist_roll_link_z = Lsc_waist_roll_joint.c * Lgz_z - (Lsc_waist_roll_joint.s * Lap_waist_yaw_link_y);
   const S Lf_waist_roll_link_x = S(0.085999999999999993) * Lap_waist_yaw_link_x;
@@ -5018,7 +5033,6 @@ template <typename S>
   const S Lf_waist_roll_link_z = S(0.085999999999999993) * Lap_waist_roll_link_z;
   const S Ln_waist_roll_link_x = S(2.3e-05) * Lf_waist_roll_link_z;
   const S Ln_waist_roll_link_z = -(S(2.3e-05) * Lf_waist_roll_link_x);
-  const SinCos<S> Lsc_waist_pitch_joint = keel::math::sinCos(q[21]);
   const S Lap_torso_link_x = Lsc_waist_pitch_joint.c * Lap_waist_yaw_link_x - (Lsc_waist_pitch_joint.s * Lap_waist_roll_link_z);
   const S Lap_torso_link_z = Lsc_waist_pitch_joint.s * Lap_waist_yaw_link_x + Lsc_waist_pitch_joint.c * Lap_waist_roll_link_z;
   const S Lf_torso_link_x = S(7.8170000000000002) * Lap_torso_link_x;
@@ -5027,7 +5041,6 @@ template <typename S>
   const S Ln_torso_link_x = S(0.00033972674939235003) * Lf_torso_link_z - (S(0.18459714519636691) * Lf_torso_link_y);
   const S Ln_torso_link_y = S(0.18459714519636691) * Lf_torso_link_x - (S(0.0020313344633491109) * Lf_torso_link_z);
   const S Ln_torso_link_z = S(0.0020313344633491109) * Lf_torso_link_y - (S(0.00033972674939235003) * Lf_torso_link_x);
-  const SinCos<S> Lsc_left_shoulder_pitch_joint = keel::math::sinCos(q[22]);
   const S Lap_left_shoulder_pitch_linkp_x = S(0.99999998013693969) * Lap_torso_link_x - (S(0.00019158999853865032) * Lap_waist_roll_link_y) - (S(5.4948999972347917e-05) * Lap_torso_link_z);
   const S Lap_left_shoulder_pitch_linkp_y = S(0.00019931412428081187) * Lap_torso_link_x + S(0.96124587436941389) * Lap_waist_roll_link_y + S(0.27569245416162719) * Lap_torso_link_z;
   const S Lap_left_shoulder_pitch_linkp_z = -(S(4.173657985922152e-10) * Lap_torso_link_x) - (S(0.27569245963764316) * Lap_waist_roll_link_y) + S(0.96124589346272193) * Lap_torso_link_z;
@@ -5039,7 +5052,6 @@ template <typename S>
   const S Ln_left_shoulder_pitch_link_x = S(0.035892) * Lf_left_shoulder_pitch_link_z + (S(0.011627999999999999) * Lf_left_shoulder_pitch_link_y);
   const S Ln_left_shoulder_pitch_link_y = -(S(0.011627999999999999) * Lf_left_shoulder_pitch_link_x);
   const S Ln_left_shoulder_pitch_link_z = -(S(0.035892) * Lf_left_shoulder_pitch_link_x);
-  const SinCos<S> Lsc_left_shoulder_roll_joint = keel::math::sinCos(q[23]);
   const S Lap_left_shoulder_roll_linkp_y = S(0.96126243473093342) * Lap_left_shoulder_pitch_linkp_y - (S(0.27563477932793234) * Lap_left_shoulder_pitch_link_z);
   const S Lap_left_shoulder_roll_linkp_z = S(0.27563477932793234) * Lap_left_shoulder_pitch_linkp_y + S(0.96126243473093342) * Lap_left_shoulder_pitch_link_z;
   const S Lap_left_shoulder_roll_link_y = Lsc_left_shoulder_roll_joint.c * Lap_left_shoulder_roll_linkp_y + Lsc_left_shoulder_roll_joint.s * Lap_left_shoulder_roll_linkp_z;
@@ -5050,7 +5062,6 @@ template <typename S>
   const S Ln_left_shoulder_roll_link_x = S(0.0072699999999999996) * Lf_left_shoulder_roll_link_z + (S(0.063242999999999994) * Lf_left_shoulder_roll_link_y);
   const S Ln_left_shoulder_roll_link_y = (S(0.00022700000000000002) * Lf_left_shoulder_roll_link_z) - (S(0.063242999999999994) * Lf_left_shoulder_roll_link_x);
   const S Ln_left_shoulder_roll_link_z = -(S(0.00022700000000000002) * Lf_left_shoulder_roll_link_y) - (S(0.0072699999999999996) * Lf_left_shoulder_roll_link_x);
-  const SinCos<S> Lsc_left_shoulder_yaw_joint = keel::math::sinCos(q[24]);
   const S Lap_left_shoulder_yaw_link_x = Lsc_left_shoulder_yaw_joint.c * Lap_left_shoulder_pitch_link_x + Lsc_left_shoulder_yaw_joint.s * Lap_left_shoulder_roll_link_y;
   const S Lap_left_shoulder_yaw_link_y = Lsc_left_shoulder_yaw_joint.c * Lap_left_shoulder_roll_link_y - (Lsc_left_shoulder_yaw_joint.s * Lap_left_shoulder_pitch_link_x);
   const S Lf_left_shoulder_yaw_link_x = S(0.73399999999999999) * Lap_left_shoulder_yaw_link_x;
@@ -5059,7 +5070,6 @@ template <typename S>
   const S Ln_left_shoulder_yaw_link_x = (S(0.072009000000000004) * Lf_left_shoulder_yaw_link_y) - (S(0.0029489999999999998) * Lf_left_shoulder_yaw_link_z);
   const S Ln_left_shoulder_yaw_link_y = -(S(0.072009000000000004) * Lf_left_shoulder_yaw_link_x) - (S(0.010773) * Lf_left_shoulder_yaw_link_z);
   const S Ln_left_shoulder_yaw_link_z = S(0.010773) * Lf_left_shoulder_yaw_link_y + (S(0.0029489999999999998) * Lf_left_shoulder_yaw_link_x);
-  const SinCos<S> Lsc_left_elbow_joint = keel::math::sinCos(q[25]);
   const S Lap_left_elbow_link_x = Lsc_left_elbow_joint.c * Lap_left_shoulder_yaw_link_x - (Lsc_left_elbow_joint.s * Lap_left_shoulder_roll_link_z);
   const S Lap_left_elbow_link_z = Lsc_left_elbow_joint.s * Lap_left_shoulder_yaw_link_x + Lsc_left_elbow_joint.c * Lap_left_shoulder_roll_link_z;
   const S Lf_left_elbow_link_x = S(0.59999999999999998) * Lap_left_elbow_link_x;
@@ -5068,7 +5078,6 @@ template <typename S>
   const S Ln_left_elbow_link_x = S(0.0044539999999999996) * Lf_left_elbow_link_z + (S(0.010062) * Lf_left_elbow_link_y);
   const S Ln_left_elbow_link_y = -(S(0.010062) * Lf_left_elbow_link_x) - (S(0.064956) * Lf_left_elbow_link_z);
   const S Ln_left_elbow_link_z = S(0.064956) * Lf_left_elbow_link_y - (S(0.0044539999999999996) * Lf_left_elbow_link_x);
-  const SinCos<S> Lsc_left_wrist_roll_joint = keel::math::sinCos(q[26]);
   const S Lap_left_wrist_roll_link_y = Lsc_left_wrist_roll_joint.c * Lap_left_shoulder_yaw_link_y + Lsc_left_wrist_roll_joint.s * Lap_left_elbow_link_z;
   const S Lap_left_wrist_roll_link_z = Lsc_left_wrist_roll_joint.c * Lap_left_elbow_link_z - (Lsc_left_wrist_roll_joint.s * Lap_left_shoulder_yaw_link_y);
   const S Lf_left_wrist_roll_link_x = S(0.085444980000000004) * Lap_left_elbow_link_x;
@@ -5077,7 +5086,6 @@ template <typename S>
   const S Ln_left_wrist_roll_link_x = S(0.00053759094000000005) * Lf_left_wrist_roll_link_z - (S(4.8864000000000001e-07) * Lf_left_wrist_roll_link_y);
   const S Ln_left_wrist_roll_link_y = S(4.8864000000000001e-07) * Lf_left_wrist_roll_link_x - (S(0.017139447780000001) * Lf_left_wrist_roll_link_z);
   const S Ln_left_wrist_roll_link_z = S(0.017139447780000001) * Lf_left_wrist_roll_link_y - (S(0.00053759094000000005) * Lf_left_wrist_roll_link_x);
-  const SinCos<S> Lsc_left_wrist_pitch_joint = keel::math::sinCos(q[27]);
   const S Lap_left_wrist_pitch_link_x = Lsc_left_wrist_pitch_joint.c * Lap_left_elbow_link_x - (Lsc_left_wrist_pitch_joint.s * Lap_left_wrist_roll_link_z);
   const S Lap_left_wrist_pitch_link_z = Lsc_left_wrist_pitch_joint.s * Lap_left_elbow_link_x + Lsc_left_wrist_pitch_joint.c * Lap_left_wrist_roll_link_z;
   const S Lf_left_wrist_pitch_link_x = S(0.48404955999999999) * Lap_left_wrist_pitch_link_x;
@@ -5086,7 +5094,6 @@ template <typename S>
   const S Ln_left_wrist_pitch_link_x = (S(0.0011165809599999997) * Lf_left_wrist_pitch_link_y) - (S(0.00111685314) * Lf_left_wrist_pitch_link_z);
   const S Ln_left_wrist_pitch_link_y = -(S(0.0011165809599999997) * Lf_left_wrist_pitch_link_x) - (S(0.022999898370000001) * Lf_left_wrist_pitch_link_z);
   const S Ln_left_wrist_pitch_link_z = S(0.022999898370000001) * Lf_left_wrist_pitch_link_y + (S(0.00111685314) * Lf_left_wrist_pitch_link_x);
-  const SinCos<S> Lsc_left_wrist_yaw_joint = keel::math::sinCos(q[28]);
   const S Lap_left_wrist_yaw_link_x = Lsc_left_wrist_yaw_joint.c * Lap_left_wrist_pitch_link_x + Lsc_left_wrist_yaw_joint.s * Lap_left_wrist_roll_link_y;
   const S Lap_left_wrist_yaw_link_y = Lsc_left_wrist_yaw_joint.c * Lap_left_wrist_roll_link_y - (Lsc_left_wrist_yaw_joint.s * Lap_left_wrist_pitch_link_x);
   const S Lf_left_wrist_yaw_link_x = S(0.25457647) * Lap_left_wrist_yaw_link_x;
@@ -5095,7 +5102,6 @@ template <typename S>
   const S Ln_left_wrist_yaw_link_x = S(0.00019174529120036596) * Lf_left_wrist_yaw_link_z - (S(0.0016174161391889757) * Lf_left_wrist_yaw_link_y);
   const S Ln_left_wrist_yaw_link_y = S(0.0016174161391889757) * Lf_left_wrist_yaw_link_x - (S(0.070824430201051378) * Lf_left_wrist_yaw_link_z);
   const S Ln_left_wrist_yaw_link_z = S(0.070824430201051378) * Lf_left_wrist_yaw_link_y - (S(0.00019174529120036596) * Lf_left_wrist_yaw_link_x);
-  const SinCos<S> Lsc_right_shoulder_pitch_joint = keel::math::sinCos(q[29]);
   const S Lap_right_shoulder_pitch_linkp_x = S(0.99999998013693969) * Lap_torso_link_x + S(0.00019158999853865032) * Lap_waist_roll_link_y - (S(5.4948999972347917e-05) * Lap_torso_link_z);
   const S Lap_right_shoulder_pitch_linkp_y = S(0.96124587436941389) * Lap_waist_roll_link_y - (S(0.00019931412428081187) * Lap_torso_link_x) - (S(0.27569245416162719) * Lap_torso_link_z);
   const S Lap_right_shoulder_pitch_linkp_z = S(0.27569245963764316) * Lap_waist_roll_link_y - (S(4.173657985922152e-10) * Lap_torso_link_x) + S(0.96124589346272193) * Lap_torso_link_z;
@@ -5107,7 +5113,6 @@ template <typename S>
   const S Ln_right_shoulder_pitch_link_x = (S(0.011627999999999999) * Lf_right_shoulder_pitch_link_y) - (S(0.035892) * Lf_right_shoulder_pitch_link_z);
   const S Ln_right_shoulder_pitch_link_y = -(S(0.011627999999999999) * Lf_right_shoulder_pitch_link_x);
   const S Ln_right_shoulder_pitch_link_z = (S(0.035892) * Lf_right_shoulder_pitch_link_x);
-  const SinCos<S> Lsc_right_shoulder_roll_joint = keel::math::sinCos(q[30]);
   const S Lap_right_shoulder_roll_linkp_y = S(0.96126243473093342) * Lap_right_shoulder_pitch_linkp_y + S(0.27563477932793234) * Lap_right_shoulder_pitch_link_z;
   const S Lap_right_shoulder_roll_linkp_z = S(0.96126243473093342) * Lap_right_shoulder_pitch_link_z - (S(0.27563477932793234) * Lap_right_shoulder_pitch_linkp_y);
   const S Lap_right_shoulder_roll_link_y = Lsc_right_shoulder_roll_joint.c * Lap_right_shoulder_roll_linkp_y + Lsc_right_shoulder_roll_joint.s * Lap_right_shoulder_roll_linkp_z;
@@ -5118,7 +5123,6 @@ template <typename S>
   const S Ln_right_shoulder_roll_link_x = (S(0.063242999999999994) * Lf_right_shoulder_roll_link_y) - (S(0.0072699999999999996) * Lf_right_shoulder_roll_link_z);
   const S Ln_right_shoulder_roll_link_y = (S(0.00022700000000000002) * Lf_right_shoulder_roll_link_z) - (S(0.063242999999999994) * Lf_right_shoulder_roll_link_x);
   const S Ln_right_shoulder_roll_link_z = (S(0.0072699999999999996) * Lf_right_shoulder_roll_link_x) - (S(0.00022700000000000002) * Lf_right_shoulder_roll_link_y);
-  const SinCos<S> Lsc_right_shoulder_yaw_joint = keel::math::sinCos(q[31]);
   const S Lap_right_shoulder_yaw_link_x = Lsc_right_shoulder_yaw_joint.c * Lap_right_shoulder_pitch_link_x + Lsc_right_shoulder_yaw_joint.s * Lap_right_shoulder_roll_link_y;
   const S Lap_right_shoulder_yaw_link_y = Lsc_right_shoulder_yaw_joint.c * Lap_right_shoulder_roll_link_y - (Lsc_right_shoulder_yaw_joint.s * Lap_right_shoulder_pitch_link_x);
   const S Lf_right_shoulder_yaw_link_x = S(0.73399999999999999) * Lap_right_shoulder_yaw_link_x;
@@ -5127,7 +5131,6 @@ template <typename S>
   const S Ln_right_shoulder_yaw_link_x = S(0.0029489999999999998) * Lf_right_shoulder_yaw_link_z + (S(0.072009000000000004) * Lf_right_shoulder_yaw_link_y);
   const S Ln_right_shoulder_yaw_link_y = -(S(0.072009000000000004) * Lf_right_shoulder_yaw_link_x) - (S(0.010773) * Lf_right_shoulder_yaw_link_z);
   const S Ln_right_shoulder_yaw_link_z = S(0.010773) * Lf_right_shoulder_yaw_link_y - (S(0.0029489999999999998) * Lf_right_shoulder_yaw_link_x);
-  const SinCos<S> Lsc_right_elbow_joint = keel::math::sinCos(q[32]);
   const S Lap_right_elbow_link_x = Lsc_right_elbow_joint.c * Lap_right_shoulder_yaw_link_x - (Lsc_right_elbow_joint.s * Lap_right_shoulder_roll_link_z);
   const S Lap_right_elbow_link_z = Lsc_right_elbow_joint.s * Lap_right_shoulder_yaw_link_x + Lsc_right_elbow_joint.c * Lap_right_shoulder_roll_link_z;
   const S Lf_right_elbow_link_x = S(0.59999999999999998) * Lap_right_elbow_link_x;
@@ -5136,7 +5139,6 @@ template <typename S>
   const S Ln_right_elbow_link_x = (S(0.010062) * Lf_right_elbow_link_y) - (S(0.0044539999999999996) * Lf_right_elbow_link_z);
   const S Ln_right_elbow_link_y = -(S(0.010062) * Lf_right_elbow_link_x) - (S(0.064956) * Lf_right_elbow_link_z);
   const S Ln_right_elbow_link_z = S(0.064956) * Lf_right_elbow_link_y + (S(0.0044539999999999996) * Lf_right_elbow_link_x);
-  const SinCos<S> Lsc_right_wrist_roll_joint = keel::math::sinCos(q[33]);
   const S Lap_right_wrist_roll_link_y = Lsc_right_wrist_roll_joint.c * Lap_right_shoulder_yaw_link_y + Lsc_right_wrist_roll_joint.s * Lap_right_elbow_link_z;
   const S Lap_right_wrist_roll_link_z = Lsc_right_wrist_roll_joint.c * Lap_right_elbow_link_z - (Lsc_right_wrist_roll_joint.s * Lap_right_shoulder_yaw_link_y);
   const S Lf_right_wrist_roll_link_x = S(0.085444980000000004) * Lap_right_elbow_link_x;
@@ -5145,7 +5147,6 @@ template <typename S>
   const S Ln_right_wrist_roll_link_x = -(S(0.00053759094000000005) * Lf_right_wrist_roll_link_z) - (S(4.8864000000000001e-07) * Lf_right_wrist_roll_link_y);
   const S Ln_right_wrist_roll_link_y = S(4.8864000000000001e-07) * Lf_right_wrist_roll_link_x - (S(0.017139447780000001) * Lf_right_wrist_roll_link_z);
   const S Ln_right_wrist_roll_link_z = S(0.017139447780000001) * Lf_right_wrist_roll_link_y + (S(0.00053759094000000005) * Lf_right_wrist_roll_link_x);
-  const SinCos<S> Lsc_right_wrist_pitch_joint = keel::math::sinCos(q[34]);
   const S Lap_right_wrist_pitch_link_x = Lsc_right_wrist_pitch_joint.c * Lap_right_elbow_link_x - (Lsc_right_wrist_pitch_joint.s * Lap_right_wrist_roll_link_z);
   const S Lap_right_wrist_pitch_link_z = Lsc_right_wrist_pitch_joint.s * Lap_right_elbow_link_x + Lsc_right_wrist_pitch_joint.c * Lap_right_wrist_roll_link_z;
   const S Lf_right_wrist_pitch_link_x = S(0.48404955999999999) * Lap_right_wrist_pitch_link_x;
@@ -5154,7 +5155,6 @@ template <typename S>
   const S Ln_right_wrist_pitch_link_x = S(0.00111685314) * Lf_right_wrist_pitch_link_z + (S(0.0011165809599999997) * Lf_right_wrist_pitch_link_y);
   const S Ln_right_wrist_pitch_link_y = -(S(0.0011165809599999997) * Lf_right_wrist_pitch_link_x) - (S(0.022999898370000001) * Lf_right_wrist_pitch_link_z);
   const S Ln_right_wrist_pitch_link_z = S(0.022999898370000001) * Lf_right_wrist_pitch_link_y - (S(0.00111685314) * Lf_right_wrist_pitch_link_x);
-  const SinCos<S> Lsc_right_wrist_yaw_joint = keel::math::sinCos(q[35]);
   const S Lap_right_wrist_yaw_link_x = Lsc_right_wrist_yaw_joint.c * Lap_right_wrist_pitch_link_x + Lsc_right_wrist_yaw_joint.s * Lap_right_wrist_roll_link_y;
   const S Lap_right_wrist_yaw_link_y = Lsc_right_wrist_yaw_joint.c * Lap_right_wrist_roll_link_y - (Lsc_right_wrist_yaw_joint.s * Lap_right_wrist_pitch_link_x);
   const S Lf_right_wrist_yaw_link_x = S(0.25457647) * Lap_right_wrist_yaw_link_x;
@@ -5586,6 +5586,35 @@ template <typename S>
 template <typename S>
 [[gnu::noinline]] void rneaLocal(const ConfigVector<S>& q, const TangentVector<S>& v, const TangentVector<S>& a, TangentVector<S>& tau) {
   // ---- RNEA in body coordinates (RBDA table 5.1): tau = M a + C v + g
+  const SinCos<S> Lsc_left_hip_pitch_joint = keel::math::sinCos(q[7]);
+  const SinCos<S> Lsc_left_hip_roll_joint = keel::math::sinCos(q[8]);
+  const SinCos<S> Lsc_left_hip_yaw_joint = keel::math::sinCos(q[9]);
+  const SinCos<S> Lsc_left_knee_joint = keel::math::sinCos(q[10]);
+  const SinCos<S> Lsc_left_ankle_pitch_joint = keel::math::sinCos(q[11]);
+  const SinCos<S> Lsc_left_ankle_roll_joint = keel::math::sinCos(q[12]);
+  const SinCos<S> Lsc_right_hip_pitch_joint = keel::math::sinCos(q[13]);
+  const SinCos<S> Lsc_right_hip_roll_joint = keel::math::sinCos(q[14]);
+  const SinCos<S> Lsc_right_hip_yaw_joint = keel::math::sinCos(q[15]);
+  const SinCos<S> Lsc_right_knee_joint = keel::math::sinCos(q[16]);
+  const SinCos<S> Lsc_right_ankle_pitch_joint = keel::math::sinCos(q[17]);
+  const SinCos<S> Lsc_right_ankle_roll_joint = keel::math::sinCos(q[18]);
+  const SinCos<S> Lsc_waist_yaw_joint = keel::math::sinCos(q[19]);
+  const SinCos<S> Lsc_waist_roll_joint = keel::math::sinCos(q[20]);
+  const SinCos<S> Lsc_waist_pitch_joint = keel::math::sinCos(q[21]);
+  const SinCos<S> Lsc_left_shoulder_pitch_joint = keel::math::sinCos(q[22]);
+  const SinCos<S> Lsc_left_shoulder_roll_joint = keel::math::sinCos(q[23]);
+  const SinCos<S> Lsc_left_shoulder_yaw_joint = keel::math::sinCos(q[24]);
+  const SinCos<S> Lsc_left_elbow_joint = keel::math::sinCos(q[25]);
+  const SinCos<S> Lsc_left_wrist_roll_joint = keel::math::sinCos(q[26]);
+  const SinCos<S> Lsc_left_wrist_pitch_joint = keel::math::sinCos(q[27]);
+  const SinCos<S> Lsc_left_wrist_yaw_joint = keel::math::sinCos(q[28]);
+  const SinCos<S> Lsc_right_shoulder_pitch_joint = keel::math::sinCos(q[29]);
+  const SinCos<S> Lsc_right_shoulder_roll_joint = keel::math::sinCos(q[30]);
+  const SinCos<S> Lsc_right_shoulder_yaw_joint = keel::math::sinCos(q[31]);
+  const SinCos<S> Lsc_right_elbow_joint = keel::math::sinCos(q[32]);
+  const SinCos<S> Lsc_right_wrist_roll_joint = keel::math::sinCos(q[33]);
+  const SinCos<S> Lsc_right_wrist_pitch_joint = keel::math::sinCos(q[34]);
+  const SinCos<S> Lsc_right_wrist_yaw_joint = keel::math::sinCos(q[35]);
   const S Lgz_x = S(19.620000000000001) * (q[3] * q[5] - q[6] * q[4]);
   const S Lgz_y = S(19.620000000000001) * (q[4] * q[5] + q[6] * q[3]);
   const S Lgz_z = S(9.8100000000000005) - S(19.620000000000001) * (q[3] * q[3] + q[4] * q[4]);
@@ -5604,7 +5633,6 @@ template <typename S>
   const S Ln_pelvis_x = S(0.010554882086086129) * a[3] + S(2.0999999999999998e-06) * a[5] + v[4] * Lk_pelvis_z - (v[5] * Lk_pelvis_y) + (S(0.076030060304142652) * Lf_pelvis_y);
   const S Ln_pelvis_y = S(0.0093147820860861302) * a[4] + v[5] * Lk_pelvis_x - (v[3] * Lk_pelvis_z) - (S(0.076030060304142652) * Lf_pelvis_x);
   const S Ln_pelvis_z = S(2.0999999999999998e-06) * a[3] + S(0.0079185000000000002) * a[5] + v[3] * Lk_pelvis_y - (v[4] * Lk_pelvis_x);
-  const SinCos<S> Lsc_left_hip_pitch_joint = keel::math::sinCos(q[7]);
   const S Lwp_left_hip_pitch_link_x = Lsc_left_hip_pitch_joint.c * v[3] - (Lsc_left_hip_pitch_joint.s * v[5]);
   const S Lwp_left_hip_pitch_link_z = Lsc_left_hip_pitch_joint.s * v[3] + Lsc_left_hip_pitch_joint.c * v[5];
   const S Lvp_left_hip_pitch_link_x = Lsc_left_hip_pitch_joint.c * (v[0] - (S(0.1027) * v[4]) - (S(0.064451999999999995) * v[5])) - (Lsc_left_hip_pitch_joint.s * (v[2] + S(0.064451999999999995) * v[3]));
@@ -5633,7 +5661,6 @@ template <typename S>
   const S Ln_left_hip_pitch_link_x = S(0.0018109999999999999) * Lal_left_hip_pitch_link_x + S(3.68e-05) * Lal_left_hip_pitch_link_y - (S(3.4400000000000003e-05) * Lal_left_hip_pitch_link_z) + Lw_left_hip_pitch_link_y * Lk_left_hip_pitch_link_z - (Lwp_left_hip_pitch_link_z * Lk_left_hip_pitch_link_y) + S(0.047791) * Lf_left_hip_pitch_link_z + (S(0.02606) * Lf_left_hip_pitch_link_y);
   const S Ln_left_hip_pitch_link_y = S(3.68e-05) * Lal_left_hip_pitch_link_x + S(0.0014193000000000001) * Lal_left_hip_pitch_link_y + S(0.00017100000000000001) * Lal_left_hip_pitch_link_z + Lwp_left_hip_pitch_link_z * Lk_left_hip_pitch_link_x - (Lwp_left_hip_pitch_link_x * Lk_left_hip_pitch_link_z) - (S(0.02606) * Lf_left_hip_pitch_link_x) - (S(0.0027409999999999999) * Lf_left_hip_pitch_link_z);
   const S Ln_left_hip_pitch_link_z = S(0.00017100000000000001) * Lal_left_hip_pitch_link_y - (S(3.4400000000000003e-05) * Lal_left_hip_pitch_link_x) + S(0.0012811999999999999) * Lal_left_hip_pitch_link_z + Lwp_left_hip_pitch_link_x * Lk_left_hip_pitch_link_y - (Lw_left_hip_pitch_link_y * Lk_left_hip_pitch_link_x) + S(0.0027409999999999999) * Lf_left_hip_pitch_link_y - (S(0.047791) * Lf_left_hip_pitch_link_x);
-  const SinCos<S> Lsc_left_hip_roll_joint = keel::math::sinCos(q[8]);
   const S Lwp_left_hip_roll_linkp_x = S(0.98474394479503113) * Lwp_left_hip_pitch_link_x + S(0.17400966406932891) * Lwp_left_hip_pitch_link_z;
   const S Lwp_left_hip_roll_linkp_z = S(0.98474394479503113) * Lwp_left_hip_pitch_link_z - (S(0.17400966406932891) * Lwp_left_hip_pitch_link_x);
   const S Lwp_left_hip_roll_link_y = Lsc_left_hip_roll_joint.c * Lw_left_hip_pitch_link_y + Lsc_left_hip_roll_joint.s * Lwp_left_hip_roll_linkp_z;
@@ -5670,7 +5697,6 @@ template <typename S>
   const S Ln_left_hip_roll_link_x = S(0.0023773000000000002) * Lal_left_hip_roll_link_x - (S(3.8e-06) * Lal_left_hip_roll_link_y) - (S(0.00039080000000000001) * Lal_left_hip_roll_link_z) + Lwp_left_hip_roll_link_y * Lk_left_hip_roll_link_z - (Lwp_left_hip_roll_link_z * Lk_left_hip_roll_link_y) + (S(0.087933999999999998) * Lf_left_hip_roll_link_y) - (S(0.0010449999999999999) * Lf_left_hip_roll_link_z);
   const S Ln_left_hip_roll_link_y = S(0.0024123) * Lal_left_hip_roll_link_y - (S(3.8e-06) * Lal_left_hip_roll_link_x) + S(1.84e-05) * Lal_left_hip_roll_link_z + Lwp_left_hip_roll_link_z * Lk_left_hip_roll_link_x - (Lw_left_hip_roll_link_x * Lk_left_hip_roll_link_z) - (S(0.087933999999999998) * Lf_left_hip_roll_link_x) - (S(0.029812000000000002) * Lf_left_hip_roll_link_z);
   const S Ln_left_hip_roll_link_z = S(1.84e-05) * Lal_left_hip_roll_link_y - (S(0.00039080000000000001) * Lal_left_hip_roll_link_x) + S(0.0016595) * Lal_left_hip_roll_link_z + Lw_left_hip_roll_link_x * Lk_left_hip_roll_link_y - (Lwp_left_hip_roll_link_y * Lk_left_hip_roll_link_x) + S(0.029812000000000002) * Lf_left_hip_roll_link_y + (S(0.0010449999999999999) * Lf_left_hip_roll_link_x);
-  const SinCos<S> Lsc_left_hip_yaw_joint = keel::math::sinCos(q[9]);
   const S Lwp_left_hip_yaw_link_x = Lsc_left_hip_yaw_joint.c * Lw_left_hip_roll_link_x + Lsc_left_hip_yaw_joint.s * Lwp_left_hip_roll_link_y;
   const S Lwp_left_hip_yaw_link_y = Lsc_left_hip_yaw_joint.c * Lwp_left_hip_roll_link_y - (Lsc_left_hip_yaw_joint.s * Lw_left_hip_roll_link_x);
   const S Lvp_left_hip_yaw_link_x = Lsc_left_hip_yaw_joint.c * (Lvp_left_hip_roll_linkp_x - (S(0.12411999999999999) * Lwp_left_hip_roll_link_y)) + Lsc_left_hip_yaw_joint.s * (Lvp_left_hip_roll_link_y + S(0.025000999999999999) * Lwp_left_hip_roll_link_z + (S(0.12411999999999999) * Lw_left_hip_roll_link_x));
@@ -5699,7 +5725,6 @@ template <typename S>
   const S Ln_left_hip_yaw_link_x = S(0.0057774000000000002) * Lal_left_hip_yaw_link_x - (S(0.00054109999999999998) * Lal_left_hip_yaw_link_y) - (S(0.0023947999999999999) * Lal_left_hip_yaw_link_z) + Lwp_left_hip_yaw_link_y * Lk_left_hip_yaw_link_z - (Lw_left_hip_yaw_link_z * Lk_left_hip_yaw_link_y) + (S(0.15078) * Lf_left_hip_yaw_link_y) - (S(0.010980999999999999) * Lf_left_hip_yaw_link_z);
   const S Ln_left_hip_yaw_link_y = S(0.0076124000000000001) * Lal_left_hip_yaw_link_y - (S(0.00054109999999999998) * Lal_left_hip_yaw_link_x) - (S(0.00070719999999999995) * Lal_left_hip_yaw_link_z) + Lw_left_hip_yaw_link_z * Lk_left_hip_yaw_link_x - (Lwp_left_hip_yaw_link_x * Lk_left_hip_yaw_link_z) + (S(0.057709000000000003) * Lf_left_hip_yaw_link_z) - (S(0.15078) * Lf_left_hip_yaw_link_x);
   const S Ln_left_hip_yaw_link_z = -(S(0.0023947999999999999) * Lal_left_hip_yaw_link_x) - (S(0.00070719999999999995) * Lal_left_hip_yaw_link_y) + S(0.0031489999999999999) * Lal_left_hip_yaw_link_z + Lwp_left_hip_yaw_link_x * Lk_left_hip_yaw_link_y - (Lwp_left_hip_yaw_link_y * Lk_left_hip_yaw_link_x) + (S(0.010980999999999999) * Lf_left_hip_yaw_link_x) - (S(0.057709000000000003) * Lf_left_hip_yaw_link_y);
-  const SinCos<S> Lsc_left_knee_joint = keel::math::sinCos(q[10]);
   const S Lwp_left_knee_linkp_x = S(0.98474394479503113) * Lwp_left_hip_yaw_link_x - (S(0.17400966406932891) * Lw_left_hip_yaw_link_z);
   const S Lwp_left_knee_linkp_z = S(0.17400966406932891) * Lwp_left_hip_yaw_link_x + S(0.98474394479503113) * Lw_left_hip_yaw_link_z;
   const S Lwp_left_knee_link_x = Lsc_left_knee_joint.c * Lwp_left_knee_linkp_x - (Lsc_left_knee_joint.s * Lwp_left_knee_linkp_z);
@@ -5736,7 +5761,6 @@ template <typename S>
   const S Ln_left_knee_link_x = S(0.011329000000000001) * Lal_left_knee_link_x + S(4.8199999999999999e-05) * Lal_left_knee_link_y - (S(4.49e-05) * Lal_left_knee_link_z) + Lw_left_knee_link_y * Lk_left_knee_link_z - (Lwp_left_knee_link_z * Lk_left_knee_link_y) + S(0.0039639999999999996) * Lf_left_knee_link_z + (S(0.12073999999999999) * Lf_left_knee_link_y);
   const S Ln_left_knee_link_y = S(4.8199999999999999e-05) * Lal_left_knee_link_x + S(0.011277000000000001) * Lal_left_knee_link_y - (S(0.00071460000000000002) * Lal_left_knee_link_z) + Lwp_left_knee_link_z * Lk_left_knee_link_x - (Lwp_left_knee_link_x * Lk_left_knee_link_z) - (S(0.12073999999999999) * Lf_left_knee_link_x) - (S(0.005457) * Lf_left_knee_link_z);
   const S Ln_left_knee_link_z = -(S(4.49e-05) * Lal_left_knee_link_x) - (S(0.00071460000000000002) * Lal_left_knee_link_y) + S(0.0015168) * Lal_left_knee_link_z + Lwp_left_knee_link_x * Lk_left_knee_link_y - (Lw_left_knee_link_y * Lk_left_knee_link_x) + S(0.005457) * Lf_left_knee_link_y - (S(0.0039639999999999996) * Lf_left_knee_link_x);
-  const SinCos<S> Lsc_left_ankle_pitch_joint = keel::math::sinCos(q[11]);
   const S Lwp_left_ankle_pitch_link_x = Lsc_left_ankle_pitch_joint.c * Lwp_left_knee_link_x - (Lsc_left_ankle_pitch_joint.s * Lwp_left_knee_link_z);
   const S Lwp_left_ankle_pitch_link_z = Lsc_left_ankle_pitch_joint.s * Lwp_left_knee_link_x + Lsc_left_ankle_pitch_joint.c * Lwp_left_knee_link_z;
   const S Lvp_left_ankle_pitch_link_x = Lsc_left_ankle_pitch_joint.c * (Lvp_left_knee_link_x + (S(9.4444999999999994e-05) * Lwp_left_knee_link_z) - (S(0.30001) * Lw_left_knee_link_y)) - (Lsc_left_ankle_pitch_joint.s * (Lvp_left_knee_link_z - (S(9.4444999999999994e-05) * Lwp_left_knee_link_x)));
@@ -5765,7 +5789,6 @@ template <typename S>
   const S Ln_left_ankle_pitch_link_x = S(8.3999999999999992e-06) * Lal_left_ankle_pitch_link_x - (S(2.9000000000000002e-06) * Lal_left_ankle_pitch_link_z) + Lw_left_ankle_pitch_link_y * Lk_left_ankle_pitch_link_z - (Lwp_left_ankle_pitch_link_z * Lk_left_ankle_pitch_link_y) - (S(0.011136999999999999) * Lf_left_ankle_pitch_link_y);
   const S Ln_left_ankle_pitch_link_y = S(1.8899999999999999e-05) * Lal_left_ankle_pitch_link_y + Lwp_left_ankle_pitch_link_z * Lk_left_ankle_pitch_link_x - (Lwp_left_ankle_pitch_link_x * Lk_left_ankle_pitch_link_z) + S(0.011136999999999999) * Lf_left_ankle_pitch_link_x + (S(0.0072690000000000003) * Lf_left_ankle_pitch_link_z);
   const S Ln_left_ankle_pitch_link_z = S(1.26e-05) * Lal_left_ankle_pitch_link_z - (S(2.9000000000000002e-06) * Lal_left_ankle_pitch_link_x) + Lwp_left_ankle_pitch_link_x * Lk_left_ankle_pitch_link_y - (Lw_left_ankle_pitch_link_y * Lk_left_ankle_pitch_link_x) - (S(0.0072690000000000003) * Lf_left_ankle_pitch_link_y);
-  const SinCos<S> Lsc_left_ankle_roll_joint = keel::math::sinCos(q[12]);
   const S Lwp_left_ankle_roll_link_y = Lsc_left_ankle_roll_joint.c * Lw_left_ankle_pitch_link_y + Lsc_left_ankle_roll_joint.s * Lwp_left_ankle_pitch_link_z;
   const S Lwp_left_ankle_roll_link_z = Lsc_left_ankle_roll_joint.c * Lwp_left_ankle_pitch_link_z - (Lsc_left_ankle_roll_joint.s * Lw_left_ankle_pitch_link_y);
   const S Lvp_left_ankle_roll_link_x = Lvp_left_ankle_pitch_link_x - (S(0.017558000000000001) * Lw_left_ankle_pitch_link_y);
@@ -5794,7 +5817,6 @@ template <typename S>
   const S Ln_left_ankle_roll_link_x = S(0.0002231) * Lal_left_ankle_roll_link_x + S(1.9999999999999999e-07) * Lal_left_ankle_roll_link_y + S(8.9099999999999997e-05) * Lal_left_ankle_roll_link_z + Lwp_left_ankle_roll_link_y * Lk_left_ankle_roll_link_z - (Lwp_left_ankle_roll_link_z * Lk_left_ankle_roll_link_y) + (S(0.016424999999999999) * Lf_left_ankle_roll_link_y);
   const S Ln_left_ankle_roll_link_y = S(1.9999999999999999e-07) * Lal_left_ankle_roll_link_x + S(0.0016161000000000001) * Lal_left_ankle_roll_link_y - (S(9.9999999999999995e-08) * Lal_left_ankle_roll_link_z) + Lwp_left_ankle_roll_link_z * Lk_left_ankle_roll_link_x - (Lw_left_ankle_roll_link_x * Lk_left_ankle_roll_link_z) - (S(0.016424999999999999) * Lf_left_ankle_roll_link_x) - (S(0.026505000000000001) * Lf_left_ankle_roll_link_z);
   const S Ln_left_ankle_roll_link_z = S(8.9099999999999997e-05) * Lal_left_ankle_roll_link_x - (S(9.9999999999999995e-08) * Lal_left_ankle_roll_link_y) + S(0.0016666999999999999) * Lal_left_ankle_roll_link_z + Lw_left_ankle_roll_link_x * Lk_left_ankle_roll_link_y - (Lwp_left_ankle_roll_link_y * Lk_left_ankle_roll_link_x) + S(0.026505000000000001) * Lf_left_ankle_roll_link_y;
-  const SinCos<S> Lsc_right_hip_pitch_joint = keel::math::sinCos(q[13]);
   const S Lwp_right_hip_pitch_link_x = Lsc_right_hip_pitch_joint.c * v[3] - (Lsc_right_hip_pitch_joint.s * v[5]);
   const S Lwp_right_hip_pitch_link_z = Lsc_right_hip_pitch_joint.s * v[3] + Lsc_right_hip_pitch_joint.c * v[5];
   const S Lvp_right_hip_pitch_link_x = Lsc_right_hip_pitch_joint.c * (v[0] + (S(0.064451999999999995) * v[5]) - (S(0.1027) * v[4])) - (Lsc_right_hip_pitch_joint.s * (v[2] - (S(0.064451999999999995) * v[3])));
@@ -5823,7 +5845,6 @@ template <typename S>
   const S Ln_right_hip_pitch_link_x = S(0.0018109999999999999) * Lal_right_hip_pitch_link_x - (S(3.68e-05) * Lal_right_hip_pitch_link_y) - (S(3.4400000000000003e-05) * Lal_right_hip_pitch_link_z) + Lw_right_hip_pitch_link_y * Lk_right_hip_pitch_link_z - (Lwp_right_hip_pitch_link_z * Lk_right_hip_pitch_link_y) + (S(0.02606) * Lf_right_hip_pitch_link_y) - (S(0.047791) * Lf_right_hip_pitch_link_z);
   const S Ln_right_hip_pitch_link_y = S(0.0014193000000000001) * Lal_right_hip_pitch_link_y - (S(3.68e-05) * Lal_right_hip_pitch_link_x) - (S(0.00017100000000000001) * Lal_right_hip_pitch_link_z) + Lwp_right_hip_pitch_link_z * Lk_right_hip_pitch_link_x - (Lwp_right_hip_pitch_link_x * Lk_right_hip_pitch_link_z) - (S(0.02606) * Lf_right_hip_pitch_link_x) - (S(0.0027409999999999999) * Lf_right_hip_pitch_link_z);
   const S Ln_right_hip_pitch_link_z = -(S(3.4400000000000003e-05) * Lal_right_hip_pitch_link_x) - (S(0.00017100000000000001) * Lal_right_hip_pitch_link_y) + S(0.0012811999999999999) * Lal_right_hip_pitch_link_z + Lwp_right_hip_pitch_link_x * Lk_right_hip_pitch_link_y - (Lw_right_hip_pitch_link_y * Lk_right_hip_pitch_link_x) + S(0.0027409999999999999) * Lf_right_hip_pitch_link_y + (S(0.047791) * Lf_right_hip_pitch_link_x);
-  const SinCos<S> Lsc_right_hip_roll_joint = keel::math::sinCos(q[14]);
   const S Lwp_right_hip_roll_linkp_x = S(0.98474394479503113) * Lwp_right_hip_pitch_link_x + S(0.17400966406932891) * Lwp_right_hip_pitch_link_z;
   const S Lwp_right_hip_roll_linkp_z = S(0.98474394479503113) * Lwp_right_hip_pitch_link_z - (S(0.17400966406932891) * Lwp_right_hip_pitch_link_x);
   const S Lwp_right_hip_roll_link_y = Lsc_right_hip_roll_joint.c * Lw_right_hip_pitch_link_y + Lsc_right_hip_roll_joint.s * Lwp_right_hip_roll_linkp_z;
@@ -5860,7 +5881,6 @@ template <typename S>
   const S Ln_right_hip_roll_link_x = S(0.0023773000000000002) * Lal_right_hip_roll_link_x + S(3.8e-06) * Lal_right_hip_roll_link_y - (S(0.00039080000000000001) * Lal_right_hip_roll_link_z) + Lwp_right_hip_roll_link_y * Lk_right_hip_roll_link_z - (Lwp_right_hip_roll_link_z * Lk_right_hip_roll_link_y) + S(0.0010449999999999999) * Lf_right_hip_roll_link_z + (S(0.087933999999999998) * Lf_right_hip_roll_link_y);
   const S Ln_right_hip_roll_link_y = S(3.8e-06) * Lal_right_hip_roll_link_x + S(0.0024123) * Lal_right_hip_roll_link_y - (S(1.84e-05) * Lal_right_hip_roll_link_z) + Lwp_right_hip_roll_link_z * Lk_right_hip_roll_link_x - (Lw_right_hip_roll_link_x * Lk_right_hip_roll_link_z) - (S(0.087933999999999998) * Lf_right_hip_roll_link_x) - (S(0.029812000000000002) * Lf_right_hip_roll_link_z);
   const S Ln_right_hip_roll_link_z = -(S(0.00039080000000000001) * Lal_right_hip_roll_link_x) - (S(1.84e-05) * Lal_right_hip_roll_link_y) + S(0.0016595) * Lal_right_hip_roll_link_z + Lw_right_hip_roll_link_x * Lk_right_hip_roll_link_y - (Lwp_right_hip_roll_link_y * Lk_right_hip_roll_link_x) + S(0.029812000000000002) * Lf_right_hip_roll_link_y - (S(0.0010449999999999999) * Lf_right_hip_roll_link_x);
-  const SinCos<S> Lsc_right_hip_yaw_joint = keel::math::sinCos(q[15]);
   const S Lwp_right_hip_yaw_link_x = Lsc_right_hip_yaw_joint.c * Lw_right_hip_roll_link_x + Lsc_right_hip_yaw_joint.s * Lwp_right_hip_roll_link_y;
   const S Lwp_right_hip_yaw_link_y = Lsc_right_hip_yaw_joint.c * Lwp_right_hip_roll_link_y - (Lsc_right_hip_yaw_joint.s * Lw_right_hip_roll_link_x);
   const S Lvp_right_hip_yaw_link_x = Lsc_right_hip_yaw_joint.c * (Lvp_right_hip_roll_linkp_x - (S(0.12411999999999999) * Lwp_right_hip_roll_link_y)) + Lsc_right_hip_yaw_joint.s * (Lvp_right_hip_roll_link_y + S(0.025000999999999999) * Lwp_right_hip_roll_link_z + (S(0.12411999999999999) * Lw_right_hip_roll_link_x));
@@ -5889,7 +5909,6 @@ template <typename S>
   const S Ln_right_hip_yaw_link_x = S(0.0057774000000000002) * Lal_right_hip_yaw_link_x + S(0.00054109999999999998) * Lal_right_hip_yaw_link_y - (S(0.0023947999999999999) * Lal_right_hip_yaw_link_z) + Lwp_right_hip_yaw_link_y * Lk_right_hip_yaw_link_z - (Lw_right_hip_yaw_link_z * Lk_right_hip_yaw_link_y) + S(0.010980999999999999) * Lf_right_hip_yaw_link_z + (S(0.15078) * Lf_right_hip_yaw_link_y);
   const S Ln_right_hip_yaw_link_y = S(0.00054109999999999998) * Lal_right_hip_yaw_link_x + S(0.0076124000000000001) * Lal_right_hip_yaw_link_y + S(0.00070719999999999995) * Lal_right_hip_yaw_link_z + Lw_right_hip_yaw_link_z * Lk_right_hip_yaw_link_x - (Lwp_right_hip_yaw_link_x * Lk_right_hip_yaw_link_z) + (S(0.057709000000000003) * Lf_right_hip_yaw_link_z) - (S(0.15078) * Lf_right_hip_yaw_link_x);
   const S Ln_right_hip_yaw_link_z = S(0.00070719999999999995) * Lal_right_hip_yaw_link_y - (S(0.0023947999999999999) * Lal_right_hip_yaw_link_x) + S(0.0031489999999999999) * Lal_right_hip_yaw_link_z + Lwp_right_hip_yaw_link_x * Lk_right_hip_yaw_link_y - (Lwp_right_hip_yaw_link_y * Lk_right_hip_yaw_link_x) - (S(0.057709000000000003) * Lf_right_hip_yaw_link_y) - (S(0.010980999999999999) * Lf_right_hip_yaw_link_x);
-  const SinCos<S> Lsc_right_knee_joint = keel::math::sinCos(q[16]);
   const S Lwp_right_knee_linkp_x = S(0.98474394479503113) * Lwp_right_hip_yaw_link_x - (S(0.17400966406932891) * Lw_right_hip_yaw_link_z);
   const S Lwp_right_knee_linkp_z = S(0.17400966406932891) * Lwp_right_hip_yaw_link_x + S(0.98474394479503113) * Lw_right_hip_yaw_link_z;
   const S Lwp_right_knee_link_x = Lsc_right_knee_joint.c * Lwp_right_knee_linkp_x - (Lsc_right_knee_joint.s * Lwp_right_knee_linkp_z);
@@ -5926,7 +5945,6 @@ template <typename S>
   const S Ln_right_knee_link_x = S(0.011329000000000001) * Lal_right_knee_link_x - (S(4.8199999999999999e-05) * Lal_right_knee_link_y) + S(4.49e-05) * Lal_right_knee_link_z + Lw_right_knee_link_y * Lk_right_knee_link_z - (Lwp_right_knee_link_z * Lk_right_knee_link_y) + (S(0.12073999999999999) * Lf_right_knee_link_y) - (S(0.0039639999999999996) * Lf_right_knee_link_z);
   const S Ln_right_knee_link_y = S(0.011277000000000001) * Lal_right_knee_link_y - (S(4.8199999999999999e-05) * Lal_right_knee_link_x) + S(0.00071460000000000002) * Lal_right_knee_link_z + Lwp_right_knee_link_z * Lk_right_knee_link_x - (Lwp_right_knee_link_x * Lk_right_knee_link_z) - (S(0.12073999999999999) * Lf_right_knee_link_x) - (S(0.005457) * Lf_right_knee_link_z);
   const S Ln_right_knee_link_z = S(4.49e-05) * Lal_right_knee_link_x + S(0.00071460000000000002) * Lal_right_knee_link_y + S(0.0015168) * Lal_right_knee_link_z + Lwp_right_knee_link_x * Lk_right_knee_link_y - (Lw_right_knee_link_y * Lk_right_knee_link_x) + S(0.005457) * Lf_right_knee_link_y + (S(0.0039639999999999996) * Lf_right_knee_link_x);
-  const SinCos<S> Lsc_right_ankle_pitch_joint = keel::math::sinCos(q[17]);
   const S Lwp_right_ankle_pitch_link_x = Lsc_right_ankle_pitch_joint.c * Lwp_right_knee_link_x - (Lsc_right_ankle_pitch_joint.s * Lwp_right_knee_link_z);
   const S Lwp_right_ankle_pitch_link_z = Lsc_right_ankle_pitch_joint.s * Lwp_right_knee_link_x + Lsc_right_ankle_pitch_joint.c * Lwp_right_knee_link_z;
   const S Lvp_right_ankle_pitch_link_x = Lsc_right_ankle_pitch_joint.c * (Lvp_right_knee_link_x - (S(0.30001) * Lw_right_knee_link_y) - (S(9.4444999999999994e-05) * Lwp_right_knee_link_z)) - (Lsc_right_ankle_pitch_joint.s * (Lvp_right_knee_link_z + S(9.4444999999999994e-05) * Lwp_right_knee_link_x));
@@ -5955,7 +5973,6 @@ template <typename S>
   const S Ln_right_ankle_pitch_link_x = S(8.3999999999999992e-06) * Lal_right_ankle_pitch_link_x - (S(2.9000000000000002e-06) * Lal_right_ankle_pitch_link_z) + Lw_right_ankle_pitch_link_y * Lk_right_ankle_pitch_link_z - (Lwp_right_ankle_pitch_link_z * Lk_right_ankle_pitch_link_y) - (S(0.011136999999999999) * Lf_right_ankle_pitch_link_y);
   const S Ln_right_ankle_pitch_link_y = S(1.8899999999999999e-05) * Lal_right_ankle_pitch_link_y + Lwp_right_ankle_pitch_link_z * Lk_right_ankle_pitch_link_x - (Lwp_right_ankle_pitch_link_x * Lk_right_ankle_pitch_link_z) + S(0.011136999999999999) * Lf_right_ankle_pitch_link_x + (S(0.0072690000000000003) * Lf_right_ankle_pitch_link_z);
   const S Ln_right_ankle_pitch_link_z = S(1.26e-05) * Lal_right_ankle_pitch_link_z - (S(2.9000000000000002e-06) * Lal_right_ankle_pitch_link_x) + Lwp_right_ankle_pitch_link_x * Lk_right_ankle_pitch_link_y - (Lw_right_ankle_pitch_link_y * Lk_right_ankle_pitch_link_x) - (S(0.0072690000000000003) * Lf_right_ankle_pitch_link_y);
-  const SinCos<S> Lsc_right_ankle_roll_joint = keel::math::sinCos(q[18]);
   const S Lwp_right_ankle_roll_link_y = Lsc_right_ankle_roll_joint.c * Lw_right_ankle_pitch_link_y + Lsc_right_ankle_roll_joint.s * Lwp_right_ankle_pitch_link_z;
   const S Lwp_right_ankle_roll_link_z = Lsc_right_ankle_roll_joint.c * Lwp_right_ankle_pitch_link_z - (Lsc_right_ankle_roll_joint.s * Lw_right_ankle_pitch_link_y);
   const S Lvp_right_ankle_roll_link_x = Lvp_right_ankle_pitch_link_x - (S(0.017558000000000001) * Lw_right_ankle_pitch_link_y);
@@ -5984,7 +6001,6 @@ template <typename S>
   const S Ln_right_ankle_roll_link_x = S(0.0002231) * Lal_right_ankle_roll_link_x - (S(1.9999999999999999e-07) * Lal_right_ankle_roll_link_y) + S(8.9099999999999997e-05) * Lal_right_ankle_roll_link_z + Lwp_right_ankle_roll_link_y * Lk_right_ankle_roll_link_z - (Lwp_right_ankle_roll_link_z * Lk_right_ankle_roll_link_y) + (S(0.016424999999999999) * Lf_right_ankle_roll_link_y);
   const S Ln_right_ankle_roll_link_y = S(0.0016161000000000001) * Lal_right_ankle_roll_link_y - (S(1.9999999999999999e-07) * Lal_right_ankle_roll_link_x) + S(9.9999999999999995e-08) * Lal_right_ankle_roll_link_z + Lwp_right_ankle_roll_link_z * Lk_right_ankle_roll_link_x - (Lw_right_ankle_roll_link_x * Lk_right_ankle_roll_link_z) - (S(0.016424999999999999) * Lf_right_ankle_roll_link_x) - (S(0.026505000000000001) * Lf_right_ankle_roll_link_z);
   const S Ln_right_ankle_roll_link_z = S(8.9099999999999997e-05) * Lal_right_ankle_roll_link_x + S(9.9999999999999995e-08) * Lal_right_ankle_roll_link_y + S(0.0016666999999999999) * Lal_right_ankle_roll_link_z + Lw_right_ankle_roll_link_x * Lk_right_ankle_roll_link_y - (Lwp_right_ankle_roll_link_y * Lk_right_ankle_roll_link_x) + S(0.026505000000000001) * Lf_right_ankle_roll_link_y;
-  const SinCos<S> Lsc_waist_yaw_joint = keel::math::sinCos(q[19]);
   const S Lwp_waist_yaw_link_x = Lsc_waist_yaw_joint.c * v[3] + Lsc_waist_yaw_joint.s * v[4];
   const S Lwp_waist_yaw_link_y = Lsc_waist_yaw_joint.c * v[4] - (Lsc_waist_yaw_joint.s * v[3]);
   const S Lvp_waist_yaw_link_x = Lsc_waist_yaw_joint.c * v[0] + Lsc_waist_yaw_joint.s * v[1];
@@ -6011,7 +6027,6 @@ template <typename S>
   const S Ln_waist_yaw_link_x = S(0.00010673) * Lal_waist_yaw_link_x + S(2.7030000000000002e-06) * Lal_waist_yaw_link_y - (S(7.6310000000000003e-06) * Lal_waist_yaw_link_z) + Lwp_waist_yaw_link_y * Lk_waist_yaw_link_z - (Lw_waist_yaw_link_z * Lk_waist_yaw_link_y) + S(0.000233) * Lf_waist_yaw_link_z - (S(0.018034000000000001) * Lf_waist_yaw_link_y);
   const S Ln_waist_yaw_link_y = S(2.7030000000000002e-06) * Lal_waist_yaw_link_x + S(0.00010422) * Lal_waist_yaw_link_y - (S(2.0100000000000001e-07) * Lal_waist_yaw_link_z) + Lw_waist_yaw_link_z * Lk_waist_yaw_link_x - (Lwp_waist_yaw_link_x * Lk_waist_yaw_link_z) + S(0.018034000000000001) * Lf_waist_yaw_link_x - (S(0.0034940000000000001) * Lf_waist_yaw_link_z);
   const S Ln_waist_yaw_link_z = -(S(7.6310000000000003e-06) * Lal_waist_yaw_link_x) - (S(2.0100000000000001e-07) * Lal_waist_yaw_link_y) + S(0.00016249999999999999) * Lal_waist_yaw_link_z + Lwp_waist_yaw_link_x * Lk_waist_yaw_link_y - (Lwp_waist_yaw_link_y * Lk_waist_yaw_link_x) + S(0.0034940000000000001) * Lf_waist_yaw_link_y - (S(0.000233) * Lf_waist_yaw_link_x);
-  const SinCos<S> Lsc_waist_roll_joint = keel::math::sinCos(q[20]);
   const S Lwp_waist_roll_link_y = Lsc_waist_roll_joint.c * Lwp_waist_yaw_link_y + Lsc_waist_roll_joint.s * Lw_waist_yaw_link_z;
   const S Lwp_waist_roll_link_z = Lsc_waist_roll_joint.c * Lw_waist_yaw_link_z - (Lsc_waist_roll_joint.s * Lwp_waist_yaw_link_y);
   const S Lvp_waist_roll_link_x = Lvp_waist_yaw_link_x + S(0.043999999999999997) * Lwp_waist_yaw_link_y;
@@ -6040,7 +6055,6 @@ template <typename S>
   const S Ln_waist_roll_link_x = S(7.0790000000000003e-06) * Lal_waist_roll_link_x + Lwp_waist_roll_link_y * Lk_waist_roll_link_z - (Lwp_waist_roll_link_z * Lk_waist_roll_link_y) + S(2.3e-05) * Lf_waist_roll_link_z;
   const S Ln_waist_roll_link_y = S(6.3389999999999998e-06) * Lal_waist_roll_link_y + Lwp_waist_roll_link_z * Lk_waist_roll_link_x - (Lw_waist_roll_link_x * Lk_waist_roll_link_z);
   const S Ln_waist_roll_link_z = S(8.2449999999999998e-06) * Lal_waist_roll_link_z + Lw_waist_roll_link_x * Lk_waist_roll_link_y - (Lwp_waist_roll_link_y * Lk_waist_roll_link_x) - (S(2.3e-05) * Lf_waist_roll_link_x);
-  const SinCos<S> Lsc_waist_pitch_joint = keel::math::sinCos(q[21]);
   const S Lwp_torso_link_x = Lsc_waist_pitch_joint.c * Lw_waist_roll_link_x - (Lsc_waist_pitch_joint.s * Lwp_waist_roll_link_z);
   const S Lwp_torso_link_z = Lsc_waist_pitch_joint.s * Lw_waist_roll_link_x + Lsc_waist_pitch_joint.c * Lwp_waist_roll_link_z;
   const S Lvp_torso_link_x = Lsc_waist_pitch_joint.c * Lvp_waist_roll_link_x - (Lsc_waist_pitch_joint.s * Lvp_waist_roll_link_z);
@@ -6067,7 +6081,6 @@ template <typename S>
   const S Ln_torso_link_x = S(0.12164651964290055) * Lal_torso_link_x + S(3.1110210297586289e-05) * Lal_torso_link_y - (S(0.0037428195854218842) * Lal_torso_link_z) + Lw_torso_link_y * Lk_torso_link_z - (Lwp_torso_link_z * Lk_torso_link_y) + S(0.00033972674939235003) * Lf_torso_link_z - (S(0.18459714519636691) * Lf_torso_link_y);
   const S Ln_torso_link_y = S(3.1110210297586289e-05) * Lal_torso_link_x + S(0.10977258485702901) * Lal_torso_link_y - (S(1.5429925458139434e-05) * Lal_torso_link_z) + Lwp_torso_link_z * Lk_torso_link_x - (Lwp_torso_link_x * Lk_torso_link_z) + S(0.18459714519636691) * Lf_torso_link_x - (S(0.0020313344633491109) * Lf_torso_link_z);
   const S Ln_torso_link_z = -(S(0.0037428195854218842) * Lal_torso_link_x) - (S(1.5429925458139434e-05) * Lal_torso_link_y) + S(0.027521919415353129) * Lal_torso_link_z + Lwp_torso_link_x * Lk_torso_link_y - (Lw_torso_link_y * Lk_torso_link_x) + S(0.0020313344633491109) * Lf_torso_link_y - (S(0.00033972674939235003) * Lf_torso_link_x);
-  const SinCos<S> Lsc_left_shoulder_pitch_joint = keel::math::sinCos(q[22]);
   const S Lwp_left_shoulder_pitch_linkp_x = S(0.99999998013693969) * Lwp_torso_link_x - (S(0.00019158999853865032) * Lw_torso_link_y) - (S(5.4948999972347917e-05) * Lwp_torso_link_z);
   const S Lwp_left_shoulder_pitch_linkp_y = S(0.00019931412428081187) * Lwp_torso_link_x + S(0.96124587436941389) * Lw_torso_link_y + S(0.27569245416162719) * Lwp_torso_link_z;
   const S Lwp_left_shoulder_pitch_linkp_z = -(S(4.173657985922152e-10) * Lwp_torso_link_x) - (S(0.27569245963764316) * Lw_torso_link_y) + S(0.96124589346272193) * Lwp_torso_link_z;
@@ -6106,7 +6119,6 @@ template <typename S>
   const S Ln_left_shoulder_pitch_link_x = S(0.00042910000000000002) * Lal_left_shoulder_pitch_link_x - (S(9.2e-06) * Lal_left_shoulder_pitch_link_y) + S(6.3999999999999997e-06) * Lal_left_shoulder_pitch_link_z + Lw_left_shoulder_pitch_link_y * Lk_left_shoulder_pitch_link_z - (Lwp_left_shoulder_pitch_link_z * Lk_left_shoulder_pitch_link_y) + S(0.035892) * Lf_left_shoulder_pitch_link_z + (S(0.011627999999999999) * Lf_left_shoulder_pitch_link_y);
   const S Ln_left_shoulder_pitch_link_y = S(0.00045300000000000001) * Lal_left_shoulder_pitch_link_y - (S(9.2e-06) * Lal_left_shoulder_pitch_link_x) + S(2.26e-05) * Lal_left_shoulder_pitch_link_z + Lwp_left_shoulder_pitch_link_z * Lk_left_shoulder_pitch_link_x - (Lwp_left_shoulder_pitch_link_x * Lk_left_shoulder_pitch_link_z) - (S(0.011627999999999999) * Lf_left_shoulder_pitch_link_x);
   const S Ln_left_shoulder_pitch_link_z = S(6.3999999999999997e-06) * Lal_left_shoulder_pitch_link_x + S(2.26e-05) * Lal_left_shoulder_pitch_link_y + S(0.00042299999999999998) * Lal_left_shoulder_pitch_link_z + Lwp_left_shoulder_pitch_link_x * Lk_left_shoulder_pitch_link_y - (Lw_left_shoulder_pitch_link_y * Lk_left_shoulder_pitch_link_x) - (S(0.035892) * Lf_left_shoulder_pitch_link_x);
-  const SinCos<S> Lsc_left_shoulder_roll_joint = keel::math::sinCos(q[23]);
   const S Lwp_left_shoulder_roll_linkp_y = S(0.96126243473093342) * Lw_left_shoulder_pitch_link_y - (S(0.27563477932793234) * Lwp_left_shoulder_pitch_link_z);
   const S Lwp_left_shoulder_roll_linkp_z = S(0.27563477932793234) * Lw_left_shoulder_pitch_link_y + S(0.96126243473093342) * Lwp_left_shoulder_pitch_link_z;
   const S Lwp_left_shoulder_roll_link_y = Lsc_left_shoulder_roll_joint.c * Lwp_left_shoulder_roll_linkp_y + Lsc_left_shoulder_roll_joint.s * Lwp_left_shoulder_roll_linkp_z;
@@ -6143,7 +6155,6 @@ template <typename S>
   const S Ln_left_shoulder_roll_link_x = S(0.0006177) * Lal_left_shoulder_roll_link_x - (S(9.9999999999999995e-07) * Lal_left_shoulder_roll_link_y) + S(8.6999999999999997e-06) * Lal_left_shoulder_roll_link_z + Lwp_left_shoulder_roll_link_y * Lk_left_shoulder_roll_link_z - (Lwp_left_shoulder_roll_link_z * Lk_left_shoulder_roll_link_y) + S(0.0072699999999999996) * Lf_left_shoulder_roll_link_z + (S(0.063242999999999994) * Lf_left_shoulder_roll_link_y);
   const S Ln_left_shoulder_roll_link_y = S(0.0006912) * Lal_left_shoulder_roll_link_y - (S(9.9999999999999995e-07) * Lal_left_shoulder_roll_link_x) - (S(5.3000000000000001e-06) * Lal_left_shoulder_roll_link_z) + Lwp_left_shoulder_roll_link_z * Lk_left_shoulder_roll_link_x - (Lw_left_shoulder_roll_link_x * Lk_left_shoulder_roll_link_z) + (S(0.00022700000000000002) * Lf_left_shoulder_roll_link_z) - (S(0.063242999999999994) * Lf_left_shoulder_roll_link_x);
   const S Ln_left_shoulder_roll_link_z = S(8.6999999999999997e-06) * Lal_left_shoulder_roll_link_x - (S(5.3000000000000001e-06) * Lal_left_shoulder_roll_link_y) + S(0.00038939999999999998) * Lal_left_shoulder_roll_link_z + Lw_left_shoulder_roll_link_x * Lk_left_shoulder_roll_link_y - (Lwp_left_shoulder_roll_link_y * Lk_left_shoulder_roll_link_x) - (S(0.00022700000000000002) * Lf_left_shoulder_roll_link_y) - (S(0.0072699999999999996) * Lf_left_shoulder_roll_link_x);
-  const SinCos<S> Lsc_left_shoulder_yaw_joint = keel::math::sinCos(q[24]);
   const S Lwp_left_shoulder_yaw_link_x = Lsc_left_shoulder_yaw_joint.c * Lw_left_shoulder_roll_link_x + Lsc_left_shoulder_yaw_joint.s * Lwp_left_shoulder_roll_link_y;
   const S Lwp_left_shoulder_yaw_link_y = Lsc_left_shoulder_yaw_joint.c * Lwp_left_shoulder_roll_link_y - (Lsc_left_shoulder_yaw_joint.s * Lw_left_shoulder_roll_link_x);
   const S Lvp_left_shoulder_yaw_link_x = Lsc_left_shoulder_yaw_joint.c * (Lvp_left_shoulder_roll_linkp_x - (S(0.1032) * Lwp_left_shoulder_roll_link_y) - (S(0.0062399999999999999) * Lwp_left_shoulder_roll_link_z)) + Lsc_left_shoulder_yaw_joint.s * (Lvp_left_shoulder_roll_link_y + (S(0.1032) * Lw_left_shoulder_roll_link_x));
@@ -6172,7 +6183,6 @@ template <typename S>
   const S Ln_left_shoulder_yaw_link_x = S(0.00099879999999999999) * Lal_left_shoulder_yaw_link_x + S(7.9000000000000006e-06) * Lal_left_shoulder_yaw_link_y + S(0.00014119999999999999) * Lal_left_shoulder_yaw_link_z + Lwp_left_shoulder_yaw_link_y * Lk_left_shoulder_yaw_link_z - (Lw_left_shoulder_yaw_link_z * Lk_left_shoulder_yaw_link_y) + (S(0.072009000000000004) * Lf_left_shoulder_yaw_link_y) - (S(0.0029489999999999998) * Lf_left_shoulder_yaw_link_z);
   const S Ln_left_shoulder_yaw_link_y = S(7.9000000000000006e-06) * Lal_left_shoulder_yaw_link_x + S(0.0010605) * Lal_left_shoulder_yaw_link_y - (S(2.8600000000000001e-05) * Lal_left_shoulder_yaw_link_z) + Lw_left_shoulder_yaw_link_z * Lk_left_shoulder_yaw_link_x - (Lwp_left_shoulder_yaw_link_x * Lk_left_shoulder_yaw_link_z) - (S(0.072009000000000004) * Lf_left_shoulder_yaw_link_x) - (S(0.010773) * Lf_left_shoulder_yaw_link_z);
   const S Ln_left_shoulder_yaw_link_z = S(0.00014119999999999999) * Lal_left_shoulder_yaw_link_x - (S(2.8600000000000001e-05) * Lal_left_shoulder_yaw_link_y) + S(0.00043540000000000001) * Lal_left_shoulder_yaw_link_z + Lwp_left_shoulder_yaw_link_x * Lk_left_shoulder_yaw_link_y - (Lwp_left_shoulder_yaw_link_y * Lk_left_shoulder_yaw_link_x) + S(0.010773) * Lf_left_shoulder_yaw_link_y + (S(0.0029489999999999998) * Lf_left_shoulder_yaw_link_x);
-  const SinCos<S> Lsc_left_elbow_joint = keel::math::sinCos(q[25]);
   const S Lwp_left_elbow_link_x = Lsc_left_elbow_joint.c * Lwp_left_shoulder_yaw_link_x - (Lsc_left_elbow_joint.s * Lw_left_shoulder_yaw_link_z);
   const S Lwp_left_elbow_link_z = Lsc_left_elbow_joint.s * Lwp_left_shoulder_yaw_link_x + Lsc_left_elbow_joint.c * Lw_left_shoulder_yaw_link_z;
   const S Lvp_left_elbow_link_x = Lsc_left_elbow_joint.c * (Lvp_left_shoulder_yaw_link_x - (S(0.080518000000000006) * Lwp_left_shoulder_yaw_link_y)) - (Lsc_left_elbow_joint.s * (Lvp_left_shoulder_yaw_link_z - (S(0.015782999999999998) * Lwp_left_shoulder_yaw_link_y)));
@@ -6201,7 +6211,6 @@ template <typename S>
   const S Ln_left_elbow_link_x = S(0.00028909999999999998) * Lal_left_elbow_link_x + S(6.5300000000000002e-05) * Lal_left_elbow_link_y + S(1.7200000000000001e-05) * Lal_left_elbow_link_z + Lw_left_elbow_link_y * Lk_left_elbow_link_z - (Lwp_left_elbow_link_z * Lk_left_elbow_link_y) + S(0.0044539999999999996) * Lf_left_elbow_link_z + (S(0.010062) * Lf_left_elbow_link_y);
   const S Ln_left_elbow_link_y = S(6.5300000000000002e-05) * Lal_left_elbow_link_x + S(0.00041520000000000001) * Lal_left_elbow_link_y - (S(5.5999999999999997e-06) * Lal_left_elbow_link_z) + Lwp_left_elbow_link_z * Lk_left_elbow_link_x - (Lwp_left_elbow_link_x * Lk_left_elbow_link_z) - (S(0.010062) * Lf_left_elbow_link_x) - (S(0.064956) * Lf_left_elbow_link_z);
   const S Ln_left_elbow_link_z = S(1.7200000000000001e-05) * Lal_left_elbow_link_x - (S(5.5999999999999997e-06) * Lal_left_elbow_link_y) + S(0.00041970000000000001) * Lal_left_elbow_link_z + Lwp_left_elbow_link_x * Lk_left_elbow_link_y - (Lw_left_elbow_link_y * Lk_left_elbow_link_x) + S(0.064956) * Lf_left_elbow_link_y - (S(0.0044539999999999996) * Lf_left_elbow_link_x);
-  const SinCos<S> Lsc_left_wrist_roll_joint = keel::math::sinCos(q[26]);
   const S Lwp_left_wrist_roll_link_y = Lsc_left_wrist_roll_joint.c * Lw_left_elbow_link_y + Lsc_left_wrist_roll_joint.s * Lwp_left_elbow_link_z;
   const S Lwp_left_wrist_roll_link_z = Lsc_left_wrist_roll_joint.c * Lwp_left_elbow_link_z - (Lsc_left_wrist_roll_joint.s * Lw_left_elbow_link_y);
   const S Lvp_left_wrist_roll_link_x = Lvp_left_elbow_link_x - (S(0.01) * Lw_left_elbow_link_y) - (S(0.00188791) * Lwp_left_elbow_link_z);
@@ -6230,7 +6239,6 @@ template <typename S>
   const S Ln_left_wrist_roll_link_x = S(4.8215440230000001e-05) * Lal_left_wrist_roll_link_x - (S(4.2451102099999998e-06) * Lal_left_wrist_roll_link_y) + S(5.1059899999999997e-09) * Lal_left_wrist_roll_link_z + Lwp_left_wrist_roll_link_y * Lk_left_wrist_roll_link_z - (Lwp_left_wrist_roll_link_z * Lk_left_wrist_roll_link_y) + S(0.00053759094000000005) * Lf_left_wrist_roll_link_z - (S(4.8864000000000001e-07) * Lf_left_wrist_roll_link_y);
   const S Ln_left_wrist_roll_link_y = S(3.7228990929999999e-05) * Lal_left_wrist_roll_link_y - (S(4.2451102099999998e-06) * Lal_left_wrist_roll_link_x) - (S(1.2352500000000001e-09) * Lal_left_wrist_roll_link_z) + Lwp_left_wrist_roll_link_z * Lk_left_wrist_roll_link_x - (Lw_left_wrist_roll_link_x * Lk_left_wrist_roll_link_z) + S(4.8864000000000001e-07) * Lf_left_wrist_roll_link_x - (S(0.017139447780000001) * Lf_left_wrist_roll_link_z);
   const S Ln_left_wrist_roll_link_z = S(5.1059899999999997e-09) * Lal_left_wrist_roll_link_x - (S(1.2352500000000001e-09) * Lal_left_wrist_roll_link_y) + S(5.4821065410000003e-05) * Lal_left_wrist_roll_link_z + Lw_left_wrist_roll_link_x * Lk_left_wrist_roll_link_y - (Lwp_left_wrist_roll_link_y * Lk_left_wrist_roll_link_x) + S(0.017139447780000001) * Lf_left_wrist_roll_link_y - (S(0.00053759094000000005) * Lf_left_wrist_roll_link_x);
-  const SinCos<S> Lsc_left_wrist_pitch_joint = keel::math::sinCos(q[27]);
   const S Lwp_left_wrist_pitch_link_x = Lsc_left_wrist_pitch_joint.c * Lw_left_wrist_roll_link_x - (Lsc_left_wrist_pitch_joint.s * Lwp_left_wrist_roll_link_z);
   const S Lwp_left_wrist_pitch_link_z = Lsc_left_wrist_pitch_joint.s * Lw_left_wrist_roll_link_x + Lsc_left_wrist_pitch_joint.c * Lwp_left_wrist_roll_link_z;
   const S Lvp_left_wrist_pitch_link_x = Lsc_left_wrist_pitch_joint.c * Lvp_left_wrist_roll_link_x - (Lsc_left_wrist_pitch_joint.s * (Lvp_left_wrist_roll_link_z - (S(0.037999999999999999) * Lwp_left_wrist_roll_link_y)));
@@ -6259,7 +6267,6 @@ template <typename S>
   const S Ln_left_wrist_pitch_link_x = S(0.00016579646273) * Lal_left_wrist_pitch_link_x - (S(1.231206746e-05) * Lal_left_wrist_pitch_link_y) + S(1.231699194e-05) * Lal_left_wrist_pitch_link_z + Lw_left_wrist_pitch_link_y * Lk_left_wrist_pitch_link_z - (Lwp_left_wrist_pitch_link_z * Lk_left_wrist_pitch_link_y) + (S(0.0011165809599999997) * Lf_left_wrist_pitch_link_y) - (S(0.00111685314) * Lf_left_wrist_pitch_link_z);
   const S Ln_left_wrist_pitch_link_y = S(0.00042954057410000003) * Lal_left_wrist_pitch_link_y - (S(1.231206746e-05) * Lal_left_wrist_pitch_link_x) + S(8.1417711999999998e-07) * Lal_left_wrist_pitch_link_z + Lwp_left_wrist_pitch_link_z * Lk_left_wrist_pitch_link_x - (Lwp_left_wrist_pitch_link_x * Lk_left_wrist_pitch_link_z) - (S(0.0011165809599999997) * Lf_left_wrist_pitch_link_x) - (S(0.022999898370000001) * Lf_left_wrist_pitch_link_z);
   const S Ln_left_wrist_pitch_link_z = S(1.231699194e-05) * Lal_left_wrist_pitch_link_x + S(8.1417711999999998e-07) * Lal_left_wrist_pitch_link_y + S(0.00042953697654000002) * Lal_left_wrist_pitch_link_z + Lwp_left_wrist_pitch_link_x * Lk_left_wrist_pitch_link_y - (Lw_left_wrist_pitch_link_y * Lk_left_wrist_pitch_link_x) + S(0.022999898370000001) * Lf_left_wrist_pitch_link_y + (S(0.00111685314) * Lf_left_wrist_pitch_link_x);
-  const SinCos<S> Lsc_left_wrist_yaw_joint = keel::math::sinCos(q[28]);
   const S Lwp_left_wrist_yaw_link_x = Lsc_left_wrist_yaw_joint.c * Lwp_left_wrist_pitch_link_x + Lsc_left_wrist_yaw_joint.s * Lw_left_wrist_pitch_link_y;
   const S Lwp_left_wrist_yaw_link_y = Lsc_left_wrist_yaw_joint.c * Lw_left_wrist_pitch_link_y - (Lsc_left_wrist_yaw_joint.s * Lwp_left_wrist_pitch_link_x);
   const S Lvp_left_wrist_yaw_link_x = Lsc_left_wrist_yaw_joint.c * Lvp_left_wrist_pitch_link_x + Lsc_left_wrist_yaw_joint.s * (Lvp_left_wrist_pitch_link_y + S(0.045999999999999999) * Lwp_left_wrist_pitch_link_z);
@@ -6288,7 +6295,6 @@ template <typename S>
   const S Ln_left_wrist_yaw_link_x = S(0.00015044517917257633) * Lal_left_wrist_yaw_link_x + S(3.7602754090026117e-05) * Lal_left_wrist_yaw_link_y - (S(2.9549415859057686e-06) * Lal_left_wrist_yaw_link_z) + Lwp_left_wrist_yaw_link_y * Lk_left_wrist_yaw_link_z - (Lw_left_wrist_yaw_link_z * Lk_left_wrist_yaw_link_y) + S(0.00019174529120036596) * Lf_left_wrist_yaw_link_z - (S(0.0016174161391889757) * Lf_left_wrist_yaw_link_y);
   const S Ln_left_wrist_yaw_link_y = S(3.7602754090026117e-05) * Lal_left_wrist_yaw_link_x + S(0.00064311326853337398) * Lal_left_wrist_yaw_link_y + S(3.7754842412915682e-06) * Lal_left_wrist_yaw_link_z + Lw_left_wrist_yaw_link_z * Lk_left_wrist_yaw_link_x - (Lwp_left_wrist_yaw_link_x * Lk_left_wrist_yaw_link_z) + S(0.0016174161391889757) * Lf_left_wrist_yaw_link_x - (S(0.070824430201051378) * Lf_left_wrist_yaw_link_z);
   const S Ln_left_wrist_yaw_link_z = S(3.7754842412915682e-06) * Lal_left_wrist_yaw_link_y - (S(2.9549415859057686e-06) * Lal_left_wrist_yaw_link_x) + S(0.00056011394750397122) * Lal_left_wrist_yaw_link_z + Lwp_left_wrist_yaw_link_x * Lk_left_wrist_yaw_link_y - (Lwp_left_wrist_yaw_link_y * Lk_left_wrist_yaw_link_x) + S(0.070824430201051378) * Lf_left_wrist_yaw_link_y - (S(0.00019174529120036596) * Lf_left_wrist_yaw_link_x);
-  const SinCos<S> Lsc_right_shoulder_pitch_joint = keel::math::sinCos(q[29]);
   const S Lwp_right_shoulder_pitch_linkp_x = S(0.99999998013693969) * Lwp_torso_link_x + S(0.00019158999853865032) * Lw_torso_link_y - (S(5.4948999972347917e-05) * Lwp_torso_link_z);
   const S Lwp_right_shoulder_pitch_linkp_y = S(0.96124587436941389) * Lw_torso_link_y - (S(0.00019931412428081187) * Lwp_torso_link_x) - (S(0.27569245416162719) * Lwp_torso_link_z);
   const S Lwp_right_shoulder_pitch_linkp_z = S(0.27569245963764316) * Lw_torso_link_y - (S(4.173657985922152e-10) * Lwp_torso_link_x) + S(0.96124589346272193) * Lwp_torso_link_z;
@@ -6327,7 +6333,6 @@ template <typename S>
   const S Ln_right_shoulder_pitch_link_x = S(0.00042910000000000002) * Lal_right_shoulder_pitch_link_x + S(9.2e-06) * Lal_right_shoulder_pitch_link_y + S(6.3999999999999997e-06) * Lal_right_shoulder_pitch_link_z + Lw_right_shoulder_pitch_link_y * Lk_right_shoulder_pitch_link_z - (Lwp_right_shoulder_pitch_link_z * Lk_right_shoulder_pitch_link_y) + (S(0.011627999999999999) * Lf_right_shoulder_pitch_link_y) - (S(0.035892) * Lf_right_shoulder_pitch_link_z);
   const S Ln_right_shoulder_pitch_link_y = S(9.2e-06) * Lal_right_shoulder_pitch_link_x + S(0.00045300000000000001) * Lal_right_shoulder_pitch_link_y - (S(2.26e-05) * Lal_right_shoulder_pitch_link_z) + Lwp_right_shoulder_pitch_link_z * Lk_right_shoulder_pitch_link_x - (Lwp_right_shoulder_pitch_link_x * Lk_right_shoulder_pitch_link_z) - (S(0.011627999999999999) * Lf_right_shoulder_pitch_link_x);
   const S Ln_right_shoulder_pitch_link_z = S(6.3999999999999997e-06) * Lal_right_shoulder_pitch_link_x - (S(2.26e-05) * Lal_right_shoulder_pitch_link_y) + S(0.00042299999999999998) * Lal_right_shoulder_pitch_link_z + Lwp_right_shoulder_pitch_link_x * Lk_right_shoulder_pitch_link_y - (Lw_right_shoulder_pitch_link_y * Lk_right_shoulder_pitch_link_x) + (S(0.035892) * Lf_right_shoulder_pitch_link_x);
-  const SinCos<S> Lsc_right_shoulder_roll_joint = keel::math::sinCos(q[30]);
   const S Lwp_right_shoulder_roll_linkp_y = S(0.96126243473093342) * Lw_right_shoulder_pitch_link_y + S(0.27563477932793234) * Lwp_right_shoulder_pitch_link_z;
   const S Lwp_right_shoulder_roll_linkp_z = S(0.96126243473093342) * Lwp_right_shoulder_pitch_link_z - (S(0.27563477932793234) * Lw_right_shoulder_pitch_link_y);
   const S Lwp_right_shoulder_roll_link_y = Lsc_right_shoulder_roll_joint.c * Lwp_right_shoulder_roll_linkp_y + Lsc_right_shoulder_roll_joint.s * Lwp_right_shoulder_roll_linkp_z;
@@ -6364,7 +6369,6 @@ template <typename S>
   const S Ln_right_shoulder_roll_link_x = S(0.0006177) * Lal_right_shoulder_roll_link_x + S(9.9999999999999995e-07) * Lal_right_shoulder_roll_link_y + S(8.6999999999999997e-06) * Lal_right_shoulder_roll_link_z + Lwp_right_shoulder_roll_link_y * Lk_right_shoulder_roll_link_z - (Lwp_right_shoulder_roll_link_z * Lk_right_shoulder_roll_link_y) + (S(0.063242999999999994) * Lf_right_shoulder_roll_link_y) - (S(0.0072699999999999996) * Lf_right_shoulder_roll_link_z);
   const S Ln_right_shoulder_roll_link_y = S(9.9999999999999995e-07) * Lal_right_shoulder_roll_link_x + S(0.0006912) * Lal_right_shoulder_roll_link_y + S(5.3000000000000001e-06) * Lal_right_shoulder_roll_link_z + Lwp_right_shoulder_roll_link_z * Lk_right_shoulder_roll_link_x - (Lw_right_shoulder_roll_link_x * Lk_right_shoulder_roll_link_z) + (S(0.00022700000000000002) * Lf_right_shoulder_roll_link_z) - (S(0.063242999999999994) * Lf_right_shoulder_roll_link_x);
   const S Ln_right_shoulder_roll_link_z = S(8.6999999999999997e-06) * Lal_right_shoulder_roll_link_x + S(5.3000000000000001e-06) * Lal_right_shoulder_roll_link_y + S(0.00038939999999999998) * Lal_right_shoulder_roll_link_z + Lw_right_shoulder_roll_link_x * Lk_right_shoulder_roll_link_y - (Lwp_right_shoulder_roll_link_y * Lk_right_shoulder_roll_link_x) + (S(0.0072699999999999996) * Lf_right_shoulder_roll_link_x) - (S(0.00022700000000000002) * Lf_right_shoulder_roll_link_y);
-  const SinCos<S> Lsc_right_shoulder_yaw_joint = keel::math::sinCos(q[31]);
   const S Lwp_right_shoulder_yaw_link_x = Lsc_right_shoulder_yaw_joint.c * Lw_right_shoulder_roll_link_x + Lsc_right_shoulder_yaw_joint.s * Lwp_right_shoulder_roll_link_y;
   const S Lwp_right_shoulder_yaw_link_y = Lsc_right_shoulder_yaw_joint.c * Lwp_right_shoulder_roll_link_y - (Lsc_right_shoulder_yaw_joint.s * Lw_right_shoulder_roll_link_x);
   const S Lvp_right_shoulder_yaw_link_x = Lsc_right_shoulder_yaw_joint.c * (Lvp_right_shoulder_roll_linkp_x + (S(0.0062399999999999999) * Lwp_right_shoulder_roll_link_z) - (S(0.1032) * Lwp_right_shoulder_roll_link_y)) + Lsc_right_shoulder_yaw_joint.s * (Lvp_right_shoulder_roll_link_y + (S(0.1032) * Lw_right_shoulder_roll_link_x));
@@ -6393,7 +6397,6 @@ template <typename S>
   const S Ln_right_shoulder_yaw_link_x = S(0.00099879999999999999) * Lal_right_shoulder_yaw_link_x - (S(7.9000000000000006e-06) * Lal_right_shoulder_yaw_link_y) + S(0.00014119999999999999) * Lal_right_shoulder_yaw_link_z + Lwp_right_shoulder_yaw_link_y * Lk_right_shoulder_yaw_link_z - (Lw_right_shoulder_yaw_link_z * Lk_right_shoulder_yaw_link_y) + S(0.0029489999999999998) * Lf_right_shoulder_yaw_link_z + (S(0.072009000000000004) * Lf_right_shoulder_yaw_link_y);
   const S Ln_right_shoulder_yaw_link_y = S(0.0010605) * Lal_right_shoulder_yaw_link_y - (S(7.9000000000000006e-06) * Lal_right_shoulder_yaw_link_x) + S(2.8600000000000001e-05) * Lal_right_shoulder_yaw_link_z + Lw_right_shoulder_yaw_link_z * Lk_right_shoulder_yaw_link_x - (Lwp_right_shoulder_yaw_link_x * Lk_right_shoulder_yaw_link_z) - (S(0.072009000000000004) * Lf_right_shoulder_yaw_link_x) - (S(0.010773) * Lf_right_shoulder_yaw_link_z);
   const S Ln_right_shoulder_yaw_link_z = S(0.00014119999999999999) * Lal_right_shoulder_yaw_link_x + S(2.8600000000000001e-05) * Lal_right_shoulder_yaw_link_y + S(0.00043540000000000001) * Lal_right_shoulder_yaw_link_z + Lwp_right_shoulder_yaw_link_x * Lk_right_shoulder_yaw_link_y - (Lwp_right_shoulder_yaw_link_y * Lk_right_shoulder_yaw_link_x) + S(0.010773) * Lf_right_shoulder_yaw_link_y - (S(0.0029489999999999998) * Lf_right_shoulder_yaw_link_x);
-  const SinCos<S> Lsc_right_elbow_joint = keel::math::sinCos(q[32]);
   const S Lwp_right_elbow_link_x = Lsc_right_elbow_joint.c * Lwp_right_shoulder_yaw_link_x - (Lsc_right_elbow_joint.s * Lw_right_shoulder_yaw_link_z);
   const S Lwp_right_elbow_link_z = Lsc_right_elbow_joint.s * Lwp_right_shoulder_yaw_link_x + Lsc_right_elbow_joint.c * Lw_right_shoulder_yaw_link_z;
   const S Lvp_right_elbow_link_x = Lsc_right_elbow_joint.c * (Lvp_right_shoulder_yaw_link_x - (S(0.080518000000000006) * Lwp_right_shoulder_yaw_link_y)) - (Lsc_right_elbow_joint.s * (Lvp_right_shoulder_yaw_link_z - (S(0.015782999999999998) * Lwp_right_shoulder_yaw_link_y)));
@@ -6422,7 +6425,6 @@ template <typename S>
   const S Ln_right_elbow_link_x = S(0.00028909999999999998) * Lal_right_elbow_link_x - (S(6.5300000000000002e-05) * Lal_right_elbow_link_y) + S(1.7200000000000001e-05) * Lal_right_elbow_link_z + Lw_right_elbow_link_y * Lk_right_elbow_link_z - (Lwp_right_elbow_link_z * Lk_right_elbow_link_y) + (S(0.010062) * Lf_right_elbow_link_y) - (S(0.0044539999999999996) * Lf_right_elbow_link_z);
   const S Ln_right_elbow_link_y = S(0.00041520000000000001) * Lal_right_elbow_link_y - (S(6.5300000000000002e-05) * Lal_right_elbow_link_x) + S(5.5999999999999997e-06) * Lal_right_elbow_link_z + Lwp_right_elbow_link_z * Lk_right_elbow_link_x - (Lwp_right_elbow_link_x * Lk_right_elbow_link_z) - (S(0.010062) * Lf_right_elbow_link_x) - (S(0.064956) * Lf_right_elbow_link_z);
   const S Ln_right_elbow_link_z = S(1.7200000000000001e-05) * Lal_right_elbow_link_x + S(5.5999999999999997e-06) * Lal_right_elbow_link_y + S(0.00041970000000000001) * Lal_right_elbow_link_z + Lwp_right_elbow_link_x * Lk_right_elbow_link_y - (Lw_right_elbow_link_y * Lk_right_elbow_link_x) + S(0.064956) * Lf_right_elbow_link_y + (S(0.0044539999999999996) * Lf_right_elbow_link_x);
-  const SinCos<S> Lsc_right_wrist_roll_joint = keel::math::sinCos(q[33]);
   const S Lwp_right_wrist_roll_link_y = Lsc_right_wrist_roll_joint.c * Lw_right_elbow_link_y + Lsc_right_wrist_roll_joint.s * Lwp_right_elbow_link_z;
   const S Lwp_right_wrist_roll_link_z = Lsc_right_wrist_roll_joint.c * Lwp_right_elbow_link_z - (Lsc_right_wrist_roll_joint.s * Lw_right_elbow_link_y);
   const S Lvp_right_wrist_roll_link_x = Lvp_right_elbow_link_x + (S(0.00188791) * Lwp_right_elbow_link_z) - (S(0.01) * Lw_right_elbow_link_y);
@@ -6451,7 +6453,6 @@ template <typename S>
   const S Ln_right_wrist_roll_link_x = S(4.8215440230000001e-05) * Lal_right_wrist_roll_link_x + S(4.2451102099999998e-06) * Lal_right_wrist_roll_link_y + S(5.1059899999999997e-09) * Lal_right_wrist_roll_link_z + Lwp_right_wrist_roll_link_y * Lk_right_wrist_roll_link_z - (Lwp_right_wrist_roll_link_z * Lk_right_wrist_roll_link_y) - (S(0.00053759094000000005) * Lf_right_wrist_roll_link_z) - (S(4.8864000000000001e-07) * Lf_right_wrist_roll_link_y);
   const S Ln_right_wrist_roll_link_y = S(4.2451102099999998e-06) * Lal_right_wrist_roll_link_x + S(3.7228990929999999e-05) * Lal_right_wrist_roll_link_y + S(1.2352500000000001e-09) * Lal_right_wrist_roll_link_z + Lwp_right_wrist_roll_link_z * Lk_right_wrist_roll_link_x - (Lw_right_wrist_roll_link_x * Lk_right_wrist_roll_link_z) + S(4.8864000000000001e-07) * Lf_right_wrist_roll_link_x - (S(0.017139447780000001) * Lf_right_wrist_roll_link_z);
   const S Ln_right_wrist_roll_link_z = S(5.1059899999999997e-09) * Lal_right_wrist_roll_link_x + S(1.2352500000000001e-09) * Lal_right_wrist_roll_link_y + S(5.4821065410000003e-05) * Lal_right_wrist_roll_link_z + Lw_right_wrist_roll_link_x * Lk_right_wrist_roll_link_y - (Lwp_right_wrist_roll_link_y * Lk_right_wrist_roll_link_x) + S(0.017139447780000001) * Lf_right_wrist_roll_link_y + (S(0.00053759094000000005) * Lf_right_wrist_roll_link_x);
-  const SinCos<S> Lsc_right_wrist_pitch_joint = keel::math::sinCos(q[34]);
   const S Lwp_right_wrist_pitch_link_x = Lsc_right_wrist_pitch_joint.c * Lw_right_wrist_roll_link_x - (Lsc_right_wrist_pitch_joint.s * Lwp_right_wrist_roll_link_z);
   const S Lwp_right_wrist_pitch_link_z = Lsc_right_wrist_pitch_joint.s * Lw_right_wrist_roll_link_x + Lsc_right_wrist_pitch_joint.c * Lwp_right_wrist_roll_link_z;
   const S Lvp_right_wrist_pitch_link_x = Lsc_right_wrist_pitch_joint.c * Lvp_right_wrist_roll_link_x - (Lsc_right_wrist_pitch_joint.s * (Lvp_right_wrist_roll_link_z - (S(0.037999999999999999) * Lwp_right_wrist_roll_link_y)));
@@ -6480,7 +6481,6 @@ template <typename S>
   const S Ln_right_wrist_pitch_link_x = S(0.00016579646273) * Lal_right_wrist_pitch_link_x + S(1.231206746e-05) * Lal_right_wrist_pitch_link_y + S(1.231699194e-05) * Lal_right_wrist_pitch_link_z + Lw_right_wrist_pitch_link_y * Lk_right_wrist_pitch_link_z - (Lwp_right_wrist_pitch_link_z * Lk_right_wrist_pitch_link_y) + S(0.00111685314) * Lf_right_wrist_pitch_link_z + (S(0.0011165809599999997) * Lf_right_wrist_pitch_link_y);
   const S Ln_right_wrist_pitch_link_y = S(1.231206746e-05) * Lal_right_wrist_pitch_link_x + S(0.00042954057410000003) * Lal_right_wrist_pitch_link_y - (S(8.1417711999999998e-07) * Lal_right_wrist_pitch_link_z) + Lwp_right_wrist_pitch_link_z * Lk_right_wrist_pitch_link_x - (Lwp_right_wrist_pitch_link_x * Lk_right_wrist_pitch_link_z) - (S(0.0011165809599999997) * Lf_right_wrist_pitch_link_x) - (S(0.022999898370000001) * Lf_right_wrist_pitch_link_z);
   const S Ln_right_wrist_pitch_link_z = S(1.231699194e-05) * Lal_right_wrist_pitch_link_x - (S(8.1417711999999998e-07) * Lal_right_wrist_pitch_link_y) + S(0.00042953697654000002) * Lal_right_wrist_pitch_link_z + Lwp_right_wrist_pitch_link_x * Lk_right_wrist_pitch_link_y - (Lw_right_wrist_pitch_link_y * Lk_right_wrist_pitch_link_x) + S(0.022999898370000001) * Lf_right_wrist_pitch_link_y - (S(0.00111685314) * Lf_right_wrist_pitch_link_x);
-  const SinCos<S> Lsc_right_wrist_yaw_joint = keel::math::sinCos(q[35]);
   const S Lwp_right_wrist_yaw_link_x = Lsc_right_wrist_yaw_joint.c * Lwp_right_wrist_pitch_link_x + Lsc_right_wrist_yaw_joint.s * Lw_right_wrist_pitch_link_y;
   const S Lwp_right_wrist_yaw_link_y = Lsc_right_wrist_yaw_joint.c * Lw_right_wrist_pitch_link_y - (Lsc_right_wrist_yaw_joint.s * Lwp_right_wrist_pitch_link_x);
   const S Lvp_right_wrist_yaw_link_x = Lsc_right_wrist_yaw_joint.c * Lvp_right_wrist_pitch_link_x + Lsc_right_wrist_yaw_joint.s * (Lvp_right_wrist_pitch_link_y + S(0.045999999999999999) * Lwp_right_wrist_pitch_link_z);
@@ -7113,8 +7113,36 @@ template <typename S>
 [[gnu::noinline]] void kinematics2(detail::Work<S>& w, const ConfigVector<S>& q) {
   // ---- kinematics: R_<body> = R_W<body>, p_<body> = p_Base<body>_W
   w.R_pelvis = keel::spatial::rotationFromQuaternion<S>(q[3], q[4], q[5], q[6]);
-  // left_hip_pitch_joint (revolute about +y): pelvis -> left_hip_pitch_link
   const SinCos<S> sc_left_hip_pitch_joint = keel::math::sinCos(q[7]);
+  const SinCos<S> sc_left_hip_roll_joint = keel::math::sinCos(q[8]);
+  const SinCos<S> sc_left_hip_yaw_joint = keel::math::sinCos(q[9]);
+  const SinCos<S> sc_left_knee_joint = keel::math::sinCos(q[10]);
+  const SinCos<S> sc_left_ankle_pitch_joint = keel::math::sinCos(q[11]);
+  const SinCos<S> sc_left_ankle_roll_joint = keel::math::sinCos(q[12]);
+  const SinCos<S> sc_right_hip_pitch_joint = keel::math::sinCos(q[13]);
+  const SinCos<S> sc_right_hip_roll_joint = keel::math::sinCos(q[14]);
+  const SinCos<S> sc_right_hip_yaw_joint = keel::math::sinCos(q[15]);
+  const SinCos<S> sc_right_knee_joint = keel::math::sinCos(q[16]);
+  const SinCos<S> sc_right_ankle_pitch_joint = keel::math::sinCos(q[17]);
+  const SinCos<S> sc_right_ankle_roll_joint = keel::math::sinCos(q[18]);
+  const SinCos<S> sc_waist_yaw_joint = keel::math::sinCos(q[19]);
+  const SinCos<S> sc_waist_roll_joint = keel::math::sinCos(q[20]);
+  const SinCos<S> sc_waist_pitch_joint = keel::math::sinCos(q[21]);
+  const SinCos<S> sc_left_shoulder_pitch_joint = keel::math::sinCos(q[22]);
+  const SinCos<S> sc_left_shoulder_roll_joint = keel::math::sinCos(q[23]);
+  const SinCos<S> sc_left_shoulder_yaw_joint = keel::math::sinCos(q[24]);
+  const SinCos<S> sc_left_elbow_joint = keel::math::sinCos(q[25]);
+  const SinCos<S> sc_left_wrist_roll_joint = keel::math::sinCos(q[26]);
+  const SinCos<S> sc_left_wrist_pitch_joint = keel::math::sinCos(q[27]);
+  const SinCos<S> sc_left_wrist_yaw_joint = keel::math::sinCos(q[28]);
+  const SinCos<S> sc_right_shoulder_pitch_joint = keel::math::sinCos(q[29]);
+  const SinCos<S> sc_right_shoulder_roll_joint = keel::math::sinCos(q[30]);
+  const SinCos<S> sc_right_shoulder_yaw_joint = keel::math::sinCos(q[31]);
+  const SinCos<S> sc_right_elbow_joint = keel::math::sinCos(q[32]);
+  const SinCos<S> sc_right_wrist_roll_joint = keel::math::sinCos(q[33]);
+  const SinCos<S> sc_right_wrist_pitch_joint = keel::math::sinCos(q[34]);
+  const SinCos<S> sc_right_wrist_yaw_joint = keel::math::sinCos(q[35]);
+  // left_hip_pitch_joint (revolute about +y): pelvis -> left_hip_pitch_link
   w.R_left_hip_pitch_link.col(1) = w.R_pelvis.col(1);
   w.R_left_hip_pitch_link.col(2) = w.R_pelvis.col(2) * sc_left_hip_pitch_joint.c + w.R_pelvis.col(0) * sc_left_hip_pitch_joint.s;
   w.R_left_hip_pitch_link.col(0) = w.R_pelvis.col(0) * sc_left_hip_pitch_joint.c - w.R_pelvis.col(2) * sc_left_hip_pitch_joint.s;
@@ -7124,13 +7152,11 @@ template <typename S>
   T_left_hip_roll_link.col(0) = (w.R_left_hip_pitch_link.col(0) * S(0.98474394479503113) + w.R_left_hip_pitch_link.col(2) * S(0.17400966406932891));
   T_left_hip_roll_link.col(1) = (w.R_left_hip_pitch_link.col(1));
   T_left_hip_roll_link.col(2) = (w.R_left_hip_pitch_link.col(0) * S(-0.17400966406932891) + w.R_left_hip_pitch_link.col(2) * S(0.98474394479503113));
-  const SinCos<S> sc_left_hip_roll_joint = keel::math::sinCos(q[8]);
   w.R_left_hip_roll_link.col(0) = T_left_hip_roll_link.col(0);
   w.R_left_hip_roll_link.col(1) = T_left_hip_roll_link.col(1) * sc_left_hip_roll_joint.c + T_left_hip_roll_link.col(2) * sc_left_hip_roll_joint.s;
   w.R_left_hip_roll_link.col(2) = T_left_hip_roll_link.col(2) * sc_left_hip_roll_joint.c - T_left_hip_roll_link.col(1) * sc_left_hip_roll_joint.s;
   w.p_left_hip_roll_link = w.p_left_hip_pitch_link + (w.R_left_hip_pitch_link.col(1) * S(0.051999999999999998) + w.R_left_hip_pitch_link.col(2) * S(-0.030464999999999999));
   // left_hip_yaw_joint (revolute about +z): left_hip_roll_link -> left_hip_yaw_link
-  const SinCos<S> sc_left_hip_yaw_joint = keel::math::sinCos(q[9]);
   w.R_left_hip_yaw_link.col(2) = w.R_left_hip_roll_link.col(2);
   w.R_left_hip_yaw_link.col(0) = w.R_left_hip_roll_link.col(0) * sc_left_hip_yaw_joint.c + w.R_left_hip_roll_link.col(1) * sc_left_hip_yaw_joint.s;
   w.R_left_hip_yaw_link.col(1) = w.R_left_hip_roll_link.col(1) * sc_left_hip_yaw_joint.c - w.R_left_hip_roll_link.col(0) * sc_left_hip_yaw_joint.s;
@@ -7140,25 +7166,21 @@ template <typename S>
   T_left_knee_link.col(0) = (w.R_left_hip_yaw_link.col(0) * S(0.98474394479503113) + w.R_left_hip_yaw_link.col(2) * S(-0.17400966406932891));
   T_left_knee_link.col(1) = (w.R_left_hip_yaw_link.col(1));
   T_left_knee_link.col(2) = (w.R_left_hip_yaw_link.col(0) * S(0.17400966406932891) + w.R_left_hip_yaw_link.col(2) * S(0.98474394479503113));
-  const SinCos<S> sc_left_knee_joint = keel::math::sinCos(q[10]);
   w.R_left_knee_link.col(1) = T_left_knee_link.col(1);
   w.R_left_knee_link.col(2) = T_left_knee_link.col(2) * sc_left_knee_joint.c + T_left_knee_link.col(0) * sc_left_knee_joint.s;
   w.R_left_knee_link.col(0) = T_left_knee_link.col(0) * sc_left_knee_joint.c - T_left_knee_link.col(2) * sc_left_knee_joint.s;
   w.p_left_knee_link = w.p_left_hip_yaw_link + (w.R_left_hip_yaw_link.col(0) * S(-0.078272999999999995) + w.R_left_hip_yaw_link.col(1) * S(0.0021489) + w.R_left_hip_yaw_link.col(2) * S(-0.17734));
   // left_ankle_pitch_joint (revolute about +y): left_knee_link -> left_ankle_pitch_link
-  const SinCos<S> sc_left_ankle_pitch_joint = keel::math::sinCos(q[11]);
   w.R_left_ankle_pitch_link.col(1) = w.R_left_knee_link.col(1);
   w.R_left_ankle_pitch_link.col(2) = w.R_left_knee_link.col(2) * sc_left_ankle_pitch_joint.c + w.R_left_knee_link.col(0) * sc_left_ankle_pitch_joint.s;
   w.R_left_ankle_pitch_link.col(0) = w.R_left_knee_link.col(0) * sc_left_ankle_pitch_joint.c - w.R_left_knee_link.col(2) * sc_left_ankle_pitch_joint.s;
   w.p_left_ankle_pitch_link = w.p_left_knee_link + (w.R_left_knee_link.col(1) * S(-9.4444999999999994e-05) + w.R_left_knee_link.col(2) * S(-0.30001));
   // left_ankle_roll_joint (revolute about +x): left_ankle_pitch_link -> left_ankle_roll_link
-  const SinCos<S> sc_left_ankle_roll_joint = keel::math::sinCos(q[12]);
   w.R_left_ankle_roll_link.col(0) = w.R_left_ankle_pitch_link.col(0);
   w.R_left_ankle_roll_link.col(1) = w.R_left_ankle_pitch_link.col(1) * sc_left_ankle_roll_joint.c + w.R_left_ankle_pitch_link.col(2) * sc_left_ankle_roll_joint.s;
   w.R_left_ankle_roll_link.col(2) = w.R_left_ankle_pitch_link.col(2) * sc_left_ankle_roll_joint.c - w.R_left_ankle_pitch_link.col(1) * sc_left_ankle_roll_joint.s;
   w.p_left_ankle_roll_link = w.p_left_ankle_pitch_link + (w.R_left_ankle_pitch_link.col(2) * S(-0.017558000000000001));
   // right_hip_pitch_joint (revolute about +y): pelvis -> right_hip_pitch_link
-  const SinCos<S> sc_right_hip_pitch_joint = keel::math::sinCos(q[13]);
   w.R_right_hip_pitch_link.col(1) = w.R_pelvis.col(1);
   w.R_right_hip_pitch_link.col(2) = w.R_pelvis.col(2) * sc_right_hip_pitch_joint.c + w.R_pelvis.col(0) * sc_right_hip_pitch_joint.s;
   w.R_right_hip_pitch_link.col(0) = w.R_pelvis.col(0) * sc_right_hip_pitch_joint.c - w.R_pelvis.col(2) * sc_right_hip_pitch_joint.s;
@@ -7168,13 +7190,11 @@ template <typename S>
   T_right_hip_roll_link.col(0) = (w.R_right_hip_pitch_link.col(0) * S(0.98474394479503113) + w.R_right_hip_pitch_link.col(2) * S(0.17400966406932891));
   T_right_hip_roll_link.col(1) = (w.R_right_hip_pitch_link.col(1));
   T_right_hip_roll_link.col(2) = (w.R_right_hip_pitch_link.col(0) * S(-0.17400966406932891) + w.R_right_hip_pitch_link.col(2) * S(0.98474394479503113));
-  const SinCos<S> sc_right_hip_roll_joint = keel::math::sinCos(q[14]);
   w.R_right_hip_roll_link.col(0) = T_right_hip_roll_link.col(0);
   w.R_right_hip_roll_link.col(1) = T_right_hip_roll_link.col(1) * sc_right_hip_roll_joint.c + T_right_hip_roll_link.col(2) * sc_right_hip_roll_joint.s;
   w.R_right_hip_roll_link.col(2) = T_right_hip_roll_link.col(2) * sc_right_hip_roll_joint.c - T_right_hip_roll_link.col(1) * sc_right_hip_roll_joint.s;
   w.p_right_hip_roll_link = w.p_right_hip_pitch_link + (w.R_right_hip_pitch_link.col(1) * S(-0.051999999999999998) + w.R_right_hip_pitch_link.col(2) * S(-0.030464999999999999));
   // right_hip_yaw_joint (revolute about +z): right_hip_roll_link -> right_hip_yaw_link
-  const SinCos<S> sc_right_hip_yaw_joint = keel::math::sinCos(q[15]);
   w.R_right_hip_yaw_link.col(2) = w.R_right_hip_roll_link.col(2);
   w.R_right_hip_yaw_link.col(0) = w.R_right_hip_roll_link.col(0) * sc_right_hip_yaw_joint.c + w.R_right_hip_roll_link.col(1) * sc_right_hip_yaw_joint.s;
   w.R_right_hip_yaw_link.col(1) = w.R_right_hip_roll_link.col(1) * sc_right_hip_yaw_joint.c - w.R_right_hip_roll_link.col(0) * sc_right_hip_yaw_joint.s;
@@ -7184,36 +7204,30 @@ template <typename S>
   T_right_knee_link.col(0) = (w.R_right_hip_yaw_link.col(0) * S(0.98474394479503113) + w.R_right_hip_yaw_link.col(2) * S(-0.17400966406932891));
   T_right_knee_link.col(1) = (w.R_right_hip_yaw_link.col(1));
   T_right_knee_link.col(2) = (w.R_right_hip_yaw_link.col(0) * S(0.17400966406932891) + w.R_right_hip_yaw_link.col(2) * S(0.98474394479503113));
-  const SinCos<S> sc_right_knee_joint = keel::math::sinCos(q[16]);
   w.R_right_knee_link.col(1) = T_right_knee_link.col(1);
   w.R_right_knee_link.col(2) = T_right_knee_link.col(2) * sc_right_knee_joint.c + T_right_knee_link.col(0) * sc_right_knee_joint.s;
   w.R_right_knee_link.col(0) = T_right_knee_link.col(0) * sc_right_knee_joint.c - T_right_knee_link.col(2) * sc_right_knee_joint.s;
   w.p_right_knee_link = w.p_right_hip_yaw_link + (w.R_right_hip_yaw_link.col(0) * S(-0.078272999999999995) + w.R_right_hip_yaw_link.col(1) * S(-0.0021489) + w.R_right_hip_yaw_link.col(2) * S(-0.17734));
   // right_ankle_pitch_joint (revolute about +y): right_knee_link -> right_ankle_pitch_link
-  const SinCos<S> sc_right_ankle_pitch_joint = keel::math::sinCos(q[17]);
   w.R_right_ankle_pitch_link.col(1) = w.R_right_knee_link.col(1);
   w.R_right_ankle_pitch_link.col(2) = w.R_right_knee_link.col(2) * sc_right_ankle_pitch_joint.c + w.R_right_knee_link.col(0) * sc_right_ankle_pitch_joint.s;
   w.R_right_ankle_pitch_link.col(0) = w.R_right_knee_link.col(0) * sc_right_ankle_pitch_joint.c - w.R_right_knee_link.col(2) * sc_right_ankle_pitch_joint.s;
   w.p_right_ankle_pitch_link = w.p_right_knee_link + (w.R_right_knee_link.col(1) * S(9.4444999999999994e-05) + w.R_right_knee_link.col(2) * S(-0.30001));
   // right_ankle_roll_joint (revolute about +x): right_ankle_pitch_link -> right_ankle_roll_link
-  const SinCos<S> sc_right_ankle_roll_joint = keel::math::sinCos(q[18]);
   w.R_right_ankle_roll_link.col(0) = w.R_right_ankle_pitch_link.col(0);
   w.R_right_ankle_roll_link.col(1) = w.R_right_ankle_pitch_link.col(1) * sc_right_ankle_roll_joint.c + w.R_right_ankle_pitch_link.col(2) * sc_right_ankle_roll_joint.s;
   w.R_right_ankle_roll_link.col(2) = w.R_right_ankle_pitch_link.col(2) * sc_right_ankle_roll_joint.c - w.R_right_ankle_pitch_link.col(1) * sc_right_ankle_roll_joint.s;
   w.p_right_ankle_roll_link = w.p_right_ankle_pitch_link + (w.R_right_ankle_pitch_link.col(2) * S(-0.017558000000000001));
   // waist_yaw_joint (revolute about +z): pelvis -> waist_yaw_link
-  const SinCos<S> sc_waist_yaw_joint = keel::math::sinCos(q[19]);
   w.R_waist_yaw_link.col(2) = w.R_pelvis.col(2);
   w.R_waist_yaw_link.col(0) = w.R_pelvis.col(0) * sc_waist_yaw_joint.c + w.R_pelvis.col(1) * sc_waist_yaw_joint.s;
   w.R_waist_yaw_link.col(1) = w.R_pelvis.col(1) * sc_waist_yaw_joint.c - w.R_pelvis.col(0) * sc_waist_yaw_joint.s;
   // waist_roll_joint (revolute about +x): waist_yaw_link -> waist_roll_link
-  const SinCos<S> sc_waist_roll_joint = keel::math::sinCos(q[20]);
   w.R_waist_roll_link.col(0) = w.R_waist_yaw_link.col(0);
   w.R_waist_roll_link.col(1) = w.R_waist_yaw_link.col(1) * sc_waist_roll_joint.c + w.R_waist_yaw_link.col(2) * sc_waist_roll_joint.s;
   w.R_waist_roll_link.col(2) = w.R_waist_yaw_link.col(2) * sc_waist_roll_joint.c - w.R_waist_yaw_link.col(1) * sc_waist_roll_joint.s;
   w.p_waist_roll_link = (w.R_waist_yaw_link.col(0) * S(-0.0039635) + w.R_waist_yaw_link.col(2) * S(0.043999999999999997));
   // waist_pitch_joint (revolute about +y): waist_roll_link -> torso_link
-  const SinCos<S> sc_waist_pitch_joint = keel::math::sinCos(q[21]);
   w.R_torso_link.col(1) = w.R_waist_roll_link.col(1);
   w.R_torso_link.col(2) = w.R_waist_roll_link.col(2) * sc_waist_pitch_joint.c + w.R_waist_roll_link.col(0) * sc_waist_pitch_joint.s;
   w.R_torso_link.col(0) = w.R_waist_roll_link.col(0) * sc_waist_pitch_joint.c - w.R_waist_roll_link.col(2) * sc_waist_pitch_joint.s;
@@ -7223,7 +7237,6 @@ template <typename S>
   T_left_shoulder_pitch_link.col(0) = (w.R_torso_link.col(0) * S(0.99999998013693969) + w.R_torso_link.col(1) * S(-0.00019158999853865032) + w.R_torso_link.col(2) * S(-5.4948999972347917e-05));
   T_left_shoulder_pitch_link.col(1) = (w.R_torso_link.col(0) * S(0.00019931412428081187) + w.R_torso_link.col(1) * S(0.96124587436941389) + w.R_torso_link.col(2) * S(0.27569245416162719));
   T_left_shoulder_pitch_link.col(2) = (w.R_torso_link.col(0) * S(-4.173657985922152e-10) + w.R_torso_link.col(1) * S(-0.27569245963764316) + w.R_torso_link.col(2) * S(0.96124589346272193));
-  const SinCos<S> sc_left_shoulder_pitch_joint = keel::math::sinCos(q[22]);
   w.R_left_shoulder_pitch_link.col(1) = T_left_shoulder_pitch_link.col(1);
   w.R_left_shoulder_pitch_link.col(2) = T_left_shoulder_pitch_link.col(2) * sc_left_shoulder_pitch_joint.c + T_left_shoulder_pitch_link.col(0) * sc_left_shoulder_pitch_joint.s;
   w.R_left_shoulder_pitch_link.col(0) = T_left_shoulder_pitch_link.col(0) * sc_left_shoulder_pitch_joint.c - T_left_shoulder_pitch_link.col(2) * sc_left_shoulder_pitch_joint.s;
@@ -7233,37 +7246,31 @@ template <typename S>
   T_left_shoulder_roll_link.col(0) = (w.R_left_shoulder_pitch_link.col(0));
   T_left_shoulder_roll_link.col(1) = (w.R_left_shoulder_pitch_link.col(1) * S(0.96126243473093342) + w.R_left_shoulder_pitch_link.col(2) * S(-0.27563477932793234));
   T_left_shoulder_roll_link.col(2) = (w.R_left_shoulder_pitch_link.col(1) * S(0.27563477932793234) + w.R_left_shoulder_pitch_link.col(2) * S(0.96126243473093342));
-  const SinCos<S> sc_left_shoulder_roll_joint = keel::math::sinCos(q[23]);
   w.R_left_shoulder_roll_link.col(0) = T_left_shoulder_roll_link.col(0);
   w.R_left_shoulder_roll_link.col(1) = T_left_shoulder_roll_link.col(1) * sc_left_shoulder_roll_joint.c + T_left_shoulder_roll_link.col(2) * sc_left_shoulder_roll_joint.s;
   w.R_left_shoulder_roll_link.col(2) = T_left_shoulder_roll_link.col(2) * sc_left_shoulder_roll_joint.c - T_left_shoulder_roll_link.col(1) * sc_left_shoulder_roll_joint.s;
   w.p_left_shoulder_roll_link = w.p_left_shoulder_pitch_link + (w.R_left_shoulder_pitch_link.col(1) * S(0.037999999999999999) + w.R_left_shoulder_pitch_link.col(2) * S(-0.013831));
   // left_shoulder_yaw_joint (revolute about +z): left_shoulder_roll_link -> left_shoulder_yaw_link
-  const SinCos<S> sc_left_shoulder_yaw_joint = keel::math::sinCos(q[24]);
   w.R_left_shoulder_yaw_link.col(2) = w.R_left_shoulder_roll_link.col(2);
   w.R_left_shoulder_yaw_link.col(0) = w.R_left_shoulder_roll_link.col(0) * sc_left_shoulder_yaw_joint.c + w.R_left_shoulder_roll_link.col(1) * sc_left_shoulder_yaw_joint.s;
   w.R_left_shoulder_yaw_link.col(1) = w.R_left_shoulder_roll_link.col(1) * sc_left_shoulder_yaw_joint.c - w.R_left_shoulder_roll_link.col(0) * sc_left_shoulder_yaw_joint.s;
   w.p_left_shoulder_yaw_link = w.p_left_shoulder_roll_link + (w.R_left_shoulder_roll_link.col(1) * S(0.0062399999999999999) + w.R_left_shoulder_roll_link.col(2) * S(-0.1032));
   // left_elbow_joint (revolute about +y): left_shoulder_yaw_link -> left_elbow_link
-  const SinCos<S> sc_left_elbow_joint = keel::math::sinCos(q[25]);
   w.R_left_elbow_link.col(1) = w.R_left_shoulder_yaw_link.col(1);
   w.R_left_elbow_link.col(2) = w.R_left_shoulder_yaw_link.col(2) * sc_left_elbow_joint.c + w.R_left_shoulder_yaw_link.col(0) * sc_left_elbow_joint.s;
   w.R_left_elbow_link.col(0) = w.R_left_shoulder_yaw_link.col(0) * sc_left_elbow_joint.c - w.R_left_shoulder_yaw_link.col(2) * sc_left_elbow_joint.s;
   w.p_left_elbow_link = w.p_left_shoulder_yaw_link + (w.R_left_shoulder_yaw_link.col(0) * S(0.015782999999999998) + w.R_left_shoulder_yaw_link.col(2) * S(-0.080518000000000006));
   // left_wrist_roll_joint (revolute about +x): left_elbow_link -> left_wrist_roll_link
-  const SinCos<S> sc_left_wrist_roll_joint = keel::math::sinCos(q[26]);
   w.R_left_wrist_roll_link.col(0) = w.R_left_elbow_link.col(0);
   w.R_left_wrist_roll_link.col(1) = w.R_left_elbow_link.col(1) * sc_left_wrist_roll_joint.c + w.R_left_elbow_link.col(2) * sc_left_wrist_roll_joint.s;
   w.R_left_wrist_roll_link.col(2) = w.R_left_elbow_link.col(2) * sc_left_wrist_roll_joint.c - w.R_left_elbow_link.col(1) * sc_left_wrist_roll_joint.s;
   w.p_left_wrist_roll_link = w.p_left_elbow_link + (w.R_left_elbow_link.col(0) * S(0.10000000000000001) + w.R_left_elbow_link.col(1) * S(0.00188791) + w.R_left_elbow_link.col(2) * S(-0.01));
   // left_wrist_pitch_joint (revolute about +y): left_wrist_roll_link -> left_wrist_pitch_link
-  const SinCos<S> sc_left_wrist_pitch_joint = keel::math::sinCos(q[27]);
   w.R_left_wrist_pitch_link.col(1) = w.R_left_wrist_roll_link.col(1);
   w.R_left_wrist_pitch_link.col(2) = w.R_left_wrist_roll_link.col(2) * sc_left_wrist_pitch_joint.c + w.R_left_wrist_roll_link.col(0) * sc_left_wrist_pitch_joint.s;
   w.R_left_wrist_pitch_link.col(0) = w.R_left_wrist_roll_link.col(0) * sc_left_wrist_pitch_joint.c - w.R_left_wrist_roll_link.col(2) * sc_left_wrist_pitch_joint.s;
   w.p_left_wrist_pitch_link = w.p_left_wrist_roll_link + (w.R_left_wrist_roll_link.col(0) * S(0.037999999999999999));
   // left_wrist_yaw_joint (revolute about +z): left_wrist_pitch_link -> left_wrist_yaw_link
-  const SinCos<S> sc_left_wrist_yaw_joint = keel::math::sinCos(q[28]);
   w.R_left_wrist_yaw_link.col(2) = w.R_left_wrist_pitch_link.col(2);
   w.R_left_wrist_yaw_link.col(0) = w.R_left_wrist_pitch_link.col(0) * sc_left_wrist_yaw_joint.c + w.R_left_wrist_pitch_link.col(1) * sc_left_wrist_yaw_joint.s;
   w.R_left_wrist_yaw_link.col(1) = w.R_left_wrist_pitch_link.col(1) * sc_left_wrist_yaw_joint.c - w.R_left_wrist_pitch_link.col(0) * sc_left_wrist_yaw_joint.s;
@@ -7273,7 +7280,6 @@ template <typename S>
   T_right_shoulder_pitch_link.col(0) = (w.R_torso_link.col(0) * S(0.99999998013693969) + w.R_torso_link.col(1) * S(0.00019158999853865032) + w.R_torso_link.col(2) * S(-5.4948999972347917e-05));
   T_right_shoulder_pitch_link.col(1) = (w.R_torso_link.col(0) * S(-0.00019931412428081187) + w.R_torso_link.col(1) * S(0.96124587436941389) + w.R_torso_link.col(2) * S(-0.27569245416162719));
   T_right_shoulder_pitch_link.col(2) = (w.R_torso_link.col(0) * S(-4.173657985922152e-10) + w.R_torso_link.col(1) * S(0.27569245963764316) + w.R_torso_link.col(2) * S(0.96124589346272193));
-  const SinCos<S> sc_right_shoulder_pitch_joint = keel::math::sinCos(q[29]);
   w.R_right_shoulder_pitch_link.col(1) = T_right_shoulder_pitch_link.col(1);
   w.R_right_shoulder_pitch_link.col(2) = T_right_shoulder_pitch_link.col(2) * sc_right_shoulder_pitch_joint.c + T_right_shoulder_pitch_link.col(0) * sc_right_shoulder_pitch_joint.s;
   w.R_right_shoulder_pitch_link.col(0) = T_right_shoulder_pitch_link.col(0) * sc_right_shoulder_pitch_joint.c - T_right_shoulder_pitch_link.col(2) * sc_right_shoulder_pitch_joint.s;
@@ -7283,37 +7289,31 @@ template <typename S>
   T_right_shoulder_roll_link.col(0) = (w.R_right_shoulder_pitch_link.col(0));
   T_right_shoulder_roll_link.col(1) = (w.R_right_shoulder_pitch_link.col(1) * S(0.96126243473093342) + w.R_right_shoulder_pitch_link.col(2) * S(0.27563477932793234));
   T_right_shoulder_roll_link.col(2) = (w.R_right_shoulder_pitch_link.col(1) * S(-0.27563477932793234) + w.R_right_shoulder_pitch_link.col(2) * S(0.96126243473093342));
-  const SinCos<S> sc_right_shoulder_roll_joint = keel::math::sinCos(q[30]);
   w.R_right_shoulder_roll_link.col(0) = T_right_shoulder_roll_link.col(0);
   w.R_right_shoulder_roll_link.col(1) = T_right_shoulder_roll_link.col(1) * sc_right_shoulder_roll_joint.c + T_right_shoulder_roll_link.col(2) * sc_right_shoulder_roll_joint.s;
   w.R_right_shoulder_roll_link.col(2) = T_right_shoulder_roll_link.col(2) * sc_right_shoulder_roll_joint.c - T_right_shoulder_roll_link.col(1) * sc_right_shoulder_roll_joint.s;
   w.p_right_shoulder_roll_link = w.p_right_shoulder_pitch_link + (w.R_right_shoulder_pitch_link.col(1) * S(-0.037999999999999999) + w.R_right_shoulder_pitch_link.col(2) * S(-0.013831));
   // right_shoulder_yaw_joint (revolute about +z): right_shoulder_roll_link -> right_shoulder_yaw_link
-  const SinCos<S> sc_right_shoulder_yaw_joint = keel::math::sinCos(q[31]);
   w.R_right_shoulder_yaw_link.col(2) = w.R_right_shoulder_roll_link.col(2);
   w.R_right_shoulder_yaw_link.col(0) = w.R_right_shoulder_roll_link.col(0) * sc_right_shoulder_yaw_joint.c + w.R_right_shoulder_roll_link.col(1) * sc_right_shoulder_yaw_joint.s;
   w.R_right_shoulder_yaw_link.col(1) = w.R_right_shoulder_roll_link.col(1) * sc_right_shoulder_yaw_joint.c - w.R_right_shoulder_roll_link.col(0) * sc_right_shoulder_yaw_joint.s;
   w.p_right_shoulder_yaw_link = w.p_right_shoulder_roll_link + (w.R_right_shoulder_roll_link.col(1) * S(-0.0062399999999999999) + w.R_right_shoulder_roll_link.col(2) * S(-0.1032));
   // right_elbow_joint (revolute about +y): right_shoulder_yaw_link -> right_elbow_link
-  const SinCos<S> sc_right_elbow_joint = keel::math::sinCos(q[32]);
   w.R_right_elbow_link.col(1) = w.R_right_shoulder_yaw_link.col(1);
   w.R_right_elbow_link.col(2) = w.R_right_shoulder_yaw_link.col(2) * sc_right_elbow_joint.c + w.R_right_shoulder_yaw_link.col(0) * sc_right_elbow_joint.s;
   w.R_right_elbow_link.col(0) = w.R_right_shoulder_yaw_link.col(0) * sc_right_elbow_joint.c - w.R_right_shoulder_yaw_link.col(2) * sc_right_elbow_joint.s;
   w.p_right_elbow_link = w.p_right_shoulder_yaw_link + (w.R_right_shoulder_yaw_link.col(0) * S(0.015782999999999998) + w.R_right_shoulder_yaw_link.col(2) * S(-0.080518000000000006));
   // right_wrist_roll_joint (revolute about +x): right_elbow_link -> right_wrist_roll_link
-  const SinCos<S> sc_right_wrist_roll_joint = keel::math::sinCos(q[33]);
   w.R_right_wrist_roll_link.col(0) = w.R_right_elbow_link.col(0);
   w.R_right_wrist_roll_link.col(1) = w.R_right_elbow_link.col(1) * sc_right_wrist_roll_joint.c + w.R_right_elbow_link.col(2) * sc_right_wrist_roll_joint.s;
   w.R_right_wrist_roll_link.col(2) = w.R_right_elbow_link.col(2) * sc_right_wrist_roll_joint.c - w.R_right_elbow_link.col(1) * sc_right_wrist_roll_joint.s;
   w.p_right_wrist_roll_link = w.p_right_elbow_link + (w.R_right_elbow_link.col(0) * S(0.10000000000000001) + w.R_right_elbow_link.col(1) * S(-0.00188791) + w.R_right_elbow_link.col(2) * S(-0.01));
   // right_wrist_pitch_joint (revolute about +y): right_wrist_roll_link -> right_wrist_pitch_link
-  const SinCos<S> sc_right_wrist_pitch_joint = keel::math::sinCos(q[34]);
   w.R_right_wrist_pitch_link.col(1) = w.R_right_wrist_roll_link.col(1);
   w.R_right_wrist_pitch_link.col(2) = w.R_right_wrist_roll_link.col(2) * sc_right_wrist_pitch_joint.c + w.R_right_wrist_roll_link.col(0) * sc_right_wrist_pitch_joint.s;
   w.R_right_wrist_pitch_link.col(0) = w.R_right_wrist_roll_link.col(0) * sc_right_wrist_pitch_joint.c - w.R_right_wrist_roll_link.col(2) * sc_right_wrist_pitch_joint.s;
   w.p_right_wrist_pitch_link = w.p_right_wrist_roll_link + (w.R_right_wrist_roll_link.col(0) * S(0.037999999999999999));
   // right_wrist_yaw_joint (revolute about +z): right_wrist_pitch_link -> right_wrist_yaw_link
-  const SinCos<S> sc_right_wrist_yaw_joint = keel::math::sinCos(q[35]);
   w.R_right_wrist_yaw_link.col(2) = w.R_right_wrist_pitch_link.col(2);
   w.R_right_wrist_yaw_link.col(0) = w.R_right_wrist_pitch_link.col(0) * sc_right_wrist_yaw_joint.c + w.R_right_wrist_pitch_link.col(1) * sc_right_wrist_yaw_joint.s;
   w.R_right_wrist_yaw_link.col(1) = w.R_right_wrist_pitch_link.col(1) * sc_right_wrist_yaw_joint.c - w.R_right_wrist_pitch_link.col(0) * sc_right_wrist_yaw_joint.s;

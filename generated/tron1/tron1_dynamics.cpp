@@ -27,38 +27,38 @@ template <typename S>
   // ---- kinematics: R_<body> = R_W<body>, p_<body> = p_Base<body>_W
   w.p_WB = Vec3<S>{{q[0], q[1], q[2]}};
   w.R_base_Link = keel::spatial::rotationFromQuaternion<S>(q[3], q[4], q[5], q[6]);
-  // abad_L_Joint (revolute about +x): base_Link -> abad_L_Link
   const SinCos<S> sc_abad_L_Joint = keel::math::sinCos(q[7]);
+  const SinCos<S> sc_hip_L_Joint = keel::math::sinCos(q[8]);
+  const SinCos<S> sc_knee_L_Joint = keel::math::sinCos(q[9]);
+  const SinCos<S> sc_abad_R_Joint = keel::math::sinCos(q[10]);
+  const SinCos<S> sc_hip_R_Joint = keel::math::sinCos(q[11]);
+  const SinCos<S> sc_knee_R_Joint = keel::math::sinCos(q[12]);
+  // abad_L_Joint (revolute about +x): base_Link -> abad_L_Link
   w.R_abad_L_Link.col(0) = w.R_base_Link.col(0);
   w.R_abad_L_Link.col(1) = w.R_base_Link.col(1) * sc_abad_L_Joint.c + w.R_base_Link.col(2) * sc_abad_L_Joint.s;
   w.R_abad_L_Link.col(2) = w.R_base_Link.col(2) * sc_abad_L_Joint.c - w.R_base_Link.col(1) * sc_abad_L_Joint.s;
   w.p_abad_L_Link = (w.R_base_Link.col(0) * S(0.055559999999999998) + w.R_base_Link.col(1) * S(0.105) + w.R_base_Link.col(2) * S(-0.26019999999999999));
   // hip_L_Joint (revolute about +y): abad_L_Link -> hip_L_Link
-  const SinCos<S> sc_hip_L_Joint = keel::math::sinCos(q[8]);
   w.R_hip_L_Link.col(1) = w.R_abad_L_Link.col(1);
   w.R_hip_L_Link.col(2) = w.R_abad_L_Link.col(2) * sc_hip_L_Joint.c + w.R_abad_L_Link.col(0) * sc_hip_L_Joint.s;
   w.R_hip_L_Link.col(0) = w.R_abad_L_Link.col(0) * sc_hip_L_Joint.c - w.R_abad_L_Link.col(2) * sc_hip_L_Joint.s;
   w.p_hip_L_Link = w.p_abad_L_Link + (w.R_abad_L_Link.col(0) * S(-0.076999999999999999) + w.R_abad_L_Link.col(1) * S(0.020500000000000001));
   // knee_L_Joint (revolute about -y): hip_L_Link -> knee_L_Link
-  const SinCos<S> sc_knee_L_Joint = keel::math::sinCos(q[9]);
   w.R_knee_L_Link.col(1) = w.R_hip_L_Link.col(1);
   w.R_knee_L_Link.col(2) = w.R_hip_L_Link.col(2) * sc_knee_L_Joint.c - w.R_hip_L_Link.col(0) * sc_knee_L_Joint.s;
   w.R_knee_L_Link.col(0) = w.R_hip_L_Link.col(0) * sc_knee_L_Joint.c + w.R_hip_L_Link.col(2) * sc_knee_L_Joint.s;
   w.p_knee_L_Link = w.p_hip_L_Link + (w.R_hip_L_Link.col(0) * S(-0.14999999999999999) + w.R_hip_L_Link.col(1) * S(-0.020500000000000001) + w.R_hip_L_Link.col(2) * S(-0.25980999999999999));
   // abad_R_Joint (revolute about +x): base_Link -> abad_R_Link
-  const SinCos<S> sc_abad_R_Joint = keel::math::sinCos(q[10]);
   w.R_abad_R_Link.col(0) = w.R_base_Link.col(0);
   w.R_abad_R_Link.col(1) = w.R_base_Link.col(1) * sc_abad_R_Joint.c + w.R_base_Link.col(2) * sc_abad_R_Joint.s;
   w.R_abad_R_Link.col(2) = w.R_base_Link.col(2) * sc_abad_R_Joint.c - w.R_base_Link.col(1) * sc_abad_R_Joint.s;
   w.p_abad_R_Link = (w.R_base_Link.col(0) * S(0.055559999999999998) + w.R_base_Link.col(1) * S(-0.105) + w.R_base_Link.col(2) * S(-0.26019999999999999));
   // hip_R_Joint (revolute about -y): abad_R_Link -> hip_R_Link
-  const SinCos<S> sc_hip_R_Joint = keel::math::sinCos(q[11]);
   w.R_hip_R_Link.col(1) = w.R_abad_R_Link.col(1);
   w.R_hip_R_Link.col(2) = w.R_abad_R_Link.col(2) * sc_hip_R_Joint.c - w.R_abad_R_Link.col(0) * sc_hip_R_Joint.s;
   w.R_hip_R_Link.col(0) = w.R_abad_R_Link.col(0) * sc_hip_R_Joint.c + w.R_abad_R_Link.col(2) * sc_hip_R_Joint.s;
   w.p_hip_R_Link = w.p_abad_R_Link + (w.R_abad_R_Link.col(0) * S(-0.076999999999999999) + w.R_abad_R_Link.col(1) * S(-0.020500000000000001));
   // knee_R_Joint (revolute about +y): hip_R_Link -> knee_R_Link
-  const SinCos<S> sc_knee_R_Joint = keel::math::sinCos(q[12]);
   w.R_knee_R_Link.col(1) = w.R_hip_R_Link.col(1);
   w.R_knee_R_Link.col(2) = w.R_hip_R_Link.col(2) * sc_knee_R_Joint.c + w.R_hip_R_Link.col(0) * sc_knee_R_Joint.s;
   w.R_knee_R_Link.col(0) = w.R_hip_R_Link.col(0) * sc_knee_R_Joint.c - w.R_hip_R_Link.col(2) * sc_knee_R_Joint.s;
@@ -673,6 +673,12 @@ template <typename S>
 template <typename S>
 [[gnu::noinline]] void nleLocal(Data<S>& d, const ConfigVector<S>& q, const TangentVector<S>& v) {
   // ---- RNEA in body coordinates (RBDA table 5.1): nle = C v + g (a = 0)
+  const SinCos<S> Lsc_abad_L_Joint = keel::math::sinCos(q[7]);
+  const SinCos<S> Lsc_hip_L_Joint = keel::math::sinCos(q[8]);
+  const SinCos<S> Lsc_knee_L_Joint = keel::math::sinCos(q[9]);
+  const SinCos<S> Lsc_abad_R_Joint = keel::math::sinCos(q[10]);
+  const SinCos<S> Lsc_hip_R_Joint = keel::math::sinCos(q[11]);
+  const SinCos<S> Lsc_knee_R_Joint = keel::math::sinCos(q[12]);
   const S Lgz_x = S(19.620000000000001) * (q[3] * q[5] - q[6] * q[4]);
   const S Lgz_y = S(19.620000000000001) * (q[4] * q[5] + q[6] * q[3]);
   const S Lgz_z = S(9.8100000000000005) - S(19.620000000000001) * (q[3] * q[3] + q[4] * q[4]);
@@ -688,7 +694,6 @@ template <typename S>
   const S Ln_base_Link_x = v[4] * Lk_base_Link_z - (v[5] * Lk_base_Link_y) + S(0.00013985409067222512) * Lf_base_Link_z + (S(0.16380909848879624) * Lf_base_Link_y);
   const S Ln_base_Link_y = v[5] * Lk_base_Link_x - (v[3] * Lk_base_Link_z) - (S(0.16380909848879624) * Lf_base_Link_x) - (S(0.0457123084940073) * Lf_base_Link_z);
   const S Ln_base_Link_z = v[3] * Lk_base_Link_y - (v[4] * Lk_base_Link_x) + S(0.0457123084940073) * Lf_base_Link_y - (S(0.00013985409067222512) * Lf_base_Link_x);
-  const SinCos<S> Lsc_abad_L_Joint = keel::math::sinCos(q[7]);
   const S Lwp_abad_L_Link_y = Lsc_abad_L_Joint.c * v[4] + Lsc_abad_L_Joint.s * v[5];
   const S Lwp_abad_L_Link_z = Lsc_abad_L_Joint.c * v[5] - (Lsc_abad_L_Joint.s * v[4]);
   const S Lvp_abad_L_Link_x = v[0] - (S(0.26019999999999999) * v[4]) - (S(0.105) * v[5]);
@@ -713,7 +718,6 @@ template <typename S>
   const S Ln_abad_L_Link_x = S(0.00039777999999999998) * Lal_abad_L_Link_y - (S(1.31e-05) * Lal_abad_L_Link_z) + Lwp_abad_L_Link_y * Lk_abad_L_Link_z - (Lwp_abad_L_Link_z * Lk_abad_L_Link_y) + S(0.044789999999999996) * Lf_abad_L_Link_z - (S(0.00056999999999999998) * Lf_abad_L_Link_y);
   const S Ln_abad_L_Link_y = S(0.0023592499999999998) * Lal_abad_L_Link_y - (S(9.7999999999999993e-07) * Lal_abad_L_Link_z) + Lwp_abad_L_Link_z * Lk_abad_L_Link_x - (Lw_abad_L_Link_x * Lk_abad_L_Link_z) + S(0.00056999999999999998) * Lf_abad_L_Link_x + (S(0.069769999999999999) * Lf_abad_L_Link_z);
   const S Ln_abad_L_Link_z = S(0.00208092) * Lal_abad_L_Link_z - (S(9.7999999999999993e-07) * Lal_abad_L_Link_y) + Lw_abad_L_Link_x * Lk_abad_L_Link_y - (Lwp_abad_L_Link_y * Lk_abad_L_Link_x) - (S(0.069769999999999999) * Lf_abad_L_Link_y) - (S(0.044789999999999996) * Lf_abad_L_Link_x);
-  const SinCos<S> Lsc_hip_L_Joint = keel::math::sinCos(q[8]);
   const S Lwp_hip_L_Link_x = Lsc_hip_L_Joint.c * Lw_abad_L_Link_x - (Lsc_hip_L_Joint.s * Lwp_abad_L_Link_z);
   const S Lwp_hip_L_Link_z = Lsc_hip_L_Joint.s * Lw_abad_L_Link_x + Lsc_hip_L_Joint.c * Lwp_abad_L_Link_z;
   const S Lvp_hip_L_Link_x = Lsc_hip_L_Joint.c * (Lvp_abad_L_Link_x - (S(0.020500000000000001) * Lwp_abad_L_Link_z)) - (Lsc_hip_L_Joint.s * (Lvp_abad_L_Link_z + S(0.020500000000000001) * Lw_abad_L_Link_x + (S(0.076999999999999999) * Lwp_abad_L_Link_y)));
@@ -741,7 +745,6 @@ template <typename S>
   const S Ln_hip_L_Link_x = S(0.016937279999999999) * Lal_hip_L_Link_x + S(0.0016470300000000001) * Lal_abad_L_Link_y - (S(0.0092325299999999992) * Lal_hip_L_Link_z) + Lw_hip_L_Link_y * Lk_hip_L_Link_z - (Lwp_hip_L_Link_z * Lk_hip_L_Link_y) + (S(0.039919999999999997) * Lf_hip_L_Link_y) - (S(0.047699999999999999) * Lf_hip_L_Link_z);
   const S Ln_hip_L_Link_y = S(0.0016470300000000001) * Lal_hip_L_Link_x + S(0.02285328) * Lal_abad_L_Link_y + S(0.0022024000000000002) * Lal_hip_L_Link_z + Lwp_hip_L_Link_z * Lk_hip_L_Link_x - (Lwp_hip_L_Link_x * Lk_hip_L_Link_z) + (S(0.028689999999999997) * Lf_hip_L_Link_z) - (S(0.039919999999999997) * Lf_hip_L_Link_x);
   const S Ln_hip_L_Link_z = S(0.0022024000000000002) * Lal_abad_L_Link_y - (S(0.0092325299999999992) * Lal_hip_L_Link_x) + S(0.0093341899999999992) * Lal_hip_L_Link_z + Lwp_hip_L_Link_x * Lk_hip_L_Link_y - (Lw_hip_L_Link_y * Lk_hip_L_Link_x) + (S(0.047699999999999999) * Lf_hip_L_Link_x) - (S(0.028689999999999997) * Lf_hip_L_Link_y);
-  const SinCos<S> Lsc_knee_L_Joint = keel::math::sinCos(q[9]);
   const S Lwp_knee_L_Link_x = Lsc_knee_L_Joint.c * Lwp_hip_L_Link_x + Lsc_knee_L_Joint.s * Lwp_hip_L_Link_z;
   const S Lwp_knee_L_Link_z = Lsc_knee_L_Joint.c * Lwp_hip_L_Link_z - (Lsc_knee_L_Joint.s * Lwp_hip_L_Link_x);
   const S Lvp_knee_L_Link_x = Lsc_knee_L_Joint.c * (Lvp_hip_L_Link_x + (S(0.020500000000000001) * Lwp_hip_L_Link_z) - (S(0.25980999999999999) * Lw_hip_L_Link_y)) + Lsc_knee_L_Joint.s * (Lvp_hip_L_Link_z + (S(0.14999999999999999) * Lw_hip_L_Link_y) - (S(0.020500000000000001) * Lwp_hip_L_Link_x));
@@ -769,7 +772,6 @@ template <typename S>
   const S Ln_knee_L_Link_x = S(0.0070898630565118092) * Lal_knee_L_Link_x + S(1.223314128948085e-05) * Lal_abad_L_Link_y + S(0.0041079200801145497) * Lal_knee_L_Link_z + Lw_knee_L_Link_y * Lk_knee_L_Link_z - (Lwp_knee_L_Link_z * Lk_knee_L_Link_y) + S(0.0011427382354818694) * Lf_knee_L_Link_z + (S(0.12405146104786155) * Lf_knee_L_Link_y);
   const S Ln_knee_L_Link_y = S(1.223314128948085e-05) * Lal_knee_L_Link_x + S(0.0096186955939924178) * Lal_abad_L_Link_y - (S(2.6693873705017856e-05) * Lal_knee_L_Link_z) + Lwp_knee_L_Link_z * Lk_knee_L_Link_x - (Lwp_knee_L_Link_x * Lk_knee_L_Link_z) - (S(0.12405146104786155) * Lf_knee_L_Link_x) - (S(0.07560530730145712) * Lf_knee_L_Link_z);
   const S Ln_knee_L_Link_z = S(0.0041079200801145497) * Lal_knee_L_Link_x - (S(2.6693873705017856e-05) * Lal_abad_L_Link_y) + S(0.0026820074698896226) * Lal_knee_L_Link_z + Lwp_knee_L_Link_x * Lk_knee_L_Link_y - (Lw_knee_L_Link_y * Lk_knee_L_Link_x) + S(0.07560530730145712) * Lf_knee_L_Link_y - (S(0.0011427382354818694) * Lf_knee_L_Link_x);
-  const SinCos<S> Lsc_abad_R_Joint = keel::math::sinCos(q[10]);
   const S Lwp_abad_R_Link_y = Lsc_abad_R_Joint.c * v[4] + Lsc_abad_R_Joint.s * v[5];
   const S Lwp_abad_R_Link_z = Lsc_abad_R_Joint.c * v[5] - (Lsc_abad_R_Joint.s * v[4]);
   const S Lvp_abad_R_Link_x = v[0] + (S(0.105) * v[5]) - (S(0.26019999999999999) * v[4]);
@@ -794,7 +796,6 @@ template <typename S>
   const S Ln_abad_R_Link_x = -(S(0.00039777999999999998) * Lal_abad_R_Link_y) - (S(1.31e-05) * Lal_abad_R_Link_z) + Lwp_abad_R_Link_y * Lk_abad_R_Link_z - (Lwp_abad_R_Link_z * Lk_abad_R_Link_y) - (S(0.044789999999999996) * Lf_abad_R_Link_z) - (S(0.00056999999999999998) * Lf_abad_R_Link_y);
   const S Ln_abad_R_Link_y = S(0.0023592499999999998) * Lal_abad_R_Link_y + S(9.7999999999999993e-07) * Lal_abad_R_Link_z + Lwp_abad_R_Link_z * Lk_abad_R_Link_x - (Lw_abad_R_Link_x * Lk_abad_R_Link_z) + S(0.00056999999999999998) * Lf_abad_R_Link_x + (S(0.069769999999999999) * Lf_abad_R_Link_z);
   const S Ln_abad_R_Link_z = S(9.7999999999999993e-07) * Lal_abad_R_Link_y + S(0.00208092) * Lal_abad_R_Link_z + Lw_abad_R_Link_x * Lk_abad_R_Link_y - (Lwp_abad_R_Link_y * Lk_abad_R_Link_x) + (S(0.044789999999999996) * Lf_abad_R_Link_x) - (S(0.069769999999999999) * Lf_abad_R_Link_y);
-  const SinCos<S> Lsc_hip_R_Joint = keel::math::sinCos(q[11]);
   const S Lwp_hip_R_Link_x = Lsc_hip_R_Joint.c * Lw_abad_R_Link_x + Lsc_hip_R_Joint.s * Lwp_abad_R_Link_z;
   const S Lwp_hip_R_Link_z = Lsc_hip_R_Joint.c * Lwp_abad_R_Link_z - (Lsc_hip_R_Joint.s * Lw_abad_R_Link_x);
   const S Lvp_hip_R_Link_x = Lsc_hip_R_Joint.c * (Lvp_abad_R_Link_x + (S(0.020500000000000001) * Lwp_abad_R_Link_z)) + Lsc_hip_R_Joint.s * (Lvp_abad_R_Link_z + (S(0.076999999999999999) * Lwp_abad_R_Link_y) - (S(0.020500000000000001) * Lw_abad_R_Link_x));
@@ -822,7 +823,6 @@ template <typename S>
   const S Ln_hip_R_Link_x = S(0.016937279999999999) * Lal_hip_R_Link_x - (S(0.0016470300000000001) * Lal_abad_R_Link_y) - (S(0.0092325299999999992) * Lal_hip_R_Link_z) + Lw_hip_R_Link_y * Lk_hip_R_Link_z - (Lwp_hip_R_Link_z * Lk_hip_R_Link_y) + S(0.047699999999999999) * Lf_hip_R_Link_z + (S(0.039919999999999997) * Lf_hip_R_Link_y);
   const S Ln_hip_R_Link_y = S(0.02285328) * Lal_abad_R_Link_y - (S(0.0016470300000000001) * Lal_hip_R_Link_x) - (S(0.0022024000000000002) * Lal_hip_R_Link_z) + Lwp_hip_R_Link_z * Lk_hip_R_Link_x - (Lwp_hip_R_Link_x * Lk_hip_R_Link_z) + (S(0.028689999999999997) * Lf_hip_R_Link_z) - (S(0.039919999999999997) * Lf_hip_R_Link_x);
   const S Ln_hip_R_Link_z = -(S(0.0092325299999999992) * Lal_hip_R_Link_x) - (S(0.0022024000000000002) * Lal_abad_R_Link_y) + S(0.0093341899999999992) * Lal_hip_R_Link_z + Lwp_hip_R_Link_x * Lk_hip_R_Link_y - (Lw_hip_R_Link_y * Lk_hip_R_Link_x) - (S(0.028689999999999997) * Lf_hip_R_Link_y) - (S(0.047699999999999999) * Lf_hip_R_Link_x);
-  const SinCos<S> Lsc_knee_R_Joint = keel::math::sinCos(q[12]);
   const S Lwp_knee_R_Link_x = Lsc_knee_R_Joint.c * Lwp_hip_R_Link_x - (Lsc_knee_R_Joint.s * Lwp_hip_R_Link_z);
   const S Lwp_knee_R_Link_z = Lsc_knee_R_Joint.s * Lwp_hip_R_Link_x + Lsc_knee_R_Joint.c * Lwp_hip_R_Link_z;
   const S Lvp_knee_R_Link_x = Lsc_knee_R_Joint.c * (Lvp_hip_R_Link_x - (S(0.25980999999999999) * Lw_hip_R_Link_y) - (S(0.020500000000000001) * Lwp_hip_R_Link_z)) - (Lsc_knee_R_Joint.s * (Lvp_hip_R_Link_z + S(0.020500000000000001) * Lwp_hip_R_Link_x + (S(0.14999999999999999) * Lw_hip_R_Link_y)));
@@ -940,6 +940,12 @@ template <typename S>
 template <typename S>
 [[gnu::noinline]] void gravityLocal(Data<S>& d, const ConfigVector<S>& q) {
   // ---- RNEA in body coordinates (RBDA table 5.1): g (v = 0, a = 0)
+  const SinCos<S> Lsc_abad_L_Joint = keel::math::sinCos(q[7]);
+  const SinCos<S> Lsc_hip_L_Joint = keel::math::sinCos(q[8]);
+  const SinCos<S> Lsc_knee_L_Joint = keel::math::sinCos(q[9]);
+  const SinCos<S> Lsc_abad_R_Joint = keel::math::sinCos(q[10]);
+  const SinCos<S> Lsc_hip_R_Joint = keel::math::sinCos(q[11]);
+  const SinCos<S> Lsc_knee_R_Joint = keel::math::sinCos(q[12]);
   const S Lgz_x = S(19.620000000000001) * (q[3] * q[5] - q[6] * q[4]);
   const S Lgz_y = S(19.620000000000001) * (q[4] * q[5] + q[6] * q[3]);
   const S Lgz_z = S(9.8100000000000005) - S(19.620000000000001) * (q[3] * q[3] + q[4] * q[4]);
@@ -949,7 +955,6 @@ template <typename S>
   const S Ln_base_Link_x = S(0.00013985409067222512) * Lf_base_Link_z + (S(0.16380909848879624) * Lf_base_Link_y);
   const S Ln_base_Link_y = -(S(0.16380909848879624) * Lf_base_Link_x) - (S(0.0457123084940073) * Lf_base_Link_z);
   const S Ln_base_Link_z = S(0.0457123084940073) * Lf_base_Link_y - (S(0.00013985409067222512) * Lf_base_Link_x);
-  const SinCos<S> Lsc_abad_L_Joint = keel::math::sinCos(q[7]);
   const S Lap_abad_L_Link_y = Lsc_abad_L_Joint.c * Lgz_y + Lsc_abad_L_Joint.s * Lgz_z;
   const S Lap_abad_L_Link_z = Lsc_abad_L_Joint.c * Lgz_z - (Lsc_abad_L_Joint.s * Lgz_y);
   const S Lf_abad_L_Link_x = S(1.4690000000000001) * Lgz_x;
@@ -958,7 +963,6 @@ template <typename S>
   const S Ln_abad_L_Link_x = S(0.044789999999999996) * Lf_abad_L_Link_z - (S(0.00056999999999999998) * Lf_abad_L_Link_y);
   const S Ln_abad_L_Link_y = S(0.00056999999999999998) * Lf_abad_L_Link_x + (S(0.069769999999999999) * Lf_abad_L_Link_z);
   const S Ln_abad_L_Link_z = -(S(0.069769999999999999) * Lf_abad_L_Link_y) - (S(0.044789999999999996) * Lf_abad_L_Link_x);
-  const SinCos<S> Lsc_hip_L_Joint = keel::math::sinCos(q[8]);
   const S Lap_hip_L_Link_x = Lsc_hip_L_Joint.c * Lgz_x - (Lsc_hip_L_Joint.s * Lap_abad_L_Link_z);
   const S Lap_hip_L_Link_z = Lsc_hip_L_Joint.s * Lgz_x + Lsc_hip_L_Joint.c * Lap_abad_L_Link_z;
   const S Lf_hip_L_Link_x = S(2.2999999999999998) * Lap_hip_L_Link_x;
@@ -967,7 +971,6 @@ template <typename S>
   const S Ln_hip_L_Link_x = (S(0.039919999999999997) * Lf_hip_L_Link_y) - (S(0.047699999999999999) * Lf_hip_L_Link_z);
   const S Ln_hip_L_Link_y = (S(0.028689999999999997) * Lf_hip_L_Link_z) - (S(0.039919999999999997) * Lf_hip_L_Link_x);
   const S Ln_hip_L_Link_z = (S(0.047699999999999999) * Lf_hip_L_Link_x) - (S(0.028689999999999997) * Lf_hip_L_Link_y);
-  const SinCos<S> Lsc_knee_L_Joint = keel::math::sinCos(q[9]);
   const S Lap_knee_L_Link_x = Lsc_knee_L_Joint.c * Lap_hip_L_Link_x + Lsc_knee_L_Joint.s * Lap_hip_L_Link_z;
   const S Lap_knee_L_Link_z = Lsc_knee_L_Joint.c * Lap_hip_L_Link_z - (Lsc_knee_L_Joint.s * Lap_hip_L_Link_x);
   const S Lf_knee_L_Link_x = S(0.73000100000000001) * Lap_knee_L_Link_x;
@@ -976,7 +979,6 @@ template <typename S>
   const S Ln_knee_L_Link_x = S(0.0011427382354818694) * Lf_knee_L_Link_z + (S(0.12405146104786155) * Lf_knee_L_Link_y);
   const S Ln_knee_L_Link_y = -(S(0.12405146104786155) * Lf_knee_L_Link_x) - (S(0.07560530730145712) * Lf_knee_L_Link_z);
   const S Ln_knee_L_Link_z = S(0.07560530730145712) * Lf_knee_L_Link_y - (S(0.0011427382354818694) * Lf_knee_L_Link_x);
-  const SinCos<S> Lsc_abad_R_Joint = keel::math::sinCos(q[10]);
   const S Lap_abad_R_Link_y = Lsc_abad_R_Joint.c * Lgz_y + Lsc_abad_R_Joint.s * Lgz_z;
   const S Lap_abad_R_Link_z = Lsc_abad_R_Joint.c * Lgz_z - (Lsc_abad_R_Joint.s * Lgz_y);
   const S Lf_abad_R_Link_x = S(1.4690000000000001) * Lgz_x;
@@ -985,7 +987,6 @@ template <typename S>
   const S Ln_abad_R_Link_x = -(S(0.044789999999999996) * Lf_abad_R_Link_z) - (S(0.00056999999999999998) * Lf_abad_R_Link_y);
   const S Ln_abad_R_Link_y = S(0.00056999999999999998) * Lf_abad_R_Link_x + (S(0.069769999999999999) * Lf_abad_R_Link_z);
   const S Ln_abad_R_Link_z = (S(0.044789999999999996) * Lf_abad_R_Link_x) - (S(0.069769999999999999) * Lf_abad_R_Link_y);
-  const SinCos<S> Lsc_hip_R_Joint = keel::math::sinCos(q[11]);
   const S Lap_hip_R_Link_x = Lsc_hip_R_Joint.c * Lgz_x + Lsc_hip_R_Joint.s * Lap_abad_R_Link_z;
   const S Lap_hip_R_Link_z = Lsc_hip_R_Joint.c * Lap_abad_R_Link_z - (Lsc_hip_R_Joint.s * Lgz_x);
   const S Lf_hip_R_Link_x = S(2.2999999999999998) * Lap_hip_R_Link_x;
@@ -994,7 +995,6 @@ template <typename S>
   const S Ln_hip_R_Link_x = S(0.047699999999999999) * Lf_hip_R_Link_z + (S(0.039919999999999997) * Lf_hip_R_Link_y);
   const S Ln_hip_R_Link_y = (S(0.028689999999999997) * Lf_hip_R_Link_z) - (S(0.039919999999999997) * Lf_hip_R_Link_x);
   const S Ln_hip_R_Link_z = -(S(0.028689999999999997) * Lf_hip_R_Link_y) - (S(0.047699999999999999) * Lf_hip_R_Link_x);
-  const SinCos<S> Lsc_knee_R_Joint = keel::math::sinCos(q[12]);
   const S Lap_knee_R_Link_x = Lsc_knee_R_Joint.c * Lap_hip_R_Link_x - (Lsc_knee_R_Joint.s * Lap_hip_R_Link_z);
   const S Lap_knee_R_Link_z = Lsc_knee_R_Joint.s * Lap_hip_R_Link_x + Lsc_knee_R_Joint.c * Lap_hip_R_Link_z;
   const S Lf_knee_R_Link_x = S(0.73000100000000001) * Lap_knee_R_Link_x;
@@ -1093,6 +1093,12 @@ template <typename S>
 template <typename S>
 [[gnu::noinline]] void rneaLocal(const ConfigVector<S>& q, const TangentVector<S>& v, const TangentVector<S>& a, TangentVector<S>& tau) {
   // ---- RNEA in body coordinates (RBDA table 5.1): tau = M a + C v + g
+  const SinCos<S> Lsc_abad_L_Joint = keel::math::sinCos(q[7]);
+  const SinCos<S> Lsc_hip_L_Joint = keel::math::sinCos(q[8]);
+  const SinCos<S> Lsc_knee_L_Joint = keel::math::sinCos(q[9]);
+  const SinCos<S> Lsc_abad_R_Joint = keel::math::sinCos(q[10]);
+  const SinCos<S> Lsc_hip_R_Joint = keel::math::sinCos(q[11]);
+  const SinCos<S> Lsc_knee_R_Joint = keel::math::sinCos(q[12]);
   const S Lgz_x = S(19.620000000000001) * (q[3] * q[5] - q[6] * q[4]);
   const S Lgz_y = S(19.620000000000001) * (q[4] * q[5] + q[6] * q[3]);
   const S Lgz_z = S(9.8100000000000005) - S(19.620000000000001) * (q[3] * q[3] + q[4] * q[4]);
@@ -1111,7 +1117,6 @@ template <typename S>
   const S Ln_base_Link_x = S(0.14038009335549767) * a[3] + S(0.00053487500276810842) * a[4] + S(0.028259075043468473) * a[5] + v[4] * Lk_base_Link_z - (v[5] * Lk_base_Link_y) + S(0.00013985409067222512) * Lf_base_Link_z + (S(0.16380909848879624) * Lf_base_Link_y);
   const S Ln_base_Link_y = S(0.00053487500276810842) * a[3] + S(0.11093198111206878) * a[4] - (S(2.7048667262115684e-05) * a[5]) + v[5] * Lk_base_Link_x - (v[3] * Lk_base_Link_z) - (S(0.16380909848879624) * Lf_base_Link_x) - (S(0.0457123084940073) * Lf_base_Link_z);
   const S Ln_base_Link_z = S(0.028259075043468473) * a[3] - (S(2.7048667262115684e-05) * a[4]) + S(0.098966460148162586) * a[5] + v[3] * Lk_base_Link_y - (v[4] * Lk_base_Link_x) + S(0.0457123084940073) * Lf_base_Link_y - (S(0.00013985409067222512) * Lf_base_Link_x);
-  const SinCos<S> Lsc_abad_L_Joint = keel::math::sinCos(q[7]);
   const S Lwp_abad_L_Link_y = Lsc_abad_L_Joint.c * v[4] + Lsc_abad_L_Joint.s * v[5];
   const S Lwp_abad_L_Link_z = Lsc_abad_L_Joint.c * v[5] - (Lsc_abad_L_Joint.s * v[4]);
   const S Lvp_abad_L_Link_x = v[0] - (S(0.26019999999999999) * v[4]) - (S(0.105) * v[5]);
@@ -1140,7 +1145,6 @@ template <typename S>
   const S Ln_abad_L_Link_x = S(0.0015553839999999999) * Lal_abad_L_Link_x + S(0.00039777999999999998) * Lal_abad_L_Link_y - (S(1.31e-05) * Lal_abad_L_Link_z) + Lwp_abad_L_Link_y * Lk_abad_L_Link_z - (Lwp_abad_L_Link_z * Lk_abad_L_Link_y) + S(0.044789999999999996) * Lf_abad_L_Link_z - (S(0.00056999999999999998) * Lf_abad_L_Link_y);
   const S Ln_abad_L_Link_y = S(0.00039777999999999998) * Lal_abad_L_Link_x + S(0.0023592499999999998) * Lal_abad_L_Link_y - (S(9.7999999999999993e-07) * Lal_abad_L_Link_z) + Lwp_abad_L_Link_z * Lk_abad_L_Link_x - (Lw_abad_L_Link_x * Lk_abad_L_Link_z) + S(0.00056999999999999998) * Lf_abad_L_Link_x + (S(0.069769999999999999) * Lf_abad_L_Link_z);
   const S Ln_abad_L_Link_z = -(S(1.31e-05) * Lal_abad_L_Link_x) - (S(9.7999999999999993e-07) * Lal_abad_L_Link_y) + S(0.00208092) * Lal_abad_L_Link_z + Lw_abad_L_Link_x * Lk_abad_L_Link_y - (Lwp_abad_L_Link_y * Lk_abad_L_Link_x) - (S(0.069769999999999999) * Lf_abad_L_Link_y) - (S(0.044789999999999996) * Lf_abad_L_Link_x);
-  const SinCos<S> Lsc_hip_L_Joint = keel::math::sinCos(q[8]);
   const S Lwp_hip_L_Link_x = Lsc_hip_L_Joint.c * Lw_abad_L_Link_x - (Lsc_hip_L_Joint.s * Lwp_abad_L_Link_z);
   const S Lwp_hip_L_Link_z = Lsc_hip_L_Joint.s * Lw_abad_L_Link_x + Lsc_hip_L_Joint.c * Lwp_abad_L_Link_z;
   const S Lvp_hip_L_Link_x = Lsc_hip_L_Joint.c * (Lvp_abad_L_Link_x - (S(0.020500000000000001) * Lwp_abad_L_Link_z)) - (Lsc_hip_L_Joint.s * (Lvp_abad_L_Link_z + S(0.020500000000000001) * Lw_abad_L_Link_x + (S(0.076999999999999999) * Lwp_abad_L_Link_y)));
@@ -1169,7 +1173,6 @@ template <typename S>
   const S Ln_hip_L_Link_x = S(0.016937279999999999) * Lal_hip_L_Link_x + S(0.0016470300000000001) * Lal_hip_L_Link_y - (S(0.0092325299999999992) * Lal_hip_L_Link_z) + Lw_hip_L_Link_y * Lk_hip_L_Link_z - (Lwp_hip_L_Link_z * Lk_hip_L_Link_y) + (S(0.039919999999999997) * Lf_hip_L_Link_y) - (S(0.047699999999999999) * Lf_hip_L_Link_z);
   const S Ln_hip_L_Link_y = S(0.0016470300000000001) * Lal_hip_L_Link_x + S(0.02285328) * Lal_hip_L_Link_y + S(0.0022024000000000002) * Lal_hip_L_Link_z + Lwp_hip_L_Link_z * Lk_hip_L_Link_x - (Lwp_hip_L_Link_x * Lk_hip_L_Link_z) + (S(0.028689999999999997) * Lf_hip_L_Link_z) - (S(0.039919999999999997) * Lf_hip_L_Link_x);
   const S Ln_hip_L_Link_z = S(0.0022024000000000002) * Lal_hip_L_Link_y - (S(0.0092325299999999992) * Lal_hip_L_Link_x) + S(0.0093341899999999992) * Lal_hip_L_Link_z + Lwp_hip_L_Link_x * Lk_hip_L_Link_y - (Lw_hip_L_Link_y * Lk_hip_L_Link_x) + (S(0.047699999999999999) * Lf_hip_L_Link_x) - (S(0.028689999999999997) * Lf_hip_L_Link_y);
-  const SinCos<S> Lsc_knee_L_Joint = keel::math::sinCos(q[9]);
   const S Lwp_knee_L_Link_x = Lsc_knee_L_Joint.c * Lwp_hip_L_Link_x + Lsc_knee_L_Joint.s * Lwp_hip_L_Link_z;
   const S Lwp_knee_L_Link_z = Lsc_knee_L_Joint.c * Lwp_hip_L_Link_z - (Lsc_knee_L_Joint.s * Lwp_hip_L_Link_x);
   const S Lvp_knee_L_Link_x = Lsc_knee_L_Joint.c * (Lvp_hip_L_Link_x + (S(0.020500000000000001) * Lwp_hip_L_Link_z) - (S(0.25980999999999999) * Lw_hip_L_Link_y)) + Lsc_knee_L_Joint.s * (Lvp_hip_L_Link_z + (S(0.14999999999999999) * Lw_hip_L_Link_y) - (S(0.020500000000000001) * Lwp_hip_L_Link_x));
@@ -1198,7 +1201,6 @@ template <typename S>
   const S Ln_knee_L_Link_x = S(0.0070898630565118092) * Lal_knee_L_Link_x + S(1.223314128948085e-05) * Lal_knee_L_Link_y + S(0.0041079200801145497) * Lal_knee_L_Link_z + Lw_knee_L_Link_y * Lk_knee_L_Link_z - (Lwp_knee_L_Link_z * Lk_knee_L_Link_y) + S(0.0011427382354818694) * Lf_knee_L_Link_z + (S(0.12405146104786155) * Lf_knee_L_Link_y);
   const S Ln_knee_L_Link_y = S(1.223314128948085e-05) * Lal_knee_L_Link_x + S(0.0096186955939924178) * Lal_knee_L_Link_y - (S(2.6693873705017856e-05) * Lal_knee_L_Link_z) + Lwp_knee_L_Link_z * Lk_knee_L_Link_x - (Lwp_knee_L_Link_x * Lk_knee_L_Link_z) - (S(0.12405146104786155) * Lf_knee_L_Link_x) - (S(0.07560530730145712) * Lf_knee_L_Link_z);
   const S Ln_knee_L_Link_z = S(0.0041079200801145497) * Lal_knee_L_Link_x - (S(2.6693873705017856e-05) * Lal_knee_L_Link_y) + S(0.0026820074698896226) * Lal_knee_L_Link_z + Lwp_knee_L_Link_x * Lk_knee_L_Link_y - (Lw_knee_L_Link_y * Lk_knee_L_Link_x) + S(0.07560530730145712) * Lf_knee_L_Link_y - (S(0.0011427382354818694) * Lf_knee_L_Link_x);
-  const SinCos<S> Lsc_abad_R_Joint = keel::math::sinCos(q[10]);
   const S Lwp_abad_R_Link_y = Lsc_abad_R_Joint.c * v[4] + Lsc_abad_R_Joint.s * v[5];
   const S Lwp_abad_R_Link_z = Lsc_abad_R_Joint.c * v[5] - (Lsc_abad_R_Joint.s * v[4]);
   const S Lvp_abad_R_Link_x = v[0] + (S(0.105) * v[5]) - (S(0.26019999999999999) * v[4]);
@@ -1227,7 +1229,6 @@ template <typename S>
   const S Ln_abad_R_Link_x = S(0.0015553839999999999) * Lal_abad_R_Link_x - (S(0.00039777999999999998) * Lal_abad_R_Link_y) - (S(1.31e-05) * Lal_abad_R_Link_z) + Lwp_abad_R_Link_y * Lk_abad_R_Link_z - (Lwp_abad_R_Link_z * Lk_abad_R_Link_y) - (S(0.044789999999999996) * Lf_abad_R_Link_z) - (S(0.00056999999999999998) * Lf_abad_R_Link_y);
   const S Ln_abad_R_Link_y = S(0.0023592499999999998) * Lal_abad_R_Link_y - (S(0.00039777999999999998) * Lal_abad_R_Link_x) + S(9.7999999999999993e-07) * Lal_abad_R_Link_z + Lwp_abad_R_Link_z * Lk_abad_R_Link_x - (Lw_abad_R_Link_x * Lk_abad_R_Link_z) + S(0.00056999999999999998) * Lf_abad_R_Link_x + (S(0.069769999999999999) * Lf_abad_R_Link_z);
   const S Ln_abad_R_Link_z = S(9.7999999999999993e-07) * Lal_abad_R_Link_y - (S(1.31e-05) * Lal_abad_R_Link_x) + S(0.00208092) * Lal_abad_R_Link_z + Lw_abad_R_Link_x * Lk_abad_R_Link_y - (Lwp_abad_R_Link_y * Lk_abad_R_Link_x) + (S(0.044789999999999996) * Lf_abad_R_Link_x) - (S(0.069769999999999999) * Lf_abad_R_Link_y);
-  const SinCos<S> Lsc_hip_R_Joint = keel::math::sinCos(q[11]);
   const S Lwp_hip_R_Link_x = Lsc_hip_R_Joint.c * Lw_abad_R_Link_x + Lsc_hip_R_Joint.s * Lwp_abad_R_Link_z;
   const S Lwp_hip_R_Link_z = Lsc_hip_R_Joint.c * Lwp_abad_R_Link_z - (Lsc_hip_R_Joint.s * Lw_abad_R_Link_x);
   const S Lvp_hip_R_Link_x = Lsc_hip_R_Joint.c * (Lvp_abad_R_Link_x + (S(0.020500000000000001) * Lwp_abad_R_Link_z)) + Lsc_hip_R_Joint.s * (Lvp_abad_R_Link_z + (S(0.076999999999999999) * Lwp_abad_R_Link_y) - (S(0.020500000000000001) * Lw_abad_R_Link_x));
@@ -1256,7 +1257,6 @@ template <typename S>
   const S Ln_hip_R_Link_x = S(0.016937279999999999) * Lal_hip_R_Link_x - (S(0.0016470300000000001) * Lal_hip_R_Link_y) - (S(0.0092325299999999992) * Lal_hip_R_Link_z) + Lw_hip_R_Link_y * Lk_hip_R_Link_z - (Lwp_hip_R_Link_z * Lk_hip_R_Link_y) + S(0.047699999999999999) * Lf_hip_R_Link_z + (S(0.039919999999999997) * Lf_hip_R_Link_y);
   const S Ln_hip_R_Link_y = S(0.02285328) * Lal_hip_R_Link_y - (S(0.0016470300000000001) * Lal_hip_R_Link_x) - (S(0.0022024000000000002) * Lal_hip_R_Link_z) + Lwp_hip_R_Link_z * Lk_hip_R_Link_x - (Lwp_hip_R_Link_x * Lk_hip_R_Link_z) + (S(0.028689999999999997) * Lf_hip_R_Link_z) - (S(0.039919999999999997) * Lf_hip_R_Link_x);
   const S Ln_hip_R_Link_z = -(S(0.0092325299999999992) * Lal_hip_R_Link_x) - (S(0.0022024000000000002) * Lal_hip_R_Link_y) + S(0.0093341899999999992) * Lal_hip_R_Link_z + Lwp_hip_R_Link_x * Lk_hip_R_Link_y - (Lw_hip_R_Link_y * Lk_hip_R_Link_x) - (S(0.028689999999999997) * Lf_hip_R_Link_y) - (S(0.047699999999999999) * Lf_hip_R_Link_x);
-  const SinCos<S> Lsc_knee_R_Joint = keel::math::sinCos(q[12]);
   const S Lwp_knee_R_Link_x = Lsc_knee_R_Joint.c * Lwp_hip_R_Link_x - (Lsc_knee_R_Joint.s * Lwp_hip_R_Link_z);
   const S Lwp_knee_R_Link_z = Lsc_knee_R_Joint.s * Lwp_hip_R_Link_x + Lsc_knee_R_Joint.c * Lwp_hip_R_Link_z;
   const S Lvp_knee_R_Link_x = Lsc_knee_R_Joint.c * (Lvp_hip_R_Link_x - (S(0.25980999999999999) * Lw_hip_R_Link_y) - (S(0.020500000000000001) * Lwp_hip_R_Link_z)) - (Lsc_knee_R_Joint.s * (Lvp_hip_R_Link_z + S(0.020500000000000001) * Lwp_hip_R_Link_x + (S(0.14999999999999999) * Lw_hip_R_Link_y)));
@@ -1440,38 +1440,38 @@ template <typename S>
 [[gnu::noinline]] void kinematics2(detail::Work<S>& w, const ConfigVector<S>& q) {
   // ---- kinematics: R_<body> = R_W<body>, p_<body> = p_Base<body>_W
   w.R_base_Link = keel::spatial::rotationFromQuaternion<S>(q[3], q[4], q[5], q[6]);
-  // abad_L_Joint (revolute about +x): base_Link -> abad_L_Link
   const SinCos<S> sc_abad_L_Joint = keel::math::sinCos(q[7]);
+  const SinCos<S> sc_hip_L_Joint = keel::math::sinCos(q[8]);
+  const SinCos<S> sc_knee_L_Joint = keel::math::sinCos(q[9]);
+  const SinCos<S> sc_abad_R_Joint = keel::math::sinCos(q[10]);
+  const SinCos<S> sc_hip_R_Joint = keel::math::sinCos(q[11]);
+  const SinCos<S> sc_knee_R_Joint = keel::math::sinCos(q[12]);
+  // abad_L_Joint (revolute about +x): base_Link -> abad_L_Link
   w.R_abad_L_Link.col(0) = w.R_base_Link.col(0);
   w.R_abad_L_Link.col(1) = w.R_base_Link.col(1) * sc_abad_L_Joint.c + w.R_base_Link.col(2) * sc_abad_L_Joint.s;
   w.R_abad_L_Link.col(2) = w.R_base_Link.col(2) * sc_abad_L_Joint.c - w.R_base_Link.col(1) * sc_abad_L_Joint.s;
   w.p_abad_L_Link = (w.R_base_Link.col(0) * S(0.055559999999999998) + w.R_base_Link.col(1) * S(0.105) + w.R_base_Link.col(2) * S(-0.26019999999999999));
   // hip_L_Joint (revolute about +y): abad_L_Link -> hip_L_Link
-  const SinCos<S> sc_hip_L_Joint = keel::math::sinCos(q[8]);
   w.R_hip_L_Link.col(1) = w.R_abad_L_Link.col(1);
   w.R_hip_L_Link.col(2) = w.R_abad_L_Link.col(2) * sc_hip_L_Joint.c + w.R_abad_L_Link.col(0) * sc_hip_L_Joint.s;
   w.R_hip_L_Link.col(0) = w.R_abad_L_Link.col(0) * sc_hip_L_Joint.c - w.R_abad_L_Link.col(2) * sc_hip_L_Joint.s;
   w.p_hip_L_Link = w.p_abad_L_Link + (w.R_abad_L_Link.col(0) * S(-0.076999999999999999) + w.R_abad_L_Link.col(1) * S(0.020500000000000001));
   // knee_L_Joint (revolute about -y): hip_L_Link -> knee_L_Link
-  const SinCos<S> sc_knee_L_Joint = keel::math::sinCos(q[9]);
   w.R_knee_L_Link.col(1) = w.R_hip_L_Link.col(1);
   w.R_knee_L_Link.col(2) = w.R_hip_L_Link.col(2) * sc_knee_L_Joint.c - w.R_hip_L_Link.col(0) * sc_knee_L_Joint.s;
   w.R_knee_L_Link.col(0) = w.R_hip_L_Link.col(0) * sc_knee_L_Joint.c + w.R_hip_L_Link.col(2) * sc_knee_L_Joint.s;
   w.p_knee_L_Link = w.p_hip_L_Link + (w.R_hip_L_Link.col(0) * S(-0.14999999999999999) + w.R_hip_L_Link.col(1) * S(-0.020500000000000001) + w.R_hip_L_Link.col(2) * S(-0.25980999999999999));
   // abad_R_Joint (revolute about +x): base_Link -> abad_R_Link
-  const SinCos<S> sc_abad_R_Joint = keel::math::sinCos(q[10]);
   w.R_abad_R_Link.col(0) = w.R_base_Link.col(0);
   w.R_abad_R_Link.col(1) = w.R_base_Link.col(1) * sc_abad_R_Joint.c + w.R_base_Link.col(2) * sc_abad_R_Joint.s;
   w.R_abad_R_Link.col(2) = w.R_base_Link.col(2) * sc_abad_R_Joint.c - w.R_base_Link.col(1) * sc_abad_R_Joint.s;
   w.p_abad_R_Link = (w.R_base_Link.col(0) * S(0.055559999999999998) + w.R_base_Link.col(1) * S(-0.105) + w.R_base_Link.col(2) * S(-0.26019999999999999));
   // hip_R_Joint (revolute about -y): abad_R_Link -> hip_R_Link
-  const SinCos<S> sc_hip_R_Joint = keel::math::sinCos(q[11]);
   w.R_hip_R_Link.col(1) = w.R_abad_R_Link.col(1);
   w.R_hip_R_Link.col(2) = w.R_abad_R_Link.col(2) * sc_hip_R_Joint.c - w.R_abad_R_Link.col(0) * sc_hip_R_Joint.s;
   w.R_hip_R_Link.col(0) = w.R_abad_R_Link.col(0) * sc_hip_R_Joint.c + w.R_abad_R_Link.col(2) * sc_hip_R_Joint.s;
   w.p_hip_R_Link = w.p_abad_R_Link + (w.R_abad_R_Link.col(0) * S(-0.076999999999999999) + w.R_abad_R_Link.col(1) * S(-0.020500000000000001));
   // knee_R_Joint (revolute about +y): hip_R_Link -> knee_R_Link
-  const SinCos<S> sc_knee_R_Joint = keel::math::sinCos(q[12]);
   w.R_knee_R_Link.col(1) = w.R_hip_R_Link.col(1);
   w.R_knee_R_Link.col(2) = w.R_hip_R_Link.col(2) * sc_knee_R_Joint.c + w.R_hip_R_Link.col(0) * sc_knee_R_Joint.s;
   w.R_knee_R_Link.col(0) = w.R_hip_R_Link.col(0) * sc_knee_R_Joint.c - w.R_hip_R_Link.col(2) * sc_knee_R_Joint.s;
