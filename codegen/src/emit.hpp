@@ -65,6 +65,7 @@ std::string bname(const Model& m, int b);
 std::string jname(const Model& m, int b);
 
 // --- kinematics family (emit_kinematics.cpp) ---
+void emitJointSinCos(Code& c, const std::string& prefix);  ///< <prefix><joint> = sinCos(q) of every revolute joint
 void emitKinematics(Code& c);                 ///< R_, p_ for every body, joint sin/cos once
 void emitLinkAndFrameOutputs(Code& c);        ///< d.R_WL/p_WL, d.R_WF/p_WF and locals pF_<frame>
 void emitMotionSubspaces(Code& c);            ///< Sw_, Sv_

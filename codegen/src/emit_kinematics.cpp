@@ -27,6 +27,20 @@ std::string jointKind(const Joint& J) {
 
 }  // namespace
 
+void emitJointSinCos(Code& c, const std::string& prefix) {
+  // At the top of a function, not between the links: keel::math::sinCos is an out-of-line call
+  // and every vector register is caller-saved (SysV x86-64; AAPCS64 keeps only the low halves
+  // of v8-v15), so a call in the middle of the recursion spills and reloads every value live
+  // across it. Hoisted, only the SinCos pairs are live (G1, keel_dynamics_bench: rnea 1.15 ->
+  // 0.89 us, nonLinearEffects 1.14 -> 0.86; the same values, bitwise).
+  const Model& m = c.model;
+  for (std::size_t b = 1; b < m.bodies.size(); ++b) {
+    const Joint& J = m.joints[m.bodies[b].joint];
+    if (J.type != JointType::Prismatic)
+      c.line("const SinCos<S> " + prefix + J.name + " = keel::math::sinCos(q[" + idx(J.q) + "]);");
+  }
+}
+
 void emitKinematics(Code& c) {
   const Model& m = c.model;
   const std::string r = bname(m, 0);
@@ -39,13 +53,7 @@ void emitKinematics(Code& c) {
     c.line(std::string("const ") + M3 + " R_" + r + " = " + M3 + "::Identity();");
   }
   c.zeros.insert("p_" + r);
-  // cos and sin of every revolute joint first (see emitJointSinCos in emit_local.cpp: the call
-  // would otherwise spill every value live across it, in the middle of the recursion).
-  for (std::size_t b = 1; b < m.bodies.size(); ++b) {
-    const Joint& J = m.joints[m.bodies[b].joint];
-    if (J.type != JointType::Prismatic)
-      c.line("const SinCos<S> sc_" + J.name + " = keel::math::sinCos(q[" + idx(J.q) + "]);");
-  }
+  emitJointSinCos(c, "sc_");
   for (std::size_t b = 1; b < m.bodies.size(); ++b) {
     const Body& B = m.bodies[b];
     const Joint& J = m.joints[B.joint];

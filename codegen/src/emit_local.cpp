@@ -215,22 +215,8 @@ struct JointX {
   }
 };
 
-/// Emits cos and sin of every revolute joint, in body order, at the top of a function:
-/// keel::math::sinCos is an out-of-line call, and every vector register is caller-saved (SysV
-/// x86-64; AAPCS64 keeps only the low halves of v8-v15), so a call in the middle of the recursion
-/// spills and reloads every value live across it. Hoisted, only the 29 SinCos pairs are live
-/// (G1, AVX2, keel_dynamics_bench: rnea 1.15 -> 0.88 us; the values are the same, bitwise).
-void emitJointSinCos(Code& c) {
-  const Model& m = c.model;
-  for (std::size_t b = 1; b < m.bodies.size(); ++b) {
-    const Joint& J = m.joints[m.bodies[b].joint];
-    if (J.type == JointType::Prismatic) continue;
-    c.line("const SinCos<S> Lsc_" + J.name + " = keel::math::sinCos(q[" + std::to_string(J.q) + "]);");
-  }
-}
-
 /// Returns the transform of body b's joint (emits the prismatic offset or the Rodrigues rotation;
-/// cos and sin come from emitJointSinCos, which must have been emitted first).
+/// cos and sin come from emitJointSinCos(c, "Lsc_"), which must have been emitted first).
 JointX jointTransform(Code& c, int b, bool emit_code) {
   const Model& m = c.model;
   const Body& B = m.bodies[b];
@@ -303,7 +289,7 @@ void emitLocalRnea(Code& c, LocalRneaMode mode, const std::string& out) {
             (full ? "tau = M a + C v + g" : moving ? "nle = C v + g (a = 0)" : "g (v = 0, a = 0)"));
   std::vector<V> w(nb), vv(nb), al(nb), a(nb), f(nb), n(nb);
   std::vector<JointX> X(nb);
-  emitJointSinCos(c);
+  emitJointSinCos(c, "Lsc_");
   const double G = 9.81;  // keel::kGravity (static_assert in the generated code)
   // Root: body-frame base velocity; the gravity offset a_0 = -g expressed in base axes.
   if (m.floating) {
@@ -395,7 +381,7 @@ void emitLocalCrba(Code& c) {
   const int nb = int(m.bodies.size());
   c.comment("---- CRBA in body coordinates (RBDA table 6.2), armature on the joint diagonal");
   std::vector<JointX> X(nb);
-  emitJointSinCos(c);
+  emitJointSinCos(c, "Lsc_");
   for (int b = 1; b < nb; ++b) X[b] = jointTransform(c, b, true);
   c.comment("composite inertias (subtree mass: a literal; first moment hc, inertia Ic about the body origin)");
   std::vector<V> hc(nb);
