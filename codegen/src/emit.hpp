@@ -95,7 +95,7 @@ enum class LocalRneaMode { Full, Nle, Gravity };
 /// Gravity: v = 0, a = 0).
 void emitLocalRnea(Code& c, LocalRneaMode mode, const std::string& out);
 /// d.M by CRBA in body coordinates (armature on the joint diagonal).
-void emitLocalCrba(Code& c);
+void emitLocalCrba(Code& c, bool centroidal = false);  ///< d.M, or (centroidal, floating base only) d.com and d.Ag
 
 // --- centroidal family (emit_centroidal.cpp) ---
 void emitCenterOfMass(Code& c);                    ///< d.com, local cG (CoM rel. origin)

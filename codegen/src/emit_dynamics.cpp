@@ -252,6 +252,12 @@ std::vector<Fn> functions(const Model& m) {
       });
   add("centroidalMap", "com and Ag (6 x kNv) only (Orin & Goswami, [lin; ang about CoM], World): no velocity terms.", kQ,
       [](Code& c) {
+        if (c.model.floating) {
+          // From the body-coordinate CRBA's base rows (emit_local.cpp): no World-frame body inertias.
+          c.line("//@@pass centroidalMapLocal");
+          emitLocalCrba(c, true);
+          return;
+        }
         c.line("//@@pass kinematics");
         emitKinematics(c);
         c.line("//@@pass motionSubspaces");

@@ -376,10 +376,11 @@ void emitLocalRnea(Code& c, LocalRneaMode mode, const std::string& out) {
     }
 }
 
-void emitLocalCrba(Code& c) {
+void emitLocalCrba(Code& c, bool centroidal) {
   const Model& m = c.model;
   const int nb = int(m.bodies.size());
-  c.comment("---- CRBA in body coordinates (RBDA table 6.2), armature on the joint diagonal");
+  c.comment(centroidal ? "---- centroidal map from the body-coordinate CRBA: Ag = X*_GB M[0:6, :] (Orin & Goswami 2013)"
+                       : "---- CRBA in body coordinates (RBDA table 6.2), armature on the joint diagonal");
   std::vector<JointX> X(nb);
   emitJointSinCos(c, "Lsc_");
   for (int b = 1; b < nb; ++b) X[b] = jointTransform(c, b, true);
@@ -420,6 +421,7 @@ void emitLocalCrba(Code& c) {
   }
   c.comment("M columns: F = Ic_i S_i carried to the root (F = X^T F), M_ji = S_j^T F");
   auto sdot = [&](int b, const V& F, const V& N) { return add(vdot(X[b].Sv, F), vdot(X[b].Sw, N)); };
+  std::vector<V> Fb(std::size_t(m.nv)), Nb(std::size_t(m.nv));  // centroidal: the base rows of M
   for (int i = 1; i < nb; ++i) {
     const std::string nm = bname(m, i);
     const Joint& J = m.joints[m.bodies[i].joint];
@@ -428,9 +430,11 @@ void emitLocalCrba(Code& c) {
     // Ic S = [m Sv - hc x Sw; hc x Sv + Ic Sw]
     V F = declV(c, "LF_" + nm + "_" + idx(i), vsub(vscale(X[i].Sv, mc), vcross(hc[i], X[i].Sw)));
     V N = declV(c, "LN_" + nm + "_" + idx(i), vadd(vcross(hc[i], X[i].Sv), smul(Ic[i], X[i].Sw)));
-    Ex d = sdot(i, F, N);
-    if (J.armature != 0) d = add(d, Ex::num(J.armature));
-    c.line("d.M(" + idx(vi) + ", " + idx(vi) + ") = " + d.str() + ";");
+    if (!centroidal) {
+      Ex d = sdot(i, F, N);
+      if (J.armature != 0) d = add(d, Ex::num(J.armature));
+      c.line("d.M(" + idx(vi) + ", " + idx(vi) + ") = " + d.str() + ";");
+    }
     for (int j = i; j > 0;) {
       const int P = m.bodies[j].parent;
       if (P == 0 && !m.floating) break;
@@ -438,6 +442,11 @@ void emitLocalCrba(Code& c) {
       const std::string tag = nm + "_" + idx(P);
       F = x.toParent(c, "LF_" + tag, F);
       N = declV(c, "LN_" + tag, vadd(x.toParent(c, "LNq_" + tag, N), vcross(x.r, F)));
+      if (P == 0 && centroidal) {
+        Fb[std::size_t(vi)] = F;
+        Nb[std::size_t(vi)] = N;
+        break;
+      }
       if (P == 0) {
         for (int k = 0; k < 3; ++k) {
           c.line("d.M(" + idx(k) + ", " + idx(vi) + ") = d.M(" + idx(vi) + ", " + idx(k) + ") = " + F.c[k].str() + ";");
@@ -447,10 +456,42 @@ void emitLocalCrba(Code& c) {
         break;
       }
       const int vp = m.vOf(P);
-      c.line("d.M(" + idx(vp) + ", " + idx(vi) + ") = d.M(" + idx(vi) + ", " + idx(vp) + ") = " + sdot(P, F, N).str() +
-             ";");
+      if (!centroidal)
+        c.line("d.M(" + idx(vp) + ", " + idx(vi) + ") = d.M(" + idx(vi) + ", " + idx(vp) + ") = " + sdot(P, F, N).str() +
+               ";");
       j = P;
     }
+  }
+  if (centroidal) {
+    // M[0:6, :] v is the whole robot's momentum [l; k_B] in base axes, k_B about the base origin
+    // (v_B, w_B in base axes). In the centroidal frame G (CoM origin, World axes):
+    // l_G = R_WB l, k_G = R_WB (k_B - c_B x l), c_B = hc_root / m the CoM in base coordinates.
+    c.comment("Ag columns: [R_WB F; R_WB (N - c_B x F)] for every column [F; N] of M[0:6, :]; com = p_WB + R_WB c_B");
+    c.line("const Mat3<S> LR_WB = keel::spatial::rotationFromQuaternion<S>(q[3], q[4], q[5], q[6]);");
+    MX R;
+    for (int r = 0; r < 3; ++r)
+      for (int col = 0; col < 3; ++col) R.e[r][col] = Ex::sym("LR_WB.c[" + idx(col) + "].v[" + idx(r) + "]");
+    const V cB = declV(c, "LcB", vscale(hc[0], Ex::num(1.0 / m.total_mass)));
+    const V com = mmul(R, cB);
+    for (int k = 0; k < 3; ++k) c.line("d.com[" + idx(k) + "] = " + add(Ex::sym("q[" + idx(k) + "]"), com.c[k]).str() + ";");
+    auto column = [&](int col, const V& F, const V& N) {
+      const V lin = mmul(R, F);
+      const V t = declV(c, "Lkc_" + idx(col), vsub(N, vcross(cB, F)));
+      const V ang = mmul(R, t);
+      for (int k = 0; k < 3; ++k) {
+        c.line("d.Ag(" + idx(k) + ", " + idx(col) + ") = " + lin.c[k].str() + ";");
+        c.line("d.Ag(" + idx(3 + k) + ", " + idx(col) + ") = " + ang.c[k].str() + ";");
+      }
+    };
+    for (int k = 0; k < 3; ++k) {
+      Vec3 e = Vec3::Zero();
+      e[k] = 1;
+      // base linear velocity e_k: [m e_k; h x e_k]; base angular velocity e_k: [e_k x h; Ic e_k]
+      column(k, vnum(m.total_mass * e), vcross(hc[0], vnum(e)));
+      column(3 + k, vcross(vnum(e), hc[0]), smul(Ic[0], vnum(e)));
+    }
+    for (int vi = 6; vi < m.nv; ++vi) column(vi, Fb[std::size_t(vi)], Nb[std::size_t(vi)]);
+    return;
   }
   if (m.floating) {
     c.comment("base block: the whole robot's composite inertia about the base origin, base axes");
