@@ -15,6 +15,7 @@
 //   f_<b>, n_<b>, fc_<b>, nc_<b>  body and subtree forces (RNEA backward pass)
 #pragma once
 
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
@@ -37,6 +38,9 @@ class Code {
   const Model& model;
   std::ostringstream out;
   std::set<std::string> zeros;
+  /// Expressions one pass leaves for a later pass of the same function (e.g. "LcB_x": the CoM
+  /// in base coordinates from the centroidal CRBA, read by the momentum-rate pass).
+  std::map<std::string, std::string> exported;
 
   bool isZero(const std::string& v) const { return zeros.count(v) > 0; }
   void line(const std::string& s) { out << "  " << s << "\n"; }
@@ -91,11 +95,32 @@ void emitGravity(Code& c);                         ///< d.g from composite first
 
 // --- local-frame (body coordinates) recursions (emit_local.cpp) ---
 enum class LocalRneaMode { Full, Nle, Gravity };
+/// What a body-coordinate pass writes, and where its joint cos/sin come from.
+struct LocalOutputs {
+  /// "": the pass computes cos/sin itself (Lsc_<joint>); otherwise the prefix of the values an
+  /// earlier pass of the same function computed (emitKinematics: "sc_").
+  std::string sincos;
+  // CRBA
+  bool mass_matrix = true;    ///< d.M
+  bool centroidal = false;    ///< d.com, d.Ag (floating base only)
+  bool com_jacobian = false;  ///< d.Jcom = Ag[0:3, :] / m (with centroidal)
+  bool gravity = false;       ///< d.g = S^T (Ic a_g) from the composites (needs R_<body> of emitKinematics)
+  // RNEA at a = 0 (Nle)
+  std::string tau = "";        ///< out = S^T f ("": not written)
+  bool momentum_rate = false;  ///< d.Ag_dot_v (needs this function's centroidal CRBA pass before it)
+  bool com_drift = false;      ///< d.Jcom_dot_v = Ag_dot_v[0:3] / m (with momentum_rate)
+  bool momentum = false;       ///< d.hg = d.Ag v (needs d.Ag)
+  bool frame_drifts = false;   ///< d.Jdot_v of every frame (needs R_<body> of emitKinematics)
+};
 /// out = S^T f by RNEA in body coordinates (Full: tau = M a + nle with armature; Nle: a = 0;
 /// Gravity: v = 0, a = 0).
 void emitLocalRnea(Code& c, LocalRneaMode mode, const std::string& out);
+/// RNEA at a = 0 with the outputs of o (tau, momentum rate, frame drifts).
+void emitLocalRnea(Code& c, LocalRneaMode mode, const LocalOutputs& o);
 /// d.M by CRBA in body coordinates (armature on the joint diagonal).
 void emitLocalCrba(Code& c, bool centroidal = false);  ///< d.M, or (centroidal, floating base only) d.com and d.Ag
+/// CRBA in body coordinates with the outputs of o (M, centroidal map, Jcom, gravity).
+void emitLocalCrba(Code& c, const LocalOutputs& o);
 
 // --- centroidal family (emit_centroidal.cpp) ---
 void emitCenterOfMass(Code& c);                    ///< d.com, local cG (CoM rel. origin)

@@ -225,6 +225,19 @@ std::vector<Fn> functions(const Model& m) {
   });
   add("centroidalMomentum", "com, Ag (6 x kNv), hg = Ag v and Ag_dot_v (Orin & Goswami, [lin; ang about CoM], World).",
       std::string(kQ) + kV, [](Code& c) {
+        if (c.model.floating) {
+          // The centroidal map as in centroidalMap, then the body-coordinate RNEA at a = 0 without
+          // joint torques: its root force is the rate of the whole robot's momentum (emit_local.cpp).
+          c.line("//@@pass centroidalMapLocal");
+          emitLocalCrba(c, true);
+          c.line("//@@pass centroidalDriftLocal");
+          LocalOutputs o;
+          o.sincos = "Lsc_";  // the map pass's (recomputing them here measured 2.48 -> 2.89 us)
+          o.momentum_rate = true;
+          o.momentum = true;
+          emitLocalRnea(c, LocalRneaMode::Nle, o);
+          return;
+        }
         c.line("//@@pass kinematics");
         emitKinematics(c);
         c.line("//@@pass motionSubspaces");
@@ -283,6 +296,26 @@ std::vector<Fn> functions(const Model& m) {
         emitMotionSubspaces(c);
         c.line("//@@pass frameJacobians");
         emitFrameJacobians(c);
+        if (c.model.floating) {
+          // Two body-coordinate recursions on the kinematics pass's cos/sin and World rotations:
+          // the CRBA gives M, its base rows give Ag and Jcom, its composites g; the RNEA at a = 0
+          // gives nle, its forward pass the frame drifts and its root force Ag_dot_v.
+          LocalOutputs o;
+          o.sincos = "sc_";
+          o.centroidal = true;
+          o.com_jacobian = true;
+          o.gravity = true;
+          c.line("//@@pass updateCrbaLocal");
+          emitLocalCrba(c, o);
+          o.tau = "d.nle";
+          o.momentum_rate = true;
+          o.com_drift = true;
+          o.momentum = true;
+          o.frame_drifts = true;
+          c.line("//@@pass updateNleLocal");
+          emitLocalRnea(c, LocalRneaMode::Nle, o);
+          return;
+        }
         c.line("//@@pass bodyInertias");
         emitBodyInertias(c, true);
         c.line("//@@pass compositeInertias");
@@ -395,9 +428,13 @@ Layout layout(const std::vector<Fn>& fns) {
       segs[f].back().lines.push_back(l);
     }
   }
-  // Names declared in one segment and read in another become workspace members.
-  std::map<std::string, std::string> shared_type;
-  for (auto& fs : segs) {
+  // Names declared in one segment and read in another of the same function become workspace
+  // members in that function; elsewhere they stay locals (a member is reloaded after every store
+  // through d, which may alias it).
+  std::vector<std::map<std::string, std::string>> shared(fns.size());
+  for (std::size_t f = 0; f < fns.size(); ++f) {
+    const auto& fs = segs[f];
+    auto& shared_type = shared[f];
     std::map<std::string, std::pair<int, std::string>> decl;  // name -> (segment, type)
     for (std::size_t k = 0; k < fs.size(); ++k)
       for (const std::string& l : fs[k].lines) {
@@ -419,6 +456,7 @@ Layout layout(const std::vector<Fn>& fns) {
   std::map<std::string, int> pass_index;  // text -> index
   std::map<std::string, int> name_count;
   for (std::size_t f = 0; f < fns.size(); ++f) {
+    const auto& shared_type = shared[f];
     std::vector<int> calls;
     std::vector<std::string> seg_names;
     for (const Segment& sg : segs[f]) {

@@ -10,6 +10,7 @@
 //     F = X_j^T F, M_{p(j) i} = S_{p(j)}^T F up to the root.
 // Spatial vectors are [linear; angular] at the body origin, body axes (conventions.hpp).
 #include <cmath>
+#include <functional>
 
 #include "emit.hpp"
 
@@ -104,6 +105,8 @@ V vcross(const V& a, const V& b) {
   }
   return r;
 }
+/// x with its z component less k.
+V sub3(const V& x, const Ex& k) { return {{x.c[0], x.c[1], sub(x.c[2], k)}}; }
 Ex vdot(const V& a, const V& b) { return add(add(mul(a.c[0], b.c[0]), mul(a.c[1], b.c[1])), mul(a.c[2], b.c[2])); }
 
 /// Symmetric 3x3 (xx, yy, zz, xy, xz, yz).
@@ -216,8 +219,8 @@ struct JointX {
 };
 
 /// Returns the transform of body b's joint (emits the prismatic offset or the Rodrigues rotation;
-/// cos and sin come from emitJointSinCos(c, "Lsc_"), which must have been emitted first).
-JointX jointTransform(Code& c, int b, bool emit_code) {
+/// cos and sin come from emitJointSinCos(c, sc), which must have been emitted first).
+JointX jointTransform(Code& c, int b, bool emit_code, const std::string& sc) {
   const Model& m = c.model;
   const Body& B = m.bodies[b];
   const Joint& J = m.joints[B.joint];
@@ -238,7 +241,7 @@ JointX jointTransform(Code& c, int b, bool emit_code) {
   }
   X.Sv = vnum(Vec3::Zero());
   X.Sw = vnum(J.axis);
-  const std::string cq = "Lsc_" + J.name + ".c", sq = "Lsc_" + J.name + ".s";
+  const std::string cq = sc + J.name + ".c", sq = sc + J.name + ".s";
   const Ex C = Ex::sym(cq), Sn = Ex::sym(sq);
   if (J.axis_index >= 0) {
     const int k = J.axis_index, i = (k + 1) % 3, j = (k + 2) % 3;
@@ -281,7 +284,14 @@ std::string idx(int i) { return std::to_string(i); }
 }  // namespace
 
 void emitLocalRnea(Code& c, LocalRneaMode mode, const std::string& out) {
+  LocalOutputs o;
+  o.tau = out;
+  emitLocalRnea(c, mode, o);
+}
+
+void emitLocalRnea(Code& c, LocalRneaMode mode, const LocalOutputs& o) {
   const Model& m = c.model;
+  const std::string& out = o.tau;
   const int nb = int(m.bodies.size());
   const bool full = mode == LocalRneaMode::Full;
   const bool moving = mode != LocalRneaMode::Gravity;  // Gravity: v = 0, a = 0
@@ -289,7 +299,8 @@ void emitLocalRnea(Code& c, LocalRneaMode mode, const std::string& out) {
             (full ? "tau = M a + C v + g" : moving ? "nle = C v + g (a = 0)" : "g (v = 0, a = 0)"));
   std::vector<V> w(nb), vv(nb), al(nb), a(nb), f(nb), n(nb);
   std::vector<JointX> X(nb);
-  emitJointSinCos(c, "Lsc_");
+  const std::string sc = o.sincos.empty() ? "Lsc_" : o.sincos;
+  if (o.sincos.empty()) emitJointSinCos(c, sc);
   const double G = 9.81;  // keel::kGravity (static_assert in the generated code)
   // Root: body-frame base velocity; the gravity offset a_0 = -g expressed in base axes.
   if (m.floating) {
@@ -307,13 +318,13 @@ void emitLocalRnea(Code& c, LocalRneaMode mode, const std::string& out) {
     vv[0] = w[0] = al[0] = vnum(Vec3::Zero());
     a[0] = vnum(Vec3(0, 0, G));
   }
-  for (int b = 0; b < nb; ++b) {
+  auto forward = [&](int b) {
     const Body& B = m.bodies[b];
     const std::string nm = bname(m, b);
     if (b > 0) {
       const int P = B.parent;
       const Joint& J = m.joints[B.joint];
-      X[b] = jointTransform(c, b, true);
+      X[b] = jointTransform(c, b, true, sc);
       const JointX& x = X[b];
       const Ex qd = moving ? Ex::sym("v[" + idx(J.v) + "]") : Ex::num(0);
       const V wp = x.toChild(c, "Lwp_" + nm, w[P]);
@@ -335,7 +346,7 @@ void emitLocalRnea(Code& c, LocalRneaMode mode, const std::string& out) {
     }
     if (!(B.mp.mass > 0)) {
       f[b] = n[b] = vnum(Vec3::Zero());
-      continue;
+      return;
     }
     // Body force at the CoM C (c = p_OC, I_C about the CoM), then moved to the body origin:
     //   l = m (v + w x c), f = m (a + al x c) + w x l, n = I_C al + w x (I_C w) + c x f
@@ -347,10 +358,9 @@ void emitLocalRnea(Code& c, LocalRneaMode mode, const std::string& out) {
     const V k = declV(c, "Lk_" + nm, smul(Icm, w[b]));
     f[b] = declV(c, "Lf_" + nm, vadd(vscale(vadd(a[b], vcross(al[b], C)), M), vcross(w[b], l)));
     n[b] = declV(c, "Ln_" + nm, vadd(vadd(smul(Icm, al[b]), vcross(w[b], k)), vcross(C, f[b])));
-  }
-  c.comment("backward pass: f_p += X^T f (child axes -> parent axes, shifted to the parent origin)");
+  };
   std::vector<V> fc(nb), nc(nb);
-  for (int b = nb - 1; b >= 0; --b) {
+  auto backward = [&](int b) {
     const std::string nm = bname(m, b);
     V F = f[b], N = n[b];
     for (int ch : m.bodies[b].children) {
@@ -363,30 +373,193 @@ void emitLocalRnea(Code& c, LocalRneaMode mode, const std::string& out) {
     }
     fc[b] = declV(c, "Lfc_" + nm, F);
     nc[b] = declV(c, "Lnc_" + nm, N);
-    if (b == 0) continue;
+    if (b == 0) return;
     const Joint& J = m.joints[m.bodies[b].joint];
     Ex t = add(vdot(X[b].Sv, fc[b]), vdot(X[b].Sw, nc[b]));
     if (full && J.armature != 0) t = add(t, mul(Ex::num(J.armature), Ex::sym("a[" + idx(J.v) + "]")));
-    c.line(out + "[" + idx(J.v) + "] = " + t.str() + ";");
-  }
-  if (m.floating)
+    if (!out.empty()) c.line(out + "[" + idx(J.v) + "] = " + t.str() + ";");
+  };
+  auto hasFrame = [&](int b) {
+    for (const OpFrame& f : m.frames)
+      if (f.body == b) return true;
+    return false;
+  };
+  auto frameDrifts = [&](int b) {
+    // Classical acceleration of the frame origin r (body coordinates): a + al x r + w x (v + w x r)
+    // (RBDA eq. 2.47), to World axes by R_<body> of emitKinematics; a carries the gravity
+    // offset R^T (0, 0, G), which R_<body> maps back to (0, 0, G) exactly in the algebra.
+    if (hasFrame(b)) c.comment("frame drifts Jdot v = [R (a + al x r + w x (v + w x r)) - (0, 0, G); R al] (a = 0, World)");
+    for (const OpFrame& f : m.frames) {
+      if (f.body != b) continue;
+      const std::string nm = bname(m, b), fn = f.name;
+      MX R;
+      for (int r = 0; r < 3; ++r)
+        for (int col = 0; col < 3; ++col) R.e[r][col] = Ex::sym("R_" + nm + ".c[" + idx(col) + "].v[" + idx(r) + "]");
+      const V rF = vnum(f.X_BF.p);
+      const V pd = declV(c, "Lpd_" + fn, vadd(vv[b], vcross(w[b], rF)));
+      const V acc = declV(c, "Lacc_" + fn, vadd(vadd(a[b], vcross(al[b], rF)), vcross(w[b], pd)));
+      const V lin = mmul(R, acc), ang = mmul(R, al[b]);
+      const std::string J = "d.Jdot_v[OpFrame::" + fn + "]";
+      for (int k = 0; k < 3; ++k) {
+        c.line(J + "[" + idx(k) + "] = " + (k == 2 ? sub(lin.c[k], Ex::num(G)) : lin.c[k]).str() + ";");
+        c.line(J + "[" + idx(3 + k) + "] = " + ang.c[k].str() + ";");
+      }
+    }
+  };
+  // Depth first: a subtree's forward pass, then its backward pass, before the next subtree. The
+  // values are the same as forward-all-then-backward-all (the same expressions), but only the
+  // current path's quantities are live, not every body's force (G1: 180 values), so the
+  // straight-line code spills far less.
+  std::function<void(int)> visit = [&](int b) {
+    forward(b);
+    if (o.frame_drifts) frameDrifts(b);
+    for (int ch : m.bodies[b].children) visit(ch);
+    backward(b);
+  };
+  c.comment("depth first: forward pass of a body, its subtrees, then f_p += X^T f (child axes -> parent axes)");
+  visit(0);
+  if (m.floating && !out.empty())
     for (int k = 0; k < 3; ++k) {
       c.line(out + "[" + idx(k) + "] = " + fc[0].c[k].str() + ";");
       c.line(out + "[" + idx(3 + k) + "] = " + nc[0].c[k].str() + ";");
     }
+  if (o.momentum_rate && m.floating) {
+    // fc_0, nc_0 = the whole robot's rate of momentum change at the base origin (base axes) plus
+    // the gravity offset's share [m gz; hc_0 x gz]. About the CoM (c_B = hc_0 / m, so the
+    // offset's moment cancels) and in World axes (Orin & Goswami 2013, hdot_G = Ag a + Agdot v):
+    // Ag_dot_v = [R fc_0 - (0, 0, m G); R (nc_0 - c_B x fc_0)].
+    c.comment("momentum rate at a = 0 about the CoM: Ag_dot_v = [R_WB fc - (0, 0, m G); R_WB (nc - c_B x fc)]");
+    V cB;
+    for (int k = 0; k < 3; ++k) {
+      const auto it = c.exported.find(std::string("LcB_") + "xyz"[k]);
+      cB.c[k] = it == c.exported.end() ? Ex::sym("LcB_missing") : Ex::sym(it->second);
+    }
+    MX R;
+    for (int r = 0; r < 3; ++r)
+      for (int col = 0; col < 3; ++col) R.e[r][col] = Ex::sym("LR_WB.c[" + idx(col) + "].v[" + idx(r) + "]");
+    const V lin = declV(c, "LhdotL", sub3(mmul(R, fc[0]), Ex::num(m.total_mass * G)));
+    const V ang = mmul(R, declV(c, "LhdotB", vsub(nc[0], vcross(cB, fc[0]))));
+    for (int k = 0; k < 3; ++k) {
+      c.line("d.Ag_dot_v[" + idx(k) + "] = " + lin.c[k].str() + ";");
+      c.line("d.Ag_dot_v[" + idx(3 + k) + "] = " + ang.c[k].str() + ";");
+    }
+    if (o.com_drift)
+      for (int k = 0; k < 3; ++k)
+        c.line("d.Jcom_dot_v[" + idx(k) + "] = " + mul(Ex::num(1.0 / m.total_mass), lin.c[k]).str() + ";");
+  }
+  if (o.momentum) {
+    c.comment("centroidal momentum hg = Ag v");
+    for (int k = 0; k < 6; ++k) {
+      Ex h = Ex::num(0);
+      for (int col = 0; col < m.nv; ++col)
+        h = add(h, mul(Ex::sym("d.Ag(" + idx(k) + ", " + idx(col) + ")"), Ex::sym("v[" + idx(col) + "]")));
+      c.line("d.hg[" + idx(k) + "] = " + h.str() + ";");
+    }
+  }
 }
 
 void emitLocalCrba(Code& c, bool centroidal) {
+  LocalOutputs o;
+  o.mass_matrix = !centroidal;
+  o.centroidal = centroidal;
+  emitLocalCrba(c, o);
+}
+
+void emitLocalCrba(Code& c, const LocalOutputs& o) {
   const Model& m = c.model;
   const int nb = int(m.bodies.size());
-  c.comment(centroidal ? "---- centroidal map from the body-coordinate CRBA: Ag = X*_GB M[0:6, :] (Orin & Goswami 2013)"
-                       : "---- CRBA in body coordinates (RBDA table 6.2), armature on the joint diagonal");
+  const bool mass = o.mass_matrix, centroidal = o.centroidal && m.floating;
+  c.comment(!mass ? "---- centroidal map from the body-coordinate CRBA: Ag = X*_GB M[0:6, :] (Orin & Goswami 2013)"
+                  : centroidal ? "---- CRBA in body coordinates (RBDA table 6.2), armature on the joint diagonal; Ag = X*_GB M[0:6, :]"
+                               : "---- CRBA in body coordinates (RBDA table 6.2), armature on the joint diagonal");
   std::vector<JointX> X(nb);
-  emitJointSinCos(c, "Lsc_");
-  for (int b = 1; b < nb; ++b) X[b] = jointTransform(c, b, true);
-  c.comment("composite inertias (subtree mass: a literal; first moment hc, inertia Ic about the body origin)");
+  const std::string sc = o.sincos.empty() ? "Lsc_" : o.sincos;
+  if (o.sincos.empty()) emitJointSinCos(c, sc);
+  for (int b = 1; b < nb; ++b) X[b] = jointTransform(c, b, true, sc);
+  c.comment("composite inertias (subtree mass: a literal; first moment hc, inertia Ic about the body origin) and M columns");
   std::vector<V> hc(nb);
   std::vector<SY> Ic(nb);
+  const double G = 9.81;  // keel::kGravity (static_assert in the generated code)
+  /// Third row of R_<body> (emitKinematics): R^T e_z, the body's axes' view of "up".
+  auto up = [&](int b) {
+    V u;
+    for (int k = 0; k < 3; ++k) u.c[k] = Ex::sym("R_" + bname(m, b) + ".c[" + idx(k) + "].v[2]");
+    return u;
+  };
+  // Gravity (o.gravity), body by body after its composite: the RNEA at v = 0, a = 0 in body
+  // coordinates accelerates every body by a_g = R^T (0, 0, G), so the subtree force at joint i is
+  // Ic_i a_g = [m_i a_g; hc_i x a_g] and g_i = S_i^T of it; the root's is the floating-base row.
+  auto gravityAt = [&](int b) {
+    const V u = up(b);
+    if (b > 0) {
+      const Joint& J = m.joints[m.bodies[b].joint];
+      const Ex t = add(vdot(X[b].Sv, vscale(u, Ex::num(m.bodies[b].subtree_mass))), vdot(X[b].Sw, vcross(hc[b], u)));
+      c.line("d.g[" + idx(J.v) + "] = " + mul(Ex::num(G), t).str() + ";");
+    } else if (m.floating) {
+      const V hu = vcross(hc[0], u);
+      for (int k = 0; k < 3; ++k) {
+        c.line("d.g[" + idx(k) + "] = " + mul(Ex::num(G * m.total_mass), u.c[k]).str() + ";");
+        c.line("d.g[" + idx(3 + k) + "] = " + mul(Ex::num(G), hu.c[k]).str() + ";");
+      }
+    }
+  };
+  auto sdot = [&](int b, const V& F, const V& N) { return add(vdot(X[b].Sv, F), vdot(X[b].Sw, N)); };
+  std::vector<V> Fb(std::size_t(m.nv)), Nb(std::size_t(m.nv));  // centroidal: the base rows of M
+  // Column i of M right after composite i: F = Ic_i S_i carried to the root (F = X^T F),
+  // M_ji = S_j^T F. Emitted inside the composite recursion so that only the pending composites
+  // are live, not all of them (G1: 270 values) until a separate column loop.
+  auto column = [&](int i) {
+    const std::string nm = bname(m, i);
+    const Joint& J = m.joints[m.bodies[i].joint];
+    const int vi = J.v;
+    const Ex mc = Ex::num(m.bodies[i].subtree_mass);
+    // Ic S = [m Sv - hc x Sw; hc x Sv + Ic Sw]
+    V F = declV(c, "LF_" + nm + "_" + idx(i), vsub(vscale(X[i].Sv, mc), vcross(hc[i], X[i].Sw)));
+    V N = declV(c, "LN_" + nm + "_" + idx(i), vadd(vcross(hc[i], X[i].Sv), smul(Ic[i], X[i].Sw)));
+    if (mass) {
+      Ex d = sdot(i, F, N);
+      if (J.armature != 0) d = add(d, Ex::num(J.armature));
+      c.line("d.M(" + idx(vi) + ", " + idx(vi) + ") = " + d.str() + ";");
+    }
+    for (int j = i; j > 0;) {
+      const int P = m.bodies[j].parent;
+      if (P == 0 && !m.floating) break;
+      const JointX& x = X[j];
+      const std::string tag = nm + "_" + idx(P);
+      F = x.toParent(c, "LF_" + tag, F);
+      N = declV(c, "LN_" + tag, vadd(x.toParent(c, "LNq_" + tag, N), vcross(x.r, F)));
+      if (P == 0) {
+        Fb[std::size_t(vi)] = F;
+        Nb[std::size_t(vi)] = N;
+        if (centroidal) {
+          // The column waits in memory (d.M's base rows, or d.Ag itself) for c_B, known only
+          // when the root composite is: not 6 live values per column until the end.
+          const std::string store = mass ? "d.M(" : "d.Ag(";
+          if (!mass)
+            for (int k = 0; k < 3; ++k) {
+              c.line("d.Ag(" + idx(k) + ", " + idx(vi) + ") = " + F.c[k].str() + ";");
+              c.line("d.Ag(" + idx(3 + k) + ", " + idx(vi) + ") = " + N.c[k].str() + ";");
+            }
+          for (int k = 0; k < 3; ++k) {
+            Fb[std::size_t(vi)].c[k] = Ex::sym(store + idx(k) + ", " + idx(vi) + ")");
+            Nb[std::size_t(vi)].c[k] = Ex::sym(store + idx(3 + k) + ", " + idx(vi) + ")");
+          }
+        }
+        if (mass)
+          for (int k = 0; k < 3; ++k) {
+            c.line("d.M(" + idx(k) + ", " + idx(vi) + ") = d.M(" + idx(vi) + ", " + idx(k) + ") = " + F.c[k].str() + ";");
+            c.line("d.M(" + idx(3 + k) + ", " + idx(vi) + ") = d.M(" + idx(vi) + ", " + idx(3 + k) + ") = " +
+                   N.c[k].str() + ";");
+          }
+        break;
+      }
+      const int vp = m.vOf(P);
+      if (mass)
+        c.line("d.M(" + idx(vp) + ", " + idx(vi) + ") = d.M(" + idx(vi) + ", " + idx(vp) + ") = " + sdot(P, F, N).str() +
+               ";");
+      j = P;
+    }
+  };
   for (int b = nb - 1; b >= 0; --b) {
     const std::string nm = bname(m, b);
     Vec3 h;
@@ -410,90 +583,18 @@ void emitLocalCrba(Code& c, bool centroidal) {
                    mul(mc, add(mul(r.c[j], r.c[j]), mul(r.c[k], r.c[k]))));
         S.e[SY::slot(i, i)] = add(Ir.at(i, i), d);
         // off-diagonal (j, k): I_jk - (h_j r_k + h_k r_j) - m r_j r_k
-        Ex o = add(add(mul(hr.c[j], r.c[k]), mul(hr.c[k], r.c[j])), mul(mc, mul(r.c[j], r.c[k])));
-        S.e[SY::slot(j, k)] = sub(Ir.at(j, k), o);
+        Ex od = add(add(mul(hr.c[j], r.c[k]), mul(hr.c[k], r.c[j])), mul(mc, mul(r.c[j], r.c[k])));
+        S.e[SY::slot(j, k)] = sub(Ir.at(j, k), od);
       }
       H = vadd(H, vadd(hr, vscale(r, mc)));
       for (int k = 0; k < 6; ++k) In.e[k] = add(In.e[k], S.e[k]);
     }
     hc[b] = declV(c, "Lhc_" + nm, H);
     Ic[b] = declSym(c, "LIc_" + nm, In);
+    if (b > 0) column(b);
+    if (o.gravity) gravityAt(b);
   }
-  c.comment("M columns: F = Ic_i S_i carried to the root (F = X^T F), M_ji = S_j^T F");
-  auto sdot = [&](int b, const V& F, const V& N) { return add(vdot(X[b].Sv, F), vdot(X[b].Sw, N)); };
-  std::vector<V> Fb(std::size_t(m.nv)), Nb(std::size_t(m.nv));  // centroidal: the base rows of M
-  for (int i = 1; i < nb; ++i) {
-    const std::string nm = bname(m, i);
-    const Joint& J = m.joints[m.bodies[i].joint];
-    const int vi = J.v;
-    const Ex mc = Ex::num(m.bodies[i].subtree_mass);
-    // Ic S = [m Sv - hc x Sw; hc x Sv + Ic Sw]
-    V F = declV(c, "LF_" + nm + "_" + idx(i), vsub(vscale(X[i].Sv, mc), vcross(hc[i], X[i].Sw)));
-    V N = declV(c, "LN_" + nm + "_" + idx(i), vadd(vcross(hc[i], X[i].Sv), smul(Ic[i], X[i].Sw)));
-    if (!centroidal) {
-      Ex d = sdot(i, F, N);
-      if (J.armature != 0) d = add(d, Ex::num(J.armature));
-      c.line("d.M(" + idx(vi) + ", " + idx(vi) + ") = " + d.str() + ";");
-    }
-    for (int j = i; j > 0;) {
-      const int P = m.bodies[j].parent;
-      if (P == 0 && !m.floating) break;
-      const JointX& x = X[j];
-      const std::string tag = nm + "_" + idx(P);
-      F = x.toParent(c, "LF_" + tag, F);
-      N = declV(c, "LN_" + tag, vadd(x.toParent(c, "LNq_" + tag, N), vcross(x.r, F)));
-      if (P == 0 && centroidal) {
-        Fb[std::size_t(vi)] = F;
-        Nb[std::size_t(vi)] = N;
-        break;
-      }
-      if (P == 0) {
-        for (int k = 0; k < 3; ++k) {
-          c.line("d.M(" + idx(k) + ", " + idx(vi) + ") = d.M(" + idx(vi) + ", " + idx(k) + ") = " + F.c[k].str() + ";");
-          c.line("d.M(" + idx(3 + k) + ", " + idx(vi) + ") = d.M(" + idx(vi) + ", " + idx(3 + k) + ") = " + N.c[k].str() +
-                 ";");
-        }
-        break;
-      }
-      const int vp = m.vOf(P);
-      if (!centroidal)
-        c.line("d.M(" + idx(vp) + ", " + idx(vi) + ") = d.M(" + idx(vi) + ", " + idx(vp) + ") = " + sdot(P, F, N).str() +
-               ";");
-      j = P;
-    }
-  }
-  if (centroidal) {
-    // M[0:6, :] v is the whole robot's momentum [l; k_B] in base axes, k_B about the base origin
-    // (v_B, w_B in base axes). In the centroidal frame G (CoM origin, World axes):
-    // l_G = R_WB l, k_G = R_WB (k_B - c_B x l), c_B = hc_root / m the CoM in base coordinates.
-    c.comment("Ag columns: [R_WB F; R_WB (N - c_B x F)] for every column [F; N] of M[0:6, :]; com = p_WB + R_WB c_B");
-    c.line("const Mat3<S> LR_WB = keel::spatial::rotationFromQuaternion<S>(q[3], q[4], q[5], q[6]);");
-    MX R;
-    for (int r = 0; r < 3; ++r)
-      for (int col = 0; col < 3; ++col) R.e[r][col] = Ex::sym("LR_WB.c[" + idx(col) + "].v[" + idx(r) + "]");
-    const V cB = declV(c, "LcB", vscale(hc[0], Ex::num(1.0 / m.total_mass)));
-    const V com = mmul(R, cB);
-    for (int k = 0; k < 3; ++k) c.line("d.com[" + idx(k) + "] = " + add(Ex::sym("q[" + idx(k) + "]"), com.c[k]).str() + ";");
-    auto column = [&](int col, const V& F, const V& N) {
-      const V lin = mmul(R, F);
-      const V t = declV(c, "Lkc_" + idx(col), vsub(N, vcross(cB, F)));
-      const V ang = mmul(R, t);
-      for (int k = 0; k < 3; ++k) {
-        c.line("d.Ag(" + idx(k) + ", " + idx(col) + ") = " + lin.c[k].str() + ";");
-        c.line("d.Ag(" + idx(3 + k) + ", " + idx(col) + ") = " + ang.c[k].str() + ";");
-      }
-    };
-    for (int k = 0; k < 3; ++k) {
-      Vec3 e = Vec3::Zero();
-      e[k] = 1;
-      // base linear velocity e_k: [m e_k; h x e_k]; base angular velocity e_k: [e_k x h; Ic e_k]
-      column(k, vnum(m.total_mass * e), vcross(hc[0], vnum(e)));
-      column(3 + k, vcross(vnum(e), hc[0]), smul(Ic[0], vnum(e)));
-    }
-    for (int vi = 6; vi < m.nv; ++vi) column(vi, Fb[std::size_t(vi)], Nb[std::size_t(vi)]);
-    return;
-  }
-  if (m.floating) {
+  if (mass && m.floating) {
     c.comment("base block: the whole robot's composite inertia about the base origin, base axes");
     const V& h = hc[0];
     const std::string M = lit(m.total_mass);
@@ -514,6 +615,40 @@ void emitLocalCrba(Code& c, bool centroidal) {
     put(2, 4, neg(h.c[0]));
     for (int i = 0; i < 3; ++i)
       for (int j = i; j < 3; ++j) put(3 + i, 3 + j, Ic[0].at(i, j));
+  }
+  if (centroidal) {
+    // M[0:6, :] v is the whole robot's momentum [l; k_B] in base axes, k_B about the base origin
+    // (v_B, w_B in base axes). In the centroidal frame G (CoM origin, World axes):
+    // l_G = R_WB l, k_G = R_WB (k_B - c_B x l), c_B = hc_root / m the CoM in base coordinates.
+    c.comment("Ag columns: [R_WB F; R_WB (N - c_B x F)] for every column [F; N] of M[0:6, :]; com = p_WB + R_WB c_B");
+    c.line("const Mat3<S> LR_WB = keel::spatial::rotationFromQuaternion<S>(q[3], q[4], q[5], q[6]);");
+    MX R;
+    for (int r = 0; r < 3; ++r)
+      for (int col = 0; col < 3; ++col) R.e[r][col] = Ex::sym("LR_WB.c[" + idx(col) + "].v[" + idx(r) + "]");
+    const V cB = declV(c, "LcB", vscale(hc[0], Ex::num(1.0 / m.total_mass)));
+    for (int k = 0; k < 3; ++k) c.exported[std::string("LcB_") + "xyz"[k]] = cB.c[k].str();
+    const V com = mmul(R, cB);
+    for (int k = 0; k < 3; ++k) c.line("d.com[" + idx(k) + "] = " + add(Ex::sym("q[" + idx(k) + "]"), com.c[k]).str() + ";");
+    const Ex inv_m = Ex::num(1.0 / m.total_mass);
+    auto column = [&](int col, const V& F, const V& N) {
+      // Declared before the stores: F and N may be read from d.Ag(:, col) itself.
+      const V lin = declV(c, "Llc_" + idx(col), mmul(R, F));
+      const V t = declV(c, "Lkc_" + idx(col), vsub(N, vcross(cB, F)));
+      const V ang = mmul(R, t);
+      for (int k = 0; k < 3; ++k) {
+        c.line("d.Ag(" + idx(k) + ", " + idx(col) + ") = " + lin.c[k].str() + ";");
+        c.line("d.Ag(" + idx(3 + k) + ", " + idx(col) + ") = " + ang.c[k].str() + ";");
+        if (o.com_jacobian) c.line("d.Jcom(" + idx(k) + ", " + idx(col) + ") = " + mul(inv_m, lin.c[k]).str() + ";");
+      }
+    };
+    for (int k = 0; k < 3; ++k) {
+      Vec3 e = Vec3::Zero();
+      e[k] = 1;
+      // base linear velocity e_k: [m e_k; h x e_k]; base angular velocity e_k: [e_k x h; Ic e_k]
+      column(k, vnum(m.total_mass * e), vcross(hc[0], vnum(e)));
+      column(3 + k, vcross(vnum(e), hc[0]), smul(Ic[0], vnum(e)));
+    }
+    for (int vi = 6; vi < m.nv; ++vi) column(vi, Fb[std::size_t(vi)], Nb[std::size_t(vi)]);
   }
 }
 
