@@ -408,8 +408,9 @@ void emitLocalRnea(Code& c, LocalRneaMode mode, const LocalOutputs& o) {
   };
   // Depth first: a subtree's forward pass, then its backward pass, before the next subtree. The
   // values are the same as forward-all-then-backward-all (the same expressions), but only the
-  // current path's quantities are live, not every body's force (G1: 180 values), so the
-  // straight-line code spills far less.
+  // current path's quantities are live, not every body's force (G1: 180 values) until a
+  // separate backward loop. Measured: G1 nonLinearEffects 0.88 -> 0.85 us, update's nle pass
+  // 9.0 k -> 8.7 k instructions (the CRBA's interleaved columns: 9.8 k -> 9.4 k).
   std::function<void(int)> visit = [&](int b) {
     forward(b);
     if (o.frame_drifts) frameDrifts(b);
