@@ -119,30 +119,38 @@ int KEEL_QP_CLS::appendNonZeros(const Scalar* __restrict row, int j0, int j1, Sc
   // Appends the non-zeros of row[j0:j1] (value and column) at val/idx[cnt...] and returns the
   // updated count. Four columns at a time: the quad is skipped when the OR of its four bit patterns,
   // shifted left by one (the sign bit out: −0 is a zero), is 0 — integer loads and ORs, no FP
-  // compare, so a friction or bound row (1–2 non-zeros in 59) costs about 2.5 instructions per
-  // column instead of a store pair per column. A quad with a non-zero takes the branch-free
+  // compare, so a friction or bound row (1–2 non-zeros in 59) costs about 3.5 instructions per
+  // column (14 per all-zero quad, GCC 12 x86-64) instead of a store pair per column. A quad with a non-zero takes the branch-free
   // append (store always, advance the counter only on a non-zero). NaN and ±∞ have exponent
   // bits set, so they are non-zeros as before. The packed output does not depend on the
   // grouping (bitwise the same as a column-by-column scan). The values are moved as integers
   // and tested on their bits: no FP compare (ucomisd/setp/cmov on x86) per column.
   using U = typename std::conditional<sizeof(Scalar) == 8, std::uint64_t, std::uint32_t>::type;
   int j = j0;
+  // The quad is four scalars, not an array: as U b[4] GCC 12 copied it to the stack and reloaded
+  // it (18 instructions per all-zero quad instead of 14; wbcA_traj cold: 40 k -> 34 k
+  // instructions of this function per solve, the G1 tick 6.6 k fewer).
+  auto put = [&](U bits, int col) {
+    std::memcpy(val + cnt, &bits, sizeof(Scalar));
+    idx[cnt] = static_cast<std::int16_t>(col);
+    cnt += static_cast<U>(bits << 1) != 0;
+  };
   for (; j + 4 <= j1; j += 4) {
-    U b[4];
-    std::memcpy(b, row + j, sizeof(b));
-    if (static_cast<U>((b[0] | b[1] | b[2] | b[3]) << 1) == 0) continue;
-    for (int q = 0; q < 4; ++q) {
-      std::memcpy(val + cnt, b + q, sizeof(Scalar));
-      idx[cnt] = static_cast<std::int16_t>(j + q);
-      cnt += static_cast<U>(b[q] << 1) != 0;
-    }
+    U b0, b1, b2, b3;
+    std::memcpy(&b0, row + j, sizeof(U));
+    std::memcpy(&b1, row + j + 1, sizeof(U));
+    std::memcpy(&b2, row + j + 2, sizeof(U));
+    std::memcpy(&b3, row + j + 3, sizeof(U));
+    if (static_cast<U>((b0 | b1 | b2 | b3) << 1) == 0) continue;
+    put(b0, j);
+    put(b1, j + 1);
+    put(b2, j + 2);
+    put(b3, j + 3);
   }
   for (; j < j1; ++j) {
     U bits;
     std::memcpy(&bits, row + j, sizeof(Scalar));
-    std::memcpy(val + cnt, &bits, sizeof(Scalar));
-    idx[cnt] = static_cast<std::int16_t>(j);
-    cnt += static_cast<U>(bits << 1) != 0;
+    put(bits, j);
   }
   return cnt;
 }
