@@ -106,7 +106,7 @@ struct LocalOutputs {
   bool com_jacobian = false;  ///< d.Jcom = Ag[0:3, :] / m (with centroidal)
   bool gravity = false;       ///< d.g = S^T (Ic a_g) from the composites (needs R_<body> of emitKinematics)
   // RNEA at a = 0 (Nle)
-  std::string tau = "";        ///< out = S^T f ("": not written)
+  std::string tau;             ///< out = S^T f ("": not written)
   bool momentum_rate = false;  ///< d.Ag_dot_v (needs this function's centroidal CRBA pass before it)
   bool com_drift = false;      ///< d.Jcom_dot_v = Ag_dot_v[0:3] / m (with momentum_rate)
   bool momentum = false;       ///< d.hg = d.Ag v (needs d.Ag)

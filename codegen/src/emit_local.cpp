@@ -151,6 +151,15 @@ V mtmul(const MX& R, const V& x) {
   return r;
 }
 
+/// The entries of a generated Mat3<S> variable (column-major members: m.c[col].v[row]).
+MX symMat(const std::string& name) {
+  MX r;
+  for (int row = 0; row < 3; ++row)
+    for (int col = 0; col < 3; ++col)
+      r.e[row][col] = Ex::sym(name + ".c[" + std::to_string(col) + "].v[" + std::to_string(row) + "]");
+  return r;
+}
+
 /// Emits `const S name = e;` unless e is already a literal or a plain name; returns the reference.
 Ex declS(Code& c, const std::string& name, const Ex& e) {
   if (e.simple()) return e;
@@ -391,10 +400,8 @@ void emitLocalRnea(Code& c, LocalRneaMode mode, const LocalOutputs& o) {
     if (hasFrame(b)) c.comment("frame drifts Jdot v = [R (a + al x r + w x (v + w x r)) - (0, 0, G); R al] (a = 0, World)");
     for (const OpFrame& f : m.frames) {
       if (f.body != b) continue;
-      const std::string nm = bname(m, b), fn = f.name;
-      MX R;
-      for (int r = 0; r < 3; ++r)
-        for (int col = 0; col < 3; ++col) R.e[r][col] = Ex::sym("R_" + nm + ".c[" + idx(col) + "].v[" + idx(r) + "]");
+      const std::string fn = f.name;
+      const MX R = symMat("R_" + bname(m, b));
       const V rF = vnum(f.X_BF.p);
       const V pd = declV(c, "Lpd_" + fn, vadd(vv[b], vcross(w[b], rF)));
       const V acc = declV(c, "Lacc_" + fn, vadd(vadd(a[b], vcross(al[b], rF)), vcross(w[b], pd)));
@@ -435,9 +442,7 @@ void emitLocalRnea(Code& c, LocalRneaMode mode, const LocalOutputs& o) {
       const auto it = c.exported.find(std::string("LcB_") + "xyz"[k]);
       cB.c[k] = it == c.exported.end() ? Ex::sym("LcB_missing") : Ex::sym(it->second);
     }
-    MX R;
-    for (int r = 0; r < 3; ++r)
-      for (int col = 0; col < 3; ++col) R.e[r][col] = Ex::sym("LR_WB.c[" + idx(col) + "].v[" + idx(r) + "]");
+    const MX R = symMat("LR_WB");
     const V lin = declV(c, "LhdotL", sub3(mmul(R, fc[0]), Ex::num(m.total_mass * G)));
     const V ang = mmul(R, declV(c, "LhdotB", vsub(nc[0], vcross(cB, fc[0]))));
     for (int k = 0; k < 3; ++k) {
@@ -483,9 +488,8 @@ void emitLocalCrba(Code& c, const LocalOutputs& o) {
   const double G = 9.81;  // keel::kGravity (static_assert in the generated code)
   /// Third row of R_<body> (emitKinematics): R^T e_z, the body's axes' view of "up".
   auto up = [&](int b) {
-    V u;
-    for (int k = 0; k < 3; ++k) u.c[k] = Ex::sym("R_" + bname(m, b) + ".c[" + idx(k) + "].v[2]");
-    return u;
+    const MX R = symMat("R_" + bname(m, b));
+    return V{{R.e[2][0], R.e[2][1], R.e[2][2]}};
   };
   // Gravity (o.gravity), body by body after its composite: the RNEA at v = 0, a = 0 in body
   // coordinates accelerates every body by a_g = R^T (0, 0, G), so the subtree force at joint i is
@@ -505,7 +509,7 @@ void emitLocalCrba(Code& c, const LocalOutputs& o) {
     }
   };
   auto sdot = [&](int b, const V& F, const V& N) { return add(vdot(X[b].Sv, F), vdot(X[b].Sw, N)); };
-  std::vector<V> Fb(std::size_t(m.nv)), Nb(std::size_t(m.nv));  // centroidal: the base rows of M
+  std::vector<V> Fb(std::size_t(m.nv)), Nb(std::size_t(m.nv));  // centroidal: where the base rows of M wait
   // Column i of M right after composite i: F = Ic_i S_i carried to the root (F = X^T F),
   // M_ji = S_j^T F. Emitted inside the composite recursion so that only the pending composites
   // are live, not all of them (G1: 270 values) until a separate column loop.
@@ -530,8 +534,6 @@ void emitLocalCrba(Code& c, const LocalOutputs& o) {
       F = x.toParent(c, "LF_" + tag, F);
       N = declV(c, "LN_" + tag, vadd(x.toParent(c, "LNq_" + tag, N), vcross(x.r, F)));
       if (P == 0) {
-        Fb[std::size_t(vi)] = F;
-        Nb[std::size_t(vi)] = N;
         if (centroidal) {
           // The column waits in memory (d.M's base rows, or d.Ag itself) for c_B, known only
           // when the root composite is: not 6 live values per column until the end.
@@ -623,15 +625,13 @@ void emitLocalCrba(Code& c, const LocalOutputs& o) {
     // l_G = R_WB l, k_G = R_WB (k_B - c_B x l), c_B = hc_root / m the CoM in base coordinates.
     c.comment("Ag columns: [R_WB F; R_WB (N - c_B x F)] for every column [F; N] of M[0:6, :]; com = p_WB + R_WB c_B");
     c.line("const Mat3<S> LR_WB = keel::spatial::rotationFromQuaternion<S>(q[3], q[4], q[5], q[6]);");
-    MX R;
-    for (int r = 0; r < 3; ++r)
-      for (int col = 0; col < 3; ++col) R.e[r][col] = Ex::sym("LR_WB.c[" + idx(col) + "].v[" + idx(r) + "]");
+    const MX R = symMat("LR_WB");
     const V cB = declV(c, "LcB", vscale(hc[0], Ex::num(1.0 / m.total_mass)));
     for (int k = 0; k < 3; ++k) c.exported[std::string("LcB_") + "xyz"[k]] = cB.c[k].str();
     const V com = mmul(R, cB);
     for (int k = 0; k < 3; ++k) c.line("d.com[" + idx(k) + "] = " + add(Ex::sym("q[" + idx(k) + "]"), com.c[k]).str() + ";");
     const Ex inv_m = Ex::num(1.0 / m.total_mass);
-    auto column = [&](int col, const V& F, const V& N) {
+    auto agColumn = [&](int col, const V& F, const V& N) {
       // Declared before the stores: F and N may be read from d.Ag(:, col) itself.
       const V lin = declV(c, "Llc_" + idx(col), mmul(R, F));
       const V t = declV(c, "Lkc_" + idx(col), vsub(N, vcross(cB, F)));
@@ -646,10 +646,10 @@ void emitLocalCrba(Code& c, const LocalOutputs& o) {
       Vec3 e = Vec3::Zero();
       e[k] = 1;
       // base linear velocity e_k: [m e_k; h x e_k]; base angular velocity e_k: [e_k x h; Ic e_k]
-      column(k, vnum(m.total_mass * e), vcross(hc[0], vnum(e)));
-      column(3 + k, vcross(vnum(e), hc[0]), smul(Ic[0], vnum(e)));
+      agColumn(k, vnum(m.total_mass * e), vcross(hc[0], vnum(e)));
+      agColumn(3 + k, vcross(vnum(e), hc[0]), smul(Ic[0], vnum(e)));
     }
-    for (int vi = 6; vi < m.nv; ++vi) column(vi, Fb[std::size_t(vi)], Nb[std::size_t(vi)]);
+    for (int vi = 6; vi < m.nv; ++vi) agColumn(vi, Fb[std::size_t(vi)], Nb[std::size_t(vi)]);
   }
 }
 

@@ -120,8 +120,9 @@ int KEEL_QP_CLS::appendNonZeros(const Scalar* __restrict row, int j0, int j1, Sc
   // updated count. Four columns at a time: the quad is skipped when the OR of its four bit patterns,
   // shifted left by one (the sign bit out: −0 is a zero), is 0 — integer loads and ORs, no FP
   // compare, so a friction or bound row (1–2 non-zeros in 59) costs about 3.5 instructions per
-  // column (14 per all-zero quad, GCC 12 x86-64) instead of a store pair per column. A quad with a non-zero takes the branch-free
-  // append (store always, advance the counter only on a non-zero). NaN and ±∞ have exponent
+  // column (14 per all-zero quad, GCC 12 x86-64) instead of a store pair per column. A quad with
+  // a non-zero takes the branch-free append (store always, advance the counter only on a
+  // non-zero). NaN and ±∞ have exponent
   // bits set, so they are non-zeros as before. The packed output does not depend on the
   // grouping (bitwise the same as a column-by-column scan). The values are moved as integers
   // and tested on their bits: no FP compare (ucomisd/setp/cmov on x86) per column.
