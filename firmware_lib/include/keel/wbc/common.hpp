@@ -30,7 +30,9 @@ bool allFinite(const Eigen::MatrixBase<Derived>& x) {
 }
 
 /// Rows A z_f with A = [A_v (rows×NV) | A_f (rows×NF)], NF = 3·NC.
-/// `uses_v` / `uses_f` let a formulation skip column blocks known to be zero.
+/// `uses_v` / `uses_f` let a formulation skip column blocks known to be zero: a block whose flag
+/// is false is never read by any formulation (its contents do not matter), and the writers that
+/// clear a flag leave that block as constructed (zero) instead of zeroing it every tick.
 template <typename S, int RMax, int NV, int NF>
 struct LinearRows {
   static constexpr int kRowsMax = RMax;

@@ -61,8 +61,7 @@ struct CopConstraint {
     z_ground = zsum / S(n);
     convexHull(pts, n, hull);
     const int ne = hullHalfPlanes(hull, normal, offset, margin);
-    out.A_v.topRows(ne).setZero();
-    out.A_f.topRows(ne).setZero();
+    out.A_f.topRows(ne).setZero();  // A_v is not read (uses_v = false, common.hpp)
     for (int e = 0; e < ne; ++e) {
       for (int c = 0; c < NC; ++c) {
         if (!contacts.contact[c].inContact()) continue;

@@ -25,9 +25,11 @@ struct FrictionPyramidConstraint {
 
   template <int NG>
   void write(const ContactSet<S, NC, NG>& contacts, Rows& out, bool normal_only = false) const {
+    // uses_v = false: formulations never read A_v (common.hpp), so it is not written here (it
+    // stays as constructed, zero). Zeroing it (5·NC × NV, 11 kB for the G1) was 11.2 k of the
+    // double-support tick's 470 k instructions.
     out.uses_v = false;
     out.uses_f = true;
-    out.A_v.setZero();
     out.A_f.setZero();
     int r = 0;
     for (int c = 0; c < NC; ++c) {
