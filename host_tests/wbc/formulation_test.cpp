@@ -4,6 +4,8 @@
 
 #include <Eigen/Geometry>
 #include <keel/wbc/formulations/weighted.hpp>
+#include <cmath>
+#include <limits>
 #include <random>
 
 namespace {
@@ -85,6 +87,72 @@ TEST(WeightedFormulation, MatchesDenseReference) {
     check<keel::wbc::DirectForce>(rng);
     check<keel::wbc::EdgeCone<4>>(rng);
     check<keel::wbc::EdgeCone<6>>(rng);
+  }
+}
+
+// The uses_ flags are a contract: a block whose flag is false is never read (common.hpp), which is
+// why the friction and CoP writers no longer zero their A_v every tick. NaN in such a block must
+// not reach the QP rows, the cost or the right-hand sides.
+TEST(WeightedFormulation, BlocksWithTheirFlagOffAreNotRead) {
+  using F = keel::wbc::WeightedFormulation<double, kNv, kNc, keel::wbc::DirectForce, 10, 10>;
+  constexpr int kNz = F::kNz;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  F form;
+  auto P = std::make_unique<typename F::Problem>();
+  form.begin(*P);
+  keel::wbc::TaskRows<double, 2, kNv, kNf> t;
+  t.rows = 2;
+  t.uses_v = true;
+  t.uses_f = false;
+  t.A_v.setConstant(0.5);
+  t.A_f.setConstant(nan);
+  t.b.setConstant(1.0);
+  form.addTask(t, *P);
+  keel::wbc::ConstraintRows<double, 3, kNv, kNf> c;
+  c.rows = 3;
+  c.uses_v = false;
+  c.uses_f = true;
+  c.A_v.setConstant(nan);
+  c.A_f.setConstant(2.0);
+  c.lower.setConstant(-1.0);
+  c.upper.setConstant(1.0);
+  ASSERT_TRUE(form.addEquality(c, *P));
+  ASSERT_TRUE(form.addInequality(c, *P));
+  form.addRegularisation(1e-3, 1e-3, *P);
+  form.finish(*P);
+  EXPECT_TRUE(keel::wbc::allFinite(P->H));
+  EXPECT_TRUE(keel::wbc::allFinite(P->g));
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < kNz; ++j) {
+      const double expected = j < kNv ? 0.0 : 2.0;
+      EXPECT_EQ(P->A_eq(i, j), expected) << i << "," << j;
+      EXPECT_EQ(P->C(i, j), expected) << i << "," << j;
+    }
+  // the task's force block is off: H's force-force block is the regularisation alone
+  EXPECT_EQ(P->H(kNv, kNv), 2e-3);
+  EXPECT_EQ(P->H(kNv, 0), 0.0);
+}
+
+TEST(AllFinite, ExponentTestMatchesStdIsfinite) {
+  const double specials[] = {0.0, -0.0, 1.0, -2.5, std::numeric_limits<double>::max(),
+                             -std::numeric_limits<double>::max(), std::numeric_limits<double>::min(),
+                             std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::infinity(),
+                             -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN(),
+                             -std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::signaling_NaN()};
+  for (double x : specials) {
+    Eigen::Matrix<double, 3, 4> m = Eigen::Matrix<double, 3, 4>::Ones();
+    EXPECT_TRUE(keel::wbc::allFinite(m));
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 3; ++i) {
+        m.setOnes();
+        m(i, j) = x;
+        EXPECT_EQ(keel::wbc::allFinite(m), std::isfinite(x)) << x << " at " << i << "," << j;
+        EXPECT_EQ(keel::wbc::allFinite(m.block(i, j, 1, 1)), std::isfinite(x));  // an expression
+        EXPECT_TRUE(keel::wbc::allFinite(m.row((i + 1) % 3)));                   // rows without x
+      }
+    Eigen::Matrix<float, 5, 1> f = Eigen::Matrix<float, 5, 1>::Zero();
+    f[3] = static_cast<float>(x);  // max double overflows to inf in float
+    EXPECT_EQ(keel::wbc::allFinite(f), std::isfinite(static_cast<float>(x))) << x;
   }
 }
 
