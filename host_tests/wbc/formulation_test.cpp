@@ -133,7 +133,7 @@ TEST(WeightedFormulation, BlocksWithTheirFlagOffAreNotRead) {
   EXPECT_EQ(P->H(kNv, 0), 0.0);
 }
 
-TEST(AllFinite, ExponentTestMatchesStdIsfinite) {
+TEST(AllFinite, MatchesStdIsfiniteForEverySpecialValue) {
   const double specials[] = {0.0, -0.0, 1.0, -2.5, std::numeric_limits<double>::max(),
                              -std::numeric_limits<double>::max(), std::numeric_limits<double>::min(),
                              std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::infinity(),

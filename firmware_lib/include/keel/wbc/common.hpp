@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 namespace keel::wbc {
 
@@ -29,26 +30,27 @@ bool allFinite(const Eigen::MatrixBase<Derived>& x) {
   return true;
 }
 
-/// The same for a plain fixed-size matrix (contiguous, size() values), branch-free: x − x is +0
+/// The same for a plain fixed-size matrix (contiguous, R·C values), branch-free: x − x is +0
 /// for every finite x and NaN for ±∞ and NaN, so the sum of the x − x is 0 exactly when every
 /// value is finite (a sum of zeros cannot overflow; NaN propagates). Four accumulators, which the
 /// compiler packs into vector lanes: about 2 instructions per value instead of 5.5 for
 /// std::isfinite with a branch each (the G1 tick checks M and nle, 1 260 values, every tick).
 /// Needs IEEE arithmetic without -ffast-math (the project never uses it: determinism).
-template <typename S, int R, int C, int O, int MR, int MC>
+template <typename S, int R, int C, int O, int MR, int MC, typename std::enable_if<(R > 0 && C > 0), int>::type = 0>
 bool allFinite(const Eigen::Matrix<S, R, C, O, MR, MC>& x) {
   static_assert(std::numeric_limits<S>::is_iec559, "IEEE arithmetic only");
+  // Trip counts are compile-time constants (arm-none-eabi-gcc 12 warned, -Waggressive-loop-
+  // optimizations, about a run-time tail loop it had proven empty).
+  constexpr int n = R * C, n4 = n - n % 4;
   const S* p = x.data();
-  const int n = static_cast<int>(x.size());
   S s0 = S(0), s1 = S(0), s2 = S(0), s3 = S(0);
-  int k = 0;
-  for (; k + 4 <= n; k += 4) {
+  for (int k = 0; k < n4; k += 4) {
     s0 += p[k] - p[k];
     s1 += p[k + 1] - p[k + 1];
     s2 += p[k + 2] - p[k + 2];
     s3 += p[k + 3] - p[k + 3];
   }
-  for (; k < n; ++k) s0 += p[k] - p[k];
+  for (int k = n4; k < n; ++k) s0 += p[k] - p[k];
   return (s0 + s1) + (s2 + s3) == S(0);
 }
 
