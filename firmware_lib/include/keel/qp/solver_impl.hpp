@@ -122,10 +122,10 @@ int KEEL_QP_CLS::appendNonZeros(const Scalar* __restrict row, int j0, int j1, Sc
   // compare, so a friction or bound row (1–2 non-zeros in 59) costs about 3.5 instructions per
   // column (14 per all-zero quad, GCC 12 x86-64) instead of a store pair per column. A quad with
   // a non-zero takes the branch-free append (store always, advance the counter only on a
-  // non-zero). NaN and ±∞ have exponent
-  // bits set, so they are non-zeros as before. The packed output does not depend on the
-  // grouping (bitwise the same as a column-by-column scan). The values are moved as integers
-  // and tested on their bits: no FP compare (ucomisd/setp/cmov on x86) per column.
+  // non-zero). NaN and ±∞ have exponent bits set, so they are non-zeros as before. The packed
+  // output does not depend on the grouping (bitwise the same as a column-by-column scan). The
+  // values are moved as integers and tested on their bits: no FP compare (ucomisd/setp/cmov on
+  // x86) per column.
   using U = typename std::conditional<sizeof(Scalar) == 8, std::uint64_t, std::uint32_t>::type;
   int j = j0;
   // The quad is four scalars, not an array: as U b[4] GCC 12 copied it to the stack and reloaded

@@ -36,6 +36,10 @@ bool allFinite(const Eigen::MatrixBase<Derived>& x) {
 /// compiler packs into vector lanes: about 2 instructions per value instead of 5.5 for
 /// std::isfinite with a branch each (the G1 tick checks M and nle, 1 260 values, every tick).
 /// Needs IEEE arithmetic without -ffast-math (the project never uses it: determinism).
+/// Not keel::qp::detail::allFinite (pointer and run-time count, exponent-bit test): that loop is
+/// not vectorised on SSE2 (no 64-bit integer compare; ~10 instructions per value), and a run-time
+/// count with this loop's tail, inlined at a constant size, fails arm-none-eabi-gcc 12's
+/// -Waggressive-loop-optimizations, hence the template sizes here.
 template <typename S, int R, int C, int O, int MR, int MC, typename std::enable_if<(R > 0 && C > 0), int>::type = 0>
 bool allFinite(const Eigen::Matrix<S, R, C, O, MR, MC>& x) {
   static_assert(std::numeric_limits<S>::is_iec559, "IEEE arithmetic only");
