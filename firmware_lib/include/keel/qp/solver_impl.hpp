@@ -316,32 +316,53 @@ void KEEL_QP_CLS::axpyV(Scalar* dst, Scalar alpha, int s) const {
 
 KEEL_QP_TPL
 void KEEL_QP_CLS::solveLt(const Scalar* w, Scalar* x) const {
+  // Row-oriented back substitution. The newest unknown x[k+1] is subtracted on its own after the
+  // dot over the older ones, so the recurrence from one row to the next is one multiply, one
+  // subtract and one multiply (not the dot's whole accumulate-and-reduce tail): see forwardRt.
   const int n = n_, nd = nd_;
   for (int k = nd; k < n; ++k) x[k] = w[k] * Linv_[k];
-  for (int k = nd - 1; k >= 0; --k)
-    x[k] = (w[k] - detail::dot(L_ + k * NMax + k + 1, x + k + 1, nd - k - 1)) * Linv_[k];
+  if (nd > 0) x[nd - 1] = w[nd - 1] * Linv_[nd - 1];
+  for (int k = nd - 2; k >= 0; --k) {
+    const Scalar* Lk = L_ + k * NMax;
+    x[k] = ((w[k] - detail::dot(Lk + k + 2, x + k + 2, nd - k - 2)) - Lk[k + 1] * x[k + 1]) * Linv_[k];
+  }
 }
 
 KEEL_QP_TPL
 void KEEL_QP_CLS::forwardRt(const Scalar* u, Scalar* x) const {
-  for (int i = 0; i < m_; ++i) {
+  // x = R⁻ᵀu, row by row. Each row depends on the one before, so this is latency-bound: with
+  // x[i] = (u[i] − dot(R_i, x, i)) / R_ii the chain from x[i−1] to x[i] ran through the dot's
+  // last multiply-add, its reduction (two adds), the subtraction and a division (≈ 34 cycles on
+  // this Xeon). Here the reciprocal 1/R_ii does not depend on x (it is computed off the chain)
+  // and the newest unknown x[i−1] is subtracted after the dot over x[0:i−1]: the chain is one
+  // multiply, one subtract, one multiply. Rounding differs from the division form (≤ 1 ulp per
+  // row); the results are deterministic all the same (same operations on every target).
+  // Measured with keel-qp-bench --warm, min of 6 runs (together with backR, solveLt below):
+  // traj median 17.75 → 15.63 µs, max 38.9 → 30.1; switch 18.6 → 16.0, max 51.8 → 39.8.
+  const int m = m_;
+  if (m > 0) x[0] = u[0] * (Scalar(1) / R_[0]);
+  for (int i = 1; i < m; ++i) {
     const Scalar* Ri = R_ + i * NMax;
-    x[i] = (u[i] - detail::dot(Ri, x, i)) / Ri[i];
+    const Scalar rinv = Scalar(1) / Ri[i];
+    x[i] = ((u[i] - detail::dot(Ri, x, i - 1)) - Ri[i - 1] * x[i - 1]) * rinv;
   }
 }
 
 KEEL_QP_TPL
 void KEEL_QP_CLS::backR(Scalar* x) const {
   // Column-oriented back substitution, four columns per pass (the 4×4 diagonal block, then one
-  // fused update above it: the same rounding sequence as one column at a time).
+  // fused update above it: the same rounding sequence as one column at a time). The four
+  // reciprocals of the diagonal are independent of x (off the recurrence, see forwardRt).
   int i = m_ - 1;
   for (; i >= 3; i -= 4) {
     const Scalar* R0 = R_ + i * NMax;
     const Scalar *R1 = R0 - NMax, *R2 = R1 - NMax, *R3 = R2 - NMax;
-    const Scalar x0 = x[i] / R0[i];
-    const Scalar x1 = (x[i - 1] - x0 * R0[i - 1]) / R1[i - 1];
-    const Scalar x2 = ((x[i - 2] - x0 * R0[i - 2]) - x1 * R1[i - 2]) / R2[i - 2];
-    const Scalar x3 = (((x[i - 3] - x0 * R0[i - 3]) - x1 * R1[i - 3]) - x2 * R2[i - 3]) / R3[i - 3];
+    const Scalar r0 = Scalar(1) / R0[i], r1 = Scalar(1) / R1[i - 1];
+    const Scalar r2 = Scalar(1) / R2[i - 2], r3 = Scalar(1) / R3[i - 3];
+    const Scalar x0 = x[i] * r0;
+    const Scalar x1 = (x[i - 1] - x0 * R0[i - 1]) * r1;
+    const Scalar x2 = ((x[i - 2] - x0 * R0[i - 2]) - x1 * R1[i - 2]) * r2;
+    const Scalar x3 = (((x[i - 3] - x0 * R0[i - 3]) - x1 * R1[i - 3]) - x2 * R2[i - 3]) * r3;
     x[i] = x0;
     x[i - 1] = x1;
     x[i - 2] = x2;
@@ -350,7 +371,7 @@ void KEEL_QP_CLS::backR(Scalar* x) const {
   }
   for (; i >= 0; --i) {
     const Scalar* Ri = R_ + i * NMax;
-    const Scalar xi = x[i] / Ri[i];
+    const Scalar xi = x[i] * (Scalar(1) / Ri[i]);
     x[i] = xi;
     for (int k = 0; k < i; ++k) x[k] -= xi * Ri[k];
   }
