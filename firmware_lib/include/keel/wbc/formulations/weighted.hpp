@@ -55,13 +55,13 @@ class WeightedFormulation {
   }
 
   /// Start assembling a problem: zero cost, no rows, bounds ±∞ (β ≥ 0 for the cone).
-  /// Only H's lower triangle is zeroed (kNz(kNz+1)/2 entries, one contiguous column segment
-  /// each): the tasks accumulate into it and finish() overwrites the upper triangle from it.
+  /// Only H's upper triangle is zeroed (kNz(kNz+1)/2 entries, one contiguous column segment
+  /// each): the tasks accumulate into it and finish() overwrites the lower triangle from it.
   void begin(Problem& p) const {
     p.n = kNz;
     p.n_eq = 0;
     p.n_in = 0;
-    for (int j = 0; j < kNz; ++j) p.H.col(j).tail(kNz - j).setZero();
+    for (int j = 0; j < kNz; ++j) p.H.col(j).head(j + 1).setZero();
     p.g.setZero();
     p.lb.setConstant(-kInf<S>);
     p.ub.setConstant(kInf<S>);
@@ -69,9 +69,10 @@ class WeightedFormulation {
   }
 
   /// Add Σ_i w_i (A_i z_f − b_i)² to the cost: per row, the mapped row a = [A_v | A_f U] is
-  /// gathered with its non-zero pattern and H += 2 w a aᵀ (lower triangle only; finish()
-  /// mirrors it), g −= 2 w b a. Cost O(nnz²) per row (a posture row has one non-zero), stack
-  /// O(kNz), no temporaries.
+  /// gathered with its non-zero pattern and H += 2 w a aᵀ (upper triangle only, column by
+  /// column: H(idx[y], idx[x]) for y ≤ x walks down column idx[x], where the lower triangle
+  /// walked a row at stride kNz; finish() mirrors it), g −= 2 w b a. Cost O(nnz²) per row (a
+  /// posture row has one non-zero), stack O(kNz), no temporaries.
   template <int R>
   void addTask(const TaskRows<S, R, NV, kNf>& t, Problem& p) const {
     S a[kNz];
@@ -100,15 +101,17 @@ class WeightedFormulation {
       for (int x = 0; x < nnz; ++x) {
         const S ax = tw * a[x];
         p.g[idx[x]] -= ax * t.b[i];
-        for (int y = 0; y <= x; ++y) p.H(idx[x], idx[y]) += ax * a[y];  // idx increasing: lower
+        S* __restrict Hx = &p.H(0, idx[x]);  // column idx[x]; idx increasing: upper triangle
+        for (int y = 0; y <= x; ++y) Hx[idx[y]] += ax * a[y];
       }
     }
   }
 
-  /// Complete the cost: copy H's lower triangle to its upper triangle (H exactly symmetric).
+  /// Complete the cost: copy H's upper triangle to its lower triangle (H exactly symmetric;
+  /// the QP reads the lower one).
   void finish(Problem& p) const {
-    for (int i = 0; i < kNz; ++i)
-      for (int j = i + 1; j < kNz; ++j) p.H(i, j) = p.H(j, i);
+    for (int j = 0; j < kNz; ++j)
+      for (int i = j + 1; i < kNz; ++i) p.H(i, j) = p.H(j, i);
   }
 
   /// Add w_v ‖v̇‖² + w_f ‖x_f‖² (diagonal).
@@ -119,7 +122,7 @@ class WeightedFormulation {
 
   /// Add Σ_c w_c ‖(I − n_c n_cᵀ) f_c‖² (regularisation.hpp, load-shared tangential term):
   /// w[c] ≥ 0 per point (0 skips it), n[c] the unit contact normal in W. DirectForce only (the
-  /// force variables are f); lower triangle (finish() mirrors it). For n = e_z the block is
+  /// force variables are f); upper triangle (finish() mirrors it). For n = e_z the block is
   /// diag(w, w, 0), so H keeps its diagonal force block (solver.hpp (1)).
   void addTangentialShare(const S (&w)[NC], const Eigen::Matrix<S, 3, 1> (&n)[NC], Problem& p) const {
     static_assert(ForceModel::kDirect, "the tangential share acts on point forces f");
@@ -129,7 +132,7 @@ class WeightedFormulation {
       for (int j = 0; j < 3; ++j)
         for (int i = j; i < 3; ++i) {
           const S P_ij = (i == j ? S(1) : S(0)) - n[c][i] * n[c][j];
-          if (P_ij != S(0)) p.H(o + i, o + j) += S(2) * w[c] * P_ij;
+          if (P_ij != S(0)) p.H(o + j, o + i) += S(2) * w[c] * P_ij;
         }
     }
   }
