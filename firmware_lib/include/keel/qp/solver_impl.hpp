@@ -316,15 +316,18 @@ void KEEL_QP_CLS::axpyV(Scalar* dst, Scalar alpha, int s) const {
 
 KEEL_QP_TPL
 void KEEL_QP_CLS::solveLt(const Scalar* w, Scalar* x) const {
-  // Row-oriented back substitution. The newest unknown x[k+1] is subtracted on its own after the
-  // dot over the older ones, so the recurrence from one row to the next is one multiply, one
-  // subtract and one multiply (not the dot's whole accumulate-and-reduce tail): see forwardRt.
+  // Row-oriented back substitution. The two newest unknowns x[k+2], x[k+1] are subtracted on
+  // their own after the dot over the older ones, so the recurrence from one row to the next is
+  // one multiply, one subtract and one multiply, not the dot's accumulate-and-reduce tail (see
+  // forwardRt). Standalone, nd = 35: 1012 → 498 (one newest unknown apart) → 394 TSC cycles.
   const int n = n_, nd = nd_;
   for (int k = nd; k < n; ++k) x[k] = w[k] * Linv_[k];
   if (nd > 0) x[nd - 1] = w[nd - 1] * Linv_[nd - 1];
-  for (int k = nd - 2; k >= 0; --k) {
+  if (nd > 1) x[nd - 2] = (w[nd - 2] - L_[(nd - 2) * NMax + nd - 1] * x[nd - 1]) * Linv_[nd - 2];
+  for (int k = nd - 3; k >= 0; --k) {
     const Scalar* Lk = L_ + k * NMax;
-    x[k] = ((w[k] - detail::dot(Lk + k + 2, x + k + 2, nd - k - 2)) - Lk[k + 1] * x[k + 1]) * Linv_[k];
+    x[k] = (((w[k] - detail::dot(Lk + k + 3, x + k + 3, nd - k - 3)) - Lk[k + 2] * x[k + 2]) - Lk[k + 1] * x[k + 1]) *
+           Linv_[k];
   }
 }
 
@@ -334,17 +337,21 @@ void KEEL_QP_CLS::forwardRt(const Scalar* u, Scalar* x) const {
   // x[i] = (u[i] − dot(R_i, x, i)) / R_ii the chain from x[i−1] to x[i] ran through the dot's
   // last multiply-add, its reduction (two adds), the subtraction and a division (≈ 34 cycles on
   // this Xeon). Here the reciprocal 1/R_ii does not depend on x (it is computed off the chain)
-  // and the newest unknown x[i−1] is subtracted after the dot over x[0:i−1]: the chain is one
-  // multiply, one subtract, one multiply. Rounding differs from the division form (≤ 1 ulp per
-  // row); the results are deterministic all the same (same operations on every target).
+  // and the two newest unknowns x[i−2], x[i−1] are subtracted after the dot over x[0:i−2]: the
+  // chain from x[i−1] is one multiply, one subtract, one multiply, and the one through the dot's
+  // reduction spans three rows. Standalone, m = 40: 1126 (division form) → 612 (one newest
+  // unknown apart) → 560 TSC cycles; m = 18: 452 → 240 → 204. Rounding differs from the
+  // division form (≤ 1 ulp per row); the results are deterministic all the same (the same
+  // operations on every target).
   // Measured with keel-qp-bench --warm, min of 6 runs (together with backR, solveLt below):
   // traj median 17.75 → 15.63 µs, max 38.9 → 30.1; switch 18.6 → 16.0, max 51.8 → 39.8.
   const int m = m_;
   if (m > 0) x[0] = u[0] * (Scalar(1) / R_[0]);
-  for (int i = 1; i < m; ++i) {
+  if (m > 1) x[1] = (u[1] - R_[NMax] * x[0]) * (Scalar(1) / R_[NMax + 1]);
+  for (int i = 2; i < m; ++i) {
     const Scalar* Ri = R_ + i * NMax;
     const Scalar rinv = Scalar(1) / Ri[i];
-    x[i] = ((u[i] - detail::dot(Ri, x, i - 1)) - Ri[i - 1] * x[i - 1]) * rinv;
+    x[i] = (((u[i] - detail::dot(Ri, x, i - 2)) - Ri[i - 2] * x[i - 2]) - Ri[i - 1] * x[i - 1]) * rinv;
   }
 }
 
