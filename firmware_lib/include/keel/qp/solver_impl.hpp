@@ -335,16 +335,18 @@ KEEL_QP_TPL
 void KEEL_QP_CLS::forwardRt(const Scalar* u, Scalar* x) const {
   // x = R⁻ᵀu, row by row. Each row depends on the one before, so this is latency-bound: with
   // x[i] = (u[i] − dot(R_i, x, i)) / R_ii the chain from x[i−1] to x[i] ran through the dot's
-  // last multiply-add, its reduction (two adds), the subtraction and a division (≈ 34 cycles on
-  // this Xeon). Here the reciprocal 1/R_ii does not depend on x (it is computed off the chain)
-  // and the two newest unknowns x[i−2], x[i−1] are subtracted after the dot over x[0:i−2]: the
-  // chain from x[i−1] is one multiply, one subtract, one multiply, and the one through the dot's
-  // reduction spans three rows. Standalone, m = 40: 1126 (division form) → 612 (one newest
-  // unknown apart) → 560 TSC cycles; m = 18: 452 → 240 → 204. Rounding differs from the
-  // division form (≤ 1 ulp per row); the results are deterministic all the same (the same
-  // operations on every target).
-  // Measured with keel-qp-bench --warm, min of 6 runs (together with backR, solveLt below):
-  // traj median 17.75 → 15.63 µs, max 38.9 → 30.1; switch 18.6 → 16.0, max 51.8 → 39.8.
+  // last multiply-add, its reduction (two adds), the subtraction and a division (by the usual
+  // latencies ≈ 35 cycles per row; the instruction count is no guide here). Here the reciprocal
+  // 1/R_ii does not depend on x (it is computed off the chain) and the two newest unknowns
+  // x[i−2], x[i−1] are subtracted after the dot over x[0:i−2]: the chain from x[i−1] is one
+  // multiply, one subtract, one multiply, and the one through the dot's reduction spans three
+  // rows. Standalone, m = 40: 1126 (division form) → 612 (one newest unknown apart) → 560 TSC
+  // cycles; m = 18: 452 → 240 → 204. The rounding differs from the division form (a reciprocal,
+  // another summation order); the results are deterministic all the same (the same operations on
+  // every target) and every fixture is still solved to its reference (host_tests/qp/README.md).
+  // With backR and solveLt below, keel-qp-bench --warm (min of 3 runs, pinned; the same
+  // instructions per solve): traj median 16.4 → 14.1 µs, max 34.6 → 26.8; switch 18.1 → 15.1,
+  // max 51.9 → 37.9; hard (cold) 254 → 201 (host_tests/qp/README.md).
   const int m = m_;
   if (m > 0) x[0] = u[0] * (Scalar(1) / R_[0]);
   if (m > 1) x[1] = (u[1] - R_[NMax] * x[0]) * (Scalar(1) / R_[NMax + 1]);

@@ -71,7 +71,9 @@ class WeightedFormulation {
   /// Add Σ_i w_i (A_i z_f − b_i)² to the cost: per row, the mapped row a = [A_v | A_f U] is
   /// gathered with its non-zero pattern and H += 2 w a aᵀ (upper triangle only, column by
   /// column: H(idx[y], idx[x]) for y ≤ x walks down column idx[x], where the lower triangle
-  /// walked a row at stride kNz; finish() mirrors it), g −= 2 w b a. Cost O(nnz²) per row (a
+  /// walked along a row, one column stride per entry; finish() mirrors it), g −= 2 w b a.
+  /// Bitwise the same H as the lower-triangle order (each entry gets the same additions in the
+  /// same order). Cost O(nnz²) per row (a
   /// posture row has one non-zero), stack O(kNz), no temporaries.
   template <int R>
   void addTask(const TaskRows<S, R, NV, kNf>& t, Problem& p) const {
