@@ -43,8 +43,6 @@ bool allFinite(const Eigen::MatrixBase<Derived>& x) {
 template <typename S, int R, int C, int O, int MR, int MC, typename std::enable_if<(R > 0 && C > 0), int>::type = 0>
 bool allFinite(const Eigen::Matrix<S, R, C, O, MR, MC>& x) {
   static_assert(std::numeric_limits<S>::is_iec559, "IEEE arithmetic only");
-  // Trip counts are compile-time constants (arm-none-eabi-gcc 12 warned, -Waggressive-loop-
-  // optimizations, about a run-time tail loop it had proven empty).
   constexpr int n = R * C, n4 = n - n % 4;
   const S* p = x.data();
   S s0 = S(0), s1 = S(0), s2 = S(0), s3 = S(0);
