@@ -47,12 +47,70 @@ Stats stats(std::vector<double> v) {
   return {at(0.5), at(0.99), at(0.999), v[n - 1], s / double(n)};
 }
 
-int run(const std::string& type, long n) {
+double nowUs() {
+  timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return 1e6 * double(t.tv_sec) + 1e-3 * double(t.tv_nsec);
+}
+
+volatile double g_sink = 0;  // keeps the reference chain from being optimised away
+
+/// The reference workload: `iters` dependent multiply-adds (with -ffp-contract=off, a multiply
+/// then an add: ~8 cycles of latency per step, no memory access). Returns its duration in µs.
+double referenceRunUs(long iters) {
+  double a = g_sink;
+  const double t0 = nowUs();
+  for (long i = 0; i < iters; ++i) a = a * 0.9999999 + 1e-7;
+  const double t1 = nowUs();
+  g_sink = a;
+  return t1 - t0;
+}
+
+/// Iteration count that makes the reference's median `target_us` (median of 2001 runs, twice).
+long calibrateReference(double target_us) {
+  long iters = 10000;
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<double> t(2001);
+    for (double& x : t) x = referenceRunUs(iters);
+    std::nth_element(t.begin(), t.begin() + 1000, t.end());
+    iters = std::max<long>(1, long(double(iters) * target_us / t[1000]));
+  }
+  return iters;
+}
+
+/// Interruption census: back-to-back clock reads for `seconds`; a gap > 2 µs is an interruption
+/// (timer interrupt, hypervisor exit, another task).
+void census(double seconds) {
+  std::vector<double> g;
+  g.reserve(1 << 20);
+  const double t0 = nowUs(), end = t0 + 1e6 * seconds;
+  double last = t0;
+  for (;;) {
+    const double t = nowUs();
+    if (t - last > 2.0 && g.size() < g.capacity()) g.push_back(t - last);
+    last = t;
+    if (t > end) break;
+  }
+  if (g.empty()) {
+    std::printf("interruptions: none > 2 us in %.0f s\n", seconds);
+    return;
+  }
+  std::sort(g.begin(), g.end());
+  double lost = 0;
+  for (double x : g) lost += x;
+  const size_t m = g.size();
+  std::printf("interruptions of this core (gaps > 2 us between clock reads, %.0f s): %.0f/s, %.2f %% of the time lost, "
+              "gap median %.1f  p99 %.1f  max %.1f us\n",
+              seconds, double(m) / seconds, 100.0 * lost / (1e6 * seconds), g[m / 2], g[m * 99 / 100], g[m - 1]);
+}
+
+int run(const std::string& type, long n, long ref_iters) {
   auto gen = std::make_unique<SyntheticG1>();
   auto c = std::make_unique<Ctrl>();
   configureG1(*c, gen->q0);
-  std::vector<double> tot, upd, asmb, qp;
+  std::vector<double> tot, upd, asmb, qp, ref;
   tot.reserve(size_t(n));
+  ref.reserve(size_t(n));
   upd.reserve(size_t(n));
   asmb.reserve(size_t(n));
   qp.reserve(size_t(n));
@@ -85,17 +143,22 @@ int run(const std::string& type, long n) {
     upd.push_back(1e-3 * double(out.t_update_ns));
     asmb.push_back(1e-3 * double(out.t_assemble_ns));
     qp.push_back(1e-3 * double(out.t_solve_ns));
+    ref.push_back(referenceRunUs(ref_iters));
     iters += out.qp_iterations;
     max_iters = std::max<long>(max_iters, out.qp_iterations);
     if (out.status != keel::wbc::ControllerStatus::kOk) ++not_ok;
   }
-  const Stats t = stats(tot), u = stats(upd), a = stats(asmb), s = stats(qp);
+  const Stats t = stats(tot), u = stats(upd), a = stats(asmb), s = stats(qp), r = stats(ref);
   std::printf("%-7s n=%ld  tick median %6.1f  p99 %6.1f  p99.9 %7.1f  max %8.1f  mean %6.1f us | update %5.1f  "
               "assembly %5.1f  QP %5.1f (medians) | QP iterations mean %.2f max %ld | not ok %ld\n",
               type.c_str(), n, t.median, t.p99, t.p999, t.max, t.mean, u.median, a.median, s.median,
               double(iters) / double(n), max_iters, not_ok);
+  std::printf("        reference (constant work, interleaved): median %6.1f  p99 %6.1f  p99.9 %7.1f  max %8.1f us | "
+              "tick / reference: median %.2f  p99 %.2f  p99.9 %.2f\n",
+              r.median, r.p99, r.p999, r.max, t.median / r.median, t.p99 / r.p99, t.p999 / r.p999);
   const bool met = t.median <= 30.0 && t.p999 <= 50.0;
-  std::printf("        targets (median <= 30 us, p99.9 <= 50 us): %s\n", met ? "met" : "NOT met");
+  std::printf("        targets (median <= 30 us, p99.9 <= 50 us): %s%s\n", met ? "met" : "NOT met",
+              r.p999 > 50.0 ? " (this machine's floor: the constant 30 us reference alone has p99.9 > 50 us)" : "");
   return not_ok == 0 ? 0 : 1;
 }
 
@@ -104,8 +167,11 @@ int run(const std::string& type, long n) {
 int main(int argc, char** argv) {
   const long n = argc > 1 ? std::atol(argv[1]) : 100000;
   const std::string which = argc > 2 ? argv[2] : "all";
+  census(n >= 100000 ? 2.0 : 0.2);  // the smoke test (2000 ticks) keeps it short
+  const long ref_iters = calibrateReference(30.0);
+  std::printf("reference workload: %ld dependent multiply-adds, calibrated to a 30 us median\n", ref_iters);
   int rc = 0;
   for (const char* type : {"double", "single", "switch"})
-    if (which == "all" || which == type) rc |= run(type, n);
+    if (which == "all" || which == type) rc |= run(type, n, ref_iters);
   return rc;
 }
