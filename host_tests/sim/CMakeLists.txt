@@ -18,7 +18,8 @@ keel_add_gtest(keel_sim_plant_test
 # keel-sim: the G1 whole-body controller closing the loop on the plant (scenarios.hpp).
 if(TARGET keel_g1 AND TARGET keel_qp)
   add_executable(keel-sim src/keel_sim_main.cpp src/scenarios.cpp src/faults.cpp)
-  target_link_libraries(keel-sim PRIVATE keel_sim_plant keel::g1 keel::qp keel::firmware keel::test_controllers)
+  target_link_libraries(keel-sim PRIVATE keel_sim_plant keel::g1 keel::qp keel::firmware keel::test_controllers
+                                         Threads::Threads)
   # --set record=FILE writes the two-core replay's input (host_tests/timing/g1_workload.hpp)
   target_include_directories(keel-sim PRIVATE ${KEEL_HOST_TESTS_DIR}/timing)
   # --robot tron1: the gait layer's point-foot scenarios (tron1_scenarios.hpp)

@@ -13,7 +13,8 @@
 namespace keel::test {
 
 struct QpFault {
-  static inline bool force_cap = false;
+  // Per thread: keel-sim's showcase runs scenarios on several threads, each with its own faults.
+  static inline thread_local bool force_cap = false;
 };
 
 template <typename S, int N, int NEq, int NIn>

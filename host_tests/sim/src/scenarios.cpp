@@ -6,9 +6,11 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <functional>
 #include <keel/qp/solver.hpp>
 #include <keel/wbc/controller.hpp>
@@ -18,6 +20,7 @@
 #include <memory>
 #include <random>
 #include <sstream>
+#include <thread>
 #include <vector>
 
 #include "keel_sim/faults.hpp"
@@ -783,7 +786,7 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
       ++r->fallback_ticks;
     } else {
       if (s.get("verbose", 0) != 0) {
-        static int last_det = 0;
+        thread_local int last_det = 0;  // the showcase runs scenarios on several threads
         int det = 0;
         for (int c = 0; c < 8; ++c) det |= ctrl->contacts.contact[c].detached() ? (1 << c) : 0;
         if (det != last_det)
@@ -890,7 +893,7 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
     // --set diag_contacts=N: every N ticks, per sole sphere: plant force, commanded force and
     // horizontal travel of the centre since the last tick it was printed (stderr)
     if (const int dc = int(s.get("diag_contacts", 0)); dc > 0 && k % dc == 0) {
-      static std::vector<Eigen::Vector2d> last(8, Eigen::Vector2d::Zero());
+      thread_local std::vector<Eigen::Vector2d> last(8, Eigen::Vector2d::Zero());
       const auto& pc = plant.contacts();
       std::fprintf(stderr, "t=%.3f\n", t);
       for (int c = 0; c < 8 && c < int(pc.size()); ++c) {
@@ -991,16 +994,35 @@ int runShowcase(const Settings& s) {
     double dir, bound, survived, pass80;
     long fallback_at_best;
   };
-  std::vector<PushRow> pushes;
   const int steps = int(s.get("push_steps", 5));
+  // The 80 % pushes and the other scenarios are timed, so they run one at a time (the other
+  // core idle, as in the timing benches); the bisections are not timed (only "survived" is
+  // used) and run afterwards, one direction per worker thread (--set jobs=N, default: the
+  // number of cores). Every run is deterministic and independent of the others (own plant,
+  // own controller, no shared state), so the results do not depend on the number of workers.
+  std::vector<Result> r80s;
   for (int d = 0; d < 360; d += 45) {
     Settings ps = base;
     ps.values["dir"] = std::to_string(d);
     ps.values["fraction"] = "0.8";
-    const Result r80 = run("push", ps, "push_" + std::to_string(d) + "_80pct");
+    r80s.push_back(run("push", ps, "push_" + std::to_string(d) + "_80pct"));
+  }
+  run("squat", base, "squat");
+  run("single_leg", base, "single_leg");
+  run("swing_circle", base, "swing_circle");
+  run("hand_reach", base, "hand_reach");
+  Settings ms = base;
+  run("mismatch", ms, "mismatch_0");
+
+  std::vector<PushRow> pushes(r80s.size());
+  auto bisect = [&](size_t i) {
+    const Result& r80 = r80s[i];
+    Settings ps = base;
+    ps.values["dir"] = std::to_string(45 * int(i));
+    ps.values["fraction"] = "0.8";
     double lo = r80.survived ? r80.push_impulse : 0, hi = r80.survived ? 2.5 * r80.push_bound : r80.push_impulse;
     long fb = r80.survived ? r80.fallback_ticks : 0;
-    for (int i = 0; i < steps; ++i) {
+    for (int k = 0; k < steps; ++k) {
       const double mid = 0.5 * (lo + hi);
       ps.values["impulse"] = std::to_string(mid);
       Result r;
@@ -1012,14 +1034,26 @@ int runShowcase(const Settings& s) {
         hi = mid;
       }
     }
-    pushes.push_back({double(d), r80.push_bound, lo, r80.pass ? 1.0 : 0.0, fb});
-  }
-  run("squat", base, "squat");
-  run("single_leg", base, "single_leg");
-  run("swing_circle", base, "swing_circle");
-  run("hand_reach", base, "hand_reach");
-  Settings ms = base;
-  run("mismatch", ms, "mismatch_0");
+    pushes[i] = {45.0 * double(i), r80.push_bound, lo, r80.pass ? 1.0 : 0.0, fb};
+  };
+  const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
+  const int jobs = std::clamp(int(s.get("jobs", cores)), 1, int(pushes.size()));
+  std::atomic<size_t> next{0};
+  std::vector<std::exception_ptr> errors(static_cast<size_t>(jobs));
+  auto worker = [&](int w) {
+    try {
+      for (size_t i; (i = next++) < pushes.size();) bisect(i);
+    } catch (...) {
+      errors[size_t(w)] = std::current_exception();
+      next = pushes.size();  // the others stop after their current direction
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 1; w < jobs; ++w) pool.emplace_back(worker, w);
+  worker(0);
+  for (std::thread& t : pool) t.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
 
   std::printf("\n%-14s %-5s %-8s %9s %9s %9s %9s %6s %6s %8s %8s %8s\n", "scenario", "pass", "survived",
               "com_mm", "tilt_deg", "slip_mm", "track_mm", "viol", "fallbk", "med_us", "p99_us", "max_us");
