@@ -12,6 +12,7 @@
 
 #include "keel_sim/robot_presets.hpp"
 #include "keel_sim/plant.hpp"
+#include "keel_simbody/random_state.hpp"
 #include "keel_simbody/simbody_reference.hpp"
 
 namespace keel::sim {
@@ -174,6 +175,52 @@ void checkEquationsOfMotion(const PlantOptions& robot_options, int expected_cont
     EXPECT_LT(err, am == ArmatureModel::kExactForce ? 1e-9 : 1e-6);
   }
 }
+
+// The plant's mass matrix (CompositeMassMatrix: CRBA on Simbody's composite inertias and hinge
+// columns) against Simbody's calcM (M applied to the unit vectors), on random states: they are
+// the same matrix to rounding. Also times both.
+void checkCompositeMassMatrix(const PlantOptions& po) {
+  simbody::ModelOptions mo;
+  mo.joint_order = po.joint_order;
+  mo.floating_base = true;
+  simbody::UrdfSimbodyModel model(po.urdf, mo);
+  model.finalize();
+  const int nj = model.nj();
+  simbody::VecX lo(nj), hi(nj);
+  for (int j = 0; j < nj; ++j) {
+    lo[j] = std::isfinite(model.joints()[j].lower) ? model.joints()[j].lower : -3.0;
+    hi[j] = std::isfinite(model.joints()[j].upper) ? model.joints()[j].upper : 3.0;
+  }
+  std::mt19937_64 rng(20261216);
+  SimTK::State s = model.defaultState();
+  CompositeMassMatrix crba(model.matter());
+  Eigen::MatrixXd M;
+  SimTK::Matrix Ms;
+  double worst = 0, t_crba = 0, t_calcm = 0;
+  for (int i = 0; i < 200; ++i) {
+    const simbody::RandomState x = simbody::randomState(rng, true, lo, hi);
+    simbody::setKeelState(model, s, x.q, x.v);
+    model.system().realize(s, SimTK::Stage::Position);
+    const auto t0 = std::chrono::steady_clock::now();
+    crba.compute(s, M);
+    const auto t1 = std::chrono::steady_clock::now();
+    model.matter().calcM(s, Ms);
+    const auto t2 = std::chrono::steady_clock::now();
+    t_crba += std::chrono::duration<double, std::micro>(t1 - t0).count();
+    t_calcm += std::chrono::duration<double, std::micro>(t2 - t1).count();
+    const simbody::MatX Mr = simbody::toEigen(Ms);
+    ASSERT_EQ(M.rows(), Mr.rows());
+    ASSERT_EQ(M.cols(), Mr.cols());
+    worst = std::max(worst, (M - Mr).cwiseAbs().maxCoeff() / Mr.cwiseAbs().maxCoeff());
+  }
+  std::printf("CompositeMassMatrix vs calcM, 200 random states, nu = %d: max |dM| / max |M| = %.2e; "
+              "mean %.1f us vs %.1f us (%.1fx)\n",
+              int(M.rows()), worst, t_crba / 200, t_calcm / 200, t_calcm / t_crba);
+  EXPECT_LT(worst, 1e-13);
+}
+
+TEST(PlantG1, CompositeMassMatrixEqualsCalcM) { checkCompositeMassMatrix(g1PlantOptions()); }
+TEST(PlantTron1, CompositeMassMatrixEqualsCalcM) { checkCompositeMassMatrix(tron1PlantOptions()); }
 
 TEST(PlantG1, AccelerationSatisfiesArmatureEquationsOfMotion) { checkEquationsOfMotion(g1PlantOptions(), 8); }
 TEST(PlantTron1, AccelerationSatisfiesArmatureEquationsOfMotion) { checkEquationsOfMotion(tron1PlantOptions(), 2); }

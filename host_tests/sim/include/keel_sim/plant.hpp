@@ -14,9 +14,9 @@
 //     - kExactForce (default): a Force::Custom element computes, at Dynamics stage, every other
 //       applied force (gravity, the DiscreteForces torques/pushes, the compliant contact forces,
 //       which Simbody realizes on demand), forms r = C u − f_applied with
-//       calcResidualForceIgnoringConstraints, solves (M + D) u̇* = −r with calcM + LDLT, and
-//       applies f_arm = −D u̇*. Simbody then computes u̇ = M⁻¹(f_applied + f_arm − C u), and
-//       M u̇* = f_applied − C u − D u̇* shows u̇ = u̇* exactly. Cost: one calcM per evaluation.
+//       calcResidualForceIgnoringConstraints, solves (M + D) u̇* = −r with M from
+//       CompositeMassMatrix (below) and an LDLT, and applies f_arm = −D u̇*. Simbody then computes u̇ = M⁻¹(f_applied + f_arm − C u), and
+//       M u̇* = f_applied − C u − D u̇* shows u̇ = u̇* exactly. Cost: one CRBA per evaluation.
 //     - kRotorConstraint (cross-check, ~12× slower): per joint a rotor body of mass a_j on a
 //       Slider to Ground (along Ground x: gravity does no work on it), its speed tied to the
 //       joint rate by a Constraint::SpeedCoupler; its kinetic energy ½ a_j q̇_j² is exactly D.
@@ -80,6 +80,29 @@ struct SphereContact {
   Eigen::Vector3d force_W;      ///< contact force on the robot, in W [N] (0 when not touching)
   Eigen::Vector3d point_W;      ///< contact point in W [m] (valid when in_contact)
   bool in_contact = false;
+};
+
+/// The joint-space mass matrix of a Simbody tree by the composite-rigid-body algorithm on
+/// Simbody's own kinematics (Featherstone, Rigid Body Dynamics Algorithms, 2008, §6.2, in the
+/// common frame G): composite inertias R_b about each body origin Bo
+/// (calcCompositeBodyInertias, O(n)) and hinge columns H_k (MobilizedBody::getHCol: the
+/// cross-body velocity at Bo, in G). For a mobility k of body b and a mobility j of b or of an
+/// ancestor a, M_jk = H_jᵀ F with F = R_b H_k shifted from Bo_b to Bo_a (n ← n + (p_b − p_a) × f).
+/// The same matrix as SimbodyMatterSubsystem::calcM (which applies M to the n unit vectors,
+/// O(n²), one allocation per column) to rounding, indexed by Simbody's UIndex like calcM;
+/// plant_drop_test checks the two against each other. The plant's exact armature force solves
+/// with it at every force evaluation. Trees only (no constraints are looked at).
+class CompositeMassMatrix {
+ public:
+  explicit CompositeMassMatrix(const SimTK::SimbodyMatterSubsystem& matter) : matter_(matter) {}
+  /// M (nu × nu) at s, which must be realized to Stage::Position.
+  void compute(const SimTK::State& s, Eigen::MatrixXd& M);
+
+ private:
+  const SimTK::SimbodyMatterSubsystem& matter_;
+  SimTK::Array_<SimTK::SpatialInertia, SimTK::MobilizedBodyIndex> R_;
+  std::vector<SimTK::SpatialVec> H_;  // per UIndex
+  std::vector<SimTK::Vec3> p_;        // body origins in G, per MobilizedBodyIndex
 };
 
 class Plant {
