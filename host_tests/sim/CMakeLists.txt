@@ -38,6 +38,17 @@ if(TARGET keel-sim)
     set_tests_properties(keel_sim_${name} PROPERTIES LABELS sim TIMEOUT 300)
   endfunction()
   keel_sim_test(stand --scenario stand)
+  # Nothing silently ignored: a misspelt key, a key of another scenario, a value that is no number.
+  function(keel_sim_refusal name re)
+    add_test(NAME keel_sim_rejects_${name}
+             COMMAND ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:keel-sim>;--robot;g1;${ARGN}" -DRC=2 "-DRE=${re}"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)
+    set_tests_properties(keel_sim_rejects_${name} PROPERTIES LABELS sim TIMEOUT 120)
+  endfunction()
+  keel_sim_refusal(misspelt_key "--set pus_steps was not used" --scenario;stand;--set;duration=0.05;--set;pus_steps=3)
+  keel_sim_refusal(key_of_another_scenario "--set reach was not used"
+                   --scenario;push;--set;duration=0.05;--set;reach=0.2)
+  keel_sim_refusal(non_numeric_value "--set duration=abc: not a finite number" --scenario;stand;--set;duration=abc)
   # 3 s runs, push of 80% of the LIP bound at t = 1 s, every 45 degrees, all with the push
   # defaults (contact estimator, feet-flat tasks, CoM k_p 40 / k_d 12, pelvis orientation w 100;
   # README). The forward diagonals 45 and 315 used to need the stance settings (1-2 QP failures

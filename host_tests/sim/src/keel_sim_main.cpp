@@ -11,12 +11,38 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <string>
+#include <vector>
 
 #include "keel_sim/scenarios.hpp"
 #include "keel_sim/tron1_scenarios.hpp"
 
+namespace {
+int run(int argc, char** argv);
+
+// Nothing silently ignored: a --set key that no part of the run read fails the run (exit 2),
+// after its results are printed.
+int checkUnread(const keel::sim::Settings& settings, int rc) {
+  const std::vector<std::string> unread = settings.unread();
+  for (const std::string& k : unread)
+    std::fprintf(stderr, "keel-sim: --set %s was not used by this run (misspelt, or not a key of this scenario; "
+                 "host_tests/sim/README.md lists them)\n", k.c_str());
+  return unread.empty() ? rc : 2;
+}
+}  // namespace
+
 int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "keel-sim: %s\n", e.what());
+    return 2;
+  }
+}
+
+namespace {
+int run(int argc, char** argv) {
   std::string robot = "g1", scenario = "stand", csv, plot;
   keel::sim::Settings settings;
   for (int i = 1; i < argc; ++i) {
@@ -65,7 +91,7 @@ int main(int argc, char** argv) {
     keel::sim::Result r;
     if (!keel::sim::runTron1Scenario(scenario, settings, csv, &r)) return 2;
     std::printf("%s\n", keel::sim::toJson(r).c_str());
-    return r.pass ? 0 : 1;
+    return checkUnread(settings, r.pass ? 0 : 1);
   }
 #endif
   if (robot != "g1") {
@@ -77,12 +103,13 @@ int main(int argc, char** argv) {
     keel::sim::Result r;
     if (!keel::sim::runG1GaitScenario(scenario, settings, csv, &r)) return 2;
     std::printf("%s\n", keel::sim::toJson(r).c_str());
-    return r.pass ? 0 : 1;
+    return checkUnread(settings, r.pass ? 0 : 1);
   }
 #endif
-  if (scenario == "showcase") return keel::sim::runShowcase(settings);
+  if (scenario == "showcase") return checkUnread(settings, keel::sim::runShowcase(settings));
   keel::sim::Result r;
   if (!keel::sim::runScenario(scenario, settings, csv, plot, &r)) return 2;
   std::printf("%s\n", keel::sim::toJson(r).c_str());
-  return r.pass ? 0 : 1;
+  return checkUnread(settings, r.pass ? 0 : 1);
 }
+}  // namespace

@@ -20,6 +20,7 @@
 #include <memory>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 #include <vector>
 
@@ -32,11 +33,30 @@
 
 namespace keel::sim {
 
+void Settings::markRead(const std::string& key) const {
+  std::lock_guard<std::mutex> lock(reads_->m);
+  reads_->keys.insert(key);
+}
+std::vector<std::string> Settings::unread() const {
+  std::lock_guard<std::mutex> lock(reads_->m);
+  std::vector<std::string> out;
+  for (const auto& kv : values)
+    if (reads_->keys.count(kv.first) == 0) out.push_back(kv.first);
+  return out;
+}
 double Settings::get(const std::string& key, double fallback) const {
+  markRead(key);
   auto it = values.find(key);
-  return it == values.end() ? fallback : std::atof(it->second.c_str());
+  if (it == values.end()) return fallback;
+  const char* b = it->second.c_str();
+  char* e = nullptr;
+  const double x = std::strtod(b, &e);
+  if (e == b || *e != '\0' || !std::isfinite(x))
+    throw std::invalid_argument("--set " + key + "=" + it->second + ": not a finite number");
+  return x;
 }
 std::string Settings::str(const std::string& key, const std::string& fallback) const {
+  markRead(key);
   auto it = values.find(key);
   return it == values.end() ? fallback : it->second;
 }

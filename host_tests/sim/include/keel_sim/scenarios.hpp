@@ -3,16 +3,36 @@
 #pragma once
 
 #include <map>
+#include <memory>
+#include <mutex>
+#include <set>
 #include <string>
+#include <vector>
 
 namespace keel::sim {
 
-/// --set key=value parameters (all numeric).
+/// --set key=value parameters. Nothing is silently ignored: get() refuses a value that is not a
+/// number (std::invalid_argument naming the key), and every lookup is recorded — in a set shared
+/// by all copies, so a scenario's copies count — so that keel-sim can refuse, after the run, a
+/// key that no part of the run read (misspelt, or not a key of this scenario): unread().
 struct Settings {
   std::map<std::string, std::string> values;
   double get(const std::string& key, double fallback) const;
   std::string str(const std::string& key, const std::string& fallback) const;
-  bool has(const std::string& key) const { return values.count(key) != 0; }
+  bool has(const std::string& key) const {
+    markRead(key);
+    return values.count(key) != 0;
+  }
+  /// The keys of `values` that no copy of these settings has looked up so far.
+  std::vector<std::string> unread() const;
+
+ private:
+  struct Reads {
+    std::mutex m;  // the showcase runs scenarios on several threads
+    std::set<std::string> keys;
+  };
+  void markRead(const std::string& key) const;
+  std::shared_ptr<Reads> reads_ = std::make_shared<Reads>();
 };
 
 /// One run's results (printed as one JSON line).
