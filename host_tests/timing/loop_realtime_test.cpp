@@ -82,6 +82,39 @@ TEST(PosixClock, NeverWakesBeforeTheDeadlineAndIsMonotonic) {
   }
 }
 
+TEST(PosixSpinClock, NeverWakesBeforeTheDeadlineAndPollsOnlyTheLastSpin) {
+  // The same waits with 100 µs of polling: never early; a wait whose deadline is past returns
+  // at once; and a wait of 1 ms with spin 100 µs spends most of it asleep (thread CPU time far
+  // below the wall time), while spin ≥ the wait polls it all (CPU ≈ wall).
+  const PosixSpinClock spin100(100000);
+  Nanos prev = PosixSpinClock::now();
+  for (int i = 0; i < 200; ++i) {
+    const Nanos deadline = prev + (i % 7 == 0 ? -50000 : (i * 1543) % 300000);
+    spin100.waitUntil(deadline);
+    const Nanos t = PosixSpinClock::now();
+    EXPECT_GE(t, deadline);
+    EXPECT_GE(t, prev);
+    prev = t;
+  }
+  auto cpuNs = [] {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<Nanos>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+  };
+  auto cpuShare = [&](const PosixSpinClock& c) {  // thread CPU / wall over 20 waits of 1 ms
+    const Nanos c0 = cpuNs(), w0 = PosixSpinClock::now();
+    for (int i = 0; i < 20; ++i) c.waitUntil(PosixSpinClock::now() + 1000000);
+    return double(cpuNs() - c0) / double(PosixSpinClock::now() - w0);
+  };
+  const double sleepy = cpuShare(spin100), busy = cpuShare(PosixSpinClock(2000000));
+  std::printf("[ spin ] thread CPU / wall: spin 100 us of 1 ms waits %.2f, spin 2 ms %.2f\n", sleepy, busy);
+  EXPECT_LT(sleepy, 0.6);  // ≈ 0.1 expected; generous for a preempted VM
+  EXPECT_GT(busy, 0.5);    // ≈ 1 expected; generous for a vCPU descheduled while polling
+  const Nanos w0 = PosixSpinClock::now();
+  spin100.waitUntil(w0 - 1000000);
+  EXPECT_LT(PosixSpinClock::now() - w0, 1000000) << "a past deadline must not wait";
+}
+
 TEST(LoopRealtime, OneKilohertzForTwoSeconds) {
   constexpr Nanos kT = 1000000;
   constexpr Nanos kRun = 2000 * kT;

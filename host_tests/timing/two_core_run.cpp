@@ -2,7 +2,11 @@
 // one core, fed from a recorded keel-sim closed loop by a thread on the other core, through
 // SPSC channels (state in, torques out, log records out).
 //
-//   keel_g1_two_core_run <recording> [seconds = 60] [log file = two_core_log.bin]
+//   keel_g1_two_core_run <recording> [seconds = 60] [log file = two_core_log.bin] [spin µs = 0]
+//
+// spin > 0: the control loop uses PosixSpinClock (clock_posix.hpp) — it sleeps until `spin` µs
+// before each release and polls the clock from there (spin ≥ 1000: never sleeps). The CTest
+// runs the default, spin 0 (clock_nanosleep up to the deadline).
 //
 // Input. The recording is made at test time by keel-sim (CTest fixture keel_timing_record:
 // single_leg with a 30 %-of-LIP-bound pelvis push at 0.25 s — stand, push, weight shift,
@@ -57,6 +61,7 @@
 #include <cstring>
 #include <memory>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "alloc_counter.hpp"
@@ -131,7 +136,8 @@ struct ControlStep {
   }
 };
 
-using Runner = LoopRunner<PosixClock, ChannelIo, ControlStep>;
+template <typename ClockT>
+using Runner = LoopRunner<ClockT, ChannelIo, ControlStep>;
 
 void printHistogram(const char* name, const TimingHistogram<2048>& h) {
   std::printf("  %-22s n=%-7" PRIu64 " min %8.1f  p50 %8.1f  p99 %8.1f  p99.9 %8.1f  max %9.1f  mean %7.1f us (overflow %" PRIu64
@@ -178,11 +184,16 @@ bool readRecording(const char* path, std::vector<G1RecordedTick>* out) {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: keel_g1_two_core_run <recording> [seconds] [log file]\n");
+    std::fprintf(stderr, "usage: keel_g1_two_core_run <recording> [seconds] [log file] [spin us]\n");
     return 2;
   }
   const double seconds = argc > 2 ? std::atof(argv[2]) : 60.0;
   const char* log_path = argc > 3 ? argv[3] : "two_core_log.bin";
+  const double spin_us = argc > 4 ? std::atof(argv[4]) : 0.0;
+  if (!(seconds > 0) || !(spin_us >= 0)) {
+    std::fprintf(stderr, "keel_g1_two_core_run: seconds must be > 0 and spin us >= 0\n");
+    return 2;
+  }
   std::vector<G1RecordedTick> rec;
   if (!readRecording(argv[1], &rec)) {
     std::fprintf(stderr, "cannot read the recording %s\n", argv[1]);
@@ -218,8 +229,10 @@ int main(int argc, char** argv) {
   const long n_rec = long(rec.size());
   const int ncpu = int(std::thread::hardware_concurrency());
   const int cpu_ctrl = ncpu > 1 ? ncpu - 1 : 0, cpu_feed = 0;
-  std::printf("recording %s: %ld ticks (%.2f s); run %.1f s; control CPU %d, feeder CPU %d\n", argv[1], n_rec,
-              n_rec * 1e-3, seconds, cpu_ctrl, cpu_feed);
+  std::printf("recording %s: %ld ticks (%.2f s); run %.1f s; control CPU %d, feeder CPU %d; wait: %s\n", argv[1],
+              n_rec, n_rec * 1e-3, seconds, cpu_ctrl, cpu_feed,
+              spin_us > 0 ? "sleep, then poll the clock for the last spin us (PosixSpinClock)" : "clock_nanosleep");
+  if (spin_us > 0) std::printf("spin: %.0f us before each release\n", spin_us);
 
   auto state_in = std::make_unique<StateChannel>();
   auto torque_out = std::make_unique<CommandChannel>();
@@ -263,18 +276,27 @@ int main(int argc, char** argv) {
     req.lock_memory = true;
     req.prefault_stack_kib = 256;
     rt_ctrl = applyRealtimeSetup(req);
-    PosixClock clock;
     ChannelIo io{state_in.get(), torque_out.get()};
     LoopConfig cfg;
     cfg.period = kT;
-    auto loop = std::make_unique<Runner>(clock, io, step, cfg, CommandMsg{});
-    ready.fetch_add(1);
-    while (!go.load(std::memory_order_acquire)) PosixClock::waitUntil(PosixClock::now() + 100000);
-    loop->start(t0.load());
-    while (loop->nextRelease() - loop->anchor() < run_ns) loop->tick();
-    counters = loop->counters();
-    span = loop->nextRelease() - loop->anchor();
-    *timing = loop->timing();
+    auto run = [&](auto& clock) {
+      using ClockT = std::remove_reference_t<decltype(clock)>;
+      auto loop = std::make_unique<Runner<ClockT>>(clock, io, step, cfg, CommandMsg{});
+      ready.fetch_add(1);
+      while (!go.load(std::memory_order_acquire)) PosixClock::waitUntil(PosixClock::now() + 100000);
+      loop->start(t0.load());
+      while (loop->nextRelease() - loop->anchor() < run_ns) loop->tick();
+      counters = loop->counters();
+      span = loop->nextRelease() - loop->anchor();
+      *timing = loop->timing();
+    };
+    if (spin_us > 0) {
+      PosixSpinClock clock(Nanos(spin_us * 1e3));
+      run(clock);
+    } else {
+      PosixClock clock;
+      run(clock);
+    }
     control_done.store(true, std::memory_order_release);
   });
 
