@@ -47,11 +47,7 @@ Stats stats(std::vector<double> v) {
   return {at(0.5), at(0.99), at(0.999), v[n - 1], s / double(n)};
 }
 
-double nowUs() {
-  timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return 1e6 * double(t.tv_sec) + 1e-3 * double(t.tv_nsec);
-}
+double nowUs() { return 1e-3 * double(keel::test::MonotonicClock::nowNs()); }  // the controller's clock
 
 volatile double g_sink = 0;  // keeps the reference chain from being optimised away
 

@@ -19,7 +19,6 @@
 #include "keel_sim/tron1_scenarios.hpp"
 
 namespace {
-int run(int argc, char** argv);
 
 // Nothing silently ignored: a --set key that no part of the run read fails the run (exit 2),
 // after its results are printed.
@@ -30,18 +29,7 @@ int checkUnread(const keel::sim::Settings& settings, int rc) {
                  "host_tests/sim/README.md lists them)\n", k.c_str());
   return unread.empty() ? rc : 2;
 }
-}  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "keel-sim: %s\n", e.what());
-    return 2;
-  }
-}
-
-namespace {
 int run(int argc, char** argv) {
   std::string robot = "g1", scenario = "stand", csv, plot;
   keel::sim::Settings settings;
@@ -113,3 +101,12 @@ int run(int argc, char** argv) {
   return checkUnread(settings, r.pass ? 0 : 1);
 }
 }  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "keel-sim: %s\n", e.what());
+    return 2;
+  }
+}

@@ -666,6 +666,9 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
   Eigen::Vector3d push_f = Eigen::Vector3d::Zero();
   const double tol = 1e-6;
   double fric_excess = -1e300, uni_excess = -1e300;  // max over the ok ticks [N] (JSON)
+  // diagnostics switches, read once (not per tick)
+  const bool verbose = s.get("verbose", 0) != 0;
+  const int diag = int(s.get("diag", 0)), diag_contacts = int(s.get("diag_contacts", 0));
   for (int k = 0; k < ticks; ++k) {
     const double t = k * dt;
     simbody::VecX qs, vs;
@@ -696,7 +699,7 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
       QpFault::force_cap = kn.force_qp_cap;
       faults.corruptSensing(k, q_sense, v_sense);
     }
-    if (s.get("verbose", 0) != 0 && k % 250 == 0)
+    if (verbose && k % 250 == 0)
       std::fprintf(stderr, "t=%.2f hip_roll L/R %.3f %.3f ankle_roll L/R %.3f %.3f\n", t, q[7 + 1], q[7 + 7], q[7 + 5],
                    q[7 + 11]);
     // references
@@ -759,7 +762,7 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
                    out.limits_changed, out.tau.data(), out.torque_limit_scale);
     // --set diag=N: every N ticks, the task residuals of the commanded v̇ (rows of this tick) and,
     // for the hierarchical QP, each level's status, rank, iterations and residual (stderr)
-    if (const int diag = int(s.get("diag", 0)); diag > 0 && k % diag == 0) {
+    if (diag > 0 && k % diag == 0) {
       const auto& R = ctrl->rows;
       auto res = [&](const auto& t) {
         double e = 0;
@@ -795,7 +798,7 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
       tau_ratio = std::max(tau_ratio, std::abs(out.tau[j]) / g1::kEffortLimit[j]);
     }
     if (out.status != keel::wbc::ControllerStatus::kOk) {
-      if (r->fallback_ticks == 0 && s.get("verbose", 0) != 0) {
+      if (r->fallback_ticks == 0 && verbose) {
         std::fprintf(stderr, "t=%.3f first fallback: %s qp=%s\n", t, keel::wbc::toString(out.status),
                      keel::qp::toString(out.qp_status));
         for (int j = 0; j < kNj; ++j)
@@ -805,7 +808,7 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
       }
       ++r->fallback_ticks;
     } else {
-      if (s.get("verbose", 0) != 0) {
+      if (verbose) {
         thread_local int last_det = 0;  // the showcase runs scenarios on several threads
         int det = 0;
         for (int c = 0; c < 8; ++c) det |= ctrl->contacts.contact[c].detached() ? (1 << c) : 0;
@@ -912,7 +915,7 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
     }
     // --set diag_contacts=N: every N ticks, per sole sphere: plant force, commanded force and
     // horizontal travel of the centre since the last tick it was printed (stderr)
-    if (const int dc = int(s.get("diag_contacts", 0)); dc > 0 && k % dc == 0) {
+    if (diag_contacts > 0 && k % diag_contacts == 0) {
       thread_local std::vector<Eigen::Vector2d> last(8, Eigen::Vector2d::Zero());
       const auto& pc = plant.contacts();
       std::fprintf(stderr, "t=%.3f\n", t);
@@ -1020,12 +1023,14 @@ int runShowcase(const Settings& s) {
   // used) and run afterwards, one direction per worker thread (--set jobs=N, default: the
   // number of cores). Every run is deterministic and independent of the others (own plant,
   // own controller, no shared state), so the results do not depend on the number of workers.
+  std::vector<Settings> push_set;  // per direction: the 80 % push, which the bisection varies
   std::vector<Result> r80s;
   for (int d = 0; d < 360; d += 45) {
     Settings ps = base;
     ps.values["dir"] = std::to_string(d);
     ps.values["fraction"] = "0.8";
     r80s.push_back(run("push", ps, "push_" + std::to_string(d) + "_80pct"));
+    push_set.push_back(ps);
   }
   run("squat", base, "squat");
   run("single_leg", base, "single_leg");
@@ -1037,9 +1042,7 @@ int runShowcase(const Settings& s) {
   std::vector<PushRow> pushes(r80s.size());
   auto bisect = [&](size_t i) {
     const Result& r80 = r80s[i];
-    Settings ps = base;
-    ps.values["dir"] = std::to_string(45 * int(i));
-    ps.values["fraction"] = "0.8";
+    Settings ps = push_set[i];
     double lo = r80.survived ? r80.push_impulse : 0, hi = r80.survived ? 2.5 * r80.push_bound : r80.push_impulse;
     long fb = r80.survived ? r80.fallback_ticks : 0;
     for (int k = 0; k < steps; ++k) {
@@ -1054,7 +1057,7 @@ int runShowcase(const Settings& s) {
         hi = mid;
       }
     }
-    pushes[i] = {45.0 * double(i), r80.push_bound, lo, r80.pass ? 1.0 : 0.0, fb};
+    pushes[i] = {r80.push_dir_deg, r80.push_bound, lo, r80.pass ? 1.0 : 0.0, fb};
   };
   const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
   const int jobs = std::clamp(int(s.get("jobs", cores)), 1, int(pushes.size()));
