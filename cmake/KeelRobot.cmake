@@ -9,36 +9,47 @@
 # Works from a Keel checkout (add_subdirectory) and from an installed Keel (find_package(keel)).
 include_guard(GLOBAL)
 
-# KEEL_DYNAMICS_ARCH_FLAGS: extra compile flags for the generated dynamics libraries only (the
-# controller, the QP solver and the tests keep the project's flags).
+# KEEL_ARCH_FLAGS: extra ISA flags for Keel's compute kernels in native (not cross) builds: the
+# generated dynamics libraries, the QP solver (keel_qp) and the host tests' controller
+# instantiations (keel_test_controllers: keel-sim, the tick bench, the timing gate). The rest of
+# the build (tests, Simbody code, the loop runtime) keeps the project's flags.
 #   auto (default)  native x86-64 builds: -mavx2 when the build machine's CPU and OS support AVX2
-#                   (a probe is run at configure time, result cached in KEEL_HOST_HAS_AVX2), and
-#                   GCC's SLP vectoriser off (-fno-tree-slp-vectorize; clang: -fno-slp-vectorize).
+#                   (a probe is run at configure time, result cached in KEEL_HOST_HAS_AVX2); the
+#                   generated dynamics also get GCC's SLP vectoriser off (-fno-tree-slp-vectorize;
+#                   clang: -fno-slp-vectorize), the QP solver and the controllers keep it on.
 #                   Cross builds, other CPUs, KEEL_DETERMINISTIC=OFF: nothing.
 #   none            nothing: the flags of the rest of the build (portable x86-64 baseline binaries)
-#   anything else   used as given (e.g. "-mavx2"); not applied when cross-compiling.
-# Why (keel_dynamics_bench medians, G1, GCC 12 -O3, pinned, Intel Xeon 2.6 GHz VM, 2026-12-15):
-# the straight-line body recursions are long SSA chains with far more live values than registers.
-# The VEX (3-operand) encoding of -mavx2 removes the register copies of SSE2's destructive
-# 2-operand form (rnea 11.5 k -> 8.9 k instructions, crba 12.9 k -> 9.9 k); the SLP vectoriser
-# packs pairs of scalar chains into vectors and pays for it in shuffles: with it on, -mavx2 made
-# centerOfMass 6 % and centerOfMassDrift 11 % slower. With both (auto) against none:
+#   anything else   used as given (e.g. "-mavx2"), for all three; not applied when cross-compiling.
+# Why, generated dynamics (keel_dynamics_bench medians, G1, GCC 12 -O3, pinned, Intel Xeon 2.6 GHz
+# VM, 2026-12-15): the straight-line body recursions are long SSA chains with far more live values
+# than registers. The VEX (3-operand) encoding of -mavx2 removes the register copies of SSE2's
+# destructive 2-operand form (rnea 11.5 k -> 8.9 k instructions, crba 12.9 k -> 9.9 k); the SLP
+# vectoriser packs pairs of scalar chains into vectors and pays for it in shuffles: with it on,
+# -mavx2 made centerOfMass 6 % and centerOfMassDrift 11 % slower. With both (auto) against none:
 # crba 1.59 -> 0.93 us, centerOfMass 0.86 -> 0.68, frameJacobians4 0.93 -> 0.78,
 # frameJacobianDrifts4 1.01 -> 0.89, centroidalMap 1.89 -> 1.27, centroidalMomentum 3.14 -> 2.66,
 # fused update 4.89 -> 4.34; rnea (1.15) and nonLinearEffects (1.15) unchanged.
+# Why, QP solver and controllers (callgrind, 2026-12-17): the solver's loops (four-accumulator
+# dots, axpys, the triangular solves) are vectorised by SLP into 4-wide AVX lanes in the same
+# fixed order; instructions per solve on ../shared/qp: traj A warm 243 k -> 203 k, switch warm
+# 275 k -> 231 k, hard 2.84 M -> 2.28 M (-16...-20 %), solution files byte-identical; the G1 tick
+# (tick gate) 448 k -> 387 k instructions in double support, 782 k -> 658 k at a contact switch.
 # Results stay bitwise: no FMA (-mavx2 does not imply -mfma; -ffp-contract=off), no reassociation,
 # only the encoding and the vector packing change. host_tests/codegen's reference vectors and the
 # aarch64 torque hash (keel_timing_torque_hash_vs_host) compare the host build with the cross
 # builds bitwise. ABI-safe: keel::deterministic defines EIGEN_DONT_VECTORIZE, which sets Eigen's
 # static alignment to 0 whatever the ISA, so Data<S> has the same layout in every TU.
+# Binaries built with auto run on the build machine's CPU class: for host binaries that must run
+# on any x86-64 (or an installed keel_qp linked elsewhere), configure with KEEL_ARCH_FLAGS=none.
 # Do NOT use -march=native or -mfma: GCC 12's SLP vectoriser then emits vfmaddsub in the G1 code
 # despite -ffp-contract=off, and the results are no longer bitwise.
-set(KEEL_DYNAMICS_ARCH_FLAGS "auto" CACHE STRING
-    "Extra flags for the generated dynamics: auto (AVX2 if the build machine has it, no SLP), none, or flags")
+set(KEEL_ARCH_FLAGS "auto" CACHE STRING
+    "Extra ISA flags for the generated dynamics, the QP solver and the host controllers: auto (AVX2 if the build machine has it), none, or flags")
 
-function(keel_resolve_dynamics_arch_flags out)
+# keel_resolve_arch_flags(<out>): the ISA flags of KEEL_ARCH_FLAGS for this build (maybe empty).
+function(keel_resolve_arch_flags out)
   set(flags "")
-  if(KEEL_DYNAMICS_ARCH_FLAGS STREQUAL "auto")
+  if(KEEL_ARCH_FLAGS STREQUAL "auto")
     if(NOT CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$"
        AND CMAKE_CXX_COMPILER_ID MATCHES "^(GNU|Clang)$" AND NOT (DEFINED KEEL_DETERMINISTIC AND NOT KEEL_DETERMINISTIC))
       if(NOT DEFINED KEEL_HOST_HAS_AVX2)
@@ -57,23 +68,46 @@ function(keel_resolve_dynamics_arch_flags out)
       if(KEEL_HOST_HAS_AVX2)
         list(APPEND flags -mavx2)
       endif()
-      if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-        list(APPEND flags -fno-tree-slp-vectorize)
-      else()
-        list(APPEND flags -fno-slp-vectorize)
-      endif()
     endif()
-  elseif(NOT KEEL_DYNAMICS_ARCH_FLAGS STREQUAL "none" AND KEEL_DYNAMICS_ARCH_FLAGS AND NOT CMAKE_CROSSCOMPILING)
+  elseif(NOT KEEL_ARCH_FLAGS STREQUAL "none" AND KEEL_ARCH_FLAGS AND NOT CMAKE_CROSSCOMPILING)
     if(DEFINED KEEL_DETERMINISTIC AND NOT KEEL_DETERMINISTIC)
-      message(FATAL_ERROR "KEEL_DYNAMICS_ARCH_FLAGS needs KEEL_DETERMINISTIC=ON (EIGEN_DONT_VECTORIZE keeps the ABI)")
+      message(FATAL_ERROR "KEEL_ARCH_FLAGS needs KEEL_DETERMINISTIC=ON (EIGEN_DONT_VECTORIZE keeps the ABI)")
     endif()
-    separate_arguments(flags NATIVE_COMMAND "${KEEL_DYNAMICS_ARCH_FLAGS}")
+    separate_arguments(flags NATIVE_COMMAND "${KEEL_ARCH_FLAGS}")
   endif()
   set(${out} "${flags}" PARENT_SCOPE)
 endfunction()
 
+# keel_arch_isa(<out>): "avx2" when the resolved flags contain -mavx2, else "baseline" (the key of
+# the tick gate's budget column, host_tests/timing/instruction_budgets.txt).
+function(keel_arch_isa out)
+  keel_resolve_arch_flags(flags)
+  if("-mavx2" IN_LIST flags)
+    set(${out} avx2 PARENT_SCOPE)
+  else()
+    set(${out} baseline PARENT_SCOPE)
+  endif()
+endfunction()
+
+# keel_apply_arch_flags(<target>): KEEL_ARCH_FLAGS on a QP or controller target.
+function(keel_apply_arch_flags target)
+  keel_resolve_arch_flags(flags)
+  if(flags)
+    target_compile_options(${target} PRIVATE ${flags})
+  endif()
+endfunction()
+
+# keel_apply_dynamics_arch_flags(<target>): KEEL_ARCH_FLAGS on a generated dynamics library, with
+# the SLP vectoriser off under auto (see above).
 function(keel_apply_dynamics_arch_flags target)
-  keel_resolve_dynamics_arch_flags(flags)
+  keel_resolve_arch_flags(flags)
+  if(flags AND KEEL_ARCH_FLAGS STREQUAL "auto")
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      list(APPEND flags -fno-tree-slp-vectorize)
+    else()
+      list(APPEND flags -fno-slp-vectorize)
+    endif()
+  endif()
   if(flags)
     target_compile_options(${target} PRIVATE ${flags})
   endif()

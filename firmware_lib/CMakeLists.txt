@@ -19,9 +19,11 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
 endif()
 
 # keel_qp: the QP solver's explicit instantiations (templates in include/keel/qp/), compiled with
-# the firmware flags; -fstack-usage writes solver_instances.cpp.su into the build tree.
+# the firmware flags and KEEL_ARCH_FLAGS (AVX2 on native x86-64 builds, cmake/KeelRobot.cmake);
+# -fstack-usage writes solver_instances.cpp.su into the build tree.
 add_library(keel_qp STATIC src/qp/solver_instances.cpp)
 add_library(keel::qp ALIAS keel_qp)
 target_link_libraries(keel_qp PUBLIC keel_firmware PRIVATE keel_firmware_flags)
 target_link_libraries(keel_qp INTERFACE keel_deterministic)
 target_compile_options(keel_qp PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fstack-usage>)
+keel_apply_arch_flags(keel_qp)

@@ -8,5 +8,5 @@ foreach(robot g1 tron1)
   # keel_deterministic is PUBLIC: EIGEN_DONT_VECTORIZE changes Eigen's ABI, so every user of the
   # headers must see it too.
   target_link_libraries(keel_${robot} PUBLIC keel::firmware keel::deterministic PRIVATE keel::firmware_flags)
-  keel_apply_dynamics_arch_flags(keel_${robot})  # KEEL_DYNAMICS_ARCH_FLAGS (cmake/KeelRobot.cmake)
+  keel_apply_dynamics_arch_flags(keel_${robot})  # KEEL_ARCH_FLAGS (cmake/KeelRobot.cmake)
 endforeach()

@@ -17,5 +17,6 @@ if(TARGET keel_g1 AND TARGET keel_tron1 AND TARGET keel_qp)
   target_link_libraries(keel_test_controllers PUBLIC keel::g1 keel::tron1 keel::qp keel::firmware
                         PRIVATE keel::firmware_flags)
   target_compile_options(keel_test_controllers PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fstack-usage>)
+  keel_apply_arch_flags(keel_test_controllers)  # KEEL_ARCH_FLAGS, as the QP solver (cmake/KeelRobot.cmake)
   add_library(keel::test_controllers ALIAS keel_test_controllers)
 endif()

@@ -79,9 +79,10 @@ if(TARGET keel_g1 AND TARGET keel_qp)
   # Not in the sanitizer build: valgrind cannot run ASan binaries, and instrumented code's
   # instruction counts are not the product's.
   if(KEEL_VALGRIND AND NOT KEEL_SANITIZE)
+    keel_arch_isa(_isa)  # the budget column: avx2 or baseline (KEEL_ARCH_FLAGS, cmake/KeelRobot.cmake)
     add_test(NAME keel_timing_instruction_budgets
              COMMAND keel_g1_tick_count gate ${CMAKE_CURRENT_SOURCE_DIR}/instruction_budgets.txt
-                     ${CMAKE_CURRENT_BINARY_DIR}/callgrind)
+                     ${CMAKE_CURRENT_BINARY_DIR}/callgrind ${_isa})
     set_tests_properties(keel_timing_instruction_budgets PROPERTIES LABELS "timing;budget" TIMEOUT 900)
   endif()
 endif()

@@ -1,6 +1,6 @@
 // keel_g1_tick_count: the deterministic instruction-count gate of the G1 controller tick (issue 5).
 //
-//   keel_g1_tick_count gate <budgets.txt> <work dir>   run by CTest: runs itself under
+//   keel_g1_tick_count gate <budgets.txt> <work dir> <isa>   run by CTest: runs itself under
 //       env -i valgrind --tool=callgrind --instr-atstart=no --collect-atstart=no, reads the dumps,
 //       checks the budgets and the worst-case bound; exit 0 = pass
 //   keel_g1_tick_count measure                          (what runs under valgrind)
@@ -16,8 +16,10 @@
 // Each is one call of Controller::tick(q, v) (model update, assembly, QP, torques), the
 // references already applied.
 //
-// Budgets (budgets.txt, "<name> <instructions>" per line): the gate fails when a count exceeds
-// its budget by more than 5 %. Budgets are only ever lowered: when a change makes a tick
+// Budgets (budgets.txt, "<name> <avx2> <baseline>" per line: one column per instruction set of
+// the QP solver, the controller and the generated dynamics — KEEL_ARCH_FLAGS, cmake/KeelRobot.cmake;
+// <isa> names the column, CMake passes the one this build uses): the gate fails when a count
+// exceeds its budget by more than 5 %. Budgets are only ever lowered: when a change makes a tick
 // cheaper, lower its budget in the same commit (the gate prints a hint below 90 %); never raise
 // one to make the gate pass — find what got slower.
 //
@@ -192,7 +194,7 @@ std::map<std::string, std::uint64_t> readDumps(const std::string& dir, int n_max
   return r;
 }
 
-int gate(const char* self, const std::string& budgets_path, const std::string& dir) {
+int gate(const char* self, const std::string& budgets_path, const std::string& dir, const std::string& isa) {
   ::mkdir(dir.c_str(), 0755);
   std::system(("rm -f '" + dir + "'/cg.out*").c_str());
   const std::string log = dir + "/measure.txt";
@@ -279,13 +281,25 @@ int gate(const char* self, const std::string& budgets_path, const std::string& d
       std::printf("FAIL: cannot read %s\n", budgets_path.c_str());
       return 1;
     }
+    int column = -1;  // 0: avx2, 1: baseline
+    if (isa == "avx2") column = 0;
+    if (isa == "baseline") column = 1;
+    if (column < 0) {
+      std::printf("FAIL: unknown instruction set '%s' (avx2 or baseline)\n", isa.c_str());
+      return 1;
+    }
+    std::printf("budgets: column %s of %s\n", isa.c_str(), budgets_path.c_str());
     std::string line;
     while (std::getline(f, line)) {
       if (line.empty() || line[0] == '#') continue;
       std::istringstream is(line);
       std::string name;
-      std::uint64_t b;
-      if (is >> name >> b) budget[name] = b;
+      std::uint64_t b[2];
+      if (!(is >> name >> b[0] >> b[1])) {
+        std::printf("FAIL: %s: expected '<name> <avx2> <baseline>', got '%s'\n", budgets_path.c_str(), line.c_str());
+        return 1;
+      }
+      budget[name] = b[column];
     }
   }
   const char* gated[4] = {"double_support", "single_support", "contact_switch", "forced_cap"};
@@ -322,13 +336,13 @@ int gate(const char* self, const std::string& budgets_path, const std::string& d
 
 int main(int argc, char** argv) {
   if (argc >= 2 && std::strcmp(argv[1], "measure") == 0) return measure();
-  if (argc >= 4 && std::strcmp(argv[1], "gate") == 0) {
+  if (argc == 5 && std::strcmp(argv[1], "gate") == 0) {
     char self[4096];
     const ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
     if (n <= 0) return 2;
     self[n] = 0;
-    return gate(self, argv[2], argv[3]);
+    return gate(self, argv[2], argv[3], argv[4]);
   }
-  std::fprintf(stderr, "usage: keel_g1_tick_count gate <budgets.txt> <work dir> | measure\n");
+  std::fprintf(stderr, "usage: keel_g1_tick_count gate <budgets.txt> <work dir> <avx2|baseline> | measure\n");
   return 2;
 }
