@@ -195,6 +195,12 @@ std::map<std::string, std::uint64_t> readDumps(const std::string& dir, int n_max
 }
 
 int gate(const char* self, const std::string& budgets_path, const std::string& dir, const std::string& isa) {
+  // The budget column, checked before the (40 s) measurement.
+  const int column = isa == "avx2" ? 0 : isa == "baseline" ? 1 : -1;
+  if (column < 0) {
+    std::printf("FAIL: unknown instruction set '%s' (avx2 or baseline)\n", isa.c_str());
+    return 1;
+  }
   ::mkdir(dir.c_str(), 0755);
   std::system(("rm -f '" + dir + "'/cg.out*").c_str());
   const std::string log = dir + "/measure.txt";
@@ -279,13 +285,6 @@ int gate(const char* self, const std::string& budgets_path, const std::string& d
     std::ifstream f(budgets_path);
     if (!f) {
       std::printf("FAIL: cannot read %s\n", budgets_path.c_str());
-      return 1;
-    }
-    int column = -1;  // 0: avx2, 1: baseline
-    if (isa == "avx2") column = 0;
-    if (isa == "baseline") column = 1;
-    if (column < 0) {
-      std::printf("FAIL: unknown instruction set '%s' (avx2 or baseline)\n", isa.c_str());
       return 1;
     }
     std::printf("budgets: column %s of %s\n", isa.c_str(), budgets_path.c_str());
