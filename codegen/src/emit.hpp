@@ -72,6 +72,7 @@ std::string jname(const Model& m, int b);
 void emitJointSinCos(Code& c, const std::string& prefix);  ///< <prefix><joint> = sinCos(q) of every revolute joint
 void emitKinematics(Code& c);                 ///< R_, p_ for every body, joint sin/cos once
 void emitLinkAndFrameOutputs(Code& c);        ///< d.R_WL/p_WL, d.R_WF/p_WF and locals pF_<frame>
+void emitFrameOutput(Code& c, const OpFrame& f);  ///< d.R_WF/p_WF[f] and the local pF_<f> of one frame
 void emitMotionSubspaces(Code& c);            ///< Sw_, Sv_
 void emitFrameJacobians(Code& c);             ///< d.J[...]
 void emitFrameJacobian(Code& c, const OpFrame& f);  ///< d.J[f] of one frame

@@ -136,29 +136,29 @@ std::vector<Fn> functions(const Model& m) {
         emitFrameDrifts(c, false);
       });
   const char* kFrames = ", const OpFrame::Id* frames, int count";
+  // The subset functions place only the listed frames (R_WF, p_WF), inside each frame's pass: the
+  // link placements R_WL/p_WL (forwardKinematics) are not written (G1, 4 frames: -2.0 k of 8.2 k
+  // instructions per call).
   add("frameJacobiansOf",
-      "Forward kinematics + J[f] for the count frames listed in frames only (count <= OpFrame::kCount; the other J are not written).",
+      "Forward kinematics of the bodies + R_WF[f], p_WF[f], J[f] for the count frames listed in frames only (count <= OpFrame::kCount; other frames, R_WL and p_WL are not written).",
       std::string(kQ) + kFrames, [&](Code& c) {
         c.line("//@@pass kinematics");
         emitKinematics(c);
-        c.line("//@@pass placements");
-        emitLinkAndFrameOutputs(c);
         c.line("//@@pass motionSubspaces");
         emitMotionSubspaces(c);
         for (const OpFrame& f : m.frames) {
           c.line("//@@pass frameJacobian_" + f.name);
-          c.comment("---- frame Jacobian of " + f.name + ", LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v");
+          c.comment("---- placement and frame Jacobian of " + f.name + ", LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v");
+          emitFrameOutput(c, f);
           emitFrameJacobian(c, f);
         }
       });
   fns.back().frame_pass = "frameJacobian";
   add("frameJacobianDriftsOf",
-      "Forward kinematics + Jdot_v[f] for the count frames listed in frames only (count <= OpFrame::kCount).",
+      "Forward kinematics of the bodies + R_WF[f], p_WF[f], Jdot_v[f] for the count frames listed in frames only (count <= OpFrame::kCount; other frames, R_WL and p_WL are not written).",
       std::string(kQ) + kV + kFrames, [&](Code& c) {
         c.line("//@@pass kinematics");
         emitKinematics(c);
-        c.line("//@@pass placements");
-        emitLinkAndFrameOutputs(c);
         c.line("//@@pass motionSubspaces");
         emitMotionSubspaces(c);
         c.line("//@@pass velocities");
@@ -167,7 +167,8 @@ std::vector<Fn> functions(const Model& m) {
         emitAccelerations(c, AccelMode::Bias);
         for (const OpFrame& f : m.frames) {
           c.line("//@@pass frameDrift_" + f.name);
-          c.comment("---- frame drift of " + f.name + " (classical acceleration of the origin at a = 0, World)");
+          c.comment("---- placement and frame drift of " + f.name + " (classical acceleration of the origin at a = 0, World)");
+          emitFrameOutput(c, f);
           emitFrameDrift(c, f, false);
         }
       });

@@ -105,27 +105,34 @@ void emitKinematics(Code& c) {
   }
 }
 
+namespace {
+/// Rout/pout = the World placement of pose X on body `body` (R_WB R_BX, p_WB + p_B + R_B X.p).
+void emitPlacement(Code& c, const std::string& Rout, const std::string& pout, int body, const Pose& X) {
+  const std::string b = bname(c.model, body);
+  if (isIdentity(X.R)) {
+    c.line("keel::spatial::storeBlock(" + Rout + ", 0, 0, R_" + b + ");");
+  } else {
+    for (int k = 0; k < 3; ++k)
+      c.line("keel::spatial::storeCol(" + Rout + ", 0, " + idx(k) + ", " + c.colComb("R_" + b, X.R.col(k)) + ");");
+  }
+  const std::string s = Code::sum({c.ref("p_WB"), c.ref("p_" + b), c.colComb("R_" + b, X.p)});
+  c.line(s.empty() ? pout + ".setZero();" : "keel::spatial::storeSeg(" + pout + ", 0, " + s + ");");
+}
+}  // namespace
+
+void emitFrameOutput(Code& c, const OpFrame& f) {
+  const Model& m = c.model;
+  emitPlacement(c, "d.R_WF[OpFrame::" + f.name + "]", "d.p_WF[OpFrame::" + f.name + "]", f.body, f.X_BF);
+  c.def(V3, "pF_" + f.name, {c.ref("p_" + bname(m, f.body)), c.colComb("R_" + bname(m, f.body), f.X_BF.p)});
+}
+
 void emitLinkAndFrameOutputs(Code& c) {
   const Model& m = c.model;
   c.comment("---- link and operational frame placements (World)");
-  auto place = [&](const std::string& Rout, const std::string& pout, int body, const Pose& X) {
-    const std::string b = bname(m, body);
-    if (isIdentity(X.R)) {
-      c.line("keel::spatial::storeBlock(" + Rout + ", 0, 0, R_" + b + ");");
-    } else {
-      for (int k = 0; k < 3; ++k)
-        c.line("keel::spatial::storeCol(" + Rout + ", 0, " + idx(k) + ", " + c.colComb("R_" + b, X.R.col(k)) + ");");
-    }
-    const std::string s = Code::sum({c.ref("p_WB"), c.ref("p_" + b), c.colComb("R_" + b, X.p)});
-    c.line(s.empty() ? pout + ".setZero();" : "keel::spatial::storeSeg(" + pout + ", 0, " + s + ");");
-  };
   for (std::size_t l = 0; l < m.links.size(); ++l)
-    place("d.R_WL[Link::" + m.links[l].name + "]", "d.p_WL[Link::" + m.links[l].name + "]", m.links[l].body,
-          m.links[l].X_BL);
-  for (const OpFrame& f : m.frames) {
-    place("d.R_WF[OpFrame::" + f.name + "]", "d.p_WF[OpFrame::" + f.name + "]", f.body, f.X_BF);
-    c.def(V3, "pF_" + f.name, {c.ref("p_" + bname(m, f.body)), c.colComb("R_" + bname(m, f.body), f.X_BF.p)});
-  }
+    emitPlacement(c, "d.R_WL[Link::" + m.links[l].name + "]", "d.p_WL[Link::" + m.links[l].name + "]", m.links[l].body,
+                  m.links[l].X_BL);
+  for (const OpFrame& f : m.frames) emitFrameOutput(c, f);
 }
 
 void emitMotionSubspaces(Code& c) {

@@ -1040,414 +1040,496 @@ template <typename S>
 
 template <typename S>
 [[gnu::noinline]] void frameJacobian_left_contact_0(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame Jacobian of left_contact_0, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  // ---- placement and frame Jacobian of left_contact_0, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  keel::spatial::storeBlock(d.R_WF[OpFrame::left_contact_0], 0, 0, w.R_left_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::left_contact_0], 0, w.p_WB + w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_left_ankle_roll_link.col(1) * S(0.025000000000000001) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  const Vec3<S> pF_left_contact_0 = w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_left_ankle_roll_link.col(1) * S(0.025000000000000001) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003));
   keel::spatial::storeBlock(d.J[OpFrame::left_contact_0], 0, 0, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 3, w.R_pelvis.col(0).cross(w.pF_left_contact_0));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 4, w.R_pelvis.col(1).cross(w.pF_left_contact_0));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 5, w.R_pelvis.col(2).cross(w.pF_left_contact_0));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 3, w.R_pelvis.col(0).cross(pF_left_contact_0));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 4, w.R_pelvis.col(1).cross(pF_left_contact_0));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 5, w.R_pelvis.col(2).cross(pF_left_contact_0));
   keel::spatial::storeBlock(d.J[OpFrame::left_contact_0], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 11, w.Sv_left_ankle_roll_link + w.Sw_left_ankle_roll_link.cross(w.pF_left_contact_0));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 11, w.Sv_left_ankle_roll_link + w.Sw_left_ankle_roll_link.cross(pF_left_contact_0));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 3, 11, w.Sw_left_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 10, w.Sv_left_ankle_pitch_link + w.Sw_left_ankle_pitch_link.cross(w.pF_left_contact_0));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 10, w.Sv_left_ankle_pitch_link + w.Sw_left_ankle_pitch_link.cross(pF_left_contact_0));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 3, 10, w.Sw_left_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 9, w.Sv_left_knee_link + w.Sw_left_knee_link.cross(w.pF_left_contact_0));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 9, w.Sv_left_knee_link + w.Sw_left_knee_link.cross(pF_left_contact_0));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 3, 9, w.Sw_left_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 8, w.Sv_left_hip_yaw_link + w.Sw_left_hip_yaw_link.cross(w.pF_left_contact_0));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 8, w.Sv_left_hip_yaw_link + w.Sw_left_hip_yaw_link.cross(pF_left_contact_0));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 3, 8, w.Sw_left_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 7, w.Sv_left_hip_roll_link + w.Sw_left_hip_roll_link.cross(w.pF_left_contact_0));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 7, w.Sv_left_hip_roll_link + w.Sw_left_hip_roll_link.cross(pF_left_contact_0));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 3, 7, w.Sw_left_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 6, w.Sv_left_hip_pitch_link + w.Sw_left_hip_pitch_link.cross(w.pF_left_contact_0));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 6, w.Sv_left_hip_pitch_link + w.Sw_left_hip_pitch_link.cross(pF_left_contact_0));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 3, 6, w.Sw_left_hip_pitch_link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameJacobian_left_contact_1(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame Jacobian of left_contact_1, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  // ---- placement and frame Jacobian of left_contact_1, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  keel::spatial::storeBlock(d.R_WF[OpFrame::left_contact_1], 0, 0, w.R_left_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::left_contact_1], 0, w.p_WB + w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_left_ankle_roll_link.col(1) * S(-0.025000000000000001) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  const Vec3<S> pF_left_contact_1 = w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_left_ankle_roll_link.col(1) * S(-0.025000000000000001) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003));
   keel::spatial::storeBlock(d.J[OpFrame::left_contact_1], 0, 0, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 3, w.R_pelvis.col(0).cross(w.pF_left_contact_1));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 4, w.R_pelvis.col(1).cross(w.pF_left_contact_1));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 5, w.R_pelvis.col(2).cross(w.pF_left_contact_1));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 3, w.R_pelvis.col(0).cross(pF_left_contact_1));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 4, w.R_pelvis.col(1).cross(pF_left_contact_1));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 5, w.R_pelvis.col(2).cross(pF_left_contact_1));
   keel::spatial::storeBlock(d.J[OpFrame::left_contact_1], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 11, w.Sv_left_ankle_roll_link + w.Sw_left_ankle_roll_link.cross(w.pF_left_contact_1));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 11, w.Sv_left_ankle_roll_link + w.Sw_left_ankle_roll_link.cross(pF_left_contact_1));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 3, 11, w.Sw_left_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 10, w.Sv_left_ankle_pitch_link + w.Sw_left_ankle_pitch_link.cross(w.pF_left_contact_1));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 10, w.Sv_left_ankle_pitch_link + w.Sw_left_ankle_pitch_link.cross(pF_left_contact_1));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 3, 10, w.Sw_left_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 9, w.Sv_left_knee_link + w.Sw_left_knee_link.cross(w.pF_left_contact_1));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 9, w.Sv_left_knee_link + w.Sw_left_knee_link.cross(pF_left_contact_1));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 3, 9, w.Sw_left_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 8, w.Sv_left_hip_yaw_link + w.Sw_left_hip_yaw_link.cross(w.pF_left_contact_1));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 8, w.Sv_left_hip_yaw_link + w.Sw_left_hip_yaw_link.cross(pF_left_contact_1));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 3, 8, w.Sw_left_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 7, w.Sv_left_hip_roll_link + w.Sw_left_hip_roll_link.cross(w.pF_left_contact_1));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 7, w.Sv_left_hip_roll_link + w.Sw_left_hip_roll_link.cross(pF_left_contact_1));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 3, 7, w.Sw_left_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 6, w.Sv_left_hip_pitch_link + w.Sw_left_hip_pitch_link.cross(w.pF_left_contact_1));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 6, w.Sv_left_hip_pitch_link + w.Sw_left_hip_pitch_link.cross(pF_left_contact_1));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 3, 6, w.Sw_left_hip_pitch_link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameJacobian_left_contact_2(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame Jacobian of left_contact_2, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  // ---- placement and frame Jacobian of left_contact_2, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  keel::spatial::storeBlock(d.R_WF[OpFrame::left_contact_2], 0, 0, w.R_left_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::left_contact_2], 0, w.p_WB + w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(0.12) + w.R_left_ankle_roll_link.col(1) * S(0.029999999999999999) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  const Vec3<S> pF_left_contact_2 = w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(0.12) + w.R_left_ankle_roll_link.col(1) * S(0.029999999999999999) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003));
   keel::spatial::storeBlock(d.J[OpFrame::left_contact_2], 0, 0, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 3, w.R_pelvis.col(0).cross(w.pF_left_contact_2));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 4, w.R_pelvis.col(1).cross(w.pF_left_contact_2));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 5, w.R_pelvis.col(2).cross(w.pF_left_contact_2));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 3, w.R_pelvis.col(0).cross(pF_left_contact_2));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 4, w.R_pelvis.col(1).cross(pF_left_contact_2));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 5, w.R_pelvis.col(2).cross(pF_left_contact_2));
   keel::spatial::storeBlock(d.J[OpFrame::left_contact_2], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 11, w.Sv_left_ankle_roll_link + w.Sw_left_ankle_roll_link.cross(w.pF_left_contact_2));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 11, w.Sv_left_ankle_roll_link + w.Sw_left_ankle_roll_link.cross(pF_left_contact_2));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 3, 11, w.Sw_left_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 10, w.Sv_left_ankle_pitch_link + w.Sw_left_ankle_pitch_link.cross(w.pF_left_contact_2));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 10, w.Sv_left_ankle_pitch_link + w.Sw_left_ankle_pitch_link.cross(pF_left_contact_2));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 3, 10, w.Sw_left_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 9, w.Sv_left_knee_link + w.Sw_left_knee_link.cross(w.pF_left_contact_2));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 9, w.Sv_left_knee_link + w.Sw_left_knee_link.cross(pF_left_contact_2));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 3, 9, w.Sw_left_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 8, w.Sv_left_hip_yaw_link + w.Sw_left_hip_yaw_link.cross(w.pF_left_contact_2));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 8, w.Sv_left_hip_yaw_link + w.Sw_left_hip_yaw_link.cross(pF_left_contact_2));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 3, 8, w.Sw_left_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 7, w.Sv_left_hip_roll_link + w.Sw_left_hip_roll_link.cross(w.pF_left_contact_2));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 7, w.Sv_left_hip_roll_link + w.Sw_left_hip_roll_link.cross(pF_left_contact_2));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 3, 7, w.Sw_left_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 6, w.Sv_left_hip_pitch_link + w.Sw_left_hip_pitch_link.cross(w.pF_left_contact_2));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 6, w.Sv_left_hip_pitch_link + w.Sw_left_hip_pitch_link.cross(pF_left_contact_2));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 3, 6, w.Sw_left_hip_pitch_link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameJacobian_left_contact_3(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame Jacobian of left_contact_3, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  // ---- placement and frame Jacobian of left_contact_3, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  keel::spatial::storeBlock(d.R_WF[OpFrame::left_contact_3], 0, 0, w.R_left_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::left_contact_3], 0, w.p_WB + w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(0.12) + w.R_left_ankle_roll_link.col(1) * S(-0.029999999999999999) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  const Vec3<S> pF_left_contact_3 = w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(0.12) + w.R_left_ankle_roll_link.col(1) * S(-0.029999999999999999) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003));
   keel::spatial::storeBlock(d.J[OpFrame::left_contact_3], 0, 0, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 3, w.R_pelvis.col(0).cross(w.pF_left_contact_3));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 4, w.R_pelvis.col(1).cross(w.pF_left_contact_3));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 5, w.R_pelvis.col(2).cross(w.pF_left_contact_3));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 3, w.R_pelvis.col(0).cross(pF_left_contact_3));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 4, w.R_pelvis.col(1).cross(pF_left_contact_3));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 5, w.R_pelvis.col(2).cross(pF_left_contact_3));
   keel::spatial::storeBlock(d.J[OpFrame::left_contact_3], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 11, w.Sv_left_ankle_roll_link + w.Sw_left_ankle_roll_link.cross(w.pF_left_contact_3));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 11, w.Sv_left_ankle_roll_link + w.Sw_left_ankle_roll_link.cross(pF_left_contact_3));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 3, 11, w.Sw_left_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 10, w.Sv_left_ankle_pitch_link + w.Sw_left_ankle_pitch_link.cross(w.pF_left_contact_3));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 10, w.Sv_left_ankle_pitch_link + w.Sw_left_ankle_pitch_link.cross(pF_left_contact_3));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 3, 10, w.Sw_left_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 9, w.Sv_left_knee_link + w.Sw_left_knee_link.cross(w.pF_left_contact_3));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 9, w.Sv_left_knee_link + w.Sw_left_knee_link.cross(pF_left_contact_3));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 3, 9, w.Sw_left_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 8, w.Sv_left_hip_yaw_link + w.Sw_left_hip_yaw_link.cross(w.pF_left_contact_3));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 8, w.Sv_left_hip_yaw_link + w.Sw_left_hip_yaw_link.cross(pF_left_contact_3));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 3, 8, w.Sw_left_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 7, w.Sv_left_hip_roll_link + w.Sw_left_hip_roll_link.cross(w.pF_left_contact_3));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 7, w.Sv_left_hip_roll_link + w.Sw_left_hip_roll_link.cross(pF_left_contact_3));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 3, 7, w.Sw_left_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 6, w.Sv_left_hip_pitch_link + w.Sw_left_hip_pitch_link.cross(w.pF_left_contact_3));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 6, w.Sv_left_hip_pitch_link + w.Sw_left_hip_pitch_link.cross(pF_left_contact_3));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 3, 6, w.Sw_left_hip_pitch_link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameJacobian_right_contact_0(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame Jacobian of right_contact_0, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  // ---- placement and frame Jacobian of right_contact_0, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  keel::spatial::storeBlock(d.R_WF[OpFrame::right_contact_0], 0, 0, w.R_right_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::right_contact_0], 0, w.p_WB + w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_right_ankle_roll_link.col(1) * S(0.025000000000000001) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  const Vec3<S> pF_right_contact_0 = w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_right_ankle_roll_link.col(1) * S(0.025000000000000001) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003));
   keel::spatial::storeBlock(d.J[OpFrame::right_contact_0], 0, 0, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 3, w.R_pelvis.col(0).cross(w.pF_right_contact_0));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 4, w.R_pelvis.col(1).cross(w.pF_right_contact_0));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 5, w.R_pelvis.col(2).cross(w.pF_right_contact_0));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 3, w.R_pelvis.col(0).cross(pF_right_contact_0));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 4, w.R_pelvis.col(1).cross(pF_right_contact_0));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 5, w.R_pelvis.col(2).cross(pF_right_contact_0));
   keel::spatial::storeBlock(d.J[OpFrame::right_contact_0], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 17, w.Sv_right_ankle_roll_link + w.Sw_right_ankle_roll_link.cross(w.pF_right_contact_0));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 17, w.Sv_right_ankle_roll_link + w.Sw_right_ankle_roll_link.cross(pF_right_contact_0));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 3, 17, w.Sw_right_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 16, w.Sv_right_ankle_pitch_link + w.Sw_right_ankle_pitch_link.cross(w.pF_right_contact_0));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 16, w.Sv_right_ankle_pitch_link + w.Sw_right_ankle_pitch_link.cross(pF_right_contact_0));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 3, 16, w.Sw_right_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 15, w.Sv_right_knee_link + w.Sw_right_knee_link.cross(w.pF_right_contact_0));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 15, w.Sv_right_knee_link + w.Sw_right_knee_link.cross(pF_right_contact_0));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 3, 15, w.Sw_right_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 14, w.Sv_right_hip_yaw_link + w.Sw_right_hip_yaw_link.cross(w.pF_right_contact_0));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 14, w.Sv_right_hip_yaw_link + w.Sw_right_hip_yaw_link.cross(pF_right_contact_0));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 3, 14, w.Sw_right_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 13, w.Sv_right_hip_roll_link + w.Sw_right_hip_roll_link.cross(w.pF_right_contact_0));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 13, w.Sv_right_hip_roll_link + w.Sw_right_hip_roll_link.cross(pF_right_contact_0));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 3, 13, w.Sw_right_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 12, w.Sv_right_hip_pitch_link + w.Sw_right_hip_pitch_link.cross(w.pF_right_contact_0));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 12, w.Sv_right_hip_pitch_link + w.Sw_right_hip_pitch_link.cross(pF_right_contact_0));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 3, 12, w.Sw_right_hip_pitch_link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameJacobian_right_contact_1(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame Jacobian of right_contact_1, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  // ---- placement and frame Jacobian of right_contact_1, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  keel::spatial::storeBlock(d.R_WF[OpFrame::right_contact_1], 0, 0, w.R_right_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::right_contact_1], 0, w.p_WB + w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_right_ankle_roll_link.col(1) * S(-0.025000000000000001) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  const Vec3<S> pF_right_contact_1 = w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_right_ankle_roll_link.col(1) * S(-0.025000000000000001) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003));
   keel::spatial::storeBlock(d.J[OpFrame::right_contact_1], 0, 0, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 3, w.R_pelvis.col(0).cross(w.pF_right_contact_1));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 4, w.R_pelvis.col(1).cross(w.pF_right_contact_1));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 5, w.R_pelvis.col(2).cross(w.pF_right_contact_1));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 3, w.R_pelvis.col(0).cross(pF_right_contact_1));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 4, w.R_pelvis.col(1).cross(pF_right_contact_1));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 5, w.R_pelvis.col(2).cross(pF_right_contact_1));
   keel::spatial::storeBlock(d.J[OpFrame::right_contact_1], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 17, w.Sv_right_ankle_roll_link + w.Sw_right_ankle_roll_link.cross(w.pF_right_contact_1));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 17, w.Sv_right_ankle_roll_link + w.Sw_right_ankle_roll_link.cross(pF_right_contact_1));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 3, 17, w.Sw_right_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 16, w.Sv_right_ankle_pitch_link + w.Sw_right_ankle_pitch_link.cross(w.pF_right_contact_1));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 16, w.Sv_right_ankle_pitch_link + w.Sw_right_ankle_pitch_link.cross(pF_right_contact_1));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 3, 16, w.Sw_right_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 15, w.Sv_right_knee_link + w.Sw_right_knee_link.cross(w.pF_right_contact_1));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 15, w.Sv_right_knee_link + w.Sw_right_knee_link.cross(pF_right_contact_1));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 3, 15, w.Sw_right_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 14, w.Sv_right_hip_yaw_link + w.Sw_right_hip_yaw_link.cross(w.pF_right_contact_1));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 14, w.Sv_right_hip_yaw_link + w.Sw_right_hip_yaw_link.cross(pF_right_contact_1));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 3, 14, w.Sw_right_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 13, w.Sv_right_hip_roll_link + w.Sw_right_hip_roll_link.cross(w.pF_right_contact_1));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 13, w.Sv_right_hip_roll_link + w.Sw_right_hip_roll_link.cross(pF_right_contact_1));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 3, 13, w.Sw_right_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 12, w.Sv_right_hip_pitch_link + w.Sw_right_hip_pitch_link.cross(w.pF_right_contact_1));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 12, w.Sv_right_hip_pitch_link + w.Sw_right_hip_pitch_link.cross(pF_right_contact_1));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 3, 12, w.Sw_right_hip_pitch_link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameJacobian_right_contact_2(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame Jacobian of right_contact_2, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  // ---- placement and frame Jacobian of right_contact_2, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  keel::spatial::storeBlock(d.R_WF[OpFrame::right_contact_2], 0, 0, w.R_right_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::right_contact_2], 0, w.p_WB + w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(0.12) + w.R_right_ankle_roll_link.col(1) * S(0.029999999999999999) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  const Vec3<S> pF_right_contact_2 = w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(0.12) + w.R_right_ankle_roll_link.col(1) * S(0.029999999999999999) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003));
   keel::spatial::storeBlock(d.J[OpFrame::right_contact_2], 0, 0, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 3, w.R_pelvis.col(0).cross(w.pF_right_contact_2));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 4, w.R_pelvis.col(1).cross(w.pF_right_contact_2));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 5, w.R_pelvis.col(2).cross(w.pF_right_contact_2));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 3, w.R_pelvis.col(0).cross(pF_right_contact_2));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 4, w.R_pelvis.col(1).cross(pF_right_contact_2));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 5, w.R_pelvis.col(2).cross(pF_right_contact_2));
   keel::spatial::storeBlock(d.J[OpFrame::right_contact_2], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 17, w.Sv_right_ankle_roll_link + w.Sw_right_ankle_roll_link.cross(w.pF_right_contact_2));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 17, w.Sv_right_ankle_roll_link + w.Sw_right_ankle_roll_link.cross(pF_right_contact_2));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 3, 17, w.Sw_right_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 16, w.Sv_right_ankle_pitch_link + w.Sw_right_ankle_pitch_link.cross(w.pF_right_contact_2));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 16, w.Sv_right_ankle_pitch_link + w.Sw_right_ankle_pitch_link.cross(pF_right_contact_2));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 3, 16, w.Sw_right_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 15, w.Sv_right_knee_link + w.Sw_right_knee_link.cross(w.pF_right_contact_2));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 15, w.Sv_right_knee_link + w.Sw_right_knee_link.cross(pF_right_contact_2));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 3, 15, w.Sw_right_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 14, w.Sv_right_hip_yaw_link + w.Sw_right_hip_yaw_link.cross(w.pF_right_contact_2));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 14, w.Sv_right_hip_yaw_link + w.Sw_right_hip_yaw_link.cross(pF_right_contact_2));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 3, 14, w.Sw_right_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 13, w.Sv_right_hip_roll_link + w.Sw_right_hip_roll_link.cross(w.pF_right_contact_2));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 13, w.Sv_right_hip_roll_link + w.Sw_right_hip_roll_link.cross(pF_right_contact_2));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 3, 13, w.Sw_right_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 12, w.Sv_right_hip_pitch_link + w.Sw_right_hip_pitch_link.cross(w.pF_right_contact_2));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 12, w.Sv_right_hip_pitch_link + w.Sw_right_hip_pitch_link.cross(pF_right_contact_2));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 3, 12, w.Sw_right_hip_pitch_link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameJacobian_right_contact_3(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame Jacobian of right_contact_3, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  // ---- placement and frame Jacobian of right_contact_3, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  keel::spatial::storeBlock(d.R_WF[OpFrame::right_contact_3], 0, 0, w.R_right_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::right_contact_3], 0, w.p_WB + w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(0.12) + w.R_right_ankle_roll_link.col(1) * S(-0.029999999999999999) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  const Vec3<S> pF_right_contact_3 = w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(0.12) + w.R_right_ankle_roll_link.col(1) * S(-0.029999999999999999) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003));
   keel::spatial::storeBlock(d.J[OpFrame::right_contact_3], 0, 0, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 3, w.R_pelvis.col(0).cross(w.pF_right_contact_3));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 4, w.R_pelvis.col(1).cross(w.pF_right_contact_3));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 5, w.R_pelvis.col(2).cross(w.pF_right_contact_3));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 3, w.R_pelvis.col(0).cross(pF_right_contact_3));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 4, w.R_pelvis.col(1).cross(pF_right_contact_3));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 5, w.R_pelvis.col(2).cross(pF_right_contact_3));
   keel::spatial::storeBlock(d.J[OpFrame::right_contact_3], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 17, w.Sv_right_ankle_roll_link + w.Sw_right_ankle_roll_link.cross(w.pF_right_contact_3));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 17, w.Sv_right_ankle_roll_link + w.Sw_right_ankle_roll_link.cross(pF_right_contact_3));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 3, 17, w.Sw_right_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 16, w.Sv_right_ankle_pitch_link + w.Sw_right_ankle_pitch_link.cross(w.pF_right_contact_3));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 16, w.Sv_right_ankle_pitch_link + w.Sw_right_ankle_pitch_link.cross(pF_right_contact_3));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 3, 16, w.Sw_right_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 15, w.Sv_right_knee_link + w.Sw_right_knee_link.cross(w.pF_right_contact_3));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 15, w.Sv_right_knee_link + w.Sw_right_knee_link.cross(pF_right_contact_3));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 3, 15, w.Sw_right_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 14, w.Sv_right_hip_yaw_link + w.Sw_right_hip_yaw_link.cross(w.pF_right_contact_3));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 14, w.Sv_right_hip_yaw_link + w.Sw_right_hip_yaw_link.cross(pF_right_contact_3));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 3, 14, w.Sw_right_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 13, w.Sv_right_hip_roll_link + w.Sw_right_hip_roll_link.cross(w.pF_right_contact_3));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 13, w.Sv_right_hip_roll_link + w.Sw_right_hip_roll_link.cross(pF_right_contact_3));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 3, 13, w.Sw_right_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 12, w.Sv_right_hip_pitch_link + w.Sw_right_hip_pitch_link.cross(w.pF_right_contact_3));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 12, w.Sv_right_hip_pitch_link + w.Sw_right_hip_pitch_link.cross(pF_right_contact_3));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 3, 12, w.Sw_right_hip_pitch_link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameJacobian_left_sole(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame Jacobian of left_sole, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  // ---- placement and frame Jacobian of left_sole, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  keel::spatial::storeBlock(d.R_WF[OpFrame::left_sole], 0, 0, w.R_left_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::left_sole], 0, w.p_WB + w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(0.035000000000000003) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  const Vec3<S> pF_left_sole = w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(0.035000000000000003) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003));
   keel::spatial::storeBlock(d.J[OpFrame::left_sole], 0, 0, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 3, w.R_pelvis.col(0).cross(w.pF_left_sole));
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 4, w.R_pelvis.col(1).cross(w.pF_left_sole));
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 5, w.R_pelvis.col(2).cross(w.pF_left_sole));
+  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 3, w.R_pelvis.col(0).cross(pF_left_sole));
+  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 4, w.R_pelvis.col(1).cross(pF_left_sole));
+  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 5, w.R_pelvis.col(2).cross(pF_left_sole));
   keel::spatial::storeBlock(d.J[OpFrame::left_sole], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 11, w.Sv_left_ankle_roll_link + w.Sw_left_ankle_roll_link.cross(w.pF_left_sole));
+  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 11, w.Sv_left_ankle_roll_link + w.Sw_left_ankle_roll_link.cross(pF_left_sole));
   keel::spatial::storeCol(d.J[OpFrame::left_sole], 3, 11, w.Sw_left_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 10, w.Sv_left_ankle_pitch_link + w.Sw_left_ankle_pitch_link.cross(w.pF_left_sole));
+  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 10, w.Sv_left_ankle_pitch_link + w.Sw_left_ankle_pitch_link.cross(pF_left_sole));
   keel::spatial::storeCol(d.J[OpFrame::left_sole], 3, 10, w.Sw_left_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 9, w.Sv_left_knee_link + w.Sw_left_knee_link.cross(w.pF_left_sole));
+  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 9, w.Sv_left_knee_link + w.Sw_left_knee_link.cross(pF_left_sole));
   keel::spatial::storeCol(d.J[OpFrame::left_sole], 3, 9, w.Sw_left_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 8, w.Sv_left_hip_yaw_link + w.Sw_left_hip_yaw_link.cross(w.pF_left_sole));
+  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 8, w.Sv_left_hip_yaw_link + w.Sw_left_hip_yaw_link.cross(pF_left_sole));
   keel::spatial::storeCol(d.J[OpFrame::left_sole], 3, 8, w.Sw_left_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 7, w.Sv_left_hip_roll_link + w.Sw_left_hip_roll_link.cross(w.pF_left_sole));
+  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 7, w.Sv_left_hip_roll_link + w.Sw_left_hip_roll_link.cross(pF_left_sole));
   keel::spatial::storeCol(d.J[OpFrame::left_sole], 3, 7, w.Sw_left_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 6, w.Sv_left_hip_pitch_link + w.Sw_left_hip_pitch_link.cross(w.pF_left_sole));
+  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 6, w.Sv_left_hip_pitch_link + w.Sw_left_hip_pitch_link.cross(pF_left_sole));
   keel::spatial::storeCol(d.J[OpFrame::left_sole], 3, 6, w.Sw_left_hip_pitch_link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameJacobian_right_sole(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame Jacobian of right_sole, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  // ---- placement and frame Jacobian of right_sole, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  keel::spatial::storeBlock(d.R_WF[OpFrame::right_sole], 0, 0, w.R_right_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::right_sole], 0, w.p_WB + w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(0.035000000000000003) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  const Vec3<S> pF_right_sole = w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(0.035000000000000003) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003));
   keel::spatial::storeBlock(d.J[OpFrame::right_sole], 0, 0, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 3, w.R_pelvis.col(0).cross(w.pF_right_sole));
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 4, w.R_pelvis.col(1).cross(w.pF_right_sole));
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 5, w.R_pelvis.col(2).cross(w.pF_right_sole));
+  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 3, w.R_pelvis.col(0).cross(pF_right_sole));
+  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 4, w.R_pelvis.col(1).cross(pF_right_sole));
+  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 5, w.R_pelvis.col(2).cross(pF_right_sole));
   keel::spatial::storeBlock(d.J[OpFrame::right_sole], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 17, w.Sv_right_ankle_roll_link + w.Sw_right_ankle_roll_link.cross(w.pF_right_sole));
+  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 17, w.Sv_right_ankle_roll_link + w.Sw_right_ankle_roll_link.cross(pF_right_sole));
   keel::spatial::storeCol(d.J[OpFrame::right_sole], 3, 17, w.Sw_right_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 16, w.Sv_right_ankle_pitch_link + w.Sw_right_ankle_pitch_link.cross(w.pF_right_sole));
+  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 16, w.Sv_right_ankle_pitch_link + w.Sw_right_ankle_pitch_link.cross(pF_right_sole));
   keel::spatial::storeCol(d.J[OpFrame::right_sole], 3, 16, w.Sw_right_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 15, w.Sv_right_knee_link + w.Sw_right_knee_link.cross(w.pF_right_sole));
+  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 15, w.Sv_right_knee_link + w.Sw_right_knee_link.cross(pF_right_sole));
   keel::spatial::storeCol(d.J[OpFrame::right_sole], 3, 15, w.Sw_right_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 14, w.Sv_right_hip_yaw_link + w.Sw_right_hip_yaw_link.cross(w.pF_right_sole));
+  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 14, w.Sv_right_hip_yaw_link + w.Sw_right_hip_yaw_link.cross(pF_right_sole));
   keel::spatial::storeCol(d.J[OpFrame::right_sole], 3, 14, w.Sw_right_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 13, w.Sv_right_hip_roll_link + w.Sw_right_hip_roll_link.cross(w.pF_right_sole));
+  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 13, w.Sv_right_hip_roll_link + w.Sw_right_hip_roll_link.cross(pF_right_sole));
   keel::spatial::storeCol(d.J[OpFrame::right_sole], 3, 13, w.Sw_right_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 12, w.Sv_right_hip_pitch_link + w.Sw_right_hip_pitch_link.cross(w.pF_right_sole));
+  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 12, w.Sv_right_hip_pitch_link + w.Sw_right_hip_pitch_link.cross(pF_right_sole));
   keel::spatial::storeCol(d.J[OpFrame::right_sole], 3, 12, w.Sw_right_hip_pitch_link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameJacobian_left_hand(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame Jacobian of left_hand, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  // ---- placement and frame Jacobian of left_hand, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  keel::spatial::storeBlock(d.R_WF[OpFrame::left_hand], 0, 0, w.R_left_wrist_yaw_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::left_hand], 0, w.p_WB + w.p_left_wrist_yaw_link + (w.R_left_wrist_yaw_link.col(0) * S(0.041500000000000002) + w.R_left_wrist_yaw_link.col(1) * S(0.0030000000000000001)));
+  const Vec3<S> pF_left_hand = w.p_left_wrist_yaw_link + (w.R_left_wrist_yaw_link.col(0) * S(0.041500000000000002) + w.R_left_wrist_yaw_link.col(1) * S(0.0030000000000000001));
   keel::spatial::storeBlock(d.J[OpFrame::left_hand], 0, 0, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 3, w.R_pelvis.col(0).cross(w.pF_left_hand));
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 4, w.R_pelvis.col(1).cross(w.pF_left_hand));
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 5, w.R_pelvis.col(2).cross(w.pF_left_hand));
+  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 3, w.R_pelvis.col(0).cross(pF_left_hand));
+  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 4, w.R_pelvis.col(1).cross(pF_left_hand));
+  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 5, w.R_pelvis.col(2).cross(pF_left_hand));
   keel::spatial::storeBlock(d.J[OpFrame::left_hand], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 27, w.Sv_left_wrist_yaw_link + w.Sw_left_wrist_yaw_link.cross(w.pF_left_hand));
+  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 27, w.Sv_left_wrist_yaw_link + w.Sw_left_wrist_yaw_link.cross(pF_left_hand));
   keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 27, w.Sw_left_wrist_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 26, w.Sv_left_wrist_pitch_link + w.Sw_left_wrist_pitch_link.cross(w.pF_left_hand));
+  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 26, w.Sv_left_wrist_pitch_link + w.Sw_left_wrist_pitch_link.cross(pF_left_hand));
   keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 26, w.Sw_left_wrist_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 25, w.Sv_left_wrist_roll_link + w.Sw_left_wrist_roll_link.cross(w.pF_left_hand));
+  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 25, w.Sv_left_wrist_roll_link + w.Sw_left_wrist_roll_link.cross(pF_left_hand));
   keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 25, w.Sw_left_wrist_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 24, w.Sv_left_elbow_link + w.Sw_left_elbow_link.cross(w.pF_left_hand));
+  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 24, w.Sv_left_elbow_link + w.Sw_left_elbow_link.cross(pF_left_hand));
   keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 24, w.Sw_left_elbow_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 23, w.Sv_left_shoulder_yaw_link + w.Sw_left_shoulder_yaw_link.cross(w.pF_left_hand));
+  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 23, w.Sv_left_shoulder_yaw_link + w.Sw_left_shoulder_yaw_link.cross(pF_left_hand));
   keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 23, w.Sw_left_shoulder_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 22, w.Sv_left_shoulder_roll_link + w.Sw_left_shoulder_roll_link.cross(w.pF_left_hand));
+  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 22, w.Sv_left_shoulder_roll_link + w.Sw_left_shoulder_roll_link.cross(pF_left_hand));
   keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 22, w.Sw_left_shoulder_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 21, w.Sv_left_shoulder_pitch_link + w.Sw_left_shoulder_pitch_link.cross(w.pF_left_hand));
+  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 21, w.Sv_left_shoulder_pitch_link + w.Sw_left_shoulder_pitch_link.cross(pF_left_hand));
   keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 21, w.Sw_left_shoulder_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 20, w.Sv_torso_link + w.Sw_torso_link.cross(w.pF_left_hand));
+  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 20, w.Sv_torso_link + w.Sw_torso_link.cross(pF_left_hand));
   keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 20, w.Sw_torso_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 19, w.Sv_waist_roll_link + w.Sw_waist_roll_link.cross(w.pF_left_hand));
+  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 19, w.Sv_waist_roll_link + w.Sw_waist_roll_link.cross(pF_left_hand));
   keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 19, w.Sw_waist_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 18, w.Sw_waist_yaw_link.cross(w.pF_left_hand));
+  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 18, w.Sw_waist_yaw_link.cross(pF_left_hand));
   keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 18, w.Sw_waist_yaw_link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameJacobian_right_hand(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame Jacobian of right_hand, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  // ---- placement and frame Jacobian of right_hand, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  keel::spatial::storeBlock(d.R_WF[OpFrame::right_hand], 0, 0, w.R_right_wrist_yaw_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::right_hand], 0, w.p_WB + w.p_right_wrist_yaw_link + (w.R_right_wrist_yaw_link.col(0) * S(0.041500000000000002) + w.R_right_wrist_yaw_link.col(1) * S(-0.0030000000000000001)));
+  const Vec3<S> pF_right_hand = w.p_right_wrist_yaw_link + (w.R_right_wrist_yaw_link.col(0) * S(0.041500000000000002) + w.R_right_wrist_yaw_link.col(1) * S(-0.0030000000000000001));
   keel::spatial::storeBlock(d.J[OpFrame::right_hand], 0, 0, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 3, w.R_pelvis.col(0).cross(w.pF_right_hand));
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 4, w.R_pelvis.col(1).cross(w.pF_right_hand));
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 5, w.R_pelvis.col(2).cross(w.pF_right_hand));
+  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 3, w.R_pelvis.col(0).cross(pF_right_hand));
+  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 4, w.R_pelvis.col(1).cross(pF_right_hand));
+  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 5, w.R_pelvis.col(2).cross(pF_right_hand));
   keel::spatial::storeBlock(d.J[OpFrame::right_hand], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 34, w.Sv_right_wrist_yaw_link + w.Sw_right_wrist_yaw_link.cross(w.pF_right_hand));
+  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 34, w.Sv_right_wrist_yaw_link + w.Sw_right_wrist_yaw_link.cross(pF_right_hand));
   keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 34, w.Sw_right_wrist_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 33, w.Sv_right_wrist_pitch_link + w.Sw_right_wrist_pitch_link.cross(w.pF_right_hand));
+  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 33, w.Sv_right_wrist_pitch_link + w.Sw_right_wrist_pitch_link.cross(pF_right_hand));
   keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 33, w.Sw_right_wrist_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 32, w.Sv_right_wrist_roll_link + w.Sw_right_wrist_roll_link.cross(w.pF_right_hand));
+  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 32, w.Sv_right_wrist_roll_link + w.Sw_right_wrist_roll_link.cross(pF_right_hand));
   keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 32, w.Sw_right_wrist_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 31, w.Sv_right_elbow_link + w.Sw_right_elbow_link.cross(w.pF_right_hand));
+  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 31, w.Sv_right_elbow_link + w.Sw_right_elbow_link.cross(pF_right_hand));
   keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 31, w.Sw_right_elbow_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 30, w.Sv_right_shoulder_yaw_link + w.Sw_right_shoulder_yaw_link.cross(w.pF_right_hand));
+  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 30, w.Sv_right_shoulder_yaw_link + w.Sw_right_shoulder_yaw_link.cross(pF_right_hand));
   keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 30, w.Sw_right_shoulder_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 29, w.Sv_right_shoulder_roll_link + w.Sw_right_shoulder_roll_link.cross(w.pF_right_hand));
+  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 29, w.Sv_right_shoulder_roll_link + w.Sw_right_shoulder_roll_link.cross(pF_right_hand));
   keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 29, w.Sw_right_shoulder_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 28, w.Sv_right_shoulder_pitch_link + w.Sw_right_shoulder_pitch_link.cross(w.pF_right_hand));
+  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 28, w.Sv_right_shoulder_pitch_link + w.Sw_right_shoulder_pitch_link.cross(pF_right_hand));
   keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 28, w.Sw_right_shoulder_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 20, w.Sv_torso_link + w.Sw_torso_link.cross(w.pF_right_hand));
+  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 20, w.Sv_torso_link + w.Sw_torso_link.cross(pF_right_hand));
   keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 20, w.Sw_torso_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 19, w.Sv_waist_roll_link + w.Sw_waist_roll_link.cross(w.pF_right_hand));
+  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 19, w.Sv_waist_roll_link + w.Sw_waist_roll_link.cross(pF_right_hand));
   keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 19, w.Sw_waist_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 18, w.Sw_waist_yaw_link.cross(w.pF_right_hand));
+  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 18, w.Sw_waist_yaw_link.cross(pF_right_hand));
   keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 18, w.Sw_waist_yaw_link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameJacobian_torso(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame Jacobian of torso, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  // ---- placement and frame Jacobian of torso, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  keel::spatial::storeBlock(d.R_WF[OpFrame::torso], 0, 0, w.R_torso_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::torso], 0, w.p_WB + w.p_torso_link);
+  const Vec3<S> pF_torso = w.p_torso_link;
   keel::spatial::storeBlock(d.J[OpFrame::torso], 0, 0, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::torso], 0, 3, w.R_pelvis.col(0).cross(w.pF_torso));
-  keel::spatial::storeCol(d.J[OpFrame::torso], 0, 4, w.R_pelvis.col(1).cross(w.pF_torso));
-  keel::spatial::storeCol(d.J[OpFrame::torso], 0, 5, w.R_pelvis.col(2).cross(w.pF_torso));
+  keel::spatial::storeCol(d.J[OpFrame::torso], 0, 3, w.R_pelvis.col(0).cross(pF_torso));
+  keel::spatial::storeCol(d.J[OpFrame::torso], 0, 4, w.R_pelvis.col(1).cross(pF_torso));
+  keel::spatial::storeCol(d.J[OpFrame::torso], 0, 5, w.R_pelvis.col(2).cross(pF_torso));
   keel::spatial::storeBlock(d.J[OpFrame::torso], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::torso], 0, 20, w.Sv_torso_link + w.Sw_torso_link.cross(w.pF_torso));
+  keel::spatial::storeCol(d.J[OpFrame::torso], 0, 20, w.Sv_torso_link + w.Sw_torso_link.cross(pF_torso));
   keel::spatial::storeCol(d.J[OpFrame::torso], 3, 20, w.Sw_torso_link);
-  keel::spatial::storeCol(d.J[OpFrame::torso], 0, 19, w.Sv_waist_roll_link + w.Sw_waist_roll_link.cross(w.pF_torso));
+  keel::spatial::storeCol(d.J[OpFrame::torso], 0, 19, w.Sv_waist_roll_link + w.Sw_waist_roll_link.cross(pF_torso));
   keel::spatial::storeCol(d.J[OpFrame::torso], 3, 19, w.Sw_waist_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::torso], 0, 18, w.Sw_waist_yaw_link.cross(w.pF_torso));
+  keel::spatial::storeCol(d.J[OpFrame::torso], 0, 18, w.Sw_waist_yaw_link.cross(pF_torso));
   keel::spatial::storeCol(d.J[OpFrame::torso], 3, 18, w.Sw_waist_yaw_link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameJacobian_pelvis(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame Jacobian of pelvis, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  // ---- placement and frame Jacobian of pelvis, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  keel::spatial::storeBlock(d.R_WF[OpFrame::pelvis], 0, 0, w.R_pelvis);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::pelvis], 0, w.p_WB);
   keel::spatial::storeBlock(d.J[OpFrame::pelvis], 0, 0, w.R_pelvis);
   keel::spatial::storeBlock(d.J[OpFrame::pelvis], 3, 3, w.R_pelvis);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameDrift_left_contact_0(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame drift of left_contact_0 (classical acceleration of the origin at a = 0, World)
-  const Vec3<S> pd_left_contact_0 = w.v_left_ankle_roll_link + w.w_left_ankle_roll_link.cross(w.pF_left_contact_0);
-  keel::spatial::storeSeg(d.Jdot_v[OpFrame::left_contact_0], 0, w.a_left_ankle_roll_link + w.al_left_ankle_roll_link.cross(w.pF_left_contact_0) + w.w_left_ankle_roll_link.cross(pd_left_contact_0));
+  // ---- placement and frame drift of left_contact_0 (classical acceleration of the origin at a = 0, World)
+  keel::spatial::storeBlock(d.R_WF[OpFrame::left_contact_0], 0, 0, w.R_left_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::left_contact_0], 0, w.p_WB + w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_left_ankle_roll_link.col(1) * S(0.025000000000000001) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  const Vec3<S> pF_left_contact_0 = w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_left_ankle_roll_link.col(1) * S(0.025000000000000001) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003));
+  const Vec3<S> pd_left_contact_0 = w.v_left_ankle_roll_link + w.w_left_ankle_roll_link.cross(pF_left_contact_0);
+  keel::spatial::storeSeg(d.Jdot_v[OpFrame::left_contact_0], 0, w.a_left_ankle_roll_link + w.al_left_ankle_roll_link.cross(pF_left_contact_0) + w.w_left_ankle_roll_link.cross(pd_left_contact_0));
   keel::spatial::storeSeg(d.Jdot_v[OpFrame::left_contact_0], 3, w.al_left_ankle_roll_link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameDrift_left_contact_1(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame drift of left_contact_1 (classical acceleration of the origin at a = 0, World)
-  const Vec3<S> pd_left_contact_1 = w.v_left_ankle_roll_link + w.w_left_ankle_roll_link.cross(w.pF_left_contact_1);
-  keel::spatial::storeSeg(d.Jdot_v[OpFrame::left_contact_1], 0, w.a_left_ankle_roll_link + w.al_left_ankle_roll_link.cross(w.pF_left_contact_1) + w.w_left_ankle_roll_link.cross(pd_left_contact_1));
+  // ---- placement and frame drift of left_contact_1 (classical acceleration of the origin at a = 0, World)
+  keel::spatial::storeBlock(d.R_WF[OpFrame::left_contact_1], 0, 0, w.R_left_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::left_contact_1], 0, w.p_WB + w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_left_ankle_roll_link.col(1) * S(-0.025000000000000001) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  const Vec3<S> pF_left_contact_1 = w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_left_ankle_roll_link.col(1) * S(-0.025000000000000001) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003));
+  const Vec3<S> pd_left_contact_1 = w.v_left_ankle_roll_link + w.w_left_ankle_roll_link.cross(pF_left_contact_1);
+  keel::spatial::storeSeg(d.Jdot_v[OpFrame::left_contact_1], 0, w.a_left_ankle_roll_link + w.al_left_ankle_roll_link.cross(pF_left_contact_1) + w.w_left_ankle_roll_link.cross(pd_left_contact_1));
   keel::spatial::storeSeg(d.Jdot_v[OpFrame::left_contact_1], 3, w.al_left_ankle_roll_link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameDrift_left_contact_2(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame drift of left_contact_2 (classical acceleration of the origin at a = 0, World)
-  const Vec3<S> pd_left_contact_2 = w.v_left_ankle_roll_link + w.w_left_ankle_roll_link.cross(w.pF_left_contact_2);
-  keel::spatial::storeSeg(d.Jdot_v[OpFrame::left_contact_2], 0, w.a_left_ankle_roll_link + w.al_left_ankle_roll_link.cross(w.pF_left_contact_2) + w.w_left_ankle_roll_link.cross(pd_left_contact_2));
+  // ---- placement and frame drift of left_contact_2 (classical acceleration of the origin at a = 0, World)
+  keel::spatial::storeBlock(d.R_WF[OpFrame::left_contact_2], 0, 0, w.R_left_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::left_contact_2], 0, w.p_WB + w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(0.12) + w.R_left_ankle_roll_link.col(1) * S(0.029999999999999999) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  const Vec3<S> pF_left_contact_2 = w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(0.12) + w.R_left_ankle_roll_link.col(1) * S(0.029999999999999999) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003));
+  const Vec3<S> pd_left_contact_2 = w.v_left_ankle_roll_link + w.w_left_ankle_roll_link.cross(pF_left_contact_2);
+  keel::spatial::storeSeg(d.Jdot_v[OpFrame::left_contact_2], 0, w.a_left_ankle_roll_link + w.al_left_ankle_roll_link.cross(pF_left_contact_2) + w.w_left_ankle_roll_link.cross(pd_left_contact_2));
   keel::spatial::storeSeg(d.Jdot_v[OpFrame::left_contact_2], 3, w.al_left_ankle_roll_link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameDrift_left_contact_3(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame drift of left_contact_3 (classical acceleration of the origin at a = 0, World)
-  const Vec3<S> pd_left_contact_3 = w.v_left_ankle_roll_link + w.w_left_ankle_roll_link.cross(w.pF_left_contact_3);
-  keel::spatial::storeSeg(d.Jdot_v[OpFrame::left_contact_3], 0, w.a_left_ankle_roll_link + w.al_left_ankle_roll_link.cross(w.pF_left_contact_3) + w.w_left_ankle_roll_link.cross(pd_left_contact_3));
+  // ---- placement and frame drift of left_contact_3 (classical acceleration of the origin at a = 0, World)
+  keel::spatial::storeBlock(d.R_WF[OpFrame::left_contact_3], 0, 0, w.R_left_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::left_contact_3], 0, w.p_WB + w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(0.12) + w.R_left_ankle_roll_link.col(1) * S(-0.029999999999999999) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  const Vec3<S> pF_left_contact_3 = w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(0.12) + w.R_left_ankle_roll_link.col(1) * S(-0.029999999999999999) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003));
+  const Vec3<S> pd_left_contact_3 = w.v_left_ankle_roll_link + w.w_left_ankle_roll_link.cross(pF_left_contact_3);
+  keel::spatial::storeSeg(d.Jdot_v[OpFrame::left_contact_3], 0, w.a_left_ankle_roll_link + w.al_left_ankle_roll_link.cross(pF_left_contact_3) + w.w_left_ankle_roll_link.cross(pd_left_contact_3));
   keel::spatial::storeSeg(d.Jdot_v[OpFrame::left_contact_3], 3, w.al_left_ankle_roll_link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameDrift_right_contact_0(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame drift of right_contact_0 (classical acceleration of the origin at a = 0, World)
-  const Vec3<S> pd_right_contact_0 = w.v_right_ankle_roll_link + w.w_right_ankle_roll_link.cross(w.pF_right_contact_0);
-  keel::spatial::storeSeg(d.Jdot_v[OpFrame::right_contact_0], 0, w.a_right_ankle_roll_link + w.al_right_ankle_roll_link.cross(w.pF_right_contact_0) + w.w_right_ankle_roll_link.cross(pd_right_contact_0));
+  // ---- placement and frame drift of right_contact_0 (classical acceleration of the origin at a = 0, World)
+  keel::spatial::storeBlock(d.R_WF[OpFrame::right_contact_0], 0, 0, w.R_right_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::right_contact_0], 0, w.p_WB + w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_right_ankle_roll_link.col(1) * S(0.025000000000000001) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  const Vec3<S> pF_right_contact_0 = w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_right_ankle_roll_link.col(1) * S(0.025000000000000001) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003));
+  const Vec3<S> pd_right_contact_0 = w.v_right_ankle_roll_link + w.w_right_ankle_roll_link.cross(pF_right_contact_0);
+  keel::spatial::storeSeg(d.Jdot_v[OpFrame::right_contact_0], 0, w.a_right_ankle_roll_link + w.al_right_ankle_roll_link.cross(pF_right_contact_0) + w.w_right_ankle_roll_link.cross(pd_right_contact_0));
   keel::spatial::storeSeg(d.Jdot_v[OpFrame::right_contact_0], 3, w.al_right_ankle_roll_link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameDrift_right_contact_1(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame drift of right_contact_1 (classical acceleration of the origin at a = 0, World)
-  const Vec3<S> pd_right_contact_1 = w.v_right_ankle_roll_link + w.w_right_ankle_roll_link.cross(w.pF_right_contact_1);
-  keel::spatial::storeSeg(d.Jdot_v[OpFrame::right_contact_1], 0, w.a_right_ankle_roll_link + w.al_right_ankle_roll_link.cross(w.pF_right_contact_1) + w.w_right_ankle_roll_link.cross(pd_right_contact_1));
+  // ---- placement and frame drift of right_contact_1 (classical acceleration of the origin at a = 0, World)
+  keel::spatial::storeBlock(d.R_WF[OpFrame::right_contact_1], 0, 0, w.R_right_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::right_contact_1], 0, w.p_WB + w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_right_ankle_roll_link.col(1) * S(-0.025000000000000001) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  const Vec3<S> pF_right_contact_1 = w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_right_ankle_roll_link.col(1) * S(-0.025000000000000001) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003));
+  const Vec3<S> pd_right_contact_1 = w.v_right_ankle_roll_link + w.w_right_ankle_roll_link.cross(pF_right_contact_1);
+  keel::spatial::storeSeg(d.Jdot_v[OpFrame::right_contact_1], 0, w.a_right_ankle_roll_link + w.al_right_ankle_roll_link.cross(pF_right_contact_1) + w.w_right_ankle_roll_link.cross(pd_right_contact_1));
   keel::spatial::storeSeg(d.Jdot_v[OpFrame::right_contact_1], 3, w.al_right_ankle_roll_link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameDrift_right_contact_2(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame drift of right_contact_2 (classical acceleration of the origin at a = 0, World)
-  const Vec3<S> pd_right_contact_2 = w.v_right_ankle_roll_link + w.w_right_ankle_roll_link.cross(w.pF_right_contact_2);
-  keel::spatial::storeSeg(d.Jdot_v[OpFrame::right_contact_2], 0, w.a_right_ankle_roll_link + w.al_right_ankle_roll_link.cross(w.pF_right_contact_2) + w.w_right_ankle_roll_link.cross(pd_right_contact_2));
+  // ---- placement and frame drift of right_contact_2 (classical acceleration of the origin at a = 0, World)
+  keel::spatial::storeBlock(d.R_WF[OpFrame::right_contact_2], 0, 0, w.R_right_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::right_contact_2], 0, w.p_WB + w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(0.12) + w.R_right_ankle_roll_link.col(1) * S(0.029999999999999999) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  const Vec3<S> pF_right_contact_2 = w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(0.12) + w.R_right_ankle_roll_link.col(1) * S(0.029999999999999999) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003));
+  const Vec3<S> pd_right_contact_2 = w.v_right_ankle_roll_link + w.w_right_ankle_roll_link.cross(pF_right_contact_2);
+  keel::spatial::storeSeg(d.Jdot_v[OpFrame::right_contact_2], 0, w.a_right_ankle_roll_link + w.al_right_ankle_roll_link.cross(pF_right_contact_2) + w.w_right_ankle_roll_link.cross(pd_right_contact_2));
   keel::spatial::storeSeg(d.Jdot_v[OpFrame::right_contact_2], 3, w.al_right_ankle_roll_link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameDrift_right_contact_3(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame drift of right_contact_3 (classical acceleration of the origin at a = 0, World)
-  const Vec3<S> pd_right_contact_3 = w.v_right_ankle_roll_link + w.w_right_ankle_roll_link.cross(w.pF_right_contact_3);
-  keel::spatial::storeSeg(d.Jdot_v[OpFrame::right_contact_3], 0, w.a_right_ankle_roll_link + w.al_right_ankle_roll_link.cross(w.pF_right_contact_3) + w.w_right_ankle_roll_link.cross(pd_right_contact_3));
+  // ---- placement and frame drift of right_contact_3 (classical acceleration of the origin at a = 0, World)
+  keel::spatial::storeBlock(d.R_WF[OpFrame::right_contact_3], 0, 0, w.R_right_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::right_contact_3], 0, w.p_WB + w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(0.12) + w.R_right_ankle_roll_link.col(1) * S(-0.029999999999999999) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  const Vec3<S> pF_right_contact_3 = w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(0.12) + w.R_right_ankle_roll_link.col(1) * S(-0.029999999999999999) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003));
+  const Vec3<S> pd_right_contact_3 = w.v_right_ankle_roll_link + w.w_right_ankle_roll_link.cross(pF_right_contact_3);
+  keel::spatial::storeSeg(d.Jdot_v[OpFrame::right_contact_3], 0, w.a_right_ankle_roll_link + w.al_right_ankle_roll_link.cross(pF_right_contact_3) + w.w_right_ankle_roll_link.cross(pd_right_contact_3));
   keel::spatial::storeSeg(d.Jdot_v[OpFrame::right_contact_3], 3, w.al_right_ankle_roll_link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameDrift_left_sole(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame drift of left_sole (classical acceleration of the origin at a = 0, World)
-  const Vec3<S> pd_left_sole = w.v_left_ankle_roll_link + w.w_left_ankle_roll_link.cross(w.pF_left_sole);
-  keel::spatial::storeSeg(d.Jdot_v[OpFrame::left_sole], 0, w.a_left_ankle_roll_link + w.al_left_ankle_roll_link.cross(w.pF_left_sole) + w.w_left_ankle_roll_link.cross(pd_left_sole));
+  // ---- placement and frame drift of left_sole (classical acceleration of the origin at a = 0, World)
+  keel::spatial::storeBlock(d.R_WF[OpFrame::left_sole], 0, 0, w.R_left_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::left_sole], 0, w.p_WB + w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(0.035000000000000003) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  const Vec3<S> pF_left_sole = w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(0.035000000000000003) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003));
+  const Vec3<S> pd_left_sole = w.v_left_ankle_roll_link + w.w_left_ankle_roll_link.cross(pF_left_sole);
+  keel::spatial::storeSeg(d.Jdot_v[OpFrame::left_sole], 0, w.a_left_ankle_roll_link + w.al_left_ankle_roll_link.cross(pF_left_sole) + w.w_left_ankle_roll_link.cross(pd_left_sole));
   keel::spatial::storeSeg(d.Jdot_v[OpFrame::left_sole], 3, w.al_left_ankle_roll_link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameDrift_right_sole(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame drift of right_sole (classical acceleration of the origin at a = 0, World)
-  const Vec3<S> pd_right_sole = w.v_right_ankle_roll_link + w.w_right_ankle_roll_link.cross(w.pF_right_sole);
-  keel::spatial::storeSeg(d.Jdot_v[OpFrame::right_sole], 0, w.a_right_ankle_roll_link + w.al_right_ankle_roll_link.cross(w.pF_right_sole) + w.w_right_ankle_roll_link.cross(pd_right_sole));
+  // ---- placement and frame drift of right_sole (classical acceleration of the origin at a = 0, World)
+  keel::spatial::storeBlock(d.R_WF[OpFrame::right_sole], 0, 0, w.R_right_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::right_sole], 0, w.p_WB + w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(0.035000000000000003) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  const Vec3<S> pF_right_sole = w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(0.035000000000000003) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003));
+  const Vec3<S> pd_right_sole = w.v_right_ankle_roll_link + w.w_right_ankle_roll_link.cross(pF_right_sole);
+  keel::spatial::storeSeg(d.Jdot_v[OpFrame::right_sole], 0, w.a_right_ankle_roll_link + w.al_right_ankle_roll_link.cross(pF_right_sole) + w.w_right_ankle_roll_link.cross(pd_right_sole));
   keel::spatial::storeSeg(d.Jdot_v[OpFrame::right_sole], 3, w.al_right_ankle_roll_link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameDrift_left_hand(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame drift of left_hand (classical acceleration of the origin at a = 0, World)
-  const Vec3<S> pd_left_hand = w.v_left_wrist_yaw_link + w.w_left_wrist_yaw_link.cross(w.pF_left_hand);
-  keel::spatial::storeSeg(d.Jdot_v[OpFrame::left_hand], 0, w.a_left_wrist_yaw_link + w.al_left_wrist_yaw_link.cross(w.pF_left_hand) + w.w_left_wrist_yaw_link.cross(pd_left_hand));
+  // ---- placement and frame drift of left_hand (classical acceleration of the origin at a = 0, World)
+  keel::spatial::storeBlock(d.R_WF[OpFrame::left_hand], 0, 0, w.R_left_wrist_yaw_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::left_hand], 0, w.p_WB + w.p_left_wrist_yaw_link + (w.R_left_wrist_yaw_link.col(0) * S(0.041500000000000002) + w.R_left_wrist_yaw_link.col(1) * S(0.0030000000000000001)));
+  const Vec3<S> pF_left_hand = w.p_left_wrist_yaw_link + (w.R_left_wrist_yaw_link.col(0) * S(0.041500000000000002) + w.R_left_wrist_yaw_link.col(1) * S(0.0030000000000000001));
+  const Vec3<S> pd_left_hand = w.v_left_wrist_yaw_link + w.w_left_wrist_yaw_link.cross(pF_left_hand);
+  keel::spatial::storeSeg(d.Jdot_v[OpFrame::left_hand], 0, w.a_left_wrist_yaw_link + w.al_left_wrist_yaw_link.cross(pF_left_hand) + w.w_left_wrist_yaw_link.cross(pd_left_hand));
   keel::spatial::storeSeg(d.Jdot_v[OpFrame::left_hand], 3, w.al_left_wrist_yaw_link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameDrift_right_hand(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame drift of right_hand (classical acceleration of the origin at a = 0, World)
-  const Vec3<S> pd_right_hand = w.v_right_wrist_yaw_link + w.w_right_wrist_yaw_link.cross(w.pF_right_hand);
-  keel::spatial::storeSeg(d.Jdot_v[OpFrame::right_hand], 0, w.a_right_wrist_yaw_link + w.al_right_wrist_yaw_link.cross(w.pF_right_hand) + w.w_right_wrist_yaw_link.cross(pd_right_hand));
+  // ---- placement and frame drift of right_hand (classical acceleration of the origin at a = 0, World)
+  keel::spatial::storeBlock(d.R_WF[OpFrame::right_hand], 0, 0, w.R_right_wrist_yaw_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::right_hand], 0, w.p_WB + w.p_right_wrist_yaw_link + (w.R_right_wrist_yaw_link.col(0) * S(0.041500000000000002) + w.R_right_wrist_yaw_link.col(1) * S(-0.0030000000000000001)));
+  const Vec3<S> pF_right_hand = w.p_right_wrist_yaw_link + (w.R_right_wrist_yaw_link.col(0) * S(0.041500000000000002) + w.R_right_wrist_yaw_link.col(1) * S(-0.0030000000000000001));
+  const Vec3<S> pd_right_hand = w.v_right_wrist_yaw_link + w.w_right_wrist_yaw_link.cross(pF_right_hand);
+  keel::spatial::storeSeg(d.Jdot_v[OpFrame::right_hand], 0, w.a_right_wrist_yaw_link + w.al_right_wrist_yaw_link.cross(pF_right_hand) + w.w_right_wrist_yaw_link.cross(pd_right_hand));
   keel::spatial::storeSeg(d.Jdot_v[OpFrame::right_hand], 3, w.al_right_wrist_yaw_link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameDrift_torso(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame drift of torso (classical acceleration of the origin at a = 0, World)
-  const Vec3<S> pd_torso = w.v_torso_link + w.w_torso_link.cross(w.pF_torso);
-  keel::spatial::storeSeg(d.Jdot_v[OpFrame::torso], 0, w.a_torso_link + w.al_torso_link.cross(w.pF_torso) + w.w_torso_link.cross(pd_torso));
+  // ---- placement and frame drift of torso (classical acceleration of the origin at a = 0, World)
+  keel::spatial::storeBlock(d.R_WF[OpFrame::torso], 0, 0, w.R_torso_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::torso], 0, w.p_WB + w.p_torso_link);
+  const Vec3<S> pF_torso = w.p_torso_link;
+  const Vec3<S> pd_torso = w.v_torso_link + w.w_torso_link.cross(pF_torso);
+  keel::spatial::storeSeg(d.Jdot_v[OpFrame::torso], 0, w.a_torso_link + w.al_torso_link.cross(pF_torso) + w.w_torso_link.cross(pd_torso));
   keel::spatial::storeSeg(d.Jdot_v[OpFrame::torso], 3, w.al_torso_link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameDrift_pelvis(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame drift of pelvis (classical acceleration of the origin at a = 0, World)
+  // ---- placement and frame drift of pelvis (classical acceleration of the origin at a = 0, World)
+  keel::spatial::storeBlock(d.R_WF[OpFrame::pelvis], 0, 0, w.R_pelvis);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::pelvis], 0, w.p_WB);
   const Vec3<S> pd_pelvis = w.v_pelvis;
   keel::spatial::storeSeg(d.Jdot_v[OpFrame::pelvis], 0, w.w_pelvis.cross(pd_pelvis));
   d.Jdot_v[OpFrame::pelvis].template tail<3>().setZero();
@@ -17877,7 +17959,6 @@ void frameJacobianDrifts(Data<S>& d, const ConfigVector<S>& q, const TangentVect
 template <typename S>
 void frameJacobiansOf(Data<S>& d, const ConfigVector<S>& q, const OpFrame::Id* frames, int count) {
   kinematics(d.work, q);
-  placements2(d, d.work);
   motionSubspaces(d.work);
   for (int i = 0; i < count && i < OpFrame::kCount; ++i) {
     switch (frames[i]) {
@@ -17932,7 +18013,6 @@ void frameJacobiansOf(Data<S>& d, const ConfigVector<S>& q, const OpFrame::Id* f
 template <typename S>
 void frameJacobianDriftsOf(Data<S>& d, const ConfigVector<S>& q, const TangentVector<S>& v, const OpFrame::Id* frames, int count) {
   kinematics(d.work, q);
-  placements2(d, d.work);
   motionSubspaces(d.work);
   velocities(d.work, v);
   biasAccelerations(d.work);

@@ -291,110 +291,138 @@ template <typename S>
 
 template <typename S>
 [[gnu::noinline]] void frameJacobian_left_foot(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame Jacobian of left_foot, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  // ---- placement and frame Jacobian of left_foot, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  keel::spatial::storeBlock(d.R_WF[OpFrame::left_foot], 0, 0, w.R_knee_L_Link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::left_foot], 0, w.p_WB + w.p_knee_L_Link + (w.R_knee_L_Link.col(0) * S(0.14999999999999999) + w.R_knee_L_Link.col(2) * S(-0.25980999999999999)));
+  const Vec3<S> pF_left_foot = w.p_knee_L_Link + (w.R_knee_L_Link.col(0) * S(0.14999999999999999) + w.R_knee_L_Link.col(2) * S(-0.25980999999999999));
   keel::spatial::storeBlock(d.J[OpFrame::left_foot], 0, 0, w.R_base_Link);
-  keel::spatial::storeCol(d.J[OpFrame::left_foot], 0, 3, w.R_base_Link.col(0).cross(w.pF_left_foot));
-  keel::spatial::storeCol(d.J[OpFrame::left_foot], 0, 4, w.R_base_Link.col(1).cross(w.pF_left_foot));
-  keel::spatial::storeCol(d.J[OpFrame::left_foot], 0, 5, w.R_base_Link.col(2).cross(w.pF_left_foot));
+  keel::spatial::storeCol(d.J[OpFrame::left_foot], 0, 3, w.R_base_Link.col(0).cross(pF_left_foot));
+  keel::spatial::storeCol(d.J[OpFrame::left_foot], 0, 4, w.R_base_Link.col(1).cross(pF_left_foot));
+  keel::spatial::storeCol(d.J[OpFrame::left_foot], 0, 5, w.R_base_Link.col(2).cross(pF_left_foot));
   keel::spatial::storeBlock(d.J[OpFrame::left_foot], 3, 3, w.R_base_Link);
-  keel::spatial::storeCol(d.J[OpFrame::left_foot], 0, 8, w.Sv_knee_L_Link + w.Sw_knee_L_Link.cross(w.pF_left_foot));
+  keel::spatial::storeCol(d.J[OpFrame::left_foot], 0, 8, w.Sv_knee_L_Link + w.Sw_knee_L_Link.cross(pF_left_foot));
   keel::spatial::storeCol(d.J[OpFrame::left_foot], 3, 8, w.Sw_knee_L_Link);
-  keel::spatial::storeCol(d.J[OpFrame::left_foot], 0, 7, w.Sv_hip_L_Link + w.Sw_hip_L_Link.cross(w.pF_left_foot));
+  keel::spatial::storeCol(d.J[OpFrame::left_foot], 0, 7, w.Sv_hip_L_Link + w.Sw_hip_L_Link.cross(pF_left_foot));
   keel::spatial::storeCol(d.J[OpFrame::left_foot], 3, 7, w.Sw_hip_L_Link);
-  keel::spatial::storeCol(d.J[OpFrame::left_foot], 0, 6, w.Sv_abad_L_Link + w.Sw_abad_L_Link.cross(w.pF_left_foot));
+  keel::spatial::storeCol(d.J[OpFrame::left_foot], 0, 6, w.Sv_abad_L_Link + w.Sw_abad_L_Link.cross(pF_left_foot));
   keel::spatial::storeCol(d.J[OpFrame::left_foot], 3, 6, w.Sw_abad_L_Link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameJacobian_right_foot(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame Jacobian of right_foot, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  // ---- placement and frame Jacobian of right_foot, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  keel::spatial::storeBlock(d.R_WF[OpFrame::right_foot], 0, 0, w.R_knee_R_Link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::right_foot], 0, w.p_WB + w.p_knee_R_Link + (w.R_knee_R_Link.col(0) * S(0.14999999999999999) + w.R_knee_R_Link.col(2) * S(-0.25980999999999999)));
+  const Vec3<S> pF_right_foot = w.p_knee_R_Link + (w.R_knee_R_Link.col(0) * S(0.14999999999999999) + w.R_knee_R_Link.col(2) * S(-0.25980999999999999));
   keel::spatial::storeBlock(d.J[OpFrame::right_foot], 0, 0, w.R_base_Link);
-  keel::spatial::storeCol(d.J[OpFrame::right_foot], 0, 3, w.R_base_Link.col(0).cross(w.pF_right_foot));
-  keel::spatial::storeCol(d.J[OpFrame::right_foot], 0, 4, w.R_base_Link.col(1).cross(w.pF_right_foot));
-  keel::spatial::storeCol(d.J[OpFrame::right_foot], 0, 5, w.R_base_Link.col(2).cross(w.pF_right_foot));
+  keel::spatial::storeCol(d.J[OpFrame::right_foot], 0, 3, w.R_base_Link.col(0).cross(pF_right_foot));
+  keel::spatial::storeCol(d.J[OpFrame::right_foot], 0, 4, w.R_base_Link.col(1).cross(pF_right_foot));
+  keel::spatial::storeCol(d.J[OpFrame::right_foot], 0, 5, w.R_base_Link.col(2).cross(pF_right_foot));
   keel::spatial::storeBlock(d.J[OpFrame::right_foot], 3, 3, w.R_base_Link);
-  keel::spatial::storeCol(d.J[OpFrame::right_foot], 0, 11, w.Sv_knee_R_Link + w.Sw_knee_R_Link.cross(w.pF_right_foot));
+  keel::spatial::storeCol(d.J[OpFrame::right_foot], 0, 11, w.Sv_knee_R_Link + w.Sw_knee_R_Link.cross(pF_right_foot));
   keel::spatial::storeCol(d.J[OpFrame::right_foot], 3, 11, w.Sw_knee_R_Link);
-  keel::spatial::storeCol(d.J[OpFrame::right_foot], 0, 10, w.Sv_hip_R_Link + w.Sw_hip_R_Link.cross(w.pF_right_foot));
+  keel::spatial::storeCol(d.J[OpFrame::right_foot], 0, 10, w.Sv_hip_R_Link + w.Sw_hip_R_Link.cross(pF_right_foot));
   keel::spatial::storeCol(d.J[OpFrame::right_foot], 3, 10, w.Sw_hip_R_Link);
-  keel::spatial::storeCol(d.J[OpFrame::right_foot], 0, 9, w.Sv_abad_R_Link + w.Sw_abad_R_Link.cross(w.pF_right_foot));
+  keel::spatial::storeCol(d.J[OpFrame::right_foot], 0, 9, w.Sv_abad_R_Link + w.Sw_abad_R_Link.cross(pF_right_foot));
   keel::spatial::storeCol(d.J[OpFrame::right_foot], 3, 9, w.Sw_abad_R_Link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameJacobian_left_contact(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame Jacobian of left_contact, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  // ---- placement and frame Jacobian of left_contact, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  keel::spatial::storeBlock(d.R_WF[OpFrame::left_contact], 0, 0, w.R_knee_L_Link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::left_contact], 0, w.p_WB + w.p_knee_L_Link + (w.R_knee_L_Link.col(0) * S(0.14999999999999999) + w.R_knee_L_Link.col(2) * S(-0.29181000000000001)));
+  const Vec3<S> pF_left_contact = w.p_knee_L_Link + (w.R_knee_L_Link.col(0) * S(0.14999999999999999) + w.R_knee_L_Link.col(2) * S(-0.29181000000000001));
   keel::spatial::storeBlock(d.J[OpFrame::left_contact], 0, 0, w.R_base_Link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact], 0, 3, w.R_base_Link.col(0).cross(w.pF_left_contact));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact], 0, 4, w.R_base_Link.col(1).cross(w.pF_left_contact));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact], 0, 5, w.R_base_Link.col(2).cross(w.pF_left_contact));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact], 0, 3, w.R_base_Link.col(0).cross(pF_left_contact));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact], 0, 4, w.R_base_Link.col(1).cross(pF_left_contact));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact], 0, 5, w.R_base_Link.col(2).cross(pF_left_contact));
   keel::spatial::storeBlock(d.J[OpFrame::left_contact], 3, 3, w.R_base_Link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact], 0, 8, w.Sv_knee_L_Link + w.Sw_knee_L_Link.cross(w.pF_left_contact));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact], 0, 8, w.Sv_knee_L_Link + w.Sw_knee_L_Link.cross(pF_left_contact));
   keel::spatial::storeCol(d.J[OpFrame::left_contact], 3, 8, w.Sw_knee_L_Link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact], 0, 7, w.Sv_hip_L_Link + w.Sw_hip_L_Link.cross(w.pF_left_contact));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact], 0, 7, w.Sv_hip_L_Link + w.Sw_hip_L_Link.cross(pF_left_contact));
   keel::spatial::storeCol(d.J[OpFrame::left_contact], 3, 7, w.Sw_hip_L_Link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact], 0, 6, w.Sv_abad_L_Link + w.Sw_abad_L_Link.cross(w.pF_left_contact));
+  keel::spatial::storeCol(d.J[OpFrame::left_contact], 0, 6, w.Sv_abad_L_Link + w.Sw_abad_L_Link.cross(pF_left_contact));
   keel::spatial::storeCol(d.J[OpFrame::left_contact], 3, 6, w.Sw_abad_L_Link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameJacobian_right_contact(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame Jacobian of right_contact, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  // ---- placement and frame Jacobian of right_contact, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  keel::spatial::storeBlock(d.R_WF[OpFrame::right_contact], 0, 0, w.R_knee_R_Link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::right_contact], 0, w.p_WB + w.p_knee_R_Link + (w.R_knee_R_Link.col(0) * S(0.14999999999999999) + w.R_knee_R_Link.col(2) * S(-0.29181000000000001)));
+  const Vec3<S> pF_right_contact = w.p_knee_R_Link + (w.R_knee_R_Link.col(0) * S(0.14999999999999999) + w.R_knee_R_Link.col(2) * S(-0.29181000000000001));
   keel::spatial::storeBlock(d.J[OpFrame::right_contact], 0, 0, w.R_base_Link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact], 0, 3, w.R_base_Link.col(0).cross(w.pF_right_contact));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact], 0, 4, w.R_base_Link.col(1).cross(w.pF_right_contact));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact], 0, 5, w.R_base_Link.col(2).cross(w.pF_right_contact));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact], 0, 3, w.R_base_Link.col(0).cross(pF_right_contact));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact], 0, 4, w.R_base_Link.col(1).cross(pF_right_contact));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact], 0, 5, w.R_base_Link.col(2).cross(pF_right_contact));
   keel::spatial::storeBlock(d.J[OpFrame::right_contact], 3, 3, w.R_base_Link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact], 0, 11, w.Sv_knee_R_Link + w.Sw_knee_R_Link.cross(w.pF_right_contact));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact], 0, 11, w.Sv_knee_R_Link + w.Sw_knee_R_Link.cross(pF_right_contact));
   keel::spatial::storeCol(d.J[OpFrame::right_contact], 3, 11, w.Sw_knee_R_Link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact], 0, 10, w.Sv_hip_R_Link + w.Sw_hip_R_Link.cross(w.pF_right_contact));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact], 0, 10, w.Sv_hip_R_Link + w.Sw_hip_R_Link.cross(pF_right_contact));
   keel::spatial::storeCol(d.J[OpFrame::right_contact], 3, 10, w.Sw_hip_R_Link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact], 0, 9, w.Sv_abad_R_Link + w.Sw_abad_R_Link.cross(w.pF_right_contact));
+  keel::spatial::storeCol(d.J[OpFrame::right_contact], 0, 9, w.Sv_abad_R_Link + w.Sw_abad_R_Link.cross(pF_right_contact));
   keel::spatial::storeCol(d.J[OpFrame::right_contact], 3, 9, w.Sw_abad_R_Link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameJacobian_base(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame Jacobian of base, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  // ---- placement and frame Jacobian of base, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
+  keel::spatial::storeBlock(d.R_WF[OpFrame::base], 0, 0, w.R_base_Link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::base], 0, w.p_WB);
   keel::spatial::storeBlock(d.J[OpFrame::base], 0, 0, w.R_base_Link);
   keel::spatial::storeBlock(d.J[OpFrame::base], 3, 3, w.R_base_Link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameDrift_left_foot(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame drift of left_foot (classical acceleration of the origin at a = 0, World)
-  const Vec3<S> pd_left_foot = w.v_knee_L_Link + w.w_knee_L_Link.cross(w.pF_left_foot);
-  keel::spatial::storeSeg(d.Jdot_v[OpFrame::left_foot], 0, w.a_knee_L_Link + w.al_knee_L_Link.cross(w.pF_left_foot) + w.w_knee_L_Link.cross(pd_left_foot));
+  // ---- placement and frame drift of left_foot (classical acceleration of the origin at a = 0, World)
+  keel::spatial::storeBlock(d.R_WF[OpFrame::left_foot], 0, 0, w.R_knee_L_Link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::left_foot], 0, w.p_WB + w.p_knee_L_Link + (w.R_knee_L_Link.col(0) * S(0.14999999999999999) + w.R_knee_L_Link.col(2) * S(-0.25980999999999999)));
+  const Vec3<S> pF_left_foot = w.p_knee_L_Link + (w.R_knee_L_Link.col(0) * S(0.14999999999999999) + w.R_knee_L_Link.col(2) * S(-0.25980999999999999));
+  const Vec3<S> pd_left_foot = w.v_knee_L_Link + w.w_knee_L_Link.cross(pF_left_foot);
+  keel::spatial::storeSeg(d.Jdot_v[OpFrame::left_foot], 0, w.a_knee_L_Link + w.al_knee_L_Link.cross(pF_left_foot) + w.w_knee_L_Link.cross(pd_left_foot));
   keel::spatial::storeSeg(d.Jdot_v[OpFrame::left_foot], 3, w.al_knee_L_Link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameDrift_right_foot(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame drift of right_foot (classical acceleration of the origin at a = 0, World)
-  const Vec3<S> pd_right_foot = w.v_knee_R_Link + w.w_knee_R_Link.cross(w.pF_right_foot);
-  keel::spatial::storeSeg(d.Jdot_v[OpFrame::right_foot], 0, w.a_knee_R_Link + w.al_knee_R_Link.cross(w.pF_right_foot) + w.w_knee_R_Link.cross(pd_right_foot));
+  // ---- placement and frame drift of right_foot (classical acceleration of the origin at a = 0, World)
+  keel::spatial::storeBlock(d.R_WF[OpFrame::right_foot], 0, 0, w.R_knee_R_Link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::right_foot], 0, w.p_WB + w.p_knee_R_Link + (w.R_knee_R_Link.col(0) * S(0.14999999999999999) + w.R_knee_R_Link.col(2) * S(-0.25980999999999999)));
+  const Vec3<S> pF_right_foot = w.p_knee_R_Link + (w.R_knee_R_Link.col(0) * S(0.14999999999999999) + w.R_knee_R_Link.col(2) * S(-0.25980999999999999));
+  const Vec3<S> pd_right_foot = w.v_knee_R_Link + w.w_knee_R_Link.cross(pF_right_foot);
+  keel::spatial::storeSeg(d.Jdot_v[OpFrame::right_foot], 0, w.a_knee_R_Link + w.al_knee_R_Link.cross(pF_right_foot) + w.w_knee_R_Link.cross(pd_right_foot));
   keel::spatial::storeSeg(d.Jdot_v[OpFrame::right_foot], 3, w.al_knee_R_Link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameDrift_left_contact(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame drift of left_contact (classical acceleration of the origin at a = 0, World)
-  const Vec3<S> pd_left_contact = w.v_knee_L_Link + w.w_knee_L_Link.cross(w.pF_left_contact);
-  keel::spatial::storeSeg(d.Jdot_v[OpFrame::left_contact], 0, w.a_knee_L_Link + w.al_knee_L_Link.cross(w.pF_left_contact) + w.w_knee_L_Link.cross(pd_left_contact));
+  // ---- placement and frame drift of left_contact (classical acceleration of the origin at a = 0, World)
+  keel::spatial::storeBlock(d.R_WF[OpFrame::left_contact], 0, 0, w.R_knee_L_Link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::left_contact], 0, w.p_WB + w.p_knee_L_Link + (w.R_knee_L_Link.col(0) * S(0.14999999999999999) + w.R_knee_L_Link.col(2) * S(-0.29181000000000001)));
+  const Vec3<S> pF_left_contact = w.p_knee_L_Link + (w.R_knee_L_Link.col(0) * S(0.14999999999999999) + w.R_knee_L_Link.col(2) * S(-0.29181000000000001));
+  const Vec3<S> pd_left_contact = w.v_knee_L_Link + w.w_knee_L_Link.cross(pF_left_contact);
+  keel::spatial::storeSeg(d.Jdot_v[OpFrame::left_contact], 0, w.a_knee_L_Link + w.al_knee_L_Link.cross(pF_left_contact) + w.w_knee_L_Link.cross(pd_left_contact));
   keel::spatial::storeSeg(d.Jdot_v[OpFrame::left_contact], 3, w.al_knee_L_Link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameDrift_right_contact(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame drift of right_contact (classical acceleration of the origin at a = 0, World)
-  const Vec3<S> pd_right_contact = w.v_knee_R_Link + w.w_knee_R_Link.cross(w.pF_right_contact);
-  keel::spatial::storeSeg(d.Jdot_v[OpFrame::right_contact], 0, w.a_knee_R_Link + w.al_knee_R_Link.cross(w.pF_right_contact) + w.w_knee_R_Link.cross(pd_right_contact));
+  // ---- placement and frame drift of right_contact (classical acceleration of the origin at a = 0, World)
+  keel::spatial::storeBlock(d.R_WF[OpFrame::right_contact], 0, 0, w.R_knee_R_Link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::right_contact], 0, w.p_WB + w.p_knee_R_Link + (w.R_knee_R_Link.col(0) * S(0.14999999999999999) + w.R_knee_R_Link.col(2) * S(-0.29181000000000001)));
+  const Vec3<S> pF_right_contact = w.p_knee_R_Link + (w.R_knee_R_Link.col(0) * S(0.14999999999999999) + w.R_knee_R_Link.col(2) * S(-0.29181000000000001));
+  const Vec3<S> pd_right_contact = w.v_knee_R_Link + w.w_knee_R_Link.cross(pF_right_contact);
+  keel::spatial::storeSeg(d.Jdot_v[OpFrame::right_contact], 0, w.a_knee_R_Link + w.al_knee_R_Link.cross(pF_right_contact) + w.w_knee_R_Link.cross(pd_right_contact));
   keel::spatial::storeSeg(d.Jdot_v[OpFrame::right_contact], 3, w.al_knee_R_Link);
 }
 
 template <typename S>
 [[gnu::noinline]] void frameDrift_base(Data<S>& d, detail::Work<S>& w) {
-  // ---- frame drift of base (classical acceleration of the origin at a = 0, World)
+  // ---- placement and frame drift of base (classical acceleration of the origin at a = 0, World)
+  keel::spatial::storeBlock(d.R_WF[OpFrame::base], 0, 0, w.R_base_Link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::base], 0, w.p_WB);
   const Vec3<S> pd_base = w.v_base_Link;
   keel::spatial::storeSeg(d.Jdot_v[OpFrame::base], 0, w.w_base_Link.cross(pd_base));
   d.Jdot_v[OpFrame::base].template tail<3>().setZero();
@@ -3471,7 +3499,6 @@ void frameJacobianDrifts(Data<S>& d, const ConfigVector<S>& q, const TangentVect
 template <typename S>
 void frameJacobiansOf(Data<S>& d, const ConfigVector<S>& q, const OpFrame::Id* frames, int count) {
   kinematics(d.work, q);
-  placements2(d, d.work);
   motionSubspaces(d.work);
   for (int i = 0; i < count && i < OpFrame::kCount; ++i) {
     switch (frames[i]) {
@@ -3499,7 +3526,6 @@ void frameJacobiansOf(Data<S>& d, const ConfigVector<S>& q, const OpFrame::Id* f
 template <typename S>
 void frameJacobianDriftsOf(Data<S>& d, const ConfigVector<S>& q, const TangentVector<S>& v, const OpFrame::Id* frames, int count) {
   kinematics(d.work, q);
-  placements2(d, d.work);
   motionSubspaces(d.work);
   velocities(d.work, v);
   biasAccelerations(d.work);

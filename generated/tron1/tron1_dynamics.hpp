@@ -165,10 +165,10 @@ void frameJacobians(Data<S>& d, const ConfigVector<S>& q);
 /// Forward kinematics + Jdot_v[f] (6, classical acceleration at a = 0, World).
 template <typename S>
 void frameJacobianDrifts(Data<S>& d, const ConfigVector<S>& q, const TangentVector<S>& v);
-/// Forward kinematics + J[f] for the count frames listed in frames only (count <= OpFrame::kCount; the other J are not written).
+/// Forward kinematics of the bodies + R_WF[f], p_WF[f], J[f] for the count frames listed in frames only (count <= OpFrame::kCount; other frames, R_WL and p_WL are not written).
 template <typename S>
 void frameJacobiansOf(Data<S>& d, const ConfigVector<S>& q, const OpFrame::Id* frames, int count);
-/// Forward kinematics + Jdot_v[f] for the count frames listed in frames only (count <= OpFrame::kCount).
+/// Forward kinematics of the bodies + R_WF[f], p_WF[f], Jdot_v[f] for the count frames listed in frames only (count <= OpFrame::kCount; other frames, R_WL and p_WL are not written).
 template <typename S>
 void frameJacobianDriftsOf(Data<S>& d, const ConfigVector<S>& q, const TangentVector<S>& v, const OpFrame::Id* frames, int count);
 /// M (kNv x kNv, full symmetric, armature on the joint diagonal) by CRBA.

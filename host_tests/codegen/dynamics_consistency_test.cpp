@@ -250,7 +250,8 @@ TYPED_TEST(Dynamics, UpdateAgreesWithTheIndividualFunctions) {
 }
 
 // frameJacobiansOf / frameJacobianDriftsOf compute the listed frames with the same passes as the
-// all-frame functions (bitwise equal) and leave every other frame's J / Jdot_v untouched.
+// all-frame functions (bitwise equal placements, J and Jdot_v) and leave everything else they do
+// not list untouched: the other frames' R_WF, p_WF, J, Jdot_v and every link placement R_WL, p_WL.
 TYPED_TEST(Dynamics, FrameSubsetFunctionsWriteOnlyTheListedFrames) {
   using R = TypeParam;
   auto& full = *this->d;
@@ -266,22 +267,44 @@ TYPED_TEST(Dynamics, FrameSubsetFunctionsWriteOnlyTheListedFrames) {
     for (int f = R::kNumFrames - 1; f >= 0; f -= 2) ids[n++] = static_cast<typename R::FrameId>(f);
     ids[n++] = static_cast<typename R::FrameId>(R::kNumFrames);
     for (int f = 0; f < R::kNumFrames; ++f) {
+      sub.R_WF[f].setConstant(7.0);
+      sub.p_WF[f].setConstant(7.0);
       if ((R::kNumFrames - 1 - f) % 2 == 0) continue;  // listed: keep the structural zeros of Data()
       sub.J[f].setConstant(7.0);
       sub.Jdot_v[f].setConstant(7.0);
     }
+    for (int l = 0; l < R::kNumLinks; ++l) {
+      sub.R_WL[l].setConstant(7.0);
+      sub.p_WL[l].setConstant(7.0);
+    }
     R::frameJacobiansOf(sub, q, ids, n);
+    for (int f = 0; f < R::kNumFrames; ++f) {
+      const bool listed = (R::kNumFrames - 1 - f) % 2 == 0;
+      if (listed) {
+        ASSERT_TRUE(sub.R_WF[f] == full.R_WF[f]) << f;
+        ASSERT_TRUE(sub.p_WF[f] == full.p_WF[f]) << f;
+        sub.R_WF[f].setConstant(7.0);  // so that the drift call must write them again
+        sub.p_WF[f].setConstant(7.0);
+      }
+    }
     R::frameJacobianDriftsOf(sub, q, v, ids, n);
     for (int f = 0; f < R::kNumFrames; ++f) {
       const bool listed = (R::kNumFrames - 1 - f) % 2 == 0;
-      ASSERT_TRUE(sub.p_WF[f] == full.p_WF[f]) << f;
       if (listed) {
+        ASSERT_TRUE(sub.R_WF[f] == full.R_WF[f]) << f;
+        ASSERT_TRUE(sub.p_WF[f] == full.p_WF[f]) << f;
         ASSERT_TRUE(sub.J[f] == full.J[f]) << f;
         ASSERT_TRUE(sub.Jdot_v[f] == full.Jdot_v[f]) << f;
       } else {
+        ASSERT_TRUE((sub.R_WF[f].array() == 7.0).all()) << f;
+        ASSERT_TRUE((sub.p_WF[f].array() == 7.0).all()) << f;
         ASSERT_TRUE((sub.J[f].array() == 7.0).all()) << f;
         ASSERT_TRUE((sub.Jdot_v[f].array() == 7.0).all()) << f;
       }
+    }
+    for (int l = 0; l < R::kNumLinks; ++l) {
+      ASSERT_TRUE((sub.R_WL[l].array() == 7.0).all()) << l;
+      ASSERT_TRUE((sub.p_WL[l].array() == 7.0).all()) << l;
     }
   }
 }

@@ -13,6 +13,7 @@
     static constexpr const char* kName = #ns;                                                        \
     static constexpr int kNq = keel::ns::kNq, kNv = keel::ns::kNv, kNj = keel::ns::kNj;              \
     static constexpr int kNumFrames = keel::ns::OpFrame::kCount;                                     \
+    static constexpr int kNumLinks = keel::ns::kNumLinks;                                            \
     static constexpr bool kFloating = keel::ns::kFloatingBase;                                       \
     static constexpr double kTotalMass = keel::ns::kTotalMass;                                       \
     template <typename S>                                                                            \
