@@ -43,8 +43,9 @@ class Code {
   std::map<std::string, std::string> exported;
 
   bool isZero(const std::string& v) const { return zeros.count(v) > 0; }
-  void line(const std::string& s) { out << "  " << s << "\n"; }
-  void comment(const std::string& s) { out << "  // " << s << "\n"; }
+  std::string indent = "  ";  ///< of the lines below: "    " inside an emitted loop body
+  void line(const std::string& s) { out << indent << s << "\n"; }
+  void comment(const std::string& s) { out << indent << "// " << s << "\n"; }
   /// Declare `type name = t0 + t1 + ...` dropping empty terms; all empty -> `name` is zero.
   void def(const std::string& type, const std::string& name, const std::vector<std::string>& terms);
   /// "a.cross(b)", or "" when either is zero.

@@ -454,13 +454,16 @@ void emitLocalRnea(Code& c, LocalRneaMode mode, const LocalOutputs& o) {
         c.line("d.Jcom_dot_v[" + idx(k) + "] = " + mul(Ex::num(1.0 / m.total_mass), lin.c[k]).str() + ";");
   }
   if (o.momentum) {
-    c.comment("centroidal momentum hg = Ag v");
-    for (int k = 0; k < 6; ++k) {
-      Ex h = Ex::num(0);
-      for (int col = 0; col < m.nv; ++col)
-        h = add(h, mul(Ex::sym("d.Ag(" + idx(k) + ", " + idx(col) + ")"), Ex::sym("v[" + idx(col) + "]")));
-      c.line("d.hg[" + idx(k) + "] = " + h.str() + ";");
+    // One loop over the columns, six running sums: per row the same left-to-right sum
+    // Ag(k,0) v0 + Ag(k,1) v1 + ... as written out (bitwise), in ~0.2 kB of code instead of ~3.
+    c.comment("centroidal momentum hg = Ag v (row sums left to right over the columns)");
+    for (int k = 0; k < 6; ++k) c.line("S Lhg_" + idx(k) + " = d.Ag(" + idx(k) + ", 0) * v[0];");
+    if (m.nv > 1) {
+      c.line("for (int Lj = 1; Lj < " + idx(m.nv) + "; ++Lj) {");
+      for (int k = 0; k < 6; ++k) c.line("  Lhg_" + idx(k) + " += d.Ag(" + idx(k) + ", Lj) * v[Lj];");  // in the loop body
+      c.line("}");
     }
+    for (int k = 0; k < 6; ++k) c.line("d.hg[" + idx(k) + "] = Lhg_" + idx(k) + ";");
   }
 }
 
@@ -631,25 +634,51 @@ void emitLocalCrba(Code& c, const LocalOutputs& o) {
     const V com = mmul(R, cB);
     for (int k = 0; k < 3; ++k) c.line("d.com[" + idx(k) + "] = " + add(Ex::sym("q[" + idx(k) + "]"), com.c[k]).str() + ";");
     const Ex inv_m = Ex::num(1.0 / m.total_mass);
-    auto agColumn = [&](int col, const V& F, const V& N) {
+    auto agColumn = [&](const std::string& col, const V& F, const V& N) {
       // Declared before the stores: F and N may be read from d.Ag(:, col) itself.
-      const V lin = declV(c, "Llc_" + idx(col), mmul(R, F));
-      const V t = declV(c, "Lkc_" + idx(col), vsub(N, vcross(cB, F)));
+      const V lin = declV(c, "Llc_" + col, mmul(R, F));
+      const V t = declV(c, "Lkc_" + col, vsub(N, vcross(cB, F)));
       const V ang = mmul(R, t);
       for (int k = 0; k < 3; ++k) {
-        c.line("d.Ag(" + idx(k) + ", " + idx(col) + ") = " + lin.c[k].str() + ";");
-        c.line("d.Ag(" + idx(3 + k) + ", " + idx(col) + ") = " + ang.c[k].str() + ";");
-        if (o.com_jacobian) c.line("d.Jcom(" + idx(k) + ", " + idx(col) + ") = " + mul(inv_m, lin.c[k]).str() + ";");
+        c.line("d.Ag(" + idx(k) + ", " + col + ") = " + lin.c[k].str() + ";");
+        c.line("d.Ag(" + idx(3 + k) + ", " + col + ") = " + ang.c[k].str() + ";");
+        if (o.com_jacobian) c.line("d.Jcom(" + idx(k) + ", " + col + ") = " + mul(inv_m, lin.c[k]).str() + ";");
       }
     };
     for (int k = 0; k < 3; ++k) {
       Vec3 e = Vec3::Zero();
       e[k] = 1;
       // base linear velocity e_k: [m e_k; h x e_k]; base angular velocity e_k: [e_k x h; Ic e_k]
-      agColumn(k, vnum(m.total_mass * e), vcross(hc[0], vnum(e)));
-      agColumn(3 + k, vcross(vnum(e), hc[0]), smul(Ic[0], vnum(e)));
+      agColumn(idx(k), vnum(m.total_mass * e), vcross(hc[0], vnum(e)));
+      agColumn(idx(3 + k), vcross(vnum(e), hc[0]), smul(Ic[0], vnum(e)));
     }
-    for (int vi = 6; vi < m.nv; ++vi) agColumn(vi, Fb[std::size_t(vi)], Nb[std::size_t(vi)]);
+    // The joint columns wait in memory as plain [F; N] (store(r, vi) above, never a folded
+    // constant), so one loop body does what nv - 6 written-out columns did, with the same
+    // operations per column (bitwise the same), in ~0.3 kB of code instead of ~8 (G1): code
+    // footprint, not instruction count, bounds the large functions (codegen/README.md). Should a
+    // column not be in memory, the columns are written out one by one as before.
+    const std::string store = mass ? "d.M(" : "d.Ag(";
+    bool in_memory = true;
+    for (int vi = 6; vi < m.nv; ++vi)
+      for (int k = 0; k < 3; ++k)
+        in_memory = in_memory && Fb[std::size_t(vi)].c[k].str() == store + idx(k) + ", " + idx(vi) + ")" &&
+                    Nb[std::size_t(vi)].c[k].str() == store + idx(3 + k) + ", " + idx(vi) + ")";
+    if (!in_memory) {
+      for (int vi = 6; vi < m.nv; ++vi) agColumn(idx(vi), Fb[std::size_t(vi)], Nb[std::size_t(vi)]);
+    } else if (m.nv > 6) {
+      c.line("for (int Lj = 6; Lj < " + idx(m.nv) + "; ++Lj) {");
+      V F, N;
+      c.indent = "    ";
+      for (int k = 0; k < 3; ++k) {
+        c.line("const S LjF_" + std::string(1, "xyz"[k]) + " = " + store + idx(k) + ", Lj);");
+        c.line("const S LjN_" + std::string(1, "xyz"[k]) + " = " + store + idx(3 + k) + ", Lj);");
+        F.c[k] = Ex::sym(std::string("LjF_") + "xyz"[k]);
+        N.c[k] = Ex::sym(std::string("LjN_") + "xyz"[k]);
+      }
+      agColumn("Lj", F, N);
+      c.indent = "  ";
+      c.line("}");
+    }
   }
 }
 
