@@ -460,7 +460,9 @@ void emitLocalRnea(Code& c, LocalRneaMode mode, const LocalOutputs& o) {
     for (int k = 0; k < 6; ++k) c.line("S Lhg_" + idx(k) + " = d.Ag(" + idx(k) + ", 0) * v[0];");
     if (m.nv > 1) {
       c.line("for (int Lj = 1; Lj < " + idx(m.nv) + "; ++Lj) {");
-      for (int k = 0; k < 6; ++k) c.line("  Lhg_" + idx(k) + " += d.Ag(" + idx(k) + ", Lj) * v[Lj];");  // in the loop body
+      c.indent = "    ";
+      for (int k = 0; k < 6; ++k) c.line("Lhg_" + idx(k) + " += d.Ag(" + idx(k) + ", Lj) * v[Lj];");
+      c.indent = "  ";
       c.line("}");
     }
     for (int k = 0; k < 6; ++k) c.line("d.hg[" + idx(k) + "] = Lhg_" + idx(k) + ";");
@@ -512,7 +514,6 @@ void emitLocalCrba(Code& c, const LocalOutputs& o) {
     }
   };
   auto sdot = [&](int b, const V& F, const V& N) { return add(vdot(X[b].Sv, F), vdot(X[b].Sw, N)); };
-  std::vector<V> Fb(std::size_t(m.nv)), Nb(std::size_t(m.nv));  // centroidal: where the base rows of M wait
   // Column i of M right after composite i: F = Ic_i S_i carried to the root (F = X^T F),
   // M_ji = S_j^T F. Emitted inside the composite recursion so that only the pending composites
   // are live, not all of them (G1: 270 values) until a separate column loop.
@@ -539,17 +540,13 @@ void emitLocalCrba(Code& c, const LocalOutputs& o) {
       if (P == 0) {
         if (centroidal) {
           // The column waits in memory (d.M's base rows, or d.Ag itself) for c_B, known only
-          // when the root composite is: not 6 live values per column until the end.
-          const std::string store = mass ? "d.M(" : "d.Ag(";
+          // when the root composite is: not 6 live values per column until the end (the Ag
+          // loop below reads it back).
           if (!mass)
             for (int k = 0; k < 3; ++k) {
               c.line("d.Ag(" + idx(k) + ", " + idx(vi) + ") = " + F.c[k].str() + ";");
               c.line("d.Ag(" + idx(3 + k) + ", " + idx(vi) + ") = " + N.c[k].str() + ";");
             }
-          for (int k = 0; k < 3; ++k) {
-            Fb[std::size_t(vi)].c[k] = Ex::sym(store + idx(k) + ", " + idx(vi) + ")");
-            Nb[std::size_t(vi)].c[k] = Ex::sym(store + idx(3 + k) + ", " + idx(vi) + ")");
-          }
         }
         if (mass)
           for (int k = 0; k < 3; ++k) {
@@ -652,20 +649,13 @@ void emitLocalCrba(Code& c, const LocalOutputs& o) {
       agColumn(idx(k), vnum(m.total_mass * e), vcross(hc[0], vnum(e)));
       agColumn(idx(3 + k), vcross(vnum(e), hc[0]), smul(Ic[0], vnum(e)));
     }
-    // The joint columns wait in memory as plain [F; N] (store(r, vi) above, never a folded
-    // constant), so one loop body does what nv - 6 written-out columns did, with the same
-    // operations per column (bitwise the same), in ~0.3 kB of code instead of ~8 (G1): code
-    // footprint, not instruction count, bounds the large functions (codegen/README.md). Should a
-    // column not be in memory, the columns are written out one by one as before.
-    const std::string store = mass ? "d.M(" : "d.Ag(";
-    bool in_memory = true;
-    for (int vi = 6; vi < m.nv; ++vi)
-      for (int k = 0; k < 3; ++k)
-        in_memory = in_memory && Fb[std::size_t(vi)].c[k].str() == store + idx(k) + ", " + idx(vi) + ")" &&
-                    Nb[std::size_t(vi)].c[k].str() == store + idx(3 + k) + ", " + idx(vi) + ")";
-    if (!in_memory) {
-      for (int vi = 6; vi < m.nv; ++vi) agColumn(idx(vi), Fb[std::size_t(vi)], Nb[std::size_t(vi)]);
-    } else if (m.nv > 6) {
+    // Every joint column's [F; N] waits in memory (the walk above stores it at the root: d.M's
+    // base rows, or d.Ag itself; a floating base's walks all reach the root), so one loop body
+    // does what nv - 6 written-out columns did, with the same operations per column (bitwise the
+    // same), in ~0.3 kB of code instead of ~8 (G1): code footprint, not instruction count, bounds
+    // the large functions (codegen/README.md).
+    if (m.nv > 6) {
+      const std::string store = mass ? "d.M(" : "d.Ag(";
       c.line("for (int Lj = 6; Lj < " + idx(m.nv) + "; ++Lj) {");
       V F, N;
       c.indent = "    ";
