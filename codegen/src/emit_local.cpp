@@ -9,6 +9,7 @@
 //   CRBA (RBDA table 6.2): Ic_p += X_i^T Ic_i X_i, F = Ic_i S_i, M_ii = S_i^T F, then
 //     F = X_j^T F, M_{p(j) i} = S_{p(j)}^T F up to the root.
 // Spatial vectors are [linear; angular] at the body origin, body axes (conventions.hpp).
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -514,6 +515,51 @@ void emitLocalCrba(Code& c, const LocalOutputs& o) {
     }
   };
   auto sdot = [&](int b, const V& F, const V& N) { return add(vdot(X[b].Sv, F), vdot(X[b].Sw, N)); };
+  // Subtree-block walks (floating base). Column i's first step, from body i to its parent, is
+  // written out with the sparsity of F = Ic_i S_i; from there on its [F; N] waits in memory in
+  // the column's root rows (d.M(0:6, i), or d.Ag(0:6, i)), and the step of every later body j
+  // (X_j^T, then M_{p(j) i} = S_{p(j)}^T F) is one loop over the columns of j's descendants,
+  // contiguous v indices in depth-first order: the CRBA's F[:, subtree(j)] = X_j^T F[:, subtree(j)]
+  // (Featherstone RBDA sec. 6.2; Pinocchio's CRBA moves its F the same way). Every column sees
+  // the same operations in the same order as in a written-out walk, so the outputs are bitwise
+  // the same; only zero components are no longer skipped after the first step (exact in IEEE
+  // arithmetic: x + 0 y = x). Code: one loop body per body instead of one block per (column,
+  // ancestor) pair. G1 (GCC 12 -O3): updateCrbaLocal 44.9 -> 34.2 kB, crbaLocal 65.0 -> 53.8 kB;
+  // +20 % instructions in crba, but update 4.01 -> 3.74 us and A + Adot v 2.49 -> 2.35 us
+  // (interleaved medians): the straight-line code streams from L2, so its bytes, not its
+  // instruction count, bound the large functions (codegen/README.md, "Known limit").
+  // A fixed base has no root rows to keep the columns in: its walks stay written out.
+  const bool blocks = m.floating;
+  const std::string store = mass ? "d.M(" : "d.Ag(";
+  // One step of column `col` at body j: [F; N] in body j's axes -> its parent's, M_{p(j) col};
+  // at the root the column's final base rows (and M's symmetric entries); with blocks, [F; N]
+  // is stored for the next body's step.
+  auto step = [&](int j, const std::string& col, const std::string& tag, V& F, V& N) {
+    const int P = m.bodies[j].parent;
+    const JointX& x = X[j];
+    F = x.toParent(c, "LF_" + tag, F);
+    N = declV(c, "LN_" + tag, vadd(x.toParent(c, "LNq_" + tag, N), vcross(x.r, F)));
+    if (P == 0) {
+      for (int k = 0; k < 3; ++k) {
+        if (mass) {
+          c.line("d.M(" + idx(k) + ", " + col + ") = d.M(" + col + ", " + idx(k) + ") = " + F.c[k].str() + ";");
+          c.line("d.M(" + idx(3 + k) + ", " + col + ") = d.M(" + col + ", " + idx(3 + k) + ") = " + N.c[k].str() + ";");
+        } else if (centroidal) {
+          c.line("d.Ag(" + idx(k) + ", " + col + ") = " + F.c[k].str() + ";");
+          c.line("d.Ag(" + idx(3 + k) + ", " + col + ") = " + N.c[k].str() + ";");
+        }
+      }
+      return;
+    }
+    const int vp = m.vOf(P);
+    if (mass)
+      c.line("d.M(" + idx(vp) + ", " + col + ") = d.M(" + col + ", " + idx(vp) + ") = " + sdot(P, F, N).str() + ";");
+    if (blocks)
+      for (int k = 0; k < 3; ++k) {
+        c.line(store + idx(k) + ", " + col + ") = " + F.c[k].str() + ";");
+        c.line(store + idx(3 + k) + ", " + col + ") = " + N.c[k].str() + ";");
+      }
+  };
   // Column i of M right after composite i: F = Ic_i S_i carried to the root (F = X^T F),
   // M_ji = S_j^T F. Emitted inside the composite recursion so that only the pending composites
   // are live, not all of them (G1: 270 values) until a separate column loop.
@@ -530,37 +576,42 @@ void emitLocalCrba(Code& c, const LocalOutputs& o) {
       if (J.armature != 0) d = add(d, Ex::num(J.armature));
       c.line("d.M(" + idx(vi) + ", " + idx(vi) + ") = " + d.str() + ";");
     }
-    for (int j = i; j > 0;) {
-      const int P = m.bodies[j].parent;
-      if (P == 0 && !m.floating) break;
-      const JointX& x = X[j];
-      const std::string tag = nm + "_" + idx(P);
-      F = x.toParent(c, "LF_" + tag, F);
-      N = declV(c, "LN_" + tag, vadd(x.toParent(c, "LNq_" + tag, N), vcross(x.r, F)));
-      if (P == 0) {
-        if (centroidal) {
-          // The column waits in memory (d.M's base rows, or d.Ag itself) for c_B, known only
-          // when the root composite is: not 6 live values per column until the end (the Ag
-          // loop below reads it back).
-          if (!mass)
-            for (int k = 0; k < 3; ++k) {
-              c.line("d.Ag(" + idx(k) + ", " + idx(vi) + ") = " + F.c[k].str() + ";");
-              c.line("d.Ag(" + idx(3 + k) + ", " + idx(vi) + ") = " + N.c[k].str() + ";");
-            }
-        }
-        if (mass)
-          for (int k = 0; k < 3; ++k) {
-            c.line("d.M(" + idx(k) + ", " + idx(vi) + ") = d.M(" + idx(vi) + ", " + idx(k) + ") = " + F.c[k].str() + ";");
-            c.line("d.M(" + idx(3 + k) + ", " + idx(vi) + ") = d.M(" + idx(vi) + ", " + idx(3 + k) + ") = " +
-                   N.c[k].str() + ";");
-          }
-        break;
+    for (int j = i; j > 0; j = m.bodies[j].parent) {
+      if (m.bodies[j].parent == 0 && !m.floating) break;
+      step(j, idx(vi), nm + "_" + idx(m.bodies[j].parent), F, N);
+      if (blocks) break;  // the later steps are descendantSteps' loops
+    }
+  };
+  // The columns of body j's descendants, all in body j's axes once j's children are done, one
+  // step towards the root: one loop per run of contiguous v indices.
+  auto descendantSteps = [&](int j) {
+    std::vector<int> cols;
+    std::function<void(int)> collect = [&](int b) {
+      for (int ch : m.bodies[b].children) {
+        cols.push_back(m.vOf(ch));
+        collect(ch);
       }
-      const int vp = m.vOf(P);
-      if (mass)
-        c.line("d.M(" + idx(vp) + ", " + idx(vi) + ") = d.M(" + idx(vi) + ", " + idx(vp) + ") = " + sdot(P, F, N).str() +
-               ";");
-      j = P;
+    };
+    collect(j);
+    std::sort(cols.begin(), cols.end());
+    const std::string nm = bname(m, j);
+    for (std::size_t r0 = 0; r0 < cols.size();) {
+      std::size_t r1 = r0 + 1;
+      while (r1 < cols.size() && cols[r1] == cols[r1 - 1] + 1) ++r1;
+      // Kept rolled: GCC -O3 peels these short fixed-trip loops back into the written-out walks
+      // (the bytes are the point, not the instruction count).
+      c.line("#pragma GCC unroll 1");
+      c.line("for (int Lj = " + idx(cols[r0]) + "; Lj < " + idx(cols[r1 - 1] + 1) + "; ++Lj) {");
+      c.indent = "    ";
+      V F, N;
+      for (int k = 0; k < 3; ++k) {
+        F.c[k] = declS(c, "LcF_" + nm + "_" + "xyz"[k], Ex::sym(store + idx(k) + ", Lj)"));
+        N.c[k] = declS(c, "LcN_" + nm + "_" + "xyz"[k], Ex::sym(store + idx(3 + k) + ", Lj)"));
+      }
+      step(j, "Lj", nm + "_c" + idx(m.bodies[j].parent), F, N);
+      c.indent = "  ";
+      c.line("}");
+      r0 = r1;
     }
   };
   for (int b = nb - 1; b >= 0; --b) {
@@ -595,6 +646,7 @@ void emitLocalCrba(Code& c, const LocalOutputs& o) {
     hc[b] = declV(c, "Lhc_" + nm, H);
     Ic[b] = declSym(c, "LIc_" + nm, In);
     if (b > 0) column(b);
+    if (b > 0 && blocks) descendantSteps(b);
     if (o.gravity) gravityAt(b);
   }
   if (mass && m.floating) {
