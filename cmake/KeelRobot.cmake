@@ -15,8 +15,9 @@ include_guard(GLOBAL)
 # the build (tests, Simbody code, the loop runtime) keeps the project's flags.
 #   auto (default)  native x86-64 builds: -mavx2 when the build machine's CPU and OS support AVX2
 #                   (a probe is run at configure time, result cached in KEEL_HOST_HAS_AVX2); the
-#                   generated dynamics also get GCC's SLP vectoriser off (-fno-tree-slp-vectorize;
-#                   clang: -fno-slp-vectorize), the QP solver and the controllers keep it on.
+#                   generated dynamics also get GCC's SLP and loop vectorisers off
+#                   (-fno-tree-slp-vectorize -fno-tree-loop-vectorize; clang: -fno-slp-vectorize
+#                   -fno-vectorize), the QP solver and the controllers keep them on.
 #                   Cross builds, other CPUs, KEEL_DETERMINISTIC=OFF: nothing.
 #   none            nothing: the flags of the rest of the build (portable x86-64 baseline binaries)
 #   anything else   used as given (e.g. "-mavx2"), for all three; not applied when cross-compiling.
@@ -34,6 +35,12 @@ include_guard(GLOBAL)
 # fixed order; instructions per solve on ../shared/qp: traj A warm 243 k -> 203 k, switch warm
 # 275 k -> 231 k, hard 2.84 M -> 2.28 M (-16...-20 %), solution files byte-identical; the G1 tick
 # (tick gate) 448 k -> 387 k instructions in double support, 782 k -> 658 k at a contact switch.
+# Why the loop vectoriser is off in the generated dynamics (2026-12-16): their few loops (the
+# CRBA's subtree-block walks, Ag's joint columns, the frame Jacobians' runs of joints) exist to
+# shrink the code that update() streams per call; GCC vectorised them across columns behind a
+# run-time alias check (d vs w), i.e. two copies each: G1 frameJacobians 22.0 kB with the loops
+# vectorised vs 10.4 kB without, centroidalMapLocal2 56.0 vs 52.6 kB; fused update 3.73 -> 3.47 us
+# (medians of 6 interleaved rounds; +0.3 k instructions). Cross builds: not applied (unmeasured).
 # Results stay bitwise: no FMA (-mavx2 does not imply -mfma; -ffp-contract=off), no reassociation,
 # only the encoding and the vector packing change. host_tests/codegen's reference vectors and the
 # aarch64 torque hash (keel_timing_torque_hash_vs_host) compare the host build with the cross
@@ -98,14 +105,14 @@ function(keel_apply_arch_flags target)
 endfunction()
 
 # keel_apply_dynamics_arch_flags(<target>): KEEL_ARCH_FLAGS on a generated dynamics library, with
-# the SLP vectoriser off under auto (see above).
+# the SLP and loop vectorisers off under auto (see above).
 function(keel_apply_dynamics_arch_flags target)
   keel_resolve_arch_flags(flags)
   if(flags AND KEEL_ARCH_FLAGS STREQUAL "auto")
     if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-      list(APPEND flags -fno-tree-slp-vectorize)
+      list(APPEND flags -fno-tree-slp-vectorize -fno-tree-loop-vectorize)
     else()
-      list(APPEND flags -fno-slp-vectorize)
+      list(APPEND flags -fno-slp-vectorize -fno-vectorize)
     endif()
   endif()
   if(flags)

@@ -48,6 +48,8 @@ class Code {
   void comment(const std::string& s) { out << indent << "// " << s << "\n"; }
   /// Declare `type name = t0 + t1 + ...` dropping empty terms; all empty -> `name` is zero.
   void def(const std::string& type, const std::string& name, const std::vector<std::string>& terms);
+  /// `name = t0 + t1 + ...;` into an existing array element; all empty -> `name` is zero.
+  void assign(const std::string& name, const std::vector<std::string>& terms);
   /// "a.cross(b)", or "" when either is zero.
   std::string cross(const std::string& a, const std::string& b) const;
   /// "a * k", or "" when a is zero.
@@ -68,6 +70,11 @@ class Code {
 /// Body variable suffix (the body's URDF link name) and joint names.
 std::string bname(const Model& m, int b);
 std::string jname(const Model& m, int b);
+/// Body b's joint motion subspace S = [Sv; Sw] (World axes, base origin; emitMotionSubspaces):
+/// elements of the arrays Sw[NV], Sv[NV] indexed by the joint's velocity index, "Sw[<v>]", so
+/// that a loop over a run of joints can index them (emitFrameJacobian).
+std::string swName(const Model& m, int b);
+std::string svName(const Model& m, int b);
 
 // --- kinematics family (emit_kinematics.cpp) ---
 void emitJointSinCos(Code& c, const std::string& prefix);  ///< <prefix><joint> = sinCos(q) of every revolute joint

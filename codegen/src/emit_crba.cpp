@@ -61,8 +61,8 @@ void emitCrbaForces(Code& c, bool angular) {
   for (std::size_t b = 1; b < m.bodies.size(); ++b) {
     const std::string n = bname(m, int(b));
     const std::string mc = lit(m.bodies[b].subtree_mass);
-    c.def(V3, "Ff_" + n, {c.scale("Sv_" + n, mc), neg(c.cross("hc_" + n, "Sw_" + n))});
-    if (angular) c.def(V3, "Fn_" + n, {c.cross("hc_" + n, "Sv_" + n), mul(c, "Ic_" + n, "Sw_" + n)});
+    c.def(V3, "Ff_" + n, {c.scale(svName(m, int(b)), mc), neg(c.cross("hc_" + n, swName(m, int(b))))});
+    if (angular) c.def(V3, "Fn_" + n, {c.cross("hc_" + n, svName(m, int(b))), mul(c, "Ic_" + n, swName(m, int(b)))});
   }
 }
 
@@ -77,7 +77,7 @@ void emitMassMatrix(Code& c) {
     for (int a = int(b); a > 0; a = m.bodies[a].parent) {
       const std::string an = bname(m, a);
       const int va = m.vOf(a);
-      std::vector<std::string> t{c.dot("Sv_" + an, "Ff_" + n), c.dot("Sw_" + an, "Fn_" + n)};
+      std::vector<std::string> t{c.dot(svName(m, a), "Ff_" + n), c.dot(swName(m, a), "Fn_" + n)};
       if (a == int(b) && J.armature != 0) t.push_back(lit(J.armature));
       const std::string s = Code::sum(t);
       c.line("d.M(" + idx(va) + ", " + idx(vb) + ") = " + (s.empty() ? "S(0)" : s) + ";");

@@ -43,9 +43,14 @@ std::string eliminateDeadLocals(const std::string& body) {
     while (e < rest.size() && (std::isalnum(static_cast<unsigned char>(rest[e])) || rest[e] == '_')) ++e;
     return rest.substr(0, e);
   };
+  // "X.col(1) = ...", or "X[7] = ..." into an element of an array local (Sw[NV], Sv[NV]).
   auto writes = [](const std::string& l, const std::string& n) {
     const auto b = l.find_first_not_of(' ');
-    return b != std::string::npos && l.compare(b, n.size() + 1, n + ".") == 0;
+    if (b == std::string::npos) return false;
+    if (l.compare(b, n.size() + 1, n + ".") == 0) return true;
+    if (l.compare(b, n.size() + 1, n + "[") != 0) return false;
+    const auto close = l.find(']', b);
+    return close != std::string::npos && l.compare(close, 4, "] = ") == 0;
   };
   auto uses = [](const std::string& l, const std::string& n) {
     std::size_t pos = 0;
@@ -467,12 +472,13 @@ Layout layout(const std::vector<Fn>& fns) {
         std::string l = l0;
         std::string ty, nm, rest;
         if (parseDecl(l, &ty, &nm, &rest) && shared_type.count(nm)) {
+          const bool array = rest.size() > 2 && rest[0] == '[';  // "Vec3<S> Sw[35];"
           if (!member_seen.count(nm)) {
             member_seen.insert(nm);
-            L.members.push_back({ty, nm});
+            L.members.push_back({ty, array ? nm + rest.substr(0, rest.find(']') + 1) : nm});
           }
           const std::string indent = l.substr(0, l.find_first_not_of(' '));
-          if (rest == ";") continue;  // "Mat3<S> R_x;": the member exists already
+          if (rest == ";" || array) continue;  // "Mat3<S> R_x;": the member exists already
           if (rest.rfind(" = ", 0) == 0) l = indent + nm + rest;
           else if (rest.rfind("{{", 0) == 0) l = indent + nm + " = " + ty + rest;
         }

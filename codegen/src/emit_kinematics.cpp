@@ -137,16 +137,19 @@ void emitLinkAndFrameOutputs(Code& c) {
 
 void emitMotionSubspaces(Code& c) {
   const Model& m = c.model;
-  c.comment("---- motion subspaces S = [Sv; Sw] (World axes, at the base origin)");
+  c.comment("---- motion subspaces S = [Sv; Sw] (World axes, at the base origin), indexed by the joint's");
+  c.comment("velocity index (joint order of the model header; a prismatic joint's Sw is zero, never read)");
+  c.line(std::string(V3) + " Sw[" + idx(m.nv) + "];");
+  c.line(std::string(V3) + " Sv[" + idx(m.nv) + "];");
   for (std::size_t b = 1; b < m.bodies.size(); ++b) {
     const Joint& J = m.joints[m.bodies[b].joint];
-    const std::string n = bname(m, int(b));
+    const std::string n = bname(m, int(b)), sw = swName(m, int(b)), sv = svName(m, int(b));
     if (J.type == JointType::Prismatic) {
-      c.def(V3, "Sv_" + n, {c.colComb("R_" + n, J.axis)});
-      c.zeros.insert("Sw_" + n);
+      c.assign(sv, {c.colComb("R_" + n, J.axis)});
+      c.zeros.insert(sw);
     } else {
-      c.def(V3, "Sw_" + n, {c.colComb("R_" + n, J.axis)});
-      c.def(V3, "Sv_" + n, {c.cross("p_" + n, "Sw_" + n)});
+      c.assign(sw, {c.colComb("R_" + n, J.axis)});
+      c.assign(sv, {c.cross("p_" + n, sw)});
     }
   }
 }
@@ -163,12 +166,38 @@ void emitFrameJacobian(Code& c, const OpFrame& f) {
         c.line("keel::spatial::storeCol(" + J + ", 0, " + idx(3 + k) + ", R_" + r + ".col(" + idx(k) + ").cross(" + pF + "));");
     c.line("keel::spatial::storeBlock(" + J + ", 3, 3, R_" + r + ");");
   }
-  for (int a = f.body; a > 0; a = m.bodies[a].parent) {
-    const std::string n = bname(m, a);
-    const int v = m.vOf(a);
-    const std::string lin = Code::sum({c.ref("Sv_" + n), c.cross("Sw_" + n, pF)});
-    if (!lin.empty()) c.line("keel::spatial::storeCol(" + J + ", 0, " + idx(v) + ", " + lin + ");");
-    if (!c.isZero("Sw_" + n)) c.line("keel::spatial::storeCol(" + J + ", 3, " + idx(v) + ", Sw_" + n + ");");
+  // Column v of an ancestor joint: [Sv + Sw x p_F; Sw]. A run of ancestors with consecutive
+  // velocity indices and the same zero pattern (revolute or prismatic) is one rolled loop over
+  // Sw[v], Sv[v]: the same operations per column as written out (bitwise the same J), in a
+  // fraction of the code (a leg's six columns: one loop body).
+  std::vector<int> chain;  // ancestor bodies, root-most first
+  for (int a = f.body; a > 0; a = m.bodies[a].parent) chain.insert(chain.begin(), a);
+  auto pattern = [&](int a) { return 2 * int(c.isZero(svName(m, a))) + int(c.isZero(swName(m, a))); };
+  auto emitColumn = [&](const std::string& sv, const std::string& sw, const std::string& col) {
+    const std::string lin = Code::sum({c.ref(sv), c.cross(sw, pF)});
+    if (!lin.empty()) c.line("keel::spatial::storeCol(" + J + ", 0, " + col + ", " + lin + ");");
+    if (!c.isZero(sw)) c.line("keel::spatial::storeCol(" + J + ", 3, " + col + ", " + sw + ");");
+  };
+  for (std::size_t r0 = 0; r0 < chain.size();) {
+    std::size_t r1 = r0 + 1;
+    while (r1 < chain.size() && m.vOf(chain[r1]) == m.vOf(chain[r1 - 1]) + 1 && pattern(chain[r1]) == pattern(chain[r0])) ++r1;
+    if (r1 - r0 == 1) {
+      emitColumn(svName(m, chain[r0]), swName(m, chain[r0]), idx(m.vOf(chain[r0])));
+    } else {
+      // the run's zero pattern on the loop index's names
+      const bool zv = c.isZero(svName(m, chain[r0])), zw = c.isZero(swName(m, chain[r0]));
+      if (zv) c.zeros.insert("Sv[Lj]");
+      if (zw) c.zeros.insert("Sw[Lj]");
+      c.line("#pragma GCC unroll 1");
+      c.line("for (int Lj = " + idx(m.vOf(chain[r0])) + "; Lj < " + idx(m.vOf(chain[r1 - 1]) + 1) + "; ++Lj) {");
+      c.indent = "    ";
+      emitColumn("Sv[Lj]", "Sw[Lj]", "Lj");
+      c.indent = "  ";
+      c.line("}");
+      c.zeros.erase("Sv[Lj]");
+      c.zeros.erase("Sw[Lj]");
+    }
+    r0 = r1;
   }
 }
 
@@ -194,8 +223,8 @@ void emitVelocities(Code& c) {
     const std::string n = bname(m, int(b)), P = bname(m, B.parent);
     const std::string qd = "qd_" + J.name;
     c.line("const S " + qd + " = v[" + idx(J.v) + "];");
-    c.def(V3, "wJ_" + n, {c.scale("Sw_" + n, qd)});
-    c.def(V3, "vJ_" + n, {c.scale("Sv_" + n, qd)});
+    c.def(V3, "wJ_" + n, {c.scale(swName(m, int(b)), qd)});
+    c.def(V3, "vJ_" + n, {c.scale(svName(m, int(b)), qd)});
     c.def(V3, "w_" + n, {c.ref("w_" + P), c.ref("wJ_" + n)});
     c.def(V3, "v_" + n, {c.ref("v_" + P), c.ref("vJ_" + n)});
   }
@@ -227,8 +256,8 @@ void emitAccelerations(Code& c, AccelMode mode) {
     if (mode == AccelMode::Full) {
       const std::string qdd = "qdd_" + J.name;
       c.line("const S " + qdd + " = a[" + idx(J.v) + "];");
-      sv = c.scale("Sv_" + n, qdd);
-      sw = c.scale("Sw_" + n, qdd);
+      sv = c.scale(svName(m, int(b)), qdd);
+      sw = c.scale(swName(m, int(b)), qdd);
     }
     // a_i = a_p + S qdd + v_p x (S qd)   (World axes: Sdot qd = v x S qd)
     c.def(V3, "a_" + n, {c.ref("a_" + P), sv, c.cross("w_" + P, "vJ_" + n), c.cross("v_" + P, "wJ_" + n)});

@@ -62,7 +62,7 @@ void emitJointForces(Code& c, const std::string& out, bool add_armature_times_a)
   for (std::size_t b = 1; b < m.bodies.size(); ++b) {
     const std::string n = bname(m, int(b));
     const Joint& J = m.joints[m.bodies[b].joint];
-    std::vector<std::string> t{c.dot("Sv_" + n, "fc_" + n), c.dot("Sw_" + n, "nc_" + n)};
+    std::vector<std::string> t{c.dot(svName(m, int(b)), "fc_" + n), c.dot(swName(m, int(b)), "nc_" + n)};
     if (add_armature_times_a && J.armature != 0) t.push_back(lit(J.armature) + " * qdd_" + J.name);
     const std::string s = Code::sum(t);
     c.line(out + "[" + idx(J.v) + "] = " + (s.empty() ? "S(0)" : s) + ";");
@@ -84,9 +84,10 @@ void emitGravity(Code& c) {
     const std::string n = bname(m, int(b));
     const Joint& J = m.joints[m.bodies[b].joint];
     std::vector<std::string> t;
-    if (!c.isZero("Sv_" + n)) t.push_back("Sv_" + n + ".z() * " + lit(m.bodies[b].subtree_mass * G));
-    if (!c.isZero("Sw_" + n) && !c.isZero("hc_" + n))
-      t.push_back("(Sw_" + n + ".x() * hc_" + n + ".y() - Sw_" + n + ".y() * hc_" + n + ".x()) * " + lit(G));
+    const std::string sv = svName(m, int(b)), sw = swName(m, int(b));
+    if (!c.isZero(sv)) t.push_back(sv + ".z() * " + lit(m.bodies[b].subtree_mass * G));
+    if (!c.isZero(sw) && !c.isZero("hc_" + n))
+      t.push_back("(" + sw + ".x() * hc_" + n + ".y() - " + sw + ".y() * hc_" + n + ".x()) * " + lit(G));
     const std::string s = Code::sum(t);
     c.line("d.g[" + idx(J.v) + "] = " + (s.empty() ? "S(0)" : s) + ";");
   }

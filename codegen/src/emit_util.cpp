@@ -71,5 +71,16 @@ std::string Code::colComb(const std::string& M, const Vec3& w) const {
 
 std::string bname(const Model& m, int b) { return m.bodies[b].link; }
 std::string jname(const Model& m, int b) { return m.joints[m.bodies[b].joint].name; }
+std::string swName(const Model& m, int b) { return "Sw[" + std::to_string(m.vOf(b)) + "]"; }
+std::string svName(const Model& m, int b) { return "Sv[" + std::to_string(m.vOf(b)) + "]"; }
+
+void Code::assign(const std::string& name, const std::vector<std::string>& terms) {
+  const std::string s = sum(terms);
+  if (s.empty()) {
+    zeros.insert(name);
+    return;
+  }
+  line(name + " = " + s + ";");
+}
 
 }  // namespace keel::codegen

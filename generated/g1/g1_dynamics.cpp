@@ -479,64 +479,65 @@ template <typename S>
 
 template <typename S>
 [[gnu::noinline]] void motionSubspaces(detail::Work<S>& w) {
-  // ---- motion subspaces S = [Sv; Sw] (World axes, at the base origin)
-  w.Sw_left_hip_pitch_link = (w.R_left_hip_pitch_link.col(1));
-  w.Sv_left_hip_pitch_link = w.p_left_hip_pitch_link.cross(w.Sw_left_hip_pitch_link);
-  w.Sw_left_hip_roll_link = (w.R_left_hip_roll_link.col(0));
-  w.Sv_left_hip_roll_link = w.p_left_hip_roll_link.cross(w.Sw_left_hip_roll_link);
-  w.Sw_left_hip_yaw_link = (w.R_left_hip_yaw_link.col(2));
-  w.Sv_left_hip_yaw_link = w.p_left_hip_yaw_link.cross(w.Sw_left_hip_yaw_link);
-  w.Sw_left_knee_link = (w.R_left_knee_link.col(1));
-  w.Sv_left_knee_link = w.p_left_knee_link.cross(w.Sw_left_knee_link);
-  w.Sw_left_ankle_pitch_link = (w.R_left_ankle_pitch_link.col(1));
-  w.Sv_left_ankle_pitch_link = w.p_left_ankle_pitch_link.cross(w.Sw_left_ankle_pitch_link);
-  w.Sw_left_ankle_roll_link = (w.R_left_ankle_roll_link.col(0));
-  w.Sv_left_ankle_roll_link = w.p_left_ankle_roll_link.cross(w.Sw_left_ankle_roll_link);
-  w.Sw_right_hip_pitch_link = (w.R_right_hip_pitch_link.col(1));
-  w.Sv_right_hip_pitch_link = w.p_right_hip_pitch_link.cross(w.Sw_right_hip_pitch_link);
-  w.Sw_right_hip_roll_link = (w.R_right_hip_roll_link.col(0));
-  w.Sv_right_hip_roll_link = w.p_right_hip_roll_link.cross(w.Sw_right_hip_roll_link);
-  w.Sw_right_hip_yaw_link = (w.R_right_hip_yaw_link.col(2));
-  w.Sv_right_hip_yaw_link = w.p_right_hip_yaw_link.cross(w.Sw_right_hip_yaw_link);
-  w.Sw_right_knee_link = (w.R_right_knee_link.col(1));
-  w.Sv_right_knee_link = w.p_right_knee_link.cross(w.Sw_right_knee_link);
-  w.Sw_right_ankle_pitch_link = (w.R_right_ankle_pitch_link.col(1));
-  w.Sv_right_ankle_pitch_link = w.p_right_ankle_pitch_link.cross(w.Sw_right_ankle_pitch_link);
-  w.Sw_right_ankle_roll_link = (w.R_right_ankle_roll_link.col(0));
-  w.Sv_right_ankle_roll_link = w.p_right_ankle_roll_link.cross(w.Sw_right_ankle_roll_link);
-  w.Sw_waist_yaw_link = (w.R_waist_yaw_link.col(2));
-  w.Sw_waist_roll_link = (w.R_waist_roll_link.col(0));
-  w.Sv_waist_roll_link = w.p_waist_roll_link.cross(w.Sw_waist_roll_link);
-  w.Sw_torso_link = (w.R_torso_link.col(1));
-  w.Sv_torso_link = w.p_torso_link.cross(w.Sw_torso_link);
-  w.Sw_left_shoulder_pitch_link = (w.R_left_shoulder_pitch_link.col(1));
-  w.Sv_left_shoulder_pitch_link = w.p_left_shoulder_pitch_link.cross(w.Sw_left_shoulder_pitch_link);
-  w.Sw_left_shoulder_roll_link = (w.R_left_shoulder_roll_link.col(0));
-  w.Sv_left_shoulder_roll_link = w.p_left_shoulder_roll_link.cross(w.Sw_left_shoulder_roll_link);
-  w.Sw_left_shoulder_yaw_link = (w.R_left_shoulder_yaw_link.col(2));
-  w.Sv_left_shoulder_yaw_link = w.p_left_shoulder_yaw_link.cross(w.Sw_left_shoulder_yaw_link);
-  w.Sw_left_elbow_link = (w.R_left_elbow_link.col(1));
-  w.Sv_left_elbow_link = w.p_left_elbow_link.cross(w.Sw_left_elbow_link);
-  w.Sw_left_wrist_roll_link = (w.R_left_wrist_roll_link.col(0));
-  w.Sv_left_wrist_roll_link = w.p_left_wrist_roll_link.cross(w.Sw_left_wrist_roll_link);
-  w.Sw_left_wrist_pitch_link = (w.R_left_wrist_pitch_link.col(1));
-  w.Sv_left_wrist_pitch_link = w.p_left_wrist_pitch_link.cross(w.Sw_left_wrist_pitch_link);
-  w.Sw_left_wrist_yaw_link = (w.R_left_wrist_yaw_link.col(2));
-  w.Sv_left_wrist_yaw_link = w.p_left_wrist_yaw_link.cross(w.Sw_left_wrist_yaw_link);
-  w.Sw_right_shoulder_pitch_link = (w.R_right_shoulder_pitch_link.col(1));
-  w.Sv_right_shoulder_pitch_link = w.p_right_shoulder_pitch_link.cross(w.Sw_right_shoulder_pitch_link);
-  w.Sw_right_shoulder_roll_link = (w.R_right_shoulder_roll_link.col(0));
-  w.Sv_right_shoulder_roll_link = w.p_right_shoulder_roll_link.cross(w.Sw_right_shoulder_roll_link);
-  w.Sw_right_shoulder_yaw_link = (w.R_right_shoulder_yaw_link.col(2));
-  w.Sv_right_shoulder_yaw_link = w.p_right_shoulder_yaw_link.cross(w.Sw_right_shoulder_yaw_link);
-  w.Sw_right_elbow_link = (w.R_right_elbow_link.col(1));
-  w.Sv_right_elbow_link = w.p_right_elbow_link.cross(w.Sw_right_elbow_link);
-  w.Sw_right_wrist_roll_link = (w.R_right_wrist_roll_link.col(0));
-  w.Sv_right_wrist_roll_link = w.p_right_wrist_roll_link.cross(w.Sw_right_wrist_roll_link);
-  w.Sw_right_wrist_pitch_link = (w.R_right_wrist_pitch_link.col(1));
-  w.Sv_right_wrist_pitch_link = w.p_right_wrist_pitch_link.cross(w.Sw_right_wrist_pitch_link);
-  w.Sw_right_wrist_yaw_link = (w.R_right_wrist_yaw_link.col(2));
-  w.Sv_right_wrist_yaw_link = w.p_right_wrist_yaw_link.cross(w.Sw_right_wrist_yaw_link);
+  // ---- motion subspaces S = [Sv; Sw] (World axes, at the base origin), indexed by the joint's
+  // velocity index (joint order of the model header; a prismatic joint's Sw is zero, never read)
+  w.Sw[6] = (w.R_left_hip_pitch_link.col(1));
+  w.Sv[6] = w.p_left_hip_pitch_link.cross(w.Sw[6]);
+  w.Sw[7] = (w.R_left_hip_roll_link.col(0));
+  w.Sv[7] = w.p_left_hip_roll_link.cross(w.Sw[7]);
+  w.Sw[8] = (w.R_left_hip_yaw_link.col(2));
+  w.Sv[8] = w.p_left_hip_yaw_link.cross(w.Sw[8]);
+  w.Sw[9] = (w.R_left_knee_link.col(1));
+  w.Sv[9] = w.p_left_knee_link.cross(w.Sw[9]);
+  w.Sw[10] = (w.R_left_ankle_pitch_link.col(1));
+  w.Sv[10] = w.p_left_ankle_pitch_link.cross(w.Sw[10]);
+  w.Sw[11] = (w.R_left_ankle_roll_link.col(0));
+  w.Sv[11] = w.p_left_ankle_roll_link.cross(w.Sw[11]);
+  w.Sw[12] = (w.R_right_hip_pitch_link.col(1));
+  w.Sv[12] = w.p_right_hip_pitch_link.cross(w.Sw[12]);
+  w.Sw[13] = (w.R_right_hip_roll_link.col(0));
+  w.Sv[13] = w.p_right_hip_roll_link.cross(w.Sw[13]);
+  w.Sw[14] = (w.R_right_hip_yaw_link.col(2));
+  w.Sv[14] = w.p_right_hip_yaw_link.cross(w.Sw[14]);
+  w.Sw[15] = (w.R_right_knee_link.col(1));
+  w.Sv[15] = w.p_right_knee_link.cross(w.Sw[15]);
+  w.Sw[16] = (w.R_right_ankle_pitch_link.col(1));
+  w.Sv[16] = w.p_right_ankle_pitch_link.cross(w.Sw[16]);
+  w.Sw[17] = (w.R_right_ankle_roll_link.col(0));
+  w.Sv[17] = w.p_right_ankle_roll_link.cross(w.Sw[17]);
+  w.Sw[18] = (w.R_waist_yaw_link.col(2));
+  w.Sw[19] = (w.R_waist_roll_link.col(0));
+  w.Sv[19] = w.p_waist_roll_link.cross(w.Sw[19]);
+  w.Sw[20] = (w.R_torso_link.col(1));
+  w.Sv[20] = w.p_torso_link.cross(w.Sw[20]);
+  w.Sw[21] = (w.R_left_shoulder_pitch_link.col(1));
+  w.Sv[21] = w.p_left_shoulder_pitch_link.cross(w.Sw[21]);
+  w.Sw[22] = (w.R_left_shoulder_roll_link.col(0));
+  w.Sv[22] = w.p_left_shoulder_roll_link.cross(w.Sw[22]);
+  w.Sw[23] = (w.R_left_shoulder_yaw_link.col(2));
+  w.Sv[23] = w.p_left_shoulder_yaw_link.cross(w.Sw[23]);
+  w.Sw[24] = (w.R_left_elbow_link.col(1));
+  w.Sv[24] = w.p_left_elbow_link.cross(w.Sw[24]);
+  w.Sw[25] = (w.R_left_wrist_roll_link.col(0));
+  w.Sv[25] = w.p_left_wrist_roll_link.cross(w.Sw[25]);
+  w.Sw[26] = (w.R_left_wrist_pitch_link.col(1));
+  w.Sv[26] = w.p_left_wrist_pitch_link.cross(w.Sw[26]);
+  w.Sw[27] = (w.R_left_wrist_yaw_link.col(2));
+  w.Sv[27] = w.p_left_wrist_yaw_link.cross(w.Sw[27]);
+  w.Sw[28] = (w.R_right_shoulder_pitch_link.col(1));
+  w.Sv[28] = w.p_right_shoulder_pitch_link.cross(w.Sw[28]);
+  w.Sw[29] = (w.R_right_shoulder_roll_link.col(0));
+  w.Sv[29] = w.p_right_shoulder_roll_link.cross(w.Sw[29]);
+  w.Sw[30] = (w.R_right_shoulder_yaw_link.col(2));
+  w.Sv[30] = w.p_right_shoulder_yaw_link.cross(w.Sw[30]);
+  w.Sw[31] = (w.R_right_elbow_link.col(1));
+  w.Sv[31] = w.p_right_elbow_link.cross(w.Sw[31]);
+  w.Sw[32] = (w.R_right_wrist_roll_link.col(0));
+  w.Sv[32] = w.p_right_wrist_roll_link.cross(w.Sw[32]);
+  w.Sw[33] = (w.R_right_wrist_pitch_link.col(1));
+  w.Sv[33] = w.p_right_wrist_pitch_link.cross(w.Sw[33]);
+  w.Sw[34] = (w.R_right_wrist_yaw_link.col(2));
+  w.Sv[34] = w.p_right_wrist_yaw_link.cross(w.Sw[34]);
 }
 
 template <typename S>
@@ -547,232 +548,142 @@ template <typename S>
   keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 4, w.R_pelvis.col(1).cross(w.pF_left_contact_0));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 5, w.R_pelvis.col(2).cross(w.pF_left_contact_0));
   keel::spatial::storeBlock(d.J[OpFrame::left_contact_0], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 11, w.Sv_left_ankle_roll_link + w.Sw_left_ankle_roll_link.cross(w.pF_left_contact_0));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 3, 11, w.Sw_left_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 10, w.Sv_left_ankle_pitch_link + w.Sw_left_ankle_pitch_link.cross(w.pF_left_contact_0));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 3, 10, w.Sw_left_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 9, w.Sv_left_knee_link + w.Sw_left_knee_link.cross(w.pF_left_contact_0));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 3, 9, w.Sw_left_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 8, w.Sv_left_hip_yaw_link + w.Sw_left_hip_yaw_link.cross(w.pF_left_contact_0));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 3, 8, w.Sw_left_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 7, w.Sv_left_hip_roll_link + w.Sw_left_hip_roll_link.cross(w.pF_left_contact_0));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 3, 7, w.Sw_left_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 6, w.Sv_left_hip_pitch_link + w.Sw_left_hip_pitch_link.cross(w.pF_left_contact_0));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 3, 6, w.Sw_left_hip_pitch_link);
+  #pragma GCC unroll 1
+  for (int Lj = 6; Lj < 12; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(w.pF_left_contact_0));
+    keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 3, Lj, w.Sw[Lj]);
+  }
   keel::spatial::storeBlock(d.J[OpFrame::left_contact_1], 0, 0, w.R_pelvis);
   keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 3, w.R_pelvis.col(0).cross(w.pF_left_contact_1));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 4, w.R_pelvis.col(1).cross(w.pF_left_contact_1));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 5, w.R_pelvis.col(2).cross(w.pF_left_contact_1));
   keel::spatial::storeBlock(d.J[OpFrame::left_contact_1], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 11, w.Sv_left_ankle_roll_link + w.Sw_left_ankle_roll_link.cross(w.pF_left_contact_1));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 3, 11, w.Sw_left_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 10, w.Sv_left_ankle_pitch_link + w.Sw_left_ankle_pitch_link.cross(w.pF_left_contact_1));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 3, 10, w.Sw_left_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 9, w.Sv_left_knee_link + w.Sw_left_knee_link.cross(w.pF_left_contact_1));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 3, 9, w.Sw_left_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 8, w.Sv_left_hip_yaw_link + w.Sw_left_hip_yaw_link.cross(w.pF_left_contact_1));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 3, 8, w.Sw_left_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 7, w.Sv_left_hip_roll_link + w.Sw_left_hip_roll_link.cross(w.pF_left_contact_1));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 3, 7, w.Sw_left_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 6, w.Sv_left_hip_pitch_link + w.Sw_left_hip_pitch_link.cross(w.pF_left_contact_1));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 3, 6, w.Sw_left_hip_pitch_link);
+  #pragma GCC unroll 1
+  for (int Lj = 6; Lj < 12; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(w.pF_left_contact_1));
+    keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 3, Lj, w.Sw[Lj]);
+  }
   keel::spatial::storeBlock(d.J[OpFrame::left_contact_2], 0, 0, w.R_pelvis);
   keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 3, w.R_pelvis.col(0).cross(w.pF_left_contact_2));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 4, w.R_pelvis.col(1).cross(w.pF_left_contact_2));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 5, w.R_pelvis.col(2).cross(w.pF_left_contact_2));
   keel::spatial::storeBlock(d.J[OpFrame::left_contact_2], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 11, w.Sv_left_ankle_roll_link + w.Sw_left_ankle_roll_link.cross(w.pF_left_contact_2));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 3, 11, w.Sw_left_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 10, w.Sv_left_ankle_pitch_link + w.Sw_left_ankle_pitch_link.cross(w.pF_left_contact_2));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 3, 10, w.Sw_left_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 9, w.Sv_left_knee_link + w.Sw_left_knee_link.cross(w.pF_left_contact_2));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 3, 9, w.Sw_left_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 8, w.Sv_left_hip_yaw_link + w.Sw_left_hip_yaw_link.cross(w.pF_left_contact_2));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 3, 8, w.Sw_left_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 7, w.Sv_left_hip_roll_link + w.Sw_left_hip_roll_link.cross(w.pF_left_contact_2));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 3, 7, w.Sw_left_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 6, w.Sv_left_hip_pitch_link + w.Sw_left_hip_pitch_link.cross(w.pF_left_contact_2));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 3, 6, w.Sw_left_hip_pitch_link);
+  #pragma GCC unroll 1
+  for (int Lj = 6; Lj < 12; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(w.pF_left_contact_2));
+    keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 3, Lj, w.Sw[Lj]);
+  }
   keel::spatial::storeBlock(d.J[OpFrame::left_contact_3], 0, 0, w.R_pelvis);
   keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 3, w.R_pelvis.col(0).cross(w.pF_left_contact_3));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 4, w.R_pelvis.col(1).cross(w.pF_left_contact_3));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 5, w.R_pelvis.col(2).cross(w.pF_left_contact_3));
   keel::spatial::storeBlock(d.J[OpFrame::left_contact_3], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 11, w.Sv_left_ankle_roll_link + w.Sw_left_ankle_roll_link.cross(w.pF_left_contact_3));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 3, 11, w.Sw_left_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 10, w.Sv_left_ankle_pitch_link + w.Sw_left_ankle_pitch_link.cross(w.pF_left_contact_3));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 3, 10, w.Sw_left_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 9, w.Sv_left_knee_link + w.Sw_left_knee_link.cross(w.pF_left_contact_3));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 3, 9, w.Sw_left_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 8, w.Sv_left_hip_yaw_link + w.Sw_left_hip_yaw_link.cross(w.pF_left_contact_3));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 3, 8, w.Sw_left_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 7, w.Sv_left_hip_roll_link + w.Sw_left_hip_roll_link.cross(w.pF_left_contact_3));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 3, 7, w.Sw_left_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 6, w.Sv_left_hip_pitch_link + w.Sw_left_hip_pitch_link.cross(w.pF_left_contact_3));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 3, 6, w.Sw_left_hip_pitch_link);
+  #pragma GCC unroll 1
+  for (int Lj = 6; Lj < 12; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(w.pF_left_contact_3));
+    keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 3, Lj, w.Sw[Lj]);
+  }
   keel::spatial::storeBlock(d.J[OpFrame::right_contact_0], 0, 0, w.R_pelvis);
   keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 3, w.R_pelvis.col(0).cross(w.pF_right_contact_0));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 4, w.R_pelvis.col(1).cross(w.pF_right_contact_0));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 5, w.R_pelvis.col(2).cross(w.pF_right_contact_0));
   keel::spatial::storeBlock(d.J[OpFrame::right_contact_0], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 17, w.Sv_right_ankle_roll_link + w.Sw_right_ankle_roll_link.cross(w.pF_right_contact_0));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 3, 17, w.Sw_right_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 16, w.Sv_right_ankle_pitch_link + w.Sw_right_ankle_pitch_link.cross(w.pF_right_contact_0));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 3, 16, w.Sw_right_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 15, w.Sv_right_knee_link + w.Sw_right_knee_link.cross(w.pF_right_contact_0));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 3, 15, w.Sw_right_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 14, w.Sv_right_hip_yaw_link + w.Sw_right_hip_yaw_link.cross(w.pF_right_contact_0));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 3, 14, w.Sw_right_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 13, w.Sv_right_hip_roll_link + w.Sw_right_hip_roll_link.cross(w.pF_right_contact_0));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 3, 13, w.Sw_right_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 12, w.Sv_right_hip_pitch_link + w.Sw_right_hip_pitch_link.cross(w.pF_right_contact_0));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 3, 12, w.Sw_right_hip_pitch_link);
+  #pragma GCC unroll 1
+  for (int Lj = 12; Lj < 18; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(w.pF_right_contact_0));
+    keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 3, Lj, w.Sw[Lj]);
+  }
   keel::spatial::storeBlock(d.J[OpFrame::right_contact_1], 0, 0, w.R_pelvis);
   keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 3, w.R_pelvis.col(0).cross(w.pF_right_contact_1));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 4, w.R_pelvis.col(1).cross(w.pF_right_contact_1));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 5, w.R_pelvis.col(2).cross(w.pF_right_contact_1));
   keel::spatial::storeBlock(d.J[OpFrame::right_contact_1], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 17, w.Sv_right_ankle_roll_link + w.Sw_right_ankle_roll_link.cross(w.pF_right_contact_1));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 3, 17, w.Sw_right_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 16, w.Sv_right_ankle_pitch_link + w.Sw_right_ankle_pitch_link.cross(w.pF_right_contact_1));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 3, 16, w.Sw_right_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 15, w.Sv_right_knee_link + w.Sw_right_knee_link.cross(w.pF_right_contact_1));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 3, 15, w.Sw_right_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 14, w.Sv_right_hip_yaw_link + w.Sw_right_hip_yaw_link.cross(w.pF_right_contact_1));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 3, 14, w.Sw_right_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 13, w.Sv_right_hip_roll_link + w.Sw_right_hip_roll_link.cross(w.pF_right_contact_1));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 3, 13, w.Sw_right_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 12, w.Sv_right_hip_pitch_link + w.Sw_right_hip_pitch_link.cross(w.pF_right_contact_1));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 3, 12, w.Sw_right_hip_pitch_link);
+  #pragma GCC unroll 1
+  for (int Lj = 12; Lj < 18; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(w.pF_right_contact_1));
+    keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 3, Lj, w.Sw[Lj]);
+  }
   keel::spatial::storeBlock(d.J[OpFrame::right_contact_2], 0, 0, w.R_pelvis);
   keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 3, w.R_pelvis.col(0).cross(w.pF_right_contact_2));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 4, w.R_pelvis.col(1).cross(w.pF_right_contact_2));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 5, w.R_pelvis.col(2).cross(w.pF_right_contact_2));
   keel::spatial::storeBlock(d.J[OpFrame::right_contact_2], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 17, w.Sv_right_ankle_roll_link + w.Sw_right_ankle_roll_link.cross(w.pF_right_contact_2));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 3, 17, w.Sw_right_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 16, w.Sv_right_ankle_pitch_link + w.Sw_right_ankle_pitch_link.cross(w.pF_right_contact_2));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 3, 16, w.Sw_right_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 15, w.Sv_right_knee_link + w.Sw_right_knee_link.cross(w.pF_right_contact_2));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 3, 15, w.Sw_right_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 14, w.Sv_right_hip_yaw_link + w.Sw_right_hip_yaw_link.cross(w.pF_right_contact_2));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 3, 14, w.Sw_right_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 13, w.Sv_right_hip_roll_link + w.Sw_right_hip_roll_link.cross(w.pF_right_contact_2));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 3, 13, w.Sw_right_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 12, w.Sv_right_hip_pitch_link + w.Sw_right_hip_pitch_link.cross(w.pF_right_contact_2));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 3, 12, w.Sw_right_hip_pitch_link);
+  #pragma GCC unroll 1
+  for (int Lj = 12; Lj < 18; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(w.pF_right_contact_2));
+    keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 3, Lj, w.Sw[Lj]);
+  }
   keel::spatial::storeBlock(d.J[OpFrame::right_contact_3], 0, 0, w.R_pelvis);
   keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 3, w.R_pelvis.col(0).cross(w.pF_right_contact_3));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 4, w.R_pelvis.col(1).cross(w.pF_right_contact_3));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 5, w.R_pelvis.col(2).cross(w.pF_right_contact_3));
   keel::spatial::storeBlock(d.J[OpFrame::right_contact_3], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 17, w.Sv_right_ankle_roll_link + w.Sw_right_ankle_roll_link.cross(w.pF_right_contact_3));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 3, 17, w.Sw_right_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 16, w.Sv_right_ankle_pitch_link + w.Sw_right_ankle_pitch_link.cross(w.pF_right_contact_3));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 3, 16, w.Sw_right_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 15, w.Sv_right_knee_link + w.Sw_right_knee_link.cross(w.pF_right_contact_3));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 3, 15, w.Sw_right_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 14, w.Sv_right_hip_yaw_link + w.Sw_right_hip_yaw_link.cross(w.pF_right_contact_3));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 3, 14, w.Sw_right_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 13, w.Sv_right_hip_roll_link + w.Sw_right_hip_roll_link.cross(w.pF_right_contact_3));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 3, 13, w.Sw_right_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 12, w.Sv_right_hip_pitch_link + w.Sw_right_hip_pitch_link.cross(w.pF_right_contact_3));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 3, 12, w.Sw_right_hip_pitch_link);
+  #pragma GCC unroll 1
+  for (int Lj = 12; Lj < 18; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(w.pF_right_contact_3));
+    keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 3, Lj, w.Sw[Lj]);
+  }
   keel::spatial::storeBlock(d.J[OpFrame::left_sole], 0, 0, w.R_pelvis);
   keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 3, w.R_pelvis.col(0).cross(w.pF_left_sole));
   keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 4, w.R_pelvis.col(1).cross(w.pF_left_sole));
   keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 5, w.R_pelvis.col(2).cross(w.pF_left_sole));
   keel::spatial::storeBlock(d.J[OpFrame::left_sole], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 11, w.Sv_left_ankle_roll_link + w.Sw_left_ankle_roll_link.cross(w.pF_left_sole));
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 3, 11, w.Sw_left_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 10, w.Sv_left_ankle_pitch_link + w.Sw_left_ankle_pitch_link.cross(w.pF_left_sole));
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 3, 10, w.Sw_left_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 9, w.Sv_left_knee_link + w.Sw_left_knee_link.cross(w.pF_left_sole));
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 3, 9, w.Sw_left_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 8, w.Sv_left_hip_yaw_link + w.Sw_left_hip_yaw_link.cross(w.pF_left_sole));
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 3, 8, w.Sw_left_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 7, w.Sv_left_hip_roll_link + w.Sw_left_hip_roll_link.cross(w.pF_left_sole));
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 3, 7, w.Sw_left_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 6, w.Sv_left_hip_pitch_link + w.Sw_left_hip_pitch_link.cross(w.pF_left_sole));
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 3, 6, w.Sw_left_hip_pitch_link);
+  #pragma GCC unroll 1
+  for (int Lj = 6; Lj < 12; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(w.pF_left_sole));
+    keel::spatial::storeCol(d.J[OpFrame::left_sole], 3, Lj, w.Sw[Lj]);
+  }
   keel::spatial::storeBlock(d.J[OpFrame::right_sole], 0, 0, w.R_pelvis);
   keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 3, w.R_pelvis.col(0).cross(w.pF_right_sole));
   keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 4, w.R_pelvis.col(1).cross(w.pF_right_sole));
   keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 5, w.R_pelvis.col(2).cross(w.pF_right_sole));
   keel::spatial::storeBlock(d.J[OpFrame::right_sole], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 17, w.Sv_right_ankle_roll_link + w.Sw_right_ankle_roll_link.cross(w.pF_right_sole));
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 3, 17, w.Sw_right_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 16, w.Sv_right_ankle_pitch_link + w.Sw_right_ankle_pitch_link.cross(w.pF_right_sole));
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 3, 16, w.Sw_right_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 15, w.Sv_right_knee_link + w.Sw_right_knee_link.cross(w.pF_right_sole));
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 3, 15, w.Sw_right_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 14, w.Sv_right_hip_yaw_link + w.Sw_right_hip_yaw_link.cross(w.pF_right_sole));
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 3, 14, w.Sw_right_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 13, w.Sv_right_hip_roll_link + w.Sw_right_hip_roll_link.cross(w.pF_right_sole));
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 3, 13, w.Sw_right_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 12, w.Sv_right_hip_pitch_link + w.Sw_right_hip_pitch_link.cross(w.pF_right_sole));
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 3, 12, w.Sw_right_hip_pitch_link);
+  #pragma GCC unroll 1
+  for (int Lj = 12; Lj < 18; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(w.pF_right_sole));
+    keel::spatial::storeCol(d.J[OpFrame::right_sole], 3, Lj, w.Sw[Lj]);
+  }
   keel::spatial::storeBlock(d.J[OpFrame::left_hand], 0, 0, w.R_pelvis);
   keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 3, w.R_pelvis.col(0).cross(w.pF_left_hand));
   keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 4, w.R_pelvis.col(1).cross(w.pF_left_hand));
   keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 5, w.R_pelvis.col(2).cross(w.pF_left_hand));
   keel::spatial::storeBlock(d.J[OpFrame::left_hand], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 27, w.Sv_left_wrist_yaw_link + w.Sw_left_wrist_yaw_link.cross(w.pF_left_hand));
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 27, w.Sw_left_wrist_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 26, w.Sv_left_wrist_pitch_link + w.Sw_left_wrist_pitch_link.cross(w.pF_left_hand));
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 26, w.Sw_left_wrist_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 25, w.Sv_left_wrist_roll_link + w.Sw_left_wrist_roll_link.cross(w.pF_left_hand));
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 25, w.Sw_left_wrist_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 24, w.Sv_left_elbow_link + w.Sw_left_elbow_link.cross(w.pF_left_hand));
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 24, w.Sw_left_elbow_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 23, w.Sv_left_shoulder_yaw_link + w.Sw_left_shoulder_yaw_link.cross(w.pF_left_hand));
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 23, w.Sw_left_shoulder_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 22, w.Sv_left_shoulder_roll_link + w.Sw_left_shoulder_roll_link.cross(w.pF_left_hand));
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 22, w.Sw_left_shoulder_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 21, w.Sv_left_shoulder_pitch_link + w.Sw_left_shoulder_pitch_link.cross(w.pF_left_hand));
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 21, w.Sw_left_shoulder_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 20, w.Sv_torso_link + w.Sw_torso_link.cross(w.pF_left_hand));
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 20, w.Sw_torso_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 19, w.Sv_waist_roll_link + w.Sw_waist_roll_link.cross(w.pF_left_hand));
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 19, w.Sw_waist_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 18, w.Sw_waist_yaw_link.cross(w.pF_left_hand));
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 18, w.Sw_waist_yaw_link);
+  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 18, w.Sw[18].cross(w.pF_left_hand));
+  keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 18, w.Sw[18]);
+  #pragma GCC unroll 1
+  for (int Lj = 19; Lj < 28; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(w.pF_left_hand));
+    keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, Lj, w.Sw[Lj]);
+  }
   keel::spatial::storeBlock(d.J[OpFrame::right_hand], 0, 0, w.R_pelvis);
   keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 3, w.R_pelvis.col(0).cross(w.pF_right_hand));
   keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 4, w.R_pelvis.col(1).cross(w.pF_right_hand));
   keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 5, w.R_pelvis.col(2).cross(w.pF_right_hand));
   keel::spatial::storeBlock(d.J[OpFrame::right_hand], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 34, w.Sv_right_wrist_yaw_link + w.Sw_right_wrist_yaw_link.cross(w.pF_right_hand));
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 34, w.Sw_right_wrist_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 33, w.Sv_right_wrist_pitch_link + w.Sw_right_wrist_pitch_link.cross(w.pF_right_hand));
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 33, w.Sw_right_wrist_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 32, w.Sv_right_wrist_roll_link + w.Sw_right_wrist_roll_link.cross(w.pF_right_hand));
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 32, w.Sw_right_wrist_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 31, w.Sv_right_elbow_link + w.Sw_right_elbow_link.cross(w.pF_right_hand));
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 31, w.Sw_right_elbow_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 30, w.Sv_right_shoulder_yaw_link + w.Sw_right_shoulder_yaw_link.cross(w.pF_right_hand));
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 30, w.Sw_right_shoulder_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 29, w.Sv_right_shoulder_roll_link + w.Sw_right_shoulder_roll_link.cross(w.pF_right_hand));
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 29, w.Sw_right_shoulder_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 28, w.Sv_right_shoulder_pitch_link + w.Sw_right_shoulder_pitch_link.cross(w.pF_right_hand));
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 28, w.Sw_right_shoulder_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 20, w.Sv_torso_link + w.Sw_torso_link.cross(w.pF_right_hand));
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 20, w.Sw_torso_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 19, w.Sv_waist_roll_link + w.Sw_waist_roll_link.cross(w.pF_right_hand));
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 19, w.Sw_waist_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 18, w.Sw_waist_yaw_link.cross(w.pF_right_hand));
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 18, w.Sw_waist_yaw_link);
+  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 18, w.Sw[18].cross(w.pF_right_hand));
+  keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 18, w.Sw[18]);
+  #pragma GCC unroll 1
+  for (int Lj = 19; Lj < 21; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(w.pF_right_hand));
+    keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, Lj, w.Sw[Lj]);
+  }
+  #pragma GCC unroll 1
+  for (int Lj = 28; Lj < 35; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(w.pF_right_hand));
+    keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, Lj, w.Sw[Lj]);
+  }
   keel::spatial::storeBlock(d.J[OpFrame::torso], 0, 0, w.R_pelvis);
   keel::spatial::storeCol(d.J[OpFrame::torso], 0, 3, w.R_pelvis.col(0).cross(w.pF_torso));
   keel::spatial::storeCol(d.J[OpFrame::torso], 0, 4, w.R_pelvis.col(1).cross(w.pF_torso));
   keel::spatial::storeCol(d.J[OpFrame::torso], 0, 5, w.R_pelvis.col(2).cross(w.pF_torso));
   keel::spatial::storeBlock(d.J[OpFrame::torso], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::torso], 0, 20, w.Sv_torso_link + w.Sw_torso_link.cross(w.pF_torso));
-  keel::spatial::storeCol(d.J[OpFrame::torso], 3, 20, w.Sw_torso_link);
-  keel::spatial::storeCol(d.J[OpFrame::torso], 0, 19, w.Sv_waist_roll_link + w.Sw_waist_roll_link.cross(w.pF_torso));
-  keel::spatial::storeCol(d.J[OpFrame::torso], 3, 19, w.Sw_waist_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::torso], 0, 18, w.Sw_waist_yaw_link.cross(w.pF_torso));
-  keel::spatial::storeCol(d.J[OpFrame::torso], 3, 18, w.Sw_waist_yaw_link);
+  keel::spatial::storeCol(d.J[OpFrame::torso], 0, 18, w.Sw[18].cross(w.pF_torso));
+  keel::spatial::storeCol(d.J[OpFrame::torso], 3, 18, w.Sw[18]);
+  #pragma GCC unroll 1
+  for (int Lj = 19; Lj < 21; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::torso], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(w.pF_torso));
+    keel::spatial::storeCol(d.J[OpFrame::torso], 3, Lj, w.Sw[Lj]);
+  }
   keel::spatial::storeBlock(d.J[OpFrame::pelvis], 0, 0, w.R_pelvis);
   keel::spatial::storeBlock(d.J[OpFrame::pelvis], 3, 3, w.R_pelvis);
 }
@@ -783,147 +694,147 @@ template <typename S>
   w.v_pelvis = w.R_pelvis * Vec3<S>{{v[0], v[1], v[2]}};
   w.w_pelvis = w.R_pelvis * Vec3<S>{{v[3], v[4], v[5]}};
   const S qd_left_hip_pitch_joint = v[6];
-  w.wJ_left_hip_pitch_link = w.Sw_left_hip_pitch_link * qd_left_hip_pitch_joint;
-  w.vJ_left_hip_pitch_link = w.Sv_left_hip_pitch_link * qd_left_hip_pitch_joint;
+  w.wJ_left_hip_pitch_link = w.Sw[6] * qd_left_hip_pitch_joint;
+  w.vJ_left_hip_pitch_link = w.Sv[6] * qd_left_hip_pitch_joint;
   w.w_left_hip_pitch_link = w.w_pelvis + w.wJ_left_hip_pitch_link;
   w.v_left_hip_pitch_link = w.v_pelvis + w.vJ_left_hip_pitch_link;
   const S qd_left_hip_roll_joint = v[7];
-  w.wJ_left_hip_roll_link = w.Sw_left_hip_roll_link * qd_left_hip_roll_joint;
-  w.vJ_left_hip_roll_link = w.Sv_left_hip_roll_link * qd_left_hip_roll_joint;
+  w.wJ_left_hip_roll_link = w.Sw[7] * qd_left_hip_roll_joint;
+  w.vJ_left_hip_roll_link = w.Sv[7] * qd_left_hip_roll_joint;
   w.w_left_hip_roll_link = w.w_left_hip_pitch_link + w.wJ_left_hip_roll_link;
   w.v_left_hip_roll_link = w.v_left_hip_pitch_link + w.vJ_left_hip_roll_link;
   const S qd_left_hip_yaw_joint = v[8];
-  w.wJ_left_hip_yaw_link = w.Sw_left_hip_yaw_link * qd_left_hip_yaw_joint;
-  w.vJ_left_hip_yaw_link = w.Sv_left_hip_yaw_link * qd_left_hip_yaw_joint;
+  w.wJ_left_hip_yaw_link = w.Sw[8] * qd_left_hip_yaw_joint;
+  w.vJ_left_hip_yaw_link = w.Sv[8] * qd_left_hip_yaw_joint;
   w.w_left_hip_yaw_link = w.w_left_hip_roll_link + w.wJ_left_hip_yaw_link;
   w.v_left_hip_yaw_link = w.v_left_hip_roll_link + w.vJ_left_hip_yaw_link;
   const S qd_left_knee_joint = v[9];
-  w.wJ_left_knee_link = w.Sw_left_knee_link * qd_left_knee_joint;
-  w.vJ_left_knee_link = w.Sv_left_knee_link * qd_left_knee_joint;
+  w.wJ_left_knee_link = w.Sw[9] * qd_left_knee_joint;
+  w.vJ_left_knee_link = w.Sv[9] * qd_left_knee_joint;
   w.w_left_knee_link = w.w_left_hip_yaw_link + w.wJ_left_knee_link;
   w.v_left_knee_link = w.v_left_hip_yaw_link + w.vJ_left_knee_link;
   const S qd_left_ankle_pitch_joint = v[10];
-  w.wJ_left_ankle_pitch_link = w.Sw_left_ankle_pitch_link * qd_left_ankle_pitch_joint;
-  w.vJ_left_ankle_pitch_link = w.Sv_left_ankle_pitch_link * qd_left_ankle_pitch_joint;
+  w.wJ_left_ankle_pitch_link = w.Sw[10] * qd_left_ankle_pitch_joint;
+  w.vJ_left_ankle_pitch_link = w.Sv[10] * qd_left_ankle_pitch_joint;
   w.w_left_ankle_pitch_link = w.w_left_knee_link + w.wJ_left_ankle_pitch_link;
   w.v_left_ankle_pitch_link = w.v_left_knee_link + w.vJ_left_ankle_pitch_link;
   const S qd_left_ankle_roll_joint = v[11];
-  w.wJ_left_ankle_roll_link = w.Sw_left_ankle_roll_link * qd_left_ankle_roll_joint;
-  w.vJ_left_ankle_roll_link = w.Sv_left_ankle_roll_link * qd_left_ankle_roll_joint;
+  w.wJ_left_ankle_roll_link = w.Sw[11] * qd_left_ankle_roll_joint;
+  w.vJ_left_ankle_roll_link = w.Sv[11] * qd_left_ankle_roll_joint;
   w.w_left_ankle_roll_link = w.w_left_ankle_pitch_link + w.wJ_left_ankle_roll_link;
   w.v_left_ankle_roll_link = w.v_left_ankle_pitch_link + w.vJ_left_ankle_roll_link;
   const S qd_right_hip_pitch_joint = v[12];
-  w.wJ_right_hip_pitch_link = w.Sw_right_hip_pitch_link * qd_right_hip_pitch_joint;
-  w.vJ_right_hip_pitch_link = w.Sv_right_hip_pitch_link * qd_right_hip_pitch_joint;
+  w.wJ_right_hip_pitch_link = w.Sw[12] * qd_right_hip_pitch_joint;
+  w.vJ_right_hip_pitch_link = w.Sv[12] * qd_right_hip_pitch_joint;
   w.w_right_hip_pitch_link = w.w_pelvis + w.wJ_right_hip_pitch_link;
   w.v_right_hip_pitch_link = w.v_pelvis + w.vJ_right_hip_pitch_link;
   const S qd_right_hip_roll_joint = v[13];
-  w.wJ_right_hip_roll_link = w.Sw_right_hip_roll_link * qd_right_hip_roll_joint;
-  w.vJ_right_hip_roll_link = w.Sv_right_hip_roll_link * qd_right_hip_roll_joint;
+  w.wJ_right_hip_roll_link = w.Sw[13] * qd_right_hip_roll_joint;
+  w.vJ_right_hip_roll_link = w.Sv[13] * qd_right_hip_roll_joint;
   w.w_right_hip_roll_link = w.w_right_hip_pitch_link + w.wJ_right_hip_roll_link;
   w.v_right_hip_roll_link = w.v_right_hip_pitch_link + w.vJ_right_hip_roll_link;
   const S qd_right_hip_yaw_joint = v[14];
-  w.wJ_right_hip_yaw_link = w.Sw_right_hip_yaw_link * qd_right_hip_yaw_joint;
-  w.vJ_right_hip_yaw_link = w.Sv_right_hip_yaw_link * qd_right_hip_yaw_joint;
+  w.wJ_right_hip_yaw_link = w.Sw[14] * qd_right_hip_yaw_joint;
+  w.vJ_right_hip_yaw_link = w.Sv[14] * qd_right_hip_yaw_joint;
   w.w_right_hip_yaw_link = w.w_right_hip_roll_link + w.wJ_right_hip_yaw_link;
   w.v_right_hip_yaw_link = w.v_right_hip_roll_link + w.vJ_right_hip_yaw_link;
   const S qd_right_knee_joint = v[15];
-  w.wJ_right_knee_link = w.Sw_right_knee_link * qd_right_knee_joint;
-  w.vJ_right_knee_link = w.Sv_right_knee_link * qd_right_knee_joint;
+  w.wJ_right_knee_link = w.Sw[15] * qd_right_knee_joint;
+  w.vJ_right_knee_link = w.Sv[15] * qd_right_knee_joint;
   w.w_right_knee_link = w.w_right_hip_yaw_link + w.wJ_right_knee_link;
   w.v_right_knee_link = w.v_right_hip_yaw_link + w.vJ_right_knee_link;
   const S qd_right_ankle_pitch_joint = v[16];
-  w.wJ_right_ankle_pitch_link = w.Sw_right_ankle_pitch_link * qd_right_ankle_pitch_joint;
-  w.vJ_right_ankle_pitch_link = w.Sv_right_ankle_pitch_link * qd_right_ankle_pitch_joint;
+  w.wJ_right_ankle_pitch_link = w.Sw[16] * qd_right_ankle_pitch_joint;
+  w.vJ_right_ankle_pitch_link = w.Sv[16] * qd_right_ankle_pitch_joint;
   w.w_right_ankle_pitch_link = w.w_right_knee_link + w.wJ_right_ankle_pitch_link;
   w.v_right_ankle_pitch_link = w.v_right_knee_link + w.vJ_right_ankle_pitch_link;
   const S qd_right_ankle_roll_joint = v[17];
-  w.wJ_right_ankle_roll_link = w.Sw_right_ankle_roll_link * qd_right_ankle_roll_joint;
-  w.vJ_right_ankle_roll_link = w.Sv_right_ankle_roll_link * qd_right_ankle_roll_joint;
+  w.wJ_right_ankle_roll_link = w.Sw[17] * qd_right_ankle_roll_joint;
+  w.vJ_right_ankle_roll_link = w.Sv[17] * qd_right_ankle_roll_joint;
   w.w_right_ankle_roll_link = w.w_right_ankle_pitch_link + w.wJ_right_ankle_roll_link;
   w.v_right_ankle_roll_link = w.v_right_ankle_pitch_link + w.vJ_right_ankle_roll_link;
   const S qd_waist_yaw_joint = v[18];
-  w.wJ_waist_yaw_link = w.Sw_waist_yaw_link * qd_waist_yaw_joint;
+  w.wJ_waist_yaw_link = w.Sw[18] * qd_waist_yaw_joint;
   w.w_waist_yaw_link = w.w_pelvis + w.wJ_waist_yaw_link;
   w.v_waist_yaw_link = w.v_pelvis;
   const S qd_waist_roll_joint = v[19];
-  w.wJ_waist_roll_link = w.Sw_waist_roll_link * qd_waist_roll_joint;
-  w.vJ_waist_roll_link = w.Sv_waist_roll_link * qd_waist_roll_joint;
+  w.wJ_waist_roll_link = w.Sw[19] * qd_waist_roll_joint;
+  w.vJ_waist_roll_link = w.Sv[19] * qd_waist_roll_joint;
   w.w_waist_roll_link = w.w_waist_yaw_link + w.wJ_waist_roll_link;
   w.v_waist_roll_link = w.v_waist_yaw_link + w.vJ_waist_roll_link;
   const S qd_waist_pitch_joint = v[20];
-  w.wJ_torso_link = w.Sw_torso_link * qd_waist_pitch_joint;
-  w.vJ_torso_link = w.Sv_torso_link * qd_waist_pitch_joint;
+  w.wJ_torso_link = w.Sw[20] * qd_waist_pitch_joint;
+  w.vJ_torso_link = w.Sv[20] * qd_waist_pitch_joint;
   w.w_torso_link = w.w_waist_roll_link + w.wJ_torso_link;
   w.v_torso_link = w.v_waist_roll_link + w.vJ_torso_link;
   const S qd_left_shoulder_pitch_joint = v[21];
-  w.wJ_left_shoulder_pitch_link = w.Sw_left_shoulder_pitch_link * qd_left_shoulder_pitch_joint;
-  w.vJ_left_shoulder_pitch_link = w.Sv_left_shoulder_pitch_link * qd_left_shoulder_pitch_joint;
+  w.wJ_left_shoulder_pitch_link = w.Sw[21] * qd_left_shoulder_pitch_joint;
+  w.vJ_left_shoulder_pitch_link = w.Sv[21] * qd_left_shoulder_pitch_joint;
   w.w_left_shoulder_pitch_link = w.w_torso_link + w.wJ_left_shoulder_pitch_link;
   w.v_left_shoulder_pitch_link = w.v_torso_link + w.vJ_left_shoulder_pitch_link;
   const S qd_left_shoulder_roll_joint = v[22];
-  w.wJ_left_shoulder_roll_link = w.Sw_left_shoulder_roll_link * qd_left_shoulder_roll_joint;
-  w.vJ_left_shoulder_roll_link = w.Sv_left_shoulder_roll_link * qd_left_shoulder_roll_joint;
+  w.wJ_left_shoulder_roll_link = w.Sw[22] * qd_left_shoulder_roll_joint;
+  w.vJ_left_shoulder_roll_link = w.Sv[22] * qd_left_shoulder_roll_joint;
   w.w_left_shoulder_roll_link = w.w_left_shoulder_pitch_link + w.wJ_left_shoulder_roll_link;
   w.v_left_shoulder_roll_link = w.v_left_shoulder_pitch_link + w.vJ_left_shoulder_roll_link;
   const S qd_left_shoulder_yaw_joint = v[23];
-  w.wJ_left_shoulder_yaw_link = w.Sw_left_shoulder_yaw_link * qd_left_shoulder_yaw_joint;
-  w.vJ_left_shoulder_yaw_link = w.Sv_left_shoulder_yaw_link * qd_left_shoulder_yaw_joint;
+  w.wJ_left_shoulder_yaw_link = w.Sw[23] * qd_left_shoulder_yaw_joint;
+  w.vJ_left_shoulder_yaw_link = w.Sv[23] * qd_left_shoulder_yaw_joint;
   w.w_left_shoulder_yaw_link = w.w_left_shoulder_roll_link + w.wJ_left_shoulder_yaw_link;
   w.v_left_shoulder_yaw_link = w.v_left_shoulder_roll_link + w.vJ_left_shoulder_yaw_link;
   const S qd_left_elbow_joint = v[24];
-  w.wJ_left_elbow_link = w.Sw_left_elbow_link * qd_left_elbow_joint;
-  w.vJ_left_elbow_link = w.Sv_left_elbow_link * qd_left_elbow_joint;
+  w.wJ_left_elbow_link = w.Sw[24] * qd_left_elbow_joint;
+  w.vJ_left_elbow_link = w.Sv[24] * qd_left_elbow_joint;
   w.w_left_elbow_link = w.w_left_shoulder_yaw_link + w.wJ_left_elbow_link;
   w.v_left_elbow_link = w.v_left_shoulder_yaw_link + w.vJ_left_elbow_link;
   const S qd_left_wrist_roll_joint = v[25];
-  w.wJ_left_wrist_roll_link = w.Sw_left_wrist_roll_link * qd_left_wrist_roll_joint;
-  w.vJ_left_wrist_roll_link = w.Sv_left_wrist_roll_link * qd_left_wrist_roll_joint;
+  w.wJ_left_wrist_roll_link = w.Sw[25] * qd_left_wrist_roll_joint;
+  w.vJ_left_wrist_roll_link = w.Sv[25] * qd_left_wrist_roll_joint;
   w.w_left_wrist_roll_link = w.w_left_elbow_link + w.wJ_left_wrist_roll_link;
   w.v_left_wrist_roll_link = w.v_left_elbow_link + w.vJ_left_wrist_roll_link;
   const S qd_left_wrist_pitch_joint = v[26];
-  w.wJ_left_wrist_pitch_link = w.Sw_left_wrist_pitch_link * qd_left_wrist_pitch_joint;
-  w.vJ_left_wrist_pitch_link = w.Sv_left_wrist_pitch_link * qd_left_wrist_pitch_joint;
+  w.wJ_left_wrist_pitch_link = w.Sw[26] * qd_left_wrist_pitch_joint;
+  w.vJ_left_wrist_pitch_link = w.Sv[26] * qd_left_wrist_pitch_joint;
   w.w_left_wrist_pitch_link = w.w_left_wrist_roll_link + w.wJ_left_wrist_pitch_link;
   w.v_left_wrist_pitch_link = w.v_left_wrist_roll_link + w.vJ_left_wrist_pitch_link;
   const S qd_left_wrist_yaw_joint = v[27];
-  w.wJ_left_wrist_yaw_link = w.Sw_left_wrist_yaw_link * qd_left_wrist_yaw_joint;
-  w.vJ_left_wrist_yaw_link = w.Sv_left_wrist_yaw_link * qd_left_wrist_yaw_joint;
+  w.wJ_left_wrist_yaw_link = w.Sw[27] * qd_left_wrist_yaw_joint;
+  w.vJ_left_wrist_yaw_link = w.Sv[27] * qd_left_wrist_yaw_joint;
   w.w_left_wrist_yaw_link = w.w_left_wrist_pitch_link + w.wJ_left_wrist_yaw_link;
   w.v_left_wrist_yaw_link = w.v_left_wrist_pitch_link + w.vJ_left_wrist_yaw_link;
   const S qd_right_shoulder_pitch_joint = v[28];
-  w.wJ_right_shoulder_pitch_link = w.Sw_right_shoulder_pitch_link * qd_right_shoulder_pitch_joint;
-  w.vJ_right_shoulder_pitch_link = w.Sv_right_shoulder_pitch_link * qd_right_shoulder_pitch_joint;
+  w.wJ_right_shoulder_pitch_link = w.Sw[28] * qd_right_shoulder_pitch_joint;
+  w.vJ_right_shoulder_pitch_link = w.Sv[28] * qd_right_shoulder_pitch_joint;
   w.w_right_shoulder_pitch_link = w.w_torso_link + w.wJ_right_shoulder_pitch_link;
   w.v_right_shoulder_pitch_link = w.v_torso_link + w.vJ_right_shoulder_pitch_link;
   const S qd_right_shoulder_roll_joint = v[29];
-  w.wJ_right_shoulder_roll_link = w.Sw_right_shoulder_roll_link * qd_right_shoulder_roll_joint;
-  w.vJ_right_shoulder_roll_link = w.Sv_right_shoulder_roll_link * qd_right_shoulder_roll_joint;
+  w.wJ_right_shoulder_roll_link = w.Sw[29] * qd_right_shoulder_roll_joint;
+  w.vJ_right_shoulder_roll_link = w.Sv[29] * qd_right_shoulder_roll_joint;
   w.w_right_shoulder_roll_link = w.w_right_shoulder_pitch_link + w.wJ_right_shoulder_roll_link;
   w.v_right_shoulder_roll_link = w.v_right_shoulder_pitch_link + w.vJ_right_shoulder_roll_link;
   const S qd_right_shoulder_yaw_joint = v[30];
-  w.wJ_right_shoulder_yaw_link = w.Sw_right_shoulder_yaw_link * qd_right_shoulder_yaw_joint;
-  w.vJ_right_shoulder_yaw_link = w.Sv_right_shoulder_yaw_link * qd_right_shoulder_yaw_joint;
+  w.wJ_right_shoulder_yaw_link = w.Sw[30] * qd_right_shoulder_yaw_joint;
+  w.vJ_right_shoulder_yaw_link = w.Sv[30] * qd_right_shoulder_yaw_joint;
   w.w_right_shoulder_yaw_link = w.w_right_shoulder_roll_link + w.wJ_right_shoulder_yaw_link;
   w.v_right_shoulder_yaw_link = w.v_right_shoulder_roll_link + w.vJ_right_shoulder_yaw_link;
   const S qd_right_elbow_joint = v[31];
-  w.wJ_right_elbow_link = w.Sw_right_elbow_link * qd_right_elbow_joint;
-  w.vJ_right_elbow_link = w.Sv_right_elbow_link * qd_right_elbow_joint;
+  w.wJ_right_elbow_link = w.Sw[31] * qd_right_elbow_joint;
+  w.vJ_right_elbow_link = w.Sv[31] * qd_right_elbow_joint;
   w.w_right_elbow_link = w.w_right_shoulder_yaw_link + w.wJ_right_elbow_link;
   w.v_right_elbow_link = w.v_right_shoulder_yaw_link + w.vJ_right_elbow_link;
   const S qd_right_wrist_roll_joint = v[32];
-  w.wJ_right_wrist_roll_link = w.Sw_right_wrist_roll_link * qd_right_wrist_roll_joint;
-  w.vJ_right_wrist_roll_link = w.Sv_right_wrist_roll_link * qd_right_wrist_roll_joint;
+  w.wJ_right_wrist_roll_link = w.Sw[32] * qd_right_wrist_roll_joint;
+  w.vJ_right_wrist_roll_link = w.Sv[32] * qd_right_wrist_roll_joint;
   w.w_right_wrist_roll_link = w.w_right_elbow_link + w.wJ_right_wrist_roll_link;
   w.v_right_wrist_roll_link = w.v_right_elbow_link + w.vJ_right_wrist_roll_link;
   const S qd_right_wrist_pitch_joint = v[33];
-  w.wJ_right_wrist_pitch_link = w.Sw_right_wrist_pitch_link * qd_right_wrist_pitch_joint;
-  w.vJ_right_wrist_pitch_link = w.Sv_right_wrist_pitch_link * qd_right_wrist_pitch_joint;
+  w.wJ_right_wrist_pitch_link = w.Sw[33] * qd_right_wrist_pitch_joint;
+  w.vJ_right_wrist_pitch_link = w.Sv[33] * qd_right_wrist_pitch_joint;
   w.w_right_wrist_pitch_link = w.w_right_wrist_roll_link + w.wJ_right_wrist_pitch_link;
   w.v_right_wrist_pitch_link = w.v_right_wrist_roll_link + w.vJ_right_wrist_pitch_link;
   const S qd_right_wrist_yaw_joint = v[34];
-  w.wJ_right_wrist_yaw_link = w.Sw_right_wrist_yaw_link * qd_right_wrist_yaw_joint;
-  w.vJ_right_wrist_yaw_link = w.Sv_right_wrist_yaw_link * qd_right_wrist_yaw_joint;
+  w.wJ_right_wrist_yaw_link = w.Sw[34] * qd_right_wrist_yaw_joint;
+  w.vJ_right_wrist_yaw_link = w.Sv[34] * qd_right_wrist_yaw_joint;
   w.w_right_wrist_yaw_link = w.w_right_wrist_pitch_link + w.wJ_right_wrist_yaw_link;
   w.v_right_wrist_yaw_link = w.v_right_wrist_pitch_link + w.vJ_right_wrist_yaw_link;
 }
@@ -1049,18 +960,11 @@ template <typename S>
   keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 4, w.R_pelvis.col(1).cross(pF_left_contact_0));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 5, w.R_pelvis.col(2).cross(pF_left_contact_0));
   keel::spatial::storeBlock(d.J[OpFrame::left_contact_0], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 11, w.Sv_left_ankle_roll_link + w.Sw_left_ankle_roll_link.cross(pF_left_contact_0));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 3, 11, w.Sw_left_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 10, w.Sv_left_ankle_pitch_link + w.Sw_left_ankle_pitch_link.cross(pF_left_contact_0));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 3, 10, w.Sw_left_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 9, w.Sv_left_knee_link + w.Sw_left_knee_link.cross(pF_left_contact_0));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 3, 9, w.Sw_left_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 8, w.Sv_left_hip_yaw_link + w.Sw_left_hip_yaw_link.cross(pF_left_contact_0));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 3, 8, w.Sw_left_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 7, w.Sv_left_hip_roll_link + w.Sw_left_hip_roll_link.cross(pF_left_contact_0));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 3, 7, w.Sw_left_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 6, w.Sv_left_hip_pitch_link + w.Sw_left_hip_pitch_link.cross(pF_left_contact_0));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 3, 6, w.Sw_left_hip_pitch_link);
+  #pragma GCC unroll 1
+  for (int Lj = 6; Lj < 12; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(pF_left_contact_0));
+    keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 3, Lj, w.Sw[Lj]);
+  }
 }
 
 template <typename S>
@@ -1074,18 +978,11 @@ template <typename S>
   keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 4, w.R_pelvis.col(1).cross(pF_left_contact_1));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 5, w.R_pelvis.col(2).cross(pF_left_contact_1));
   keel::spatial::storeBlock(d.J[OpFrame::left_contact_1], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 11, w.Sv_left_ankle_roll_link + w.Sw_left_ankle_roll_link.cross(pF_left_contact_1));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 3, 11, w.Sw_left_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 10, w.Sv_left_ankle_pitch_link + w.Sw_left_ankle_pitch_link.cross(pF_left_contact_1));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 3, 10, w.Sw_left_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 9, w.Sv_left_knee_link + w.Sw_left_knee_link.cross(pF_left_contact_1));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 3, 9, w.Sw_left_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 8, w.Sv_left_hip_yaw_link + w.Sw_left_hip_yaw_link.cross(pF_left_contact_1));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 3, 8, w.Sw_left_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 7, w.Sv_left_hip_roll_link + w.Sw_left_hip_roll_link.cross(pF_left_contact_1));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 3, 7, w.Sw_left_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, 6, w.Sv_left_hip_pitch_link + w.Sw_left_hip_pitch_link.cross(pF_left_contact_1));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 3, 6, w.Sw_left_hip_pitch_link);
+  #pragma GCC unroll 1
+  for (int Lj = 6; Lj < 12; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(pF_left_contact_1));
+    keel::spatial::storeCol(d.J[OpFrame::left_contact_1], 3, Lj, w.Sw[Lj]);
+  }
 }
 
 template <typename S>
@@ -1099,18 +996,11 @@ template <typename S>
   keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 4, w.R_pelvis.col(1).cross(pF_left_contact_2));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 5, w.R_pelvis.col(2).cross(pF_left_contact_2));
   keel::spatial::storeBlock(d.J[OpFrame::left_contact_2], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 11, w.Sv_left_ankle_roll_link + w.Sw_left_ankle_roll_link.cross(pF_left_contact_2));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 3, 11, w.Sw_left_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 10, w.Sv_left_ankle_pitch_link + w.Sw_left_ankle_pitch_link.cross(pF_left_contact_2));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 3, 10, w.Sw_left_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 9, w.Sv_left_knee_link + w.Sw_left_knee_link.cross(pF_left_contact_2));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 3, 9, w.Sw_left_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 8, w.Sv_left_hip_yaw_link + w.Sw_left_hip_yaw_link.cross(pF_left_contact_2));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 3, 8, w.Sw_left_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 7, w.Sv_left_hip_roll_link + w.Sw_left_hip_roll_link.cross(pF_left_contact_2));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 3, 7, w.Sw_left_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, 6, w.Sv_left_hip_pitch_link + w.Sw_left_hip_pitch_link.cross(pF_left_contact_2));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 3, 6, w.Sw_left_hip_pitch_link);
+  #pragma GCC unroll 1
+  for (int Lj = 6; Lj < 12; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(pF_left_contact_2));
+    keel::spatial::storeCol(d.J[OpFrame::left_contact_2], 3, Lj, w.Sw[Lj]);
+  }
 }
 
 template <typename S>
@@ -1124,18 +1014,11 @@ template <typename S>
   keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 4, w.R_pelvis.col(1).cross(pF_left_contact_3));
   keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 5, w.R_pelvis.col(2).cross(pF_left_contact_3));
   keel::spatial::storeBlock(d.J[OpFrame::left_contact_3], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 11, w.Sv_left_ankle_roll_link + w.Sw_left_ankle_roll_link.cross(pF_left_contact_3));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 3, 11, w.Sw_left_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 10, w.Sv_left_ankle_pitch_link + w.Sw_left_ankle_pitch_link.cross(pF_left_contact_3));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 3, 10, w.Sw_left_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 9, w.Sv_left_knee_link + w.Sw_left_knee_link.cross(pF_left_contact_3));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 3, 9, w.Sw_left_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 8, w.Sv_left_hip_yaw_link + w.Sw_left_hip_yaw_link.cross(pF_left_contact_3));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 3, 8, w.Sw_left_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 7, w.Sv_left_hip_roll_link + w.Sw_left_hip_roll_link.cross(pF_left_contact_3));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 3, 7, w.Sw_left_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, 6, w.Sv_left_hip_pitch_link + w.Sw_left_hip_pitch_link.cross(pF_left_contact_3));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 3, 6, w.Sw_left_hip_pitch_link);
+  #pragma GCC unroll 1
+  for (int Lj = 6; Lj < 12; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(pF_left_contact_3));
+    keel::spatial::storeCol(d.J[OpFrame::left_contact_3], 3, Lj, w.Sw[Lj]);
+  }
 }
 
 template <typename S>
@@ -1149,18 +1032,11 @@ template <typename S>
   keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 4, w.R_pelvis.col(1).cross(pF_right_contact_0));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 5, w.R_pelvis.col(2).cross(pF_right_contact_0));
   keel::spatial::storeBlock(d.J[OpFrame::right_contact_0], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 17, w.Sv_right_ankle_roll_link + w.Sw_right_ankle_roll_link.cross(pF_right_contact_0));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 3, 17, w.Sw_right_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 16, w.Sv_right_ankle_pitch_link + w.Sw_right_ankle_pitch_link.cross(pF_right_contact_0));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 3, 16, w.Sw_right_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 15, w.Sv_right_knee_link + w.Sw_right_knee_link.cross(pF_right_contact_0));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 3, 15, w.Sw_right_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 14, w.Sv_right_hip_yaw_link + w.Sw_right_hip_yaw_link.cross(pF_right_contact_0));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 3, 14, w.Sw_right_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 13, w.Sv_right_hip_roll_link + w.Sw_right_hip_roll_link.cross(pF_right_contact_0));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 3, 13, w.Sw_right_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, 12, w.Sv_right_hip_pitch_link + w.Sw_right_hip_pitch_link.cross(pF_right_contact_0));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 3, 12, w.Sw_right_hip_pitch_link);
+  #pragma GCC unroll 1
+  for (int Lj = 12; Lj < 18; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(pF_right_contact_0));
+    keel::spatial::storeCol(d.J[OpFrame::right_contact_0], 3, Lj, w.Sw[Lj]);
+  }
 }
 
 template <typename S>
@@ -1174,18 +1050,11 @@ template <typename S>
   keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 4, w.R_pelvis.col(1).cross(pF_right_contact_1));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 5, w.R_pelvis.col(2).cross(pF_right_contact_1));
   keel::spatial::storeBlock(d.J[OpFrame::right_contact_1], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 17, w.Sv_right_ankle_roll_link + w.Sw_right_ankle_roll_link.cross(pF_right_contact_1));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 3, 17, w.Sw_right_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 16, w.Sv_right_ankle_pitch_link + w.Sw_right_ankle_pitch_link.cross(pF_right_contact_1));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 3, 16, w.Sw_right_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 15, w.Sv_right_knee_link + w.Sw_right_knee_link.cross(pF_right_contact_1));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 3, 15, w.Sw_right_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 14, w.Sv_right_hip_yaw_link + w.Sw_right_hip_yaw_link.cross(pF_right_contact_1));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 3, 14, w.Sw_right_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 13, w.Sv_right_hip_roll_link + w.Sw_right_hip_roll_link.cross(pF_right_contact_1));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 3, 13, w.Sw_right_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, 12, w.Sv_right_hip_pitch_link + w.Sw_right_hip_pitch_link.cross(pF_right_contact_1));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 3, 12, w.Sw_right_hip_pitch_link);
+  #pragma GCC unroll 1
+  for (int Lj = 12; Lj < 18; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(pF_right_contact_1));
+    keel::spatial::storeCol(d.J[OpFrame::right_contact_1], 3, Lj, w.Sw[Lj]);
+  }
 }
 
 template <typename S>
@@ -1199,18 +1068,11 @@ template <typename S>
   keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 4, w.R_pelvis.col(1).cross(pF_right_contact_2));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 5, w.R_pelvis.col(2).cross(pF_right_contact_2));
   keel::spatial::storeBlock(d.J[OpFrame::right_contact_2], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 17, w.Sv_right_ankle_roll_link + w.Sw_right_ankle_roll_link.cross(pF_right_contact_2));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 3, 17, w.Sw_right_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 16, w.Sv_right_ankle_pitch_link + w.Sw_right_ankle_pitch_link.cross(pF_right_contact_2));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 3, 16, w.Sw_right_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 15, w.Sv_right_knee_link + w.Sw_right_knee_link.cross(pF_right_contact_2));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 3, 15, w.Sw_right_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 14, w.Sv_right_hip_yaw_link + w.Sw_right_hip_yaw_link.cross(pF_right_contact_2));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 3, 14, w.Sw_right_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 13, w.Sv_right_hip_roll_link + w.Sw_right_hip_roll_link.cross(pF_right_contact_2));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 3, 13, w.Sw_right_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, 12, w.Sv_right_hip_pitch_link + w.Sw_right_hip_pitch_link.cross(pF_right_contact_2));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 3, 12, w.Sw_right_hip_pitch_link);
+  #pragma GCC unroll 1
+  for (int Lj = 12; Lj < 18; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(pF_right_contact_2));
+    keel::spatial::storeCol(d.J[OpFrame::right_contact_2], 3, Lj, w.Sw[Lj]);
+  }
 }
 
 template <typename S>
@@ -1224,18 +1086,11 @@ template <typename S>
   keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 4, w.R_pelvis.col(1).cross(pF_right_contact_3));
   keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 5, w.R_pelvis.col(2).cross(pF_right_contact_3));
   keel::spatial::storeBlock(d.J[OpFrame::right_contact_3], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 17, w.Sv_right_ankle_roll_link + w.Sw_right_ankle_roll_link.cross(pF_right_contact_3));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 3, 17, w.Sw_right_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 16, w.Sv_right_ankle_pitch_link + w.Sw_right_ankle_pitch_link.cross(pF_right_contact_3));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 3, 16, w.Sw_right_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 15, w.Sv_right_knee_link + w.Sw_right_knee_link.cross(pF_right_contact_3));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 3, 15, w.Sw_right_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 14, w.Sv_right_hip_yaw_link + w.Sw_right_hip_yaw_link.cross(pF_right_contact_3));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 3, 14, w.Sw_right_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 13, w.Sv_right_hip_roll_link + w.Sw_right_hip_roll_link.cross(pF_right_contact_3));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 3, 13, w.Sw_right_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, 12, w.Sv_right_hip_pitch_link + w.Sw_right_hip_pitch_link.cross(pF_right_contact_3));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 3, 12, w.Sw_right_hip_pitch_link);
+  #pragma GCC unroll 1
+  for (int Lj = 12; Lj < 18; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(pF_right_contact_3));
+    keel::spatial::storeCol(d.J[OpFrame::right_contact_3], 3, Lj, w.Sw[Lj]);
+  }
 }
 
 template <typename S>
@@ -1249,18 +1104,11 @@ template <typename S>
   keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 4, w.R_pelvis.col(1).cross(pF_left_sole));
   keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 5, w.R_pelvis.col(2).cross(pF_left_sole));
   keel::spatial::storeBlock(d.J[OpFrame::left_sole], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 11, w.Sv_left_ankle_roll_link + w.Sw_left_ankle_roll_link.cross(pF_left_sole));
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 3, 11, w.Sw_left_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 10, w.Sv_left_ankle_pitch_link + w.Sw_left_ankle_pitch_link.cross(pF_left_sole));
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 3, 10, w.Sw_left_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 9, w.Sv_left_knee_link + w.Sw_left_knee_link.cross(pF_left_sole));
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 3, 9, w.Sw_left_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 8, w.Sv_left_hip_yaw_link + w.Sw_left_hip_yaw_link.cross(pF_left_sole));
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 3, 8, w.Sw_left_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 7, w.Sv_left_hip_roll_link + w.Sw_left_hip_roll_link.cross(pF_left_sole));
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 3, 7, w.Sw_left_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, 6, w.Sv_left_hip_pitch_link + w.Sw_left_hip_pitch_link.cross(pF_left_sole));
-  keel::spatial::storeCol(d.J[OpFrame::left_sole], 3, 6, w.Sw_left_hip_pitch_link);
+  #pragma GCC unroll 1
+  for (int Lj = 6; Lj < 12; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::left_sole], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(pF_left_sole));
+    keel::spatial::storeCol(d.J[OpFrame::left_sole], 3, Lj, w.Sw[Lj]);
+  }
 }
 
 template <typename S>
@@ -1274,18 +1122,11 @@ template <typename S>
   keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 4, w.R_pelvis.col(1).cross(pF_right_sole));
   keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 5, w.R_pelvis.col(2).cross(pF_right_sole));
   keel::spatial::storeBlock(d.J[OpFrame::right_sole], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 17, w.Sv_right_ankle_roll_link + w.Sw_right_ankle_roll_link.cross(pF_right_sole));
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 3, 17, w.Sw_right_ankle_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 16, w.Sv_right_ankle_pitch_link + w.Sw_right_ankle_pitch_link.cross(pF_right_sole));
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 3, 16, w.Sw_right_ankle_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 15, w.Sv_right_knee_link + w.Sw_right_knee_link.cross(pF_right_sole));
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 3, 15, w.Sw_right_knee_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 14, w.Sv_right_hip_yaw_link + w.Sw_right_hip_yaw_link.cross(pF_right_sole));
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 3, 14, w.Sw_right_hip_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 13, w.Sv_right_hip_roll_link + w.Sw_right_hip_roll_link.cross(pF_right_sole));
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 3, 13, w.Sw_right_hip_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, 12, w.Sv_right_hip_pitch_link + w.Sw_right_hip_pitch_link.cross(pF_right_sole));
-  keel::spatial::storeCol(d.J[OpFrame::right_sole], 3, 12, w.Sw_right_hip_pitch_link);
+  #pragma GCC unroll 1
+  for (int Lj = 12; Lj < 18; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::right_sole], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(pF_right_sole));
+    keel::spatial::storeCol(d.J[OpFrame::right_sole], 3, Lj, w.Sw[Lj]);
+  }
 }
 
 template <typename S>
@@ -1299,26 +1140,13 @@ template <typename S>
   keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 4, w.R_pelvis.col(1).cross(pF_left_hand));
   keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 5, w.R_pelvis.col(2).cross(pF_left_hand));
   keel::spatial::storeBlock(d.J[OpFrame::left_hand], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 27, w.Sv_left_wrist_yaw_link + w.Sw_left_wrist_yaw_link.cross(pF_left_hand));
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 27, w.Sw_left_wrist_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 26, w.Sv_left_wrist_pitch_link + w.Sw_left_wrist_pitch_link.cross(pF_left_hand));
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 26, w.Sw_left_wrist_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 25, w.Sv_left_wrist_roll_link + w.Sw_left_wrist_roll_link.cross(pF_left_hand));
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 25, w.Sw_left_wrist_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 24, w.Sv_left_elbow_link + w.Sw_left_elbow_link.cross(pF_left_hand));
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 24, w.Sw_left_elbow_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 23, w.Sv_left_shoulder_yaw_link + w.Sw_left_shoulder_yaw_link.cross(pF_left_hand));
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 23, w.Sw_left_shoulder_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 22, w.Sv_left_shoulder_roll_link + w.Sw_left_shoulder_roll_link.cross(pF_left_hand));
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 22, w.Sw_left_shoulder_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 21, w.Sv_left_shoulder_pitch_link + w.Sw_left_shoulder_pitch_link.cross(pF_left_hand));
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 21, w.Sw_left_shoulder_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 20, w.Sv_torso_link + w.Sw_torso_link.cross(pF_left_hand));
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 20, w.Sw_torso_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 19, w.Sv_waist_roll_link + w.Sw_waist_roll_link.cross(pF_left_hand));
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 19, w.Sw_waist_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 18, w.Sw_waist_yaw_link.cross(pF_left_hand));
-  keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 18, w.Sw_waist_yaw_link);
+  keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, 18, w.Sw[18].cross(pF_left_hand));
+  keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, 18, w.Sw[18]);
+  #pragma GCC unroll 1
+  for (int Lj = 19; Lj < 28; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::left_hand], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(pF_left_hand));
+    keel::spatial::storeCol(d.J[OpFrame::left_hand], 3, Lj, w.Sw[Lj]);
+  }
 }
 
 template <typename S>
@@ -1332,26 +1160,18 @@ template <typename S>
   keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 4, w.R_pelvis.col(1).cross(pF_right_hand));
   keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 5, w.R_pelvis.col(2).cross(pF_right_hand));
   keel::spatial::storeBlock(d.J[OpFrame::right_hand], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 34, w.Sv_right_wrist_yaw_link + w.Sw_right_wrist_yaw_link.cross(pF_right_hand));
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 34, w.Sw_right_wrist_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 33, w.Sv_right_wrist_pitch_link + w.Sw_right_wrist_pitch_link.cross(pF_right_hand));
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 33, w.Sw_right_wrist_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 32, w.Sv_right_wrist_roll_link + w.Sw_right_wrist_roll_link.cross(pF_right_hand));
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 32, w.Sw_right_wrist_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 31, w.Sv_right_elbow_link + w.Sw_right_elbow_link.cross(pF_right_hand));
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 31, w.Sw_right_elbow_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 30, w.Sv_right_shoulder_yaw_link + w.Sw_right_shoulder_yaw_link.cross(pF_right_hand));
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 30, w.Sw_right_shoulder_yaw_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 29, w.Sv_right_shoulder_roll_link + w.Sw_right_shoulder_roll_link.cross(pF_right_hand));
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 29, w.Sw_right_shoulder_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 28, w.Sv_right_shoulder_pitch_link + w.Sw_right_shoulder_pitch_link.cross(pF_right_hand));
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 28, w.Sw_right_shoulder_pitch_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 20, w.Sv_torso_link + w.Sw_torso_link.cross(pF_right_hand));
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 20, w.Sw_torso_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 19, w.Sv_waist_roll_link + w.Sw_waist_roll_link.cross(pF_right_hand));
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 19, w.Sw_waist_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 18, w.Sw_waist_yaw_link.cross(pF_right_hand));
-  keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 18, w.Sw_waist_yaw_link);
+  keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, 18, w.Sw[18].cross(pF_right_hand));
+  keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, 18, w.Sw[18]);
+  #pragma GCC unroll 1
+  for (int Lj = 19; Lj < 21; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(pF_right_hand));
+    keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, Lj, w.Sw[Lj]);
+  }
+  #pragma GCC unroll 1
+  for (int Lj = 28; Lj < 35; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::right_hand], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(pF_right_hand));
+    keel::spatial::storeCol(d.J[OpFrame::right_hand], 3, Lj, w.Sw[Lj]);
+  }
 }
 
 template <typename S>
@@ -1365,12 +1185,13 @@ template <typename S>
   keel::spatial::storeCol(d.J[OpFrame::torso], 0, 4, w.R_pelvis.col(1).cross(pF_torso));
   keel::spatial::storeCol(d.J[OpFrame::torso], 0, 5, w.R_pelvis.col(2).cross(pF_torso));
   keel::spatial::storeBlock(d.J[OpFrame::torso], 3, 3, w.R_pelvis);
-  keel::spatial::storeCol(d.J[OpFrame::torso], 0, 20, w.Sv_torso_link + w.Sw_torso_link.cross(pF_torso));
-  keel::spatial::storeCol(d.J[OpFrame::torso], 3, 20, w.Sw_torso_link);
-  keel::spatial::storeCol(d.J[OpFrame::torso], 0, 19, w.Sv_waist_roll_link + w.Sw_waist_roll_link.cross(pF_torso));
-  keel::spatial::storeCol(d.J[OpFrame::torso], 3, 19, w.Sw_waist_roll_link);
-  keel::spatial::storeCol(d.J[OpFrame::torso], 0, 18, w.Sw_waist_yaw_link.cross(pF_torso));
-  keel::spatial::storeCol(d.J[OpFrame::torso], 3, 18, w.Sw_waist_yaw_link);
+  keel::spatial::storeCol(d.J[OpFrame::torso], 0, 18, w.Sw[18].cross(pF_torso));
+  keel::spatial::storeCol(d.J[OpFrame::torso], 3, 18, w.Sw[18]);
+  #pragma GCC unroll 1
+  for (int Lj = 19; Lj < 21; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::torso], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(pF_torso));
+    keel::spatial::storeCol(d.J[OpFrame::torso], 3, Lj, w.Sw[Lj]);
+  }
 }
 
 template <typename S>
@@ -6736,35 +6557,35 @@ template <typename S>
 template <typename S>
 [[gnu::noinline]] void crbaLinearForces(detail::Work<S>& w) {
   // ---- F = Ic S per joint: [Ff; Fn] = [mc Sv - hc x Sw; hc x Sv + Ic Sw]
-  w.Ff_left_hip_pitch_link = w.Sv_left_hip_pitch_link * S(7.1859999999999999) - w.hc_left_hip_pitch_link.cross(w.Sw_left_hip_pitch_link);
-  w.Ff_left_hip_roll_link = w.Sv_left_hip_roll_link * S(5.8360000000000003) - w.hc_left_hip_roll_link.cross(w.Sw_left_hip_roll_link);
-  w.Ff_left_hip_yaw_link = w.Sv_left_hip_yaw_link * S(4.3159999999999998) - w.hc_left_hip_yaw_link.cross(w.Sw_left_hip_yaw_link);
-  w.Ff_left_knee_link = w.Sv_left_knee_link * S(2.6139999999999999) - w.hc_left_knee_link.cross(w.Sw_left_knee_link);
-  w.Ff_left_ankle_pitch_link = w.Sv_left_ankle_pitch_link * S(0.68199999999999994) - w.hc_left_ankle_pitch_link.cross(w.Sw_left_ankle_pitch_link);
-  w.Ff_left_ankle_roll_link = w.Sv_left_ankle_roll_link * S(0.60799999999999998) - w.hc_left_ankle_roll_link.cross(w.Sw_left_ankle_roll_link);
-  w.Ff_right_hip_pitch_link = w.Sv_right_hip_pitch_link * S(7.1859999999999999) - w.hc_right_hip_pitch_link.cross(w.Sw_right_hip_pitch_link);
-  w.Ff_right_hip_roll_link = w.Sv_right_hip_roll_link * S(5.8360000000000003) - w.hc_right_hip_roll_link.cross(w.Sw_right_hip_roll_link);
-  w.Ff_right_hip_yaw_link = w.Sv_right_hip_yaw_link * S(4.3159999999999998) - w.hc_right_hip_yaw_link.cross(w.Sw_right_hip_yaw_link);
-  w.Ff_right_knee_link = w.Sv_right_knee_link * S(2.6139999999999999) - w.hc_right_knee_link.cross(w.Sw_right_knee_link);
-  w.Ff_right_ankle_pitch_link = w.Sv_right_ankle_pitch_link * S(0.68199999999999994) - w.hc_right_ankle_pitch_link.cross(w.Sw_right_ankle_pitch_link);
-  w.Ff_right_ankle_roll_link = w.Sv_right_ankle_roll_link * S(0.60799999999999998) - w.hc_right_ankle_roll_link.cross(w.Sw_right_ankle_roll_link);
-  w.Ff_waist_yaw_link = -w.hc_waist_yaw_link.cross(w.Sw_waist_yaw_link);
-  w.Ff_waist_roll_link = w.Sv_waist_roll_link * S(14.941142020000003) - w.hc_waist_roll_link.cross(w.Sw_waist_roll_link);
-  w.Ff_torso_link = w.Sv_torso_link * S(14.855142020000002) - w.hc_torso_link.cross(w.Sw_torso_link);
-  w.Ff_left_shoulder_pitch_link = w.Sv_left_shoulder_pitch_link * S(3.5190710100000002) - w.hc_left_shoulder_pitch_link.cross(w.Sw_left_shoulder_pitch_link);
-  w.Ff_left_shoulder_roll_link = w.Sv_left_shoulder_roll_link * S(2.8010710100000002) - w.hc_left_shoulder_roll_link.cross(w.Sw_left_shoulder_roll_link);
-  w.Ff_left_shoulder_yaw_link = w.Sv_left_shoulder_yaw_link * S(2.15807101) - w.hc_left_shoulder_yaw_link.cross(w.Sw_left_shoulder_yaw_link);
-  w.Ff_left_elbow_link = w.Sv_left_elbow_link * S(1.42407101) - w.hc_left_elbow_link.cross(w.Sw_left_elbow_link);
-  w.Ff_left_wrist_roll_link = w.Sv_left_wrist_roll_link * S(0.82407101000000005) - w.hc_left_wrist_roll_link.cross(w.Sw_left_wrist_roll_link);
-  w.Ff_left_wrist_pitch_link = w.Sv_left_wrist_pitch_link * S(0.73862603000000004) - w.hc_left_wrist_pitch_link.cross(w.Sw_left_wrist_pitch_link);
-  w.Ff_left_wrist_yaw_link = w.Sv_left_wrist_yaw_link * S(0.25457647) - w.hc_left_wrist_yaw_link.cross(w.Sw_left_wrist_yaw_link);
-  w.Ff_right_shoulder_pitch_link = w.Sv_right_shoulder_pitch_link * S(3.5190710100000002) - w.hc_right_shoulder_pitch_link.cross(w.Sw_right_shoulder_pitch_link);
-  w.Ff_right_shoulder_roll_link = w.Sv_right_shoulder_roll_link * S(2.8010710100000002) - w.hc_right_shoulder_roll_link.cross(w.Sw_right_shoulder_roll_link);
-  w.Ff_right_shoulder_yaw_link = w.Sv_right_shoulder_yaw_link * S(2.15807101) - w.hc_right_shoulder_yaw_link.cross(w.Sw_right_shoulder_yaw_link);
-  w.Ff_right_elbow_link = w.Sv_right_elbow_link * S(1.42407101) - w.hc_right_elbow_link.cross(w.Sw_right_elbow_link);
-  w.Ff_right_wrist_roll_link = w.Sv_right_wrist_roll_link * S(0.82407101000000005) - w.hc_right_wrist_roll_link.cross(w.Sw_right_wrist_roll_link);
-  w.Ff_right_wrist_pitch_link = w.Sv_right_wrist_pitch_link * S(0.73862603000000004) - w.hc_right_wrist_pitch_link.cross(w.Sw_right_wrist_pitch_link);
-  w.Ff_right_wrist_yaw_link = w.Sv_right_wrist_yaw_link * S(0.25457647) - w.hc_right_wrist_yaw_link.cross(w.Sw_right_wrist_yaw_link);
+  w.Ff_left_hip_pitch_link = w.Sv[6] * S(7.1859999999999999) - w.hc_left_hip_pitch_link.cross(w.Sw[6]);
+  w.Ff_left_hip_roll_link = w.Sv[7] * S(5.8360000000000003) - w.hc_left_hip_roll_link.cross(w.Sw[7]);
+  w.Ff_left_hip_yaw_link = w.Sv[8] * S(4.3159999999999998) - w.hc_left_hip_yaw_link.cross(w.Sw[8]);
+  w.Ff_left_knee_link = w.Sv[9] * S(2.6139999999999999) - w.hc_left_knee_link.cross(w.Sw[9]);
+  w.Ff_left_ankle_pitch_link = w.Sv[10] * S(0.68199999999999994) - w.hc_left_ankle_pitch_link.cross(w.Sw[10]);
+  w.Ff_left_ankle_roll_link = w.Sv[11] * S(0.60799999999999998) - w.hc_left_ankle_roll_link.cross(w.Sw[11]);
+  w.Ff_right_hip_pitch_link = w.Sv[12] * S(7.1859999999999999) - w.hc_right_hip_pitch_link.cross(w.Sw[12]);
+  w.Ff_right_hip_roll_link = w.Sv[13] * S(5.8360000000000003) - w.hc_right_hip_roll_link.cross(w.Sw[13]);
+  w.Ff_right_hip_yaw_link = w.Sv[14] * S(4.3159999999999998) - w.hc_right_hip_yaw_link.cross(w.Sw[14]);
+  w.Ff_right_knee_link = w.Sv[15] * S(2.6139999999999999) - w.hc_right_knee_link.cross(w.Sw[15]);
+  w.Ff_right_ankle_pitch_link = w.Sv[16] * S(0.68199999999999994) - w.hc_right_ankle_pitch_link.cross(w.Sw[16]);
+  w.Ff_right_ankle_roll_link = w.Sv[17] * S(0.60799999999999998) - w.hc_right_ankle_roll_link.cross(w.Sw[17]);
+  w.Ff_waist_yaw_link = -w.hc_waist_yaw_link.cross(w.Sw[18]);
+  w.Ff_waist_roll_link = w.Sv[19] * S(14.941142020000003) - w.hc_waist_roll_link.cross(w.Sw[19]);
+  w.Ff_torso_link = w.Sv[20] * S(14.855142020000002) - w.hc_torso_link.cross(w.Sw[20]);
+  w.Ff_left_shoulder_pitch_link = w.Sv[21] * S(3.5190710100000002) - w.hc_left_shoulder_pitch_link.cross(w.Sw[21]);
+  w.Ff_left_shoulder_roll_link = w.Sv[22] * S(2.8010710100000002) - w.hc_left_shoulder_roll_link.cross(w.Sw[22]);
+  w.Ff_left_shoulder_yaw_link = w.Sv[23] * S(2.15807101) - w.hc_left_shoulder_yaw_link.cross(w.Sw[23]);
+  w.Ff_left_elbow_link = w.Sv[24] * S(1.42407101) - w.hc_left_elbow_link.cross(w.Sw[24]);
+  w.Ff_left_wrist_roll_link = w.Sv[25] * S(0.82407101000000005) - w.hc_left_wrist_roll_link.cross(w.Sw[25]);
+  w.Ff_left_wrist_pitch_link = w.Sv[26] * S(0.73862603000000004) - w.hc_left_wrist_pitch_link.cross(w.Sw[26]);
+  w.Ff_left_wrist_yaw_link = w.Sv[27] * S(0.25457647) - w.hc_left_wrist_yaw_link.cross(w.Sw[27]);
+  w.Ff_right_shoulder_pitch_link = w.Sv[28] * S(3.5190710100000002) - w.hc_right_shoulder_pitch_link.cross(w.Sw[28]);
+  w.Ff_right_shoulder_roll_link = w.Sv[29] * S(2.8010710100000002) - w.hc_right_shoulder_roll_link.cross(w.Sw[29]);
+  w.Ff_right_shoulder_yaw_link = w.Sv[30] * S(2.15807101) - w.hc_right_shoulder_yaw_link.cross(w.Sw[30]);
+  w.Ff_right_elbow_link = w.Sv[31] * S(1.42407101) - w.hc_right_elbow_link.cross(w.Sw[31]);
+  w.Ff_right_wrist_roll_link = w.Sv[32] * S(0.82407101000000005) - w.hc_right_wrist_roll_link.cross(w.Sw[32]);
+  w.Ff_right_wrist_pitch_link = w.Sv[33] * S(0.73862603000000004) - w.hc_right_wrist_pitch_link.cross(w.Sw[33]);
+  w.Ff_right_wrist_yaw_link = w.Sv[34] * S(0.25457647) - w.hc_right_wrist_yaw_link.cross(w.Sw[34]);
 }
 
 template <typename S>

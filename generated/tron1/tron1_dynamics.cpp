@@ -149,19 +149,20 @@ template <typename S>
 
 template <typename S>
 [[gnu::noinline]] void motionSubspaces(detail::Work<S>& w) {
-  // ---- motion subspaces S = [Sv; Sw] (World axes, at the base origin)
-  w.Sw_abad_L_Link = (w.R_abad_L_Link.col(0));
-  w.Sv_abad_L_Link = w.p_abad_L_Link.cross(w.Sw_abad_L_Link);
-  w.Sw_hip_L_Link = (w.R_hip_L_Link.col(1));
-  w.Sv_hip_L_Link = w.p_hip_L_Link.cross(w.Sw_hip_L_Link);
-  w.Sw_knee_L_Link = (-w.R_knee_L_Link.col(1));
-  w.Sv_knee_L_Link = w.p_knee_L_Link.cross(w.Sw_knee_L_Link);
-  w.Sw_abad_R_Link = (w.R_abad_R_Link.col(0));
-  w.Sv_abad_R_Link = w.p_abad_R_Link.cross(w.Sw_abad_R_Link);
-  w.Sw_hip_R_Link = (-w.R_hip_R_Link.col(1));
-  w.Sv_hip_R_Link = w.p_hip_R_Link.cross(w.Sw_hip_R_Link);
-  w.Sw_knee_R_Link = (w.R_knee_R_Link.col(1));
-  w.Sv_knee_R_Link = w.p_knee_R_Link.cross(w.Sw_knee_R_Link);
+  // ---- motion subspaces S = [Sv; Sw] (World axes, at the base origin), indexed by the joint's
+  // velocity index (joint order of the model header; a prismatic joint's Sw is zero, never read)
+  w.Sw[6] = (w.R_abad_L_Link.col(0));
+  w.Sv[6] = w.p_abad_L_Link.cross(w.Sw[6]);
+  w.Sw[7] = (w.R_hip_L_Link.col(1));
+  w.Sv[7] = w.p_hip_L_Link.cross(w.Sw[7]);
+  w.Sw[8] = (-w.R_knee_L_Link.col(1));
+  w.Sv[8] = w.p_knee_L_Link.cross(w.Sw[8]);
+  w.Sw[9] = (w.R_abad_R_Link.col(0));
+  w.Sv[9] = w.p_abad_R_Link.cross(w.Sw[9]);
+  w.Sw[10] = (-w.R_hip_R_Link.col(1));
+  w.Sv[10] = w.p_hip_R_Link.cross(w.Sw[10]);
+  w.Sw[11] = (w.R_knee_R_Link.col(1));
+  w.Sv[11] = w.p_knee_R_Link.cross(w.Sw[11]);
 }
 
 template <typename S>
@@ -172,45 +173,41 @@ template <typename S>
   keel::spatial::storeCol(d.J[OpFrame::left_foot], 0, 4, w.R_base_Link.col(1).cross(w.pF_left_foot));
   keel::spatial::storeCol(d.J[OpFrame::left_foot], 0, 5, w.R_base_Link.col(2).cross(w.pF_left_foot));
   keel::spatial::storeBlock(d.J[OpFrame::left_foot], 3, 3, w.R_base_Link);
-  keel::spatial::storeCol(d.J[OpFrame::left_foot], 0, 8, w.Sv_knee_L_Link + w.Sw_knee_L_Link.cross(w.pF_left_foot));
-  keel::spatial::storeCol(d.J[OpFrame::left_foot], 3, 8, w.Sw_knee_L_Link);
-  keel::spatial::storeCol(d.J[OpFrame::left_foot], 0, 7, w.Sv_hip_L_Link + w.Sw_hip_L_Link.cross(w.pF_left_foot));
-  keel::spatial::storeCol(d.J[OpFrame::left_foot], 3, 7, w.Sw_hip_L_Link);
-  keel::spatial::storeCol(d.J[OpFrame::left_foot], 0, 6, w.Sv_abad_L_Link + w.Sw_abad_L_Link.cross(w.pF_left_foot));
-  keel::spatial::storeCol(d.J[OpFrame::left_foot], 3, 6, w.Sw_abad_L_Link);
+  #pragma GCC unroll 1
+  for (int Lj = 6; Lj < 9; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::left_foot], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(w.pF_left_foot));
+    keel::spatial::storeCol(d.J[OpFrame::left_foot], 3, Lj, w.Sw[Lj]);
+  }
   keel::spatial::storeBlock(d.J[OpFrame::right_foot], 0, 0, w.R_base_Link);
   keel::spatial::storeCol(d.J[OpFrame::right_foot], 0, 3, w.R_base_Link.col(0).cross(w.pF_right_foot));
   keel::spatial::storeCol(d.J[OpFrame::right_foot], 0, 4, w.R_base_Link.col(1).cross(w.pF_right_foot));
   keel::spatial::storeCol(d.J[OpFrame::right_foot], 0, 5, w.R_base_Link.col(2).cross(w.pF_right_foot));
   keel::spatial::storeBlock(d.J[OpFrame::right_foot], 3, 3, w.R_base_Link);
-  keel::spatial::storeCol(d.J[OpFrame::right_foot], 0, 11, w.Sv_knee_R_Link + w.Sw_knee_R_Link.cross(w.pF_right_foot));
-  keel::spatial::storeCol(d.J[OpFrame::right_foot], 3, 11, w.Sw_knee_R_Link);
-  keel::spatial::storeCol(d.J[OpFrame::right_foot], 0, 10, w.Sv_hip_R_Link + w.Sw_hip_R_Link.cross(w.pF_right_foot));
-  keel::spatial::storeCol(d.J[OpFrame::right_foot], 3, 10, w.Sw_hip_R_Link);
-  keel::spatial::storeCol(d.J[OpFrame::right_foot], 0, 9, w.Sv_abad_R_Link + w.Sw_abad_R_Link.cross(w.pF_right_foot));
-  keel::spatial::storeCol(d.J[OpFrame::right_foot], 3, 9, w.Sw_abad_R_Link);
+  #pragma GCC unroll 1
+  for (int Lj = 9; Lj < 12; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::right_foot], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(w.pF_right_foot));
+    keel::spatial::storeCol(d.J[OpFrame::right_foot], 3, Lj, w.Sw[Lj]);
+  }
   keel::spatial::storeBlock(d.J[OpFrame::left_contact], 0, 0, w.R_base_Link);
   keel::spatial::storeCol(d.J[OpFrame::left_contact], 0, 3, w.R_base_Link.col(0).cross(w.pF_left_contact));
   keel::spatial::storeCol(d.J[OpFrame::left_contact], 0, 4, w.R_base_Link.col(1).cross(w.pF_left_contact));
   keel::spatial::storeCol(d.J[OpFrame::left_contact], 0, 5, w.R_base_Link.col(2).cross(w.pF_left_contact));
   keel::spatial::storeBlock(d.J[OpFrame::left_contact], 3, 3, w.R_base_Link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact], 0, 8, w.Sv_knee_L_Link + w.Sw_knee_L_Link.cross(w.pF_left_contact));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact], 3, 8, w.Sw_knee_L_Link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact], 0, 7, w.Sv_hip_L_Link + w.Sw_hip_L_Link.cross(w.pF_left_contact));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact], 3, 7, w.Sw_hip_L_Link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact], 0, 6, w.Sv_abad_L_Link + w.Sw_abad_L_Link.cross(w.pF_left_contact));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact], 3, 6, w.Sw_abad_L_Link);
+  #pragma GCC unroll 1
+  for (int Lj = 6; Lj < 9; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::left_contact], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(w.pF_left_contact));
+    keel::spatial::storeCol(d.J[OpFrame::left_contact], 3, Lj, w.Sw[Lj]);
+  }
   keel::spatial::storeBlock(d.J[OpFrame::right_contact], 0, 0, w.R_base_Link);
   keel::spatial::storeCol(d.J[OpFrame::right_contact], 0, 3, w.R_base_Link.col(0).cross(w.pF_right_contact));
   keel::spatial::storeCol(d.J[OpFrame::right_contact], 0, 4, w.R_base_Link.col(1).cross(w.pF_right_contact));
   keel::spatial::storeCol(d.J[OpFrame::right_contact], 0, 5, w.R_base_Link.col(2).cross(w.pF_right_contact));
   keel::spatial::storeBlock(d.J[OpFrame::right_contact], 3, 3, w.R_base_Link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact], 0, 11, w.Sv_knee_R_Link + w.Sw_knee_R_Link.cross(w.pF_right_contact));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact], 3, 11, w.Sw_knee_R_Link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact], 0, 10, w.Sv_hip_R_Link + w.Sw_hip_R_Link.cross(w.pF_right_contact));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact], 3, 10, w.Sw_hip_R_Link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact], 0, 9, w.Sv_abad_R_Link + w.Sw_abad_R_Link.cross(w.pF_right_contact));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact], 3, 9, w.Sw_abad_R_Link);
+  #pragma GCC unroll 1
+  for (int Lj = 9; Lj < 12; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::right_contact], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(w.pF_right_contact));
+    keel::spatial::storeCol(d.J[OpFrame::right_contact], 3, Lj, w.Sw[Lj]);
+  }
   keel::spatial::storeBlock(d.J[OpFrame::base], 0, 0, w.R_base_Link);
   keel::spatial::storeBlock(d.J[OpFrame::base], 3, 3, w.R_base_Link);
 }
@@ -221,33 +218,33 @@ template <typename S>
   w.v_base_Link = w.R_base_Link * Vec3<S>{{v[0], v[1], v[2]}};
   w.w_base_Link = w.R_base_Link * Vec3<S>{{v[3], v[4], v[5]}};
   const S qd_abad_L_Joint = v[6];
-  w.wJ_abad_L_Link = w.Sw_abad_L_Link * qd_abad_L_Joint;
-  w.vJ_abad_L_Link = w.Sv_abad_L_Link * qd_abad_L_Joint;
+  w.wJ_abad_L_Link = w.Sw[6] * qd_abad_L_Joint;
+  w.vJ_abad_L_Link = w.Sv[6] * qd_abad_L_Joint;
   w.w_abad_L_Link = w.w_base_Link + w.wJ_abad_L_Link;
   w.v_abad_L_Link = w.v_base_Link + w.vJ_abad_L_Link;
   const S qd_hip_L_Joint = v[7];
-  w.wJ_hip_L_Link = w.Sw_hip_L_Link * qd_hip_L_Joint;
-  w.vJ_hip_L_Link = w.Sv_hip_L_Link * qd_hip_L_Joint;
+  w.wJ_hip_L_Link = w.Sw[7] * qd_hip_L_Joint;
+  w.vJ_hip_L_Link = w.Sv[7] * qd_hip_L_Joint;
   w.w_hip_L_Link = w.w_abad_L_Link + w.wJ_hip_L_Link;
   w.v_hip_L_Link = w.v_abad_L_Link + w.vJ_hip_L_Link;
   const S qd_knee_L_Joint = v[8];
-  w.wJ_knee_L_Link = w.Sw_knee_L_Link * qd_knee_L_Joint;
-  w.vJ_knee_L_Link = w.Sv_knee_L_Link * qd_knee_L_Joint;
+  w.wJ_knee_L_Link = w.Sw[8] * qd_knee_L_Joint;
+  w.vJ_knee_L_Link = w.Sv[8] * qd_knee_L_Joint;
   w.w_knee_L_Link = w.w_hip_L_Link + w.wJ_knee_L_Link;
   w.v_knee_L_Link = w.v_hip_L_Link + w.vJ_knee_L_Link;
   const S qd_abad_R_Joint = v[9];
-  w.wJ_abad_R_Link = w.Sw_abad_R_Link * qd_abad_R_Joint;
-  w.vJ_abad_R_Link = w.Sv_abad_R_Link * qd_abad_R_Joint;
+  w.wJ_abad_R_Link = w.Sw[9] * qd_abad_R_Joint;
+  w.vJ_abad_R_Link = w.Sv[9] * qd_abad_R_Joint;
   w.w_abad_R_Link = w.w_base_Link + w.wJ_abad_R_Link;
   w.v_abad_R_Link = w.v_base_Link + w.vJ_abad_R_Link;
   const S qd_hip_R_Joint = v[10];
-  w.wJ_hip_R_Link = w.Sw_hip_R_Link * qd_hip_R_Joint;
-  w.vJ_hip_R_Link = w.Sv_hip_R_Link * qd_hip_R_Joint;
+  w.wJ_hip_R_Link = w.Sw[10] * qd_hip_R_Joint;
+  w.vJ_hip_R_Link = w.Sv[10] * qd_hip_R_Joint;
   w.w_hip_R_Link = w.w_abad_R_Link + w.wJ_hip_R_Link;
   w.v_hip_R_Link = w.v_abad_R_Link + w.vJ_hip_R_Link;
   const S qd_knee_R_Joint = v[11];
-  w.wJ_knee_R_Link = w.Sw_knee_R_Link * qd_knee_R_Joint;
-  w.vJ_knee_R_Link = w.Sv_knee_R_Link * qd_knee_R_Joint;
+  w.wJ_knee_R_Link = w.Sw[11] * qd_knee_R_Joint;
+  w.vJ_knee_R_Link = w.Sv[11] * qd_knee_R_Joint;
   w.w_knee_R_Link = w.w_hip_R_Link + w.wJ_knee_R_Link;
   w.v_knee_R_Link = w.v_hip_R_Link + w.vJ_knee_R_Link;
 }
@@ -300,12 +297,11 @@ template <typename S>
   keel::spatial::storeCol(d.J[OpFrame::left_foot], 0, 4, w.R_base_Link.col(1).cross(pF_left_foot));
   keel::spatial::storeCol(d.J[OpFrame::left_foot], 0, 5, w.R_base_Link.col(2).cross(pF_left_foot));
   keel::spatial::storeBlock(d.J[OpFrame::left_foot], 3, 3, w.R_base_Link);
-  keel::spatial::storeCol(d.J[OpFrame::left_foot], 0, 8, w.Sv_knee_L_Link + w.Sw_knee_L_Link.cross(pF_left_foot));
-  keel::spatial::storeCol(d.J[OpFrame::left_foot], 3, 8, w.Sw_knee_L_Link);
-  keel::spatial::storeCol(d.J[OpFrame::left_foot], 0, 7, w.Sv_hip_L_Link + w.Sw_hip_L_Link.cross(pF_left_foot));
-  keel::spatial::storeCol(d.J[OpFrame::left_foot], 3, 7, w.Sw_hip_L_Link);
-  keel::spatial::storeCol(d.J[OpFrame::left_foot], 0, 6, w.Sv_abad_L_Link + w.Sw_abad_L_Link.cross(pF_left_foot));
-  keel::spatial::storeCol(d.J[OpFrame::left_foot], 3, 6, w.Sw_abad_L_Link);
+  #pragma GCC unroll 1
+  for (int Lj = 6; Lj < 9; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::left_foot], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(pF_left_foot));
+    keel::spatial::storeCol(d.J[OpFrame::left_foot], 3, Lj, w.Sw[Lj]);
+  }
 }
 
 template <typename S>
@@ -319,12 +315,11 @@ template <typename S>
   keel::spatial::storeCol(d.J[OpFrame::right_foot], 0, 4, w.R_base_Link.col(1).cross(pF_right_foot));
   keel::spatial::storeCol(d.J[OpFrame::right_foot], 0, 5, w.R_base_Link.col(2).cross(pF_right_foot));
   keel::spatial::storeBlock(d.J[OpFrame::right_foot], 3, 3, w.R_base_Link);
-  keel::spatial::storeCol(d.J[OpFrame::right_foot], 0, 11, w.Sv_knee_R_Link + w.Sw_knee_R_Link.cross(pF_right_foot));
-  keel::spatial::storeCol(d.J[OpFrame::right_foot], 3, 11, w.Sw_knee_R_Link);
-  keel::spatial::storeCol(d.J[OpFrame::right_foot], 0, 10, w.Sv_hip_R_Link + w.Sw_hip_R_Link.cross(pF_right_foot));
-  keel::spatial::storeCol(d.J[OpFrame::right_foot], 3, 10, w.Sw_hip_R_Link);
-  keel::spatial::storeCol(d.J[OpFrame::right_foot], 0, 9, w.Sv_abad_R_Link + w.Sw_abad_R_Link.cross(pF_right_foot));
-  keel::spatial::storeCol(d.J[OpFrame::right_foot], 3, 9, w.Sw_abad_R_Link);
+  #pragma GCC unroll 1
+  for (int Lj = 9; Lj < 12; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::right_foot], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(pF_right_foot));
+    keel::spatial::storeCol(d.J[OpFrame::right_foot], 3, Lj, w.Sw[Lj]);
+  }
 }
 
 template <typename S>
@@ -338,12 +333,11 @@ template <typename S>
   keel::spatial::storeCol(d.J[OpFrame::left_contact], 0, 4, w.R_base_Link.col(1).cross(pF_left_contact));
   keel::spatial::storeCol(d.J[OpFrame::left_contact], 0, 5, w.R_base_Link.col(2).cross(pF_left_contact));
   keel::spatial::storeBlock(d.J[OpFrame::left_contact], 3, 3, w.R_base_Link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact], 0, 8, w.Sv_knee_L_Link + w.Sw_knee_L_Link.cross(pF_left_contact));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact], 3, 8, w.Sw_knee_L_Link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact], 0, 7, w.Sv_hip_L_Link + w.Sw_hip_L_Link.cross(pF_left_contact));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact], 3, 7, w.Sw_hip_L_Link);
-  keel::spatial::storeCol(d.J[OpFrame::left_contact], 0, 6, w.Sv_abad_L_Link + w.Sw_abad_L_Link.cross(pF_left_contact));
-  keel::spatial::storeCol(d.J[OpFrame::left_contact], 3, 6, w.Sw_abad_L_Link);
+  #pragma GCC unroll 1
+  for (int Lj = 6; Lj < 9; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::left_contact], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(pF_left_contact));
+    keel::spatial::storeCol(d.J[OpFrame::left_contact], 3, Lj, w.Sw[Lj]);
+  }
 }
 
 template <typename S>
@@ -357,12 +351,11 @@ template <typename S>
   keel::spatial::storeCol(d.J[OpFrame::right_contact], 0, 4, w.R_base_Link.col(1).cross(pF_right_contact));
   keel::spatial::storeCol(d.J[OpFrame::right_contact], 0, 5, w.R_base_Link.col(2).cross(pF_right_contact));
   keel::spatial::storeBlock(d.J[OpFrame::right_contact], 3, 3, w.R_base_Link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact], 0, 11, w.Sv_knee_R_Link + w.Sw_knee_R_Link.cross(pF_right_contact));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact], 3, 11, w.Sw_knee_R_Link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact], 0, 10, w.Sv_hip_R_Link + w.Sw_hip_R_Link.cross(pF_right_contact));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact], 3, 10, w.Sw_hip_R_Link);
-  keel::spatial::storeCol(d.J[OpFrame::right_contact], 0, 9, w.Sv_abad_R_Link + w.Sw_abad_R_Link.cross(pF_right_contact));
-  keel::spatial::storeCol(d.J[OpFrame::right_contact], 3, 9, w.Sw_abad_R_Link);
+  #pragma GCC unroll 1
+  for (int Lj = 9; Lj < 12; ++Lj) {
+    keel::spatial::storeCol(d.J[OpFrame::right_contact], 0, Lj, w.Sv[Lj] + w.Sw[Lj].cross(pF_right_contact));
+    keel::spatial::storeCol(d.J[OpFrame::right_contact], 3, Lj, w.Sw[Lj]);
+  }
 }
 
 template <typename S>
@@ -1479,12 +1472,12 @@ template <typename S>
 template <typename S>
 [[gnu::noinline]] void crbaLinearForces(detail::Work<S>& w) {
   // ---- F = Ic S per joint: [Ff; Fn] = [mc Sv - hc x Sw; hc x Sv + Ic Sw]
-  w.Ff_abad_L_Link = w.Sv_abad_L_Link * S(4.4990009999999998) - w.hc_abad_L_Link.cross(w.Sw_abad_L_Link);
-  w.Ff_hip_L_Link = w.Sv_hip_L_Link * S(3.0300009999999999) - w.hc_hip_L_Link.cross(w.Sw_hip_L_Link);
-  w.Ff_knee_L_Link = w.Sv_knee_L_Link * S(0.73000100000000001) - w.hc_knee_L_Link.cross(w.Sw_knee_L_Link);
-  w.Ff_abad_R_Link = w.Sv_abad_R_Link * S(4.4990009999999998) - w.hc_abad_R_Link.cross(w.Sw_abad_R_Link);
-  w.Ff_hip_R_Link = w.Sv_hip_R_Link * S(3.0300009999999999) - w.hc_hip_R_Link.cross(w.Sw_hip_R_Link);
-  w.Ff_knee_R_Link = w.Sv_knee_R_Link * S(0.73000100000000001) - w.hc_knee_R_Link.cross(w.Sw_knee_R_Link);
+  w.Ff_abad_L_Link = w.Sv[6] * S(4.4990009999999998) - w.hc_abad_L_Link.cross(w.Sw[6]);
+  w.Ff_hip_L_Link = w.Sv[7] * S(3.0300009999999999) - w.hc_hip_L_Link.cross(w.Sw[7]);
+  w.Ff_knee_L_Link = w.Sv[8] * S(0.73000100000000001) - w.hc_knee_L_Link.cross(w.Sw[8]);
+  w.Ff_abad_R_Link = w.Sv[9] * S(4.4990009999999998) - w.hc_abad_R_Link.cross(w.Sw[9]);
+  w.Ff_hip_R_Link = w.Sv[10] * S(3.0300009999999999) - w.hc_hip_R_Link.cross(w.Sw[10]);
+  w.Ff_knee_R_Link = w.Sv[11] * S(0.73000100000000001) - w.hc_knee_R_Link.cross(w.Sw[11]);
 }
 
 template <typename S>
