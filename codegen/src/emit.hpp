@@ -17,6 +17,7 @@
 
 #include <map>
 #include <set>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -50,6 +51,9 @@ class Code {
   void def(const std::string& type, const std::string& name, const std::vector<std::string>& terms);
   /// `name = t0 + t1 + ...;` into an existing array element; all empty -> `name` is zero.
   void assign(const std::string& name, const std::vector<std::string>& terms);
+  /// `for (int Lj = lo; Lj < hi; ++Lj) { body }`, kept rolled (`#pragma GCC unroll 1`: GCC -O3
+  /// peels short fixed-trip loops back into written-out code, and these loops exist to shrink it).
+  void rolledLoop(int lo, int hi, const std::function<void()>& body);
   /// "a.cross(b)", or "" when either is zero.
   std::string cross(const std::string& a, const std::string& b) const;
   /// "a * k", or "" when a is zero.

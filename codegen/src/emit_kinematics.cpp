@@ -188,12 +188,7 @@ void emitFrameJacobian(Code& c, const OpFrame& f) {
       const bool zv = c.isZero(svName(m, chain[r0])), zw = c.isZero(swName(m, chain[r0]));
       if (zv) c.zeros.insert("Sv[Lj]");
       if (zw) c.zeros.insert("Sw[Lj]");
-      c.line("#pragma GCC unroll 1");
-      c.line("for (int Lj = " + idx(m.vOf(chain[r0])) + "; Lj < " + idx(m.vOf(chain[r1 - 1]) + 1) + "; ++Lj) {");
-      c.indent = "    ";
-      emitColumn("Sv[Lj]", "Sw[Lj]", "Lj");
-      c.indent = "  ";
-      c.line("}");
+      c.rolledLoop(m.vOf(chain[r0]), m.vOf(chain[r1 - 1]) + 1, [&] { emitColumn("Sv[Lj]", "Sw[Lj]", "Lj"); });
       c.zeros.erase("Sv[Lj]");
       c.zeros.erase("Sw[Lj]");
     }

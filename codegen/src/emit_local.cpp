@@ -598,19 +598,14 @@ void emitLocalCrba(Code& c, const LocalOutputs& o) {
     for (std::size_t r0 = 0; r0 < cols.size();) {
       std::size_t r1 = r0 + 1;
       while (r1 < cols.size() && cols[r1] == cols[r1 - 1] + 1) ++r1;
-      // Kept rolled: GCC -O3 peels these short fixed-trip loops back into the written-out walks
-      // (the bytes are the point, not the instruction count).
-      c.line("#pragma GCC unroll 1");
-      c.line("for (int Lj = " + idx(cols[r0]) + "; Lj < " + idx(cols[r1 - 1] + 1) + "; ++Lj) {");
-      c.indent = "    ";
-      V F, N;
-      for (int k = 0; k < 3; ++k) {
-        F.c[k] = declS(c, "LcF_" + nm + "_" + "xyz"[k], Ex::sym(store + idx(k) + ", Lj)"));
-        N.c[k] = declS(c, "LcN_" + nm + "_" + "xyz"[k], Ex::sym(store + idx(3 + k) + ", Lj)"));
-      }
-      step(j, "Lj", nm + "_c" + idx(m.bodies[j].parent), F, N);
-      c.indent = "  ";
-      c.line("}");
+      c.rolledLoop(cols[r0], cols[r1 - 1] + 1, [&] {
+        V F, N;
+        for (int k = 0; k < 3; ++k) {
+          F.c[k] = declS(c, "LcF_" + nm + "_" + "xyz"[k], Ex::sym(store + idx(k) + ", Lj)"));
+          N.c[k] = declS(c, "LcN_" + nm + "_" + "xyz"[k], Ex::sym(store + idx(3 + k) + ", Lj)"));
+        }
+        step(j, "Lj", nm + "_c" + idx(m.bodies[j].parent), F, N);
+      });
       r0 = r1;
     }
   };

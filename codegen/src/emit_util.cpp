@@ -74,6 +74,16 @@ std::string jname(const Model& m, int b) { return m.joints[m.bodies[b].joint].na
 std::string swName(const Model& m, int b) { return "Sw[" + std::to_string(m.vOf(b)) + "]"; }
 std::string svName(const Model& m, int b) { return "Sv[" + std::to_string(m.vOf(b)) + "]"; }
 
+void Code::rolledLoop(int lo, int hi, const std::function<void()>& body) {
+  line("#pragma GCC unroll 1");
+  line("for (int Lj = " + std::to_string(lo) + "; Lj < " + std::to_string(hi) + "; ++Lj) {");
+  const std::string outer = indent;
+  indent = outer + "  ";
+  body();
+  indent = outer;
+  line("}");
+}
+
 void Code::assign(const std::string& name, const std::vector<std::string>& terms) {
   const std::string s = sum(terms);
   if (s.empty()) {
