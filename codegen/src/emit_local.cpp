@@ -702,7 +702,6 @@ void emitLocalCrba(Code& c, const LocalOutputs& o) {
     // same), in ~0.3 kB of code instead of ~8 (G1): code footprint, not instruction count, bounds
     // the large functions (codegen/README.md).
     if (m.nv > 6) {
-      const std::string store = mass ? "d.M(" : "d.Ag(";
       c.line("for (int Lj = 6; Lj < " + idx(m.nv) + "; ++Lj) {");
       V F, N;
       c.indent = "    ";
