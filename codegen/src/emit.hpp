@@ -81,7 +81,11 @@ std::string swName(const Model& m, int b);
 std::string svName(const Model& m, int b);
 
 // --- kinematics family (emit_kinematics.cpp) ---
-void emitJointSinCos(Code& c, const std::string& prefix);  ///< <prefix><joint> = sinCos(q) of every revolute joint
+/// SinCos<S> array[nv]: array[v] = sinCos(q[v + nq - nv]) for every joint v (one rolled loop;
+/// entries of the base and of prismatic joints are not read).
+void emitJointSinCos(Code& c, const std::string& array);
+/// "array[v]" of body b's joint.
+std::string scName(const Model& m, const std::string& array, int b);
 void emitKinematics(Code& c);                 ///< R_, p_ for every body, joint sin/cos once
 void emitLinkAndFrameOutputs(Code& c);        ///< d.R_WL/p_WL, d.R_WF/p_WF and locals pF_<frame>
 void emitFrameOutput(Code& c, const OpFrame& f);  ///< d.R_WF/p_WF[f] and the local pF_<f> of one frame
@@ -110,8 +114,8 @@ void emitGravity(Code& c);                         ///< d.g from composite first
 enum class LocalRneaMode { Full, Nle, Gravity };
 /// What a body-coordinate pass writes, and where its joint cos/sin come from.
 struct LocalOutputs {
-  /// "": the pass computes cos/sin itself (Lsc_<joint>); otherwise the prefix of the values an
-  /// earlier pass of the same function computed (emitKinematics: "sc_").
+  /// "": the pass computes cos/sin itself (array Lsc[nv]); otherwise the array an earlier pass
+  /// of the same function computed (emitKinematics: "sc").
   std::string sincos;
   // CRBA
   bool mass_matrix = true;    ///< d.M

@@ -238,7 +238,7 @@ std::vector<Fn> functions(const Model& m) {
           emitLocalCrba(c, true);
           c.line("//@@pass centroidalDriftLocal");
           LocalOutputs o;
-          o.sincos = "Lsc_";  // the map pass's (recomputing them here measured 2.48 -> 2.89 us)
+          o.sincos = "Lsc";  // the map pass's (recomputing them here measured 2.48 -> 2.89 us)
           o.momentum_rate = true;
           o.momentum = true;
           emitLocalRnea(c, LocalRneaMode::Nle, o);
@@ -307,7 +307,7 @@ std::vector<Fn> functions(const Model& m) {
           // the CRBA gives M, its base rows give Ag and Jcom, its composites g; the RNEA at a = 0
           // gives nle, its forward pass the frame drifts and its root force Ag_dot_v.
           LocalOutputs o;
-          o.sincos = "sc_";
+          o.sincos = "sc";
           o.centroidal = true;
           o.com_jacobian = true;
           o.gravity = true;

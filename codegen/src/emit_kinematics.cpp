@@ -27,18 +27,27 @@ std::string jointKind(const Joint& J) {
 
 }  // namespace
 
-void emitJointSinCos(Code& c, const std::string& prefix) {
-  // At the top of a function, not between the links: keel::math::sinCos is an out-of-line call
-  // and every vector register is caller-saved (SysV x86-64; AAPCS64 keeps only the low halves
-  // of v8-v15), so a call in the middle of the recursion spills and reloads every value live
-  // across it. Hoisted, only the SinCos pairs are live (G1, keel_dynamics_bench: rnea 1.15 ->
-  // 0.89 us, nonLinearEffects 1.14 -> 0.86; the same values, bitwise).
+void emitJointSinCos(Code& c, const std::string& array) {
+  // At the top of a function, not between the links: a call in the middle of the recursion
+  // would spill and reload every vector register live across it (all are caller-saved on SysV
+  // x86-64; AAPCS64 keeps only the low halves of v8-v15). Hoisted, only the SinCos pairs are live
+  // (G1, keel_dynamics_bench: rnea 1.15 -> 0.89 us, nonLinearEffects 1.14 -> 0.86).
+  // One rolled loop over every joint, not one keel::math::sinCos per joint: the function is
+  // inline (basic operations only, for bitwise equality across targets) and ~540 bytes of
+  // code, so written out per joint it was 15.6 kB of the G1's 24.6 kB kinematics pass, repeated
+  // in every pass that computes its own. A prismatic joint's entry is computed and never read
+  // (every joint has one q and one v, q index = v index + nq - nv), which keeps it one loop.
   const Model& m = c.model;
-  for (std::size_t b = 1; b < m.bodies.size(); ++b) {
-    const Joint& J = m.joints[m.bodies[b].joint];
-    if (J.type != JointType::Prismatic)
-      c.line("const SinCos<S> " + prefix + J.name + " = keel::math::sinCos(q[" + idx(J.q) + "]);");
-  }
+  const int first = m.floating ? 6 : 0;
+  c.line("SinCos<S> " + array + "[" + idx(m.nv) + "];");
+  if (m.nv == first) return;
+  c.rolledLoop(first, m.nv, [&] {
+    c.line(array + "[Lj] = keel::math::sinCos(q[Lj + " + idx(m.nq - m.nv) + "]);");
+  });
+}
+
+std::string scName(const Model& m, const std::string& array, int b) {
+  return array + "[" + std::to_string(m.vOf(b)) + "]";
 }
 
 void emitKinematics(Code& c) {
@@ -53,7 +62,7 @@ void emitKinematics(Code& c) {
     c.line(std::string("const ") + M3 + " R_" + r + " = " + M3 + "::Identity();");
   }
   c.zeros.insert("p_" + r);
-  emitJointSinCos(c, "sc_");
+  emitJointSinCos(c, "sc");
   for (std::size_t b = 1; b < m.bodies.size(); ++b) {
     const Body& B = m.bodies[b];
     const Joint& J = m.joints[B.joint];
@@ -72,7 +81,7 @@ void emitKinematics(Code& c) {
       c.def(V3, "p_" + n, {c.ref("p_" + P), c.colComb("R_" + P, B.X_PJ.p), c.scale(c.colComb(T, J.axis), qi)});
       continue;
     }
-    const std::string cq = "sc_" + jn + ".c", sq = "sc_" + jn + ".s";
+    const std::string cq = scName(m, "sc", int(b)) + ".c", sq = scName(m, "sc", int(b)) + ".s";
     const std::string R = "R_" + n;
     if (J.axis_index >= 0) {
       const int k = J.axis_index, i = (k + 1) % 3, j = (k + 2) % 3;

@@ -251,7 +251,7 @@ JointX jointTransform(Code& c, int b, bool emit_code, const std::string& sc) {
   }
   X.Sv = vnum(Vec3::Zero());
   X.Sw = vnum(J.axis);
-  const std::string cq = sc + J.name + ".c", sq = sc + J.name + ".s";
+  const std::string cq = scName(m, sc, b) + ".c", sq = scName(m, sc, b) + ".s";
   const Ex C = Ex::sym(cq), Sn = Ex::sym(sq);
   if (J.axis_index >= 0) {
     const int k = J.axis_index, i = (k + 1) % 3, j = (k + 2) % 3;
@@ -309,7 +309,7 @@ void emitLocalRnea(Code& c, LocalRneaMode mode, const LocalOutputs& o) {
             (full ? "tau = M a + C v + g" : moving ? "nle = C v + g (a = 0)" : "g (v = 0, a = 0)"));
   std::vector<V> w(nb), vv(nb), al(nb), a(nb), f(nb), n(nb);
   std::vector<JointX> X(nb);
-  const std::string sc = o.sincos.empty() ? "Lsc_" : o.sincos;
+  const std::string sc = o.sincos.empty() ? "Lsc" : o.sincos;
   if (o.sincos.empty()) emitJointSinCos(c, sc);
   const double G = 9.81;  // keel::kGravity (static_assert in the generated code)
   // Root: body-frame base velocity; the gravity offset a_0 = -g expressed in base axes.
@@ -485,7 +485,7 @@ void emitLocalCrba(Code& c, const LocalOutputs& o) {
                   : centroidal ? "---- CRBA in body coordinates (RBDA table 6.2), armature on the joint diagonal; Ag = X*_GB M[0:6, :]"
                                : "---- CRBA in body coordinates (RBDA table 6.2), armature on the joint diagonal");
   std::vector<JointX> X(nb);
-  const std::string sc = o.sincos.empty() ? "Lsc_" : o.sincos;
+  const std::string sc = o.sincos.empty() ? "Lsc" : o.sincos;
   if (o.sincos.empty()) emitJointSinCos(c, sc);
   for (int b = 1; b < nb; ++b) X[b] = jointTransform(c, b, true, sc);
   c.comment("composite inertias (subtree mass: a literal; first moment hc, inertia Ic about the body origin) and M columns");

@@ -104,22 +104,12 @@ struct Work {
   keel::spatial::V3<S> f_hip_R_Link;
   keel::spatial::V3<S> f_knee_R_Link;
   keel::spatial::V3<S> fc_base_Link;
-  keel::math::SinCos<S> Lsc_abad_L_Joint;
-  keel::math::SinCos<S> Lsc_hip_L_Joint;
-  keel::math::SinCos<S> Lsc_knee_L_Joint;
-  keel::math::SinCos<S> Lsc_abad_R_Joint;
-  keel::math::SinCos<S> Lsc_hip_R_Joint;
-  keel::math::SinCos<S> Lsc_knee_R_Joint;
+  keel::math::SinCos<S> Lsc[12];
   keel::spatial::M3<S> LR_WB;
   S LcB_x;
   S LcB_y;
   S LcB_z;
-  keel::math::SinCos<S> sc_abad_L_Joint;
-  keel::math::SinCos<S> sc_hip_L_Joint;
-  keel::math::SinCos<S> sc_knee_L_Joint;
-  keel::math::SinCos<S> sc_abad_R_Joint;
-  keel::math::SinCos<S> sc_hip_R_Joint;
-  keel::math::SinCos<S> sc_knee_R_Joint;
+  keel::math::SinCos<S> sc[12];
 };
 }  // namespace detail
 
