@@ -87,7 +87,8 @@ void emitJointSinCos(Code& c, const std::string& array);
 /// "array[v]" of body b's joint.
 std::string scName(const Model& m, const std::string& array, int b);
 void emitKinematics(Code& c);                 ///< R_, p_ for every body, joint sin/cos once
-void emitLinkAndFrameOutputs(Code& c);        ///< d.R_WL/p_WL, d.R_WF/p_WF and locals pF_<frame>
+/// d.R_WL/p_WL (when links), d.R_WF/p_WF and locals pF_<frame>
+void emitLinkAndFrameOutputs(Code& c, bool links = true);
 void emitFrameOutput(Code& c, const OpFrame& f);  ///< d.R_WF/p_WF[f] and the local pF_<f> of one frame
 void emitMotionSubspaces(Code& c);            ///< Sw_, Sv_
 void emitFrameJacobians(Code& c);             ///< d.J[...]

@@ -292,12 +292,15 @@ std::vector<Fn> functions(const Model& m) {
         c.line("//@@pass centroidalMatrix");
         emitCentroidalMatrix(c);
       });
-  add("update", "Everything a tick needs except rnea, computed once and shared: FK, J, Jdot_v, M, nle, g, com, Jcom, Jcom_dot_v, Ag, Ag_dot_v, hg.",
+  // Not the link placements R_WL, p_WL: no tick reads them, and writing them took 83 of the
+  // placement pass's 131 ns and 0.2 us of the G1's update back to back (keel_g1_pass_footprint,
+  // 2026-12-16: 3.33 -> 3.11 us). forwardKinematics writes them.
+  add("update", "Everything a tick needs except rnea, computed once and shared: R_WF, p_WF, J, Jdot_v, M, nle, g, com, Jcom, Jcom_dot_v, Ag, Ag_dot_v, hg (not the link placements R_WL, p_WL: forwardKinematics).",
       std::string(kQ) + kV, [](Code& c) {
         c.line("//@@pass kinematics");
         emitKinematics(c);
-        c.line("//@@pass placements");
-        emitLinkAndFrameOutputs(c);
+        c.line("//@@pass framePlacements");
+        emitLinkAndFrameOutputs(c, false);
         c.line("//@@pass motionSubspaces");
         emitMotionSubspaces(c);
         c.line("//@@pass frameJacobians");

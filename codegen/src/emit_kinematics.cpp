@@ -135,12 +135,13 @@ void emitFrameOutput(Code& c, const OpFrame& f) {
   c.def(V3, "pF_" + f.name, {c.ref("p_" + bname(m, f.body)), c.colComb("R_" + bname(m, f.body), f.X_BF.p)});
 }
 
-void emitLinkAndFrameOutputs(Code& c) {
+void emitLinkAndFrameOutputs(Code& c, bool links) {
   const Model& m = c.model;
-  c.comment("---- link and operational frame placements (World)");
-  for (std::size_t l = 0; l < m.links.size(); ++l)
-    emitPlacement(c, "d.R_WL[Link::" + m.links[l].name + "]", "d.p_WL[Link::" + m.links[l].name + "]", m.links[l].body,
-                  m.links[l].X_BL);
+  c.comment(links ? "---- link and operational frame placements (World)" : "---- operational frame placements (World)");
+  if (links)
+    for (std::size_t l = 0; l < m.links.size(); ++l)
+      emitPlacement(c, "d.R_WL[Link::" + m.links[l].name + "]", "d.p_WL[Link::" + m.links[l].name + "]", m.links[l].body,
+                    m.links[l].X_BL);
   for (const OpFrame& f : m.frames) emitFrameOutput(c, f);
 }
 

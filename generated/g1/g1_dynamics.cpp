@@ -11759,6 +11759,52 @@ template <typename S>
 }
 
 template <typename S>
+[[gnu::noinline]] void framePlacements(Data<S>& d, detail::Work<S>& w) {
+  // ---- operational frame placements (World)
+  keel::spatial::storeBlock(d.R_WF[OpFrame::left_contact_0], 0, 0, w.R_left_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::left_contact_0], 0, w.p_WB + w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_left_ankle_roll_link.col(1) * S(0.025000000000000001) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  w.pF_left_contact_0 = w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_left_ankle_roll_link.col(1) * S(0.025000000000000001) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003));
+  keel::spatial::storeBlock(d.R_WF[OpFrame::left_contact_1], 0, 0, w.R_left_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::left_contact_1], 0, w.p_WB + w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_left_ankle_roll_link.col(1) * S(-0.025000000000000001) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  w.pF_left_contact_1 = w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_left_ankle_roll_link.col(1) * S(-0.025000000000000001) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003));
+  keel::spatial::storeBlock(d.R_WF[OpFrame::left_contact_2], 0, 0, w.R_left_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::left_contact_2], 0, w.p_WB + w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(0.12) + w.R_left_ankle_roll_link.col(1) * S(0.029999999999999999) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  w.pF_left_contact_2 = w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(0.12) + w.R_left_ankle_roll_link.col(1) * S(0.029999999999999999) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003));
+  keel::spatial::storeBlock(d.R_WF[OpFrame::left_contact_3], 0, 0, w.R_left_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::left_contact_3], 0, w.p_WB + w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(0.12) + w.R_left_ankle_roll_link.col(1) * S(-0.029999999999999999) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  w.pF_left_contact_3 = w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(0.12) + w.R_left_ankle_roll_link.col(1) * S(-0.029999999999999999) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003));
+  keel::spatial::storeBlock(d.R_WF[OpFrame::right_contact_0], 0, 0, w.R_right_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::right_contact_0], 0, w.p_WB + w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_right_ankle_roll_link.col(1) * S(0.025000000000000001) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  w.pF_right_contact_0 = w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_right_ankle_roll_link.col(1) * S(0.025000000000000001) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003));
+  keel::spatial::storeBlock(d.R_WF[OpFrame::right_contact_1], 0, 0, w.R_right_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::right_contact_1], 0, w.p_WB + w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_right_ankle_roll_link.col(1) * S(-0.025000000000000001) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  w.pF_right_contact_1 = w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_right_ankle_roll_link.col(1) * S(-0.025000000000000001) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003));
+  keel::spatial::storeBlock(d.R_WF[OpFrame::right_contact_2], 0, 0, w.R_right_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::right_contact_2], 0, w.p_WB + w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(0.12) + w.R_right_ankle_roll_link.col(1) * S(0.029999999999999999) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  w.pF_right_contact_2 = w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(0.12) + w.R_right_ankle_roll_link.col(1) * S(0.029999999999999999) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003));
+  keel::spatial::storeBlock(d.R_WF[OpFrame::right_contact_3], 0, 0, w.R_right_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::right_contact_3], 0, w.p_WB + w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(0.12) + w.R_right_ankle_roll_link.col(1) * S(-0.029999999999999999) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  w.pF_right_contact_3 = w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(0.12) + w.R_right_ankle_roll_link.col(1) * S(-0.029999999999999999) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003));
+  keel::spatial::storeBlock(d.R_WF[OpFrame::left_sole], 0, 0, w.R_left_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::left_sole], 0, w.p_WB + w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(0.035000000000000003) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  w.pF_left_sole = w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(0.035000000000000003) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003));
+  keel::spatial::storeBlock(d.R_WF[OpFrame::right_sole], 0, 0, w.R_right_ankle_roll_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::right_sole], 0, w.p_WB + w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(0.035000000000000003) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003)));
+  w.pF_right_sole = w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(0.035000000000000003) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003));
+  keel::spatial::storeBlock(d.R_WF[OpFrame::left_hand], 0, 0, w.R_left_wrist_yaw_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::left_hand], 0, w.p_WB + w.p_left_wrist_yaw_link + (w.R_left_wrist_yaw_link.col(0) * S(0.041500000000000002) + w.R_left_wrist_yaw_link.col(1) * S(0.0030000000000000001)));
+  w.pF_left_hand = w.p_left_wrist_yaw_link + (w.R_left_wrist_yaw_link.col(0) * S(0.041500000000000002) + w.R_left_wrist_yaw_link.col(1) * S(0.0030000000000000001));
+  keel::spatial::storeBlock(d.R_WF[OpFrame::right_hand], 0, 0, w.R_right_wrist_yaw_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::right_hand], 0, w.p_WB + w.p_right_wrist_yaw_link + (w.R_right_wrist_yaw_link.col(0) * S(0.041500000000000002) + w.R_right_wrist_yaw_link.col(1) * S(-0.0030000000000000001)));
+  w.pF_right_hand = w.p_right_wrist_yaw_link + (w.R_right_wrist_yaw_link.col(0) * S(0.041500000000000002) + w.R_right_wrist_yaw_link.col(1) * S(-0.0030000000000000001));
+  keel::spatial::storeBlock(d.R_WF[OpFrame::torso], 0, 0, w.R_torso_link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::torso], 0, w.p_WB + w.p_torso_link);
+  w.pF_torso = w.p_torso_link;
+  keel::spatial::storeBlock(d.R_WF[OpFrame::pelvis], 0, 0, w.R_pelvis);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::pelvis], 0, w.p_WB);
+}
+
+template <typename S>
 [[gnu::noinline]] void updateCrbaLocal(Data<S>& d, detail::Work<S>& w, const ConfigVector<S>& q) {
   // ---- CRBA in body coordinates (RBDA table 6.2), armature on the joint diagonal; Ag = X*_GB M[0:6, :]
   // composite inertias (subtree mass: a literal; first moment hc, inertia Ic about the body origin) and M columns
@@ -15313,7 +15359,7 @@ void centroidalMap(Data<S>& d, const ConfigVector<S>& q) {
 template <typename S>
 void update(Data<S>& d, const ConfigVector<S>& q, const TangentVector<S>& v) {
   kinematics3(d.work, q);
-  placements2(d, d.work);
+  framePlacements(d, d.work);
   motionSubspaces(d.work);
   frameJacobians(d, d.work);
   updateCrbaLocal(d, d.work, q);

@@ -458,7 +458,7 @@ void centroidalMomentum(Data<S>& d, const ConfigVector<S>& q, const TangentVecto
 /// com and Ag (6 x kNv) only (Orin & Goswami, [lin; ang about CoM], World): no velocity terms.
 template <typename S>
 void centroidalMap(Data<S>& d, const ConfigVector<S>& q);
-/// Everything a tick needs except rnea, computed once and shared: FK, J, Jdot_v, M, nle, g, com, Jcom, Jcom_dot_v, Ag, Ag_dot_v, hg.
+/// Everything a tick needs except rnea, computed once and shared: R_WF, p_WF, J, Jdot_v, M, nle, g, com, Jcom, Jcom_dot_v, Ag, Ag_dot_v, hg (not the link placements R_WL, p_WL: forwardKinematics).
 template <typename S>
 void update(Data<S>& d, const ConfigVector<S>& q, const TangentVector<S>& v);
 

@@ -2678,6 +2678,25 @@ template <typename S>
 }
 
 template <typename S>
+[[gnu::noinline]] void framePlacements(Data<S>& d, detail::Work<S>& w) {
+  // ---- operational frame placements (World)
+  keel::spatial::storeBlock(d.R_WF[OpFrame::left_foot], 0, 0, w.R_knee_L_Link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::left_foot], 0, w.p_WB + w.p_knee_L_Link + (w.R_knee_L_Link.col(0) * S(0.14999999999999999) + w.R_knee_L_Link.col(2) * S(-0.25980999999999999)));
+  w.pF_left_foot = w.p_knee_L_Link + (w.R_knee_L_Link.col(0) * S(0.14999999999999999) + w.R_knee_L_Link.col(2) * S(-0.25980999999999999));
+  keel::spatial::storeBlock(d.R_WF[OpFrame::right_foot], 0, 0, w.R_knee_R_Link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::right_foot], 0, w.p_WB + w.p_knee_R_Link + (w.R_knee_R_Link.col(0) * S(0.14999999999999999) + w.R_knee_R_Link.col(2) * S(-0.25980999999999999)));
+  w.pF_right_foot = w.p_knee_R_Link + (w.R_knee_R_Link.col(0) * S(0.14999999999999999) + w.R_knee_R_Link.col(2) * S(-0.25980999999999999));
+  keel::spatial::storeBlock(d.R_WF[OpFrame::left_contact], 0, 0, w.R_knee_L_Link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::left_contact], 0, w.p_WB + w.p_knee_L_Link + (w.R_knee_L_Link.col(0) * S(0.14999999999999999) + w.R_knee_L_Link.col(2) * S(-0.29181000000000001)));
+  w.pF_left_contact = w.p_knee_L_Link + (w.R_knee_L_Link.col(0) * S(0.14999999999999999) + w.R_knee_L_Link.col(2) * S(-0.29181000000000001));
+  keel::spatial::storeBlock(d.R_WF[OpFrame::right_contact], 0, 0, w.R_knee_R_Link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::right_contact], 0, w.p_WB + w.p_knee_R_Link + (w.R_knee_R_Link.col(0) * S(0.14999999999999999) + w.R_knee_R_Link.col(2) * S(-0.29181000000000001)));
+  w.pF_right_contact = w.p_knee_R_Link + (w.R_knee_R_Link.col(0) * S(0.14999999999999999) + w.R_knee_R_Link.col(2) * S(-0.29181000000000001));
+  keel::spatial::storeBlock(d.R_WF[OpFrame::base], 0, 0, w.R_base_Link);
+  keel::spatial::storeSeg(d.p_WF[OpFrame::base], 0, w.p_WB);
+}
+
+template <typename S>
 [[gnu::noinline]] void updateCrbaLocal(Data<S>& d, detail::Work<S>& w, const ConfigVector<S>& q) {
   // ---- CRBA in body coordinates (RBDA table 6.2), armature on the joint diagonal; Ag = X*_GB M[0:6, :]
   // composite inertias (subtree mass: a literal; first moment hc, inertia Ic about the body origin) and M columns
@@ -3633,7 +3652,7 @@ void centroidalMap(Data<S>& d, const ConfigVector<S>& q) {
 template <typename S>
 void update(Data<S>& d, const ConfigVector<S>& q, const TangentVector<S>& v) {
   kinematics3(d.work, q);
-  placements2(d, d.work);
+  framePlacements(d, d.work);
   motionSubspaces(d.work);
   frameJacobians(d, d.work);
   updateCrbaLocal(d, d.work, q);

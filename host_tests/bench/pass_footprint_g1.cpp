@@ -46,7 +46,7 @@ int run() {
   std::printf("update(): passes alone\n");
   double sum = 0;
   sum += bestNs("kinematics3", [&](int k) { kinematics3(d.work, qs[k]); });
-  sum += bestNs("placements2", [&](int) { placements2(d, d.work); });
+  sum += bestNs("framePlacements", [&](int) { framePlacements(d, d.work); });
   sum += bestNs("motionSubspaces", [&](int) { motionSubspaces(d.work); });
   sum += bestNs("frameJacobians (pass)", [&](int) { frameJacobians(d, d.work); });
   sum += bestNs("updateCrbaLocal", [&](int k) { updateCrbaLocal(d, d.work, qs[k]); });

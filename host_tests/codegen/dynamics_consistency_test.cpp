@@ -223,7 +223,16 @@ TYPED_TEST(Dynamics, UpdateAgreesWithTheIndividualFunctions) {
   for (int s = 0; s < 200; ++s) {
     const typename R::Q q = this->rs.q();
     const typename R::V v = this->rs.v(2.0);
+    // update() does not write the link placements (no tick reads them): a sentinel must survive.
+    for (int l = 0; l < R::kNumLinks; ++l) {
+      u.R_WL[l].setConstant(7.0);
+      u.p_WL[l].setConstant(7.0);
+    }
     R::update(u, q, v);
+    for (int l = 0; l < R::kNumLinks; ++l) {
+      ASSERT_TRUE((u.R_WL[l].array() == 7.0).all()) << l;
+      ASSERT_TRUE((u.p_WL[l].array() == 7.0).all()) << l;
+    }
     R::frameJacobians(d, q);
     R::frameJacobianDrifts(d, q, v);
     R::crba(d, q);
@@ -234,6 +243,7 @@ TYPED_TEST(Dynamics, UpdateAgreesWithTheIndividualFunctions) {
     R::centroidalMomentum(d, q, v);
     for (int f = 0; f < R::kNumFrames; ++f) {
       ASSERT_LT(relErr(u.p_WF[f], d.p_WF[f]), 1e-14);
+      ASSERT_LT(relErr(u.R_WF[f], d.R_WF[f]), 1e-14);
       ASSERT_LT(relErr(u.J[f], d.J[f]), 1e-14);
       ASSERT_LT(relErr(u.Jdot_v[f], d.Jdot_v[f]), 1e-12);
     }

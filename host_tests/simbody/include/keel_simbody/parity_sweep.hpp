@@ -97,12 +97,7 @@ inline ParityResult runParitySweep(const std::string& urdf, int n, std::uint64_t
     const robot::ConfigVector<double> q = x.q;
     const robot::TangentVector<double> v = x.v, a = x.a;
 
-    robot::update(d, q, v);
-    for (int l = 0; l < robot::kNumLinks; ++l) {
-      const int i = static_cast<int>(&model.link(robot::kLinkNames[l]) - &model.links()[0]);
-      acc.cmp("FK p_WL (every link)", d.p_WL[l], r.p_WL[i]);
-      acc.cmp("FK R_WL (every link)", d.R_WL[l], r.R_WL[i]);
-    }
+    robot::update(d, q, v);  // writes every output but the link placements (forwardKinematics below)
     for (int f = 0; f < robot::OpFrame::kCount; ++f) {
       acc.cmp("frame p_WF", d.p_WF[f], r.p_WF[f]);
       acc.cmp("frame R_WF", d.R_WF[f], r.R_WF[f]);
@@ -130,6 +125,11 @@ inline ParityResult runParitySweep(const std::string& urdf, int n, std::uint64_t
     robot::gravity(d1, q);
     acc.cmp("gravity() alone", d1.g, r.g);
     robot::forwardKinematics(d1, q);
+    for (int l = 0; l < robot::kNumLinks; ++l) {
+      const int i = static_cast<int>(&model.link(robot::kLinkNames[l]) - &model.links()[0]);
+      acc.cmp("FK p_WL (every link)", d1.p_WL[l], r.p_WL[i]);
+      acc.cmp("FK R_WL (every link)", d1.R_WL[l], r.R_WL[i]);
+    }
     for (int f = 0; f < robot::OpFrame::kCount; ++f) acc.cmp("forwardKinematics() frames", d1.p_WF[f], r.p_WF[f]);
     robot::frameJacobians(d1, q);
     for (int f = 0; f < robot::OpFrame::kCount; ++f) acc.cmp("frameJacobians() alone", d1.J[f], r.J[f]);
