@@ -1,5 +1,6 @@
 // <robot>_dynamics.hpp/.cpp: the per-tick workspace Data<S> and the public functions, each
 // composed from the passes of the emitter families.
+#include <algorithm>
 #include <cctype>
 #include <map>
 #include <set>
@@ -514,11 +515,19 @@ Layout layout(const std::vector<Fn>& fns) {
   return L;
 }
 
-std::string paramDecl(const std::string& p) {
-  if (p == "d") return "Data<S>& d";
-  if (p == "w") return "detail::Work<S>& w";
-  if (p == "q") return "const ConfigVector<S>& q";
-  if (p == "v") return "const TangentVector<S>& v";
+// A pass reads and writes Data only through d, the workspace only through w (the public functions
+// pass d.work as w; no pass names d.work), and only reads q, v: so d, w, q and v are __restrict
+// (GCC, Clang). Without it every store into d or w makes the compiler reload the values it had
+// loaded from w, q and v. G1, keel_g1_pass_footprint (2026-12-16, 3 interleaved rounds):
+// update 3.12-3.14 -> 3.01 us, centroidalMomentum 2.15-2.17 -> 2.08-2.10 us; outputs bitwise the
+// same (no floating-point operation changes, only loads). The pass of rnea() (the only one with
+// tau, which a caller may alias with v or a) is left without it.
+std::string paramDecl(const std::string& p, bool restrict_ok) {
+  const std::string r = restrict_ok ? "& __restrict " : "& ";
+  if (p == "d") return "Data<S>" + r + "d";
+  if (p == "w") return "detail::Work<S>" + r + "w";
+  if (p == "q") return "const ConfigVector<S>" + r + "q";
+  if (p == "v") return "const TangentVector<S>" + r + "v";
   if (p == "a") return "const TangentVector<S>& a";
   return "TangentVector<S>& tau";
 }
@@ -575,6 +584,8 @@ std::string emitDynamicsHeader(const Model& m) {
   o << "  Eigen::Matrix<S, 6, 1> hg;                       ///< h_G = Ag v\n";
   o << "  detail::Work<S> work;                            ///< internal: quantities shared between passes\n";
   o << "};\n\n";
+  o << "// Arguments: q, v and a must not overlap d (the passes read them as __restrict); tau may be any\n"
+       "// vector but d's.\n";
   for (const Fn& f : fns) o << "/// " << f.doc << "\ntemplate <typename S>\n" << sig(f) << ";\n";
   o << "\n";
   for (const char* s : {"double", "float"}) {
@@ -600,7 +611,8 @@ std::string emitDynamicsSource(const Model& m) {
        "keel::spatial::M3<S>;\ntemplate <typename S>\nusing Sym3 = keel::spatial::Sym3<S>;\ntemplate <typename S>\nusing SinCos = keel::math::SinCos<S>;\n\n";
   for (const PassFn& p : L.passes) {
     std::string params;
-    for (const std::string& x : p.params) params += (params.empty() ? "" : ", ") + paramDecl(x);
+    const bool restrict_ok = std::find(p.params.begin(), p.params.end(), "tau") == p.params.end();
+    for (const std::string& x : p.params) params += (params.empty() ? "" : ", ") + paramDecl(x, restrict_ok);
     o << "template <typename S>\n[[gnu::noinline]] void " << p.name << "(" << params << ") {\n";
     if (p.text.find("cos(") != std::string::npos) o << "  using std::cos;\n  using std::sin;\n";
     o << p.text << "}\n\n";

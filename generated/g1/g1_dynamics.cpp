@@ -23,7 +23,7 @@ template <typename S>
 using SinCos = keel::math::SinCos<S>;
 
 template <typename S>
-[[gnu::noinline]] void kinematics(detail::Work<S>& w, const ConfigVector<S>& q) {
+[[gnu::noinline]] void kinematics(detail::Work<S>& __restrict w, const ConfigVector<S>& __restrict q) {
   // ---- kinematics: R_<body> = R_W<body>, p_<body> = p_Base<body>_W
   w.p_WB = Vec3<S>{{q[0], q[1], q[2]}};
   w.R_pelvis = keel::spatial::rotationFromQuaternion<S>(q[3], q[4], q[5], q[6]);
@@ -211,7 +211,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void placements(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void placements(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- link and operational frame placements (World)
   keel::spatial::storeBlock(d.R_WL[Link::pelvis], 0, 0, w.R_pelvis);
   keel::spatial::storeSeg(d.p_WL[Link::pelvis], 0, w.p_WB);
@@ -326,7 +326,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void placements2(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void placements2(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- link and operational frame placements (World)
   keel::spatial::storeBlock(d.R_WL[Link::pelvis], 0, 0, w.R_pelvis);
   keel::spatial::storeSeg(d.p_WL[Link::pelvis], 0, w.p_WB);
@@ -454,7 +454,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void motionSubspaces(detail::Work<S>& w) {
+[[gnu::noinline]] void motionSubspaces(detail::Work<S>& __restrict w) {
   // ---- motion subspaces S = [Sv; Sw] (World axes, at the base origin), indexed by the joint's
   // velocity index (joint order of the model header; a prismatic joint's Sw is zero, never read)
   w.Sw[6] = (w.R_left_hip_pitch_link.col(1));
@@ -517,7 +517,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameJacobians(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameJacobians(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- frame Jacobians, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
   keel::spatial::storeBlock(d.J[OpFrame::left_contact_0], 0, 0, w.R_pelvis);
   keel::spatial::storeCol(d.J[OpFrame::left_contact_0], 0, 3, w.R_pelvis.col(0).cross(w.pF_left_contact_0));
@@ -665,7 +665,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void velocities(detail::Work<S>& w, const TangentVector<S>& v) {
+[[gnu::noinline]] void velocities(detail::Work<S>& __restrict w, const TangentVector<S>& __restrict v) {
   // ---- spatial velocities [v (at the base origin); w], World axes (RNEA forward pass)
   w.v_pelvis = w.R_pelvis * Vec3<S>{{v[0], v[1], v[2]}};
   w.w_pelvis = w.R_pelvis * Vec3<S>{{v[3], v[4], v[5]}};
@@ -816,7 +816,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void biasAccelerations(detail::Work<S>& w) {
+[[gnu::noinline]] void biasAccelerations(detail::Work<S>& __restrict w) {
   // ---- bias accelerations (a = 0, no gravity)
   const Vec3<S> a_left_hip_pitch_link = w.w_pelvis.cross(w.vJ_left_hip_pitch_link) + w.v_pelvis.cross(w.wJ_left_hip_pitch_link);
   const Vec3<S> al_left_hip_pitch_link = w.w_pelvis.cross(w.wJ_left_hip_pitch_link);
@@ -879,7 +879,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameDrifts(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameDrifts(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- frame drifts Jdot v (classical acceleration of the frame origin at a = 0, World)
   const Vec3<S> pd_left_contact_0 = w.v_left_ankle_roll_link + w.w_left_ankle_roll_link.cross(w.pF_left_contact_0);
   keel::spatial::storeSeg(d.Jdot_v[OpFrame::left_contact_0], 0, w.a_left_ankle_roll_link + w.al_left_ankle_roll_link.cross(w.pF_left_contact_0) + w.w_left_ankle_roll_link.cross(pd_left_contact_0));
@@ -926,7 +926,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameJacobian_left_contact_0(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameJacobian_left_contact_0(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame Jacobian of left_contact_0, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
   keel::spatial::storeBlock(d.R_WF[OpFrame::left_contact_0], 0, 0, w.R_left_ankle_roll_link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::left_contact_0], 0, w.p_WB + w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_left_ankle_roll_link.col(1) * S(0.025000000000000001) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003)));
@@ -944,7 +944,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameJacobian_left_contact_1(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameJacobian_left_contact_1(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame Jacobian of left_contact_1, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
   keel::spatial::storeBlock(d.R_WF[OpFrame::left_contact_1], 0, 0, w.R_left_ankle_roll_link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::left_contact_1], 0, w.p_WB + w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_left_ankle_roll_link.col(1) * S(-0.025000000000000001) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003)));
@@ -962,7 +962,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameJacobian_left_contact_2(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameJacobian_left_contact_2(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame Jacobian of left_contact_2, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
   keel::spatial::storeBlock(d.R_WF[OpFrame::left_contact_2], 0, 0, w.R_left_ankle_roll_link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::left_contact_2], 0, w.p_WB + w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(0.12) + w.R_left_ankle_roll_link.col(1) * S(0.029999999999999999) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003)));
@@ -980,7 +980,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameJacobian_left_contact_3(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameJacobian_left_contact_3(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame Jacobian of left_contact_3, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
   keel::spatial::storeBlock(d.R_WF[OpFrame::left_contact_3], 0, 0, w.R_left_ankle_roll_link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::left_contact_3], 0, w.p_WB + w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(0.12) + w.R_left_ankle_roll_link.col(1) * S(-0.029999999999999999) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003)));
@@ -998,7 +998,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameJacobian_right_contact_0(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameJacobian_right_contact_0(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame Jacobian of right_contact_0, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
   keel::spatial::storeBlock(d.R_WF[OpFrame::right_contact_0], 0, 0, w.R_right_ankle_roll_link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::right_contact_0], 0, w.p_WB + w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_right_ankle_roll_link.col(1) * S(0.025000000000000001) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003)));
@@ -1016,7 +1016,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameJacobian_right_contact_1(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameJacobian_right_contact_1(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame Jacobian of right_contact_1, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
   keel::spatial::storeBlock(d.R_WF[OpFrame::right_contact_1], 0, 0, w.R_right_ankle_roll_link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::right_contact_1], 0, w.p_WB + w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_right_ankle_roll_link.col(1) * S(-0.025000000000000001) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003)));
@@ -1034,7 +1034,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameJacobian_right_contact_2(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameJacobian_right_contact_2(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame Jacobian of right_contact_2, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
   keel::spatial::storeBlock(d.R_WF[OpFrame::right_contact_2], 0, 0, w.R_right_ankle_roll_link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::right_contact_2], 0, w.p_WB + w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(0.12) + w.R_right_ankle_roll_link.col(1) * S(0.029999999999999999) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003)));
@@ -1052,7 +1052,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameJacobian_right_contact_3(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameJacobian_right_contact_3(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame Jacobian of right_contact_3, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
   keel::spatial::storeBlock(d.R_WF[OpFrame::right_contact_3], 0, 0, w.R_right_ankle_roll_link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::right_contact_3], 0, w.p_WB + w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(0.12) + w.R_right_ankle_roll_link.col(1) * S(-0.029999999999999999) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003)));
@@ -1070,7 +1070,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameJacobian_left_sole(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameJacobian_left_sole(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame Jacobian of left_sole, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
   keel::spatial::storeBlock(d.R_WF[OpFrame::left_sole], 0, 0, w.R_left_ankle_roll_link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::left_sole], 0, w.p_WB + w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(0.035000000000000003) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003)));
@@ -1088,7 +1088,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameJacobian_right_sole(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameJacobian_right_sole(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame Jacobian of right_sole, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
   keel::spatial::storeBlock(d.R_WF[OpFrame::right_sole], 0, 0, w.R_right_ankle_roll_link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::right_sole], 0, w.p_WB + w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(0.035000000000000003) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003)));
@@ -1106,7 +1106,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameJacobian_left_hand(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameJacobian_left_hand(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame Jacobian of left_hand, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
   keel::spatial::storeBlock(d.R_WF[OpFrame::left_hand], 0, 0, w.R_left_wrist_yaw_link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::left_hand], 0, w.p_WB + w.p_left_wrist_yaw_link + (w.R_left_wrist_yaw_link.col(0) * S(0.041500000000000002) + w.R_left_wrist_yaw_link.col(1) * S(0.0030000000000000001)));
@@ -1126,7 +1126,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameJacobian_right_hand(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameJacobian_right_hand(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame Jacobian of right_hand, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
   keel::spatial::storeBlock(d.R_WF[OpFrame::right_hand], 0, 0, w.R_right_wrist_yaw_link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::right_hand], 0, w.p_WB + w.p_right_wrist_yaw_link + (w.R_right_wrist_yaw_link.col(0) * S(0.041500000000000002) + w.R_right_wrist_yaw_link.col(1) * S(-0.0030000000000000001)));
@@ -1151,7 +1151,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameJacobian_torso(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameJacobian_torso(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame Jacobian of torso, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
   keel::spatial::storeBlock(d.R_WF[OpFrame::torso], 0, 0, w.R_torso_link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::torso], 0, w.p_WB + w.p_torso_link);
@@ -1171,7 +1171,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameJacobian_pelvis(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameJacobian_pelvis(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame Jacobian of pelvis, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
   keel::spatial::storeBlock(d.R_WF[OpFrame::pelvis], 0, 0, w.R_pelvis);
   keel::spatial::storeSeg(d.p_WF[OpFrame::pelvis], 0, w.p_WB);
@@ -1180,7 +1180,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameDrift_left_contact_0(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameDrift_left_contact_0(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame drift of left_contact_0 (classical acceleration of the origin at a = 0, World)
   keel::spatial::storeBlock(d.R_WF[OpFrame::left_contact_0], 0, 0, w.R_left_ankle_roll_link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::left_contact_0], 0, w.p_WB + w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_left_ankle_roll_link.col(1) * S(0.025000000000000001) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003)));
@@ -1191,7 +1191,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameDrift_left_contact_1(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameDrift_left_contact_1(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame drift of left_contact_1 (classical acceleration of the origin at a = 0, World)
   keel::spatial::storeBlock(d.R_WF[OpFrame::left_contact_1], 0, 0, w.R_left_ankle_roll_link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::left_contact_1], 0, w.p_WB + w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_left_ankle_roll_link.col(1) * S(-0.025000000000000001) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003)));
@@ -1202,7 +1202,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameDrift_left_contact_2(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameDrift_left_contact_2(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame drift of left_contact_2 (classical acceleration of the origin at a = 0, World)
   keel::spatial::storeBlock(d.R_WF[OpFrame::left_contact_2], 0, 0, w.R_left_ankle_roll_link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::left_contact_2], 0, w.p_WB + w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(0.12) + w.R_left_ankle_roll_link.col(1) * S(0.029999999999999999) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003)));
@@ -1213,7 +1213,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameDrift_left_contact_3(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameDrift_left_contact_3(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame drift of left_contact_3 (classical acceleration of the origin at a = 0, World)
   keel::spatial::storeBlock(d.R_WF[OpFrame::left_contact_3], 0, 0, w.R_left_ankle_roll_link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::left_contact_3], 0, w.p_WB + w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(0.12) + w.R_left_ankle_roll_link.col(1) * S(-0.029999999999999999) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003)));
@@ -1224,7 +1224,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameDrift_right_contact_0(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameDrift_right_contact_0(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame drift of right_contact_0 (classical acceleration of the origin at a = 0, World)
   keel::spatial::storeBlock(d.R_WF[OpFrame::right_contact_0], 0, 0, w.R_right_ankle_roll_link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::right_contact_0], 0, w.p_WB + w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_right_ankle_roll_link.col(1) * S(0.025000000000000001) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003)));
@@ -1235,7 +1235,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameDrift_right_contact_1(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameDrift_right_contact_1(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame drift of right_contact_1 (classical acceleration of the origin at a = 0, World)
   keel::spatial::storeBlock(d.R_WF[OpFrame::right_contact_1], 0, 0, w.R_right_ankle_roll_link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::right_contact_1], 0, w.p_WB + w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_right_ankle_roll_link.col(1) * S(-0.025000000000000001) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003)));
@@ -1246,7 +1246,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameDrift_right_contact_2(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameDrift_right_contact_2(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame drift of right_contact_2 (classical acceleration of the origin at a = 0, World)
   keel::spatial::storeBlock(d.R_WF[OpFrame::right_contact_2], 0, 0, w.R_right_ankle_roll_link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::right_contact_2], 0, w.p_WB + w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(0.12) + w.R_right_ankle_roll_link.col(1) * S(0.029999999999999999) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003)));
@@ -1257,7 +1257,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameDrift_right_contact_3(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameDrift_right_contact_3(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame drift of right_contact_3 (classical acceleration of the origin at a = 0, World)
   keel::spatial::storeBlock(d.R_WF[OpFrame::right_contact_3], 0, 0, w.R_right_ankle_roll_link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::right_contact_3], 0, w.p_WB + w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(0.12) + w.R_right_ankle_roll_link.col(1) * S(-0.029999999999999999) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003)));
@@ -1268,7 +1268,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameDrift_left_sole(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameDrift_left_sole(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame drift of left_sole (classical acceleration of the origin at a = 0, World)
   keel::spatial::storeBlock(d.R_WF[OpFrame::left_sole], 0, 0, w.R_left_ankle_roll_link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::left_sole], 0, w.p_WB + w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(0.035000000000000003) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003)));
@@ -1279,7 +1279,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameDrift_right_sole(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameDrift_right_sole(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame drift of right_sole (classical acceleration of the origin at a = 0, World)
   keel::spatial::storeBlock(d.R_WF[OpFrame::right_sole], 0, 0, w.R_right_ankle_roll_link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::right_sole], 0, w.p_WB + w.p_right_ankle_roll_link + (w.R_right_ankle_roll_link.col(0) * S(0.035000000000000003) + w.R_right_ankle_roll_link.col(2) * S(-0.035000000000000003)));
@@ -1290,7 +1290,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameDrift_left_hand(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameDrift_left_hand(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame drift of left_hand (classical acceleration of the origin at a = 0, World)
   keel::spatial::storeBlock(d.R_WF[OpFrame::left_hand], 0, 0, w.R_left_wrist_yaw_link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::left_hand], 0, w.p_WB + w.p_left_wrist_yaw_link + (w.R_left_wrist_yaw_link.col(0) * S(0.041500000000000002) + w.R_left_wrist_yaw_link.col(1) * S(0.0030000000000000001)));
@@ -1301,7 +1301,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameDrift_right_hand(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameDrift_right_hand(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame drift of right_hand (classical acceleration of the origin at a = 0, World)
   keel::spatial::storeBlock(d.R_WF[OpFrame::right_hand], 0, 0, w.R_right_wrist_yaw_link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::right_hand], 0, w.p_WB + w.p_right_wrist_yaw_link + (w.R_right_wrist_yaw_link.col(0) * S(0.041500000000000002) + w.R_right_wrist_yaw_link.col(1) * S(-0.0030000000000000001)));
@@ -1312,7 +1312,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameDrift_torso(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameDrift_torso(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame drift of torso (classical acceleration of the origin at a = 0, World)
   keel::spatial::storeBlock(d.R_WF[OpFrame::torso], 0, 0, w.R_torso_link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::torso], 0, w.p_WB + w.p_torso_link);
@@ -1323,7 +1323,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameDrift_pelvis(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameDrift_pelvis(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame drift of pelvis (classical acceleration of the origin at a = 0, World)
   keel::spatial::storeBlock(d.R_WF[OpFrame::pelvis], 0, 0, w.R_pelvis);
   keel::spatial::storeSeg(d.p_WF[OpFrame::pelvis], 0, w.p_WB);
@@ -1333,7 +1333,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void crbaLocal(Data<S>& d, const ConfigVector<S>& q) {
+[[gnu::noinline]] void crbaLocal(Data<S>& __restrict d, const ConfigVector<S>& __restrict q) {
   // ---- CRBA in body coordinates (RBDA table 6.2), armature on the joint diagonal
   SinCos<S> Lsc[35];
   #pragma GCC unroll 1
@@ -3044,7 +3044,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void nleLocal(Data<S>& d, const ConfigVector<S>& q, const TangentVector<S>& v) {
+[[gnu::noinline]] void nleLocal(Data<S>& __restrict d, const ConfigVector<S>& __restrict q, const TangentVector<S>& __restrict v) {
   // ---- RNEA in body coordinates (RBDA table 5.1): nle = C v + g (a = 0)
   SinCos<S> Lsc[35];
   #pragma GCC unroll 1
@@ -4327,7 +4327,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void gravityLocal(Data<S>& d, const ConfigVector<S>& q) {
+[[gnu::noinline]] void gravityLocal(Data<S>& __restrict d, const ConfigVector<S>& __restrict q) {
   // ---- RNEA in body coordinates (RBDA table 5.1): g (v = 0, a = 0)
   SinCos<S> Lsc[35];
   #pragma GCC unroll 1
@@ -6335,7 +6335,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void bodyFirstMoments(detail::Work<S>& w) {
+[[gnu::noinline]] void bodyFirstMoments(detail::Work<S>& __restrict w) {
   // ---- body CoMs c and first moments h = m c (World axes, base origin)
   const Vec3<S> c_pelvis = (w.R_pelvis.col(2) * S(-0.076030060304142652));
   w.h_pelvis = c_pelvis * S(3.8140000000000001);
@@ -6400,7 +6400,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void compositeFirstMoments(detail::Work<S>& w) {
+[[gnu::noinline]] void compositeFirstMoments(detail::Work<S>& __restrict w) {
   // ---- composite (subtree) first moments hc and inertias Ic; subtree masses are constants
   w.hc_right_wrist_yaw_link = w.h_right_wrist_yaw_link;
   w.hc_right_wrist_pitch_link = w.h_right_wrist_pitch_link + w.hc_right_wrist_yaw_link;
@@ -6435,7 +6435,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void crbaLinearForces(detail::Work<S>& w) {
+[[gnu::noinline]] void crbaLinearForces(detail::Work<S>& __restrict w) {
   // ---- F = Ic S per joint: [Ff; Fn] = [mc Sv - hc x Sw; hc x Sv + Ic Sw]
   w.Ff_left_hip_pitch_link = w.Sv[6] * S(7.1859999999999999) - w.hc_left_hip_pitch_link.cross(w.Sw[6]);
   w.Ff_left_hip_roll_link = w.Sv[7] * S(5.8360000000000003) - w.hc_left_hip_roll_link.cross(w.Sw[7]);
@@ -6469,14 +6469,14 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void centerOfMass(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void centerOfMass(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- centre of mass
   w.cG = w.hc_pelvis * S(0.02999297382795528);
   keel::spatial::storeSeg(d.com, 0, w.p_WB + w.cG);
 }
 
 template <typename S>
-[[gnu::noinline]] void comJacobian(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void comJacobian(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- CoM Jacobian: J_com = A_g (linear rows) / m
   keel::spatial::storeBlock(d.Jcom, 0, 0, w.R_pelvis);
   keel::spatial::storeCol(d.Jcom, 0, 3, w.R_pelvis.col(0).cross(w.cG));
@@ -6514,7 +6514,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void kinematics2(detail::Work<S>& w, const ConfigVector<S>& q) {
+[[gnu::noinline]] void kinematics2(detail::Work<S>& __restrict w, const ConfigVector<S>& __restrict q) {
   // ---- kinematics: R_<body> = R_W<body>, p_<body> = p_Base<body>_W
   w.R_pelvis = keel::spatial::rotationFromQuaternion<S>(q[3], q[4], q[5], q[6]);
   SinCos<S> sc[35];
@@ -6701,7 +6701,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void biasAccelerations2(detail::Work<S>& w) {
+[[gnu::noinline]] void biasAccelerations2(detail::Work<S>& __restrict w) {
   // ---- bias accelerations (a = 0, no gravity)
   w.a_left_hip_pitch_link = w.w_pelvis.cross(w.vJ_left_hip_pitch_link) + w.v_pelvis.cross(w.wJ_left_hip_pitch_link);
   w.al_left_hip_pitch_link = w.w_pelvis.cross(w.wJ_left_hip_pitch_link);
@@ -6764,7 +6764,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void bodyLinearForces(detail::Work<S>& w) {
+[[gnu::noinline]] void bodyLinearForces(detail::Work<S>& __restrict w) {
   // ---- body momenta [l; k] = I v and forces [f; n] = I a + v x* (I v)
   const Vec3<S> l_pelvis = w.v_pelvis * S(3.8140000000000001) - w.h_pelvis.cross(w.w_pelvis);
   w.f_pelvis = w.w_pelvis.cross(l_pelvis);
@@ -6829,7 +6829,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void backwardPassLinear(detail::Work<S>& w) {
+[[gnu::noinline]] void backwardPassLinear(detail::Work<S>& __restrict w) {
   // ---- backward pass: subtree forces
   const Vec3<S> fc_right_wrist_yaw_link = w.f_right_wrist_yaw_link;
   const Vec3<S> fc_right_wrist_pitch_link = w.f_right_wrist_pitch_link + fc_right_wrist_yaw_link;
@@ -6864,13 +6864,13 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void comDrift(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void comDrift(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- CoM drift Jcom_dot v = (linear part of hdot at a = 0) / m
   keel::spatial::storeSeg(d.Jcom_dot_v, 0, w.fc_pelvis * S(0.02999297382795528));
 }
 
 template <typename S>
-[[gnu::noinline]] void centroidalMapLocal(Data<S>& d, detail::Work<S>& w, const ConfigVector<S>& q) {
+[[gnu::noinline]] void centroidalMapLocal(Data<S>& __restrict d, detail::Work<S>& __restrict w, const ConfigVector<S>& __restrict q) {
   // ---- centroidal map from the body-coordinate CRBA: Ag = X*_GB M[0:6, :] (Orin & Goswami 2013)
   #pragma GCC unroll 1
   for (int Lj = 6; Lj < 35; ++Lj) {
@@ -8582,7 +8582,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void centroidalDriftLocal(Data<S>& d, detail::Work<S>& w, const ConfigVector<S>& q, const TangentVector<S>& v) {
+[[gnu::noinline]] void centroidalDriftLocal(Data<S>& __restrict d, detail::Work<S>& __restrict w, const ConfigVector<S>& __restrict q, const TangentVector<S>& __restrict v) {
   // ---- RNEA in body coordinates (RBDA table 5.1): nle = C v + g (a = 0)
   const S Lgz_x = S(19.620000000000001) * (q[3] * q[5] - q[6] * q[4]);
   const S Lgz_y = S(19.620000000000001) * (q[4] * q[5] + q[6] * q[3]);
@@ -9859,7 +9859,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void centroidalMapLocal2(Data<S>& d, const ConfigVector<S>& q) {
+[[gnu::noinline]] void centroidalMapLocal2(Data<S>& __restrict d, const ConfigVector<S>& __restrict q) {
   // ---- centroidal map from the body-coordinate CRBA: Ag = X*_GB M[0:6, :] (Orin & Goswami 2013)
   SinCos<S> Lsc[35];
   #pragma GCC unroll 1
@@ -11572,7 +11572,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void kinematics3(detail::Work<S>& w, const ConfigVector<S>& q) {
+[[gnu::noinline]] void kinematics3(detail::Work<S>& __restrict w, const ConfigVector<S>& __restrict q) {
   // ---- kinematics: R_<body> = R_W<body>, p_<body> = p_Base<body>_W
   w.p_WB = Vec3<S>{{q[0], q[1], q[2]}};
   w.R_pelvis = keel::spatial::rotationFromQuaternion<S>(q[3], q[4], q[5], q[6]);
@@ -11759,7 +11759,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void framePlacements(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void framePlacements(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- operational frame placements (World)
   keel::spatial::storeBlock(d.R_WF[OpFrame::left_contact_0], 0, 0, w.R_left_ankle_roll_link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::left_contact_0], 0, w.p_WB + w.p_left_ankle_roll_link + (w.R_left_ankle_roll_link.col(0) * S(-0.050000000000000003) + w.R_left_ankle_roll_link.col(1) * S(0.025000000000000001) + w.R_left_ankle_roll_link.col(2) * S(-0.035000000000000003)));
@@ -11805,7 +11805,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void updateCrbaLocal(Data<S>& d, detail::Work<S>& w, const ConfigVector<S>& q) {
+[[gnu::noinline]] void updateCrbaLocal(Data<S>& __restrict d, detail::Work<S>& __restrict w, const ConfigVector<S>& __restrict q) {
   // ---- CRBA in body coordinates (RBDA table 6.2), armature on the joint diagonal; Ag = X*_GB M[0:6, :]
   // composite inertias (subtree mass: a literal; first moment hc, inertia Ic about the body origin) and M columns
   d.M(34, 34) = S(0.0060871043164239524);
@@ -13664,7 +13664,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void updateNleLocal(Data<S>& d, detail::Work<S>& w, const ConfigVector<S>& q, const TangentVector<S>& v) {
+[[gnu::noinline]] void updateNleLocal(Data<S>& __restrict d, detail::Work<S>& __restrict w, const ConfigVector<S>& __restrict q, const TangentVector<S>& __restrict v) {
   // ---- RNEA in body coordinates (RBDA table 5.1): nle = C v + g (a = 0)
   const S Lgz_x = S(19.620000000000001) * (q[3] * q[5] - q[6] * q[4]);
   const S Lgz_y = S(19.620000000000001) * (q[4] * q[5] + q[6] * q[3]);

@@ -23,7 +23,7 @@ template <typename S>
 using SinCos = keel::math::SinCos<S>;
 
 template <typename S>
-[[gnu::noinline]] void kinematics(detail::Work<S>& w, const ConfigVector<S>& q) {
+[[gnu::noinline]] void kinematics(detail::Work<S>& __restrict w, const ConfigVector<S>& __restrict q) {
   // ---- kinematics: R_<body> = R_W<body>, p_<body> = p_Base<body>_W
   w.p_WB = Vec3<S>{{q[0], q[1], q[2]}};
   w.R_base_Link = keel::spatial::rotationFromQuaternion<S>(q[3], q[4], q[5], q[6]);
@@ -65,7 +65,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void placements(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void placements(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- link and operational frame placements (World)
   keel::spatial::storeBlock(d.R_WL[Link::base_Link], 0, 0, w.R_base_Link);
   keel::spatial::storeSeg(d.p_WL[Link::base_Link], 0, w.p_WB);
@@ -104,7 +104,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void placements2(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void placements2(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- link and operational frame placements (World)
   keel::spatial::storeBlock(d.R_WL[Link::base_Link], 0, 0, w.R_base_Link);
   keel::spatial::storeSeg(d.p_WL[Link::base_Link], 0, w.p_WB);
@@ -147,7 +147,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void motionSubspaces(detail::Work<S>& w) {
+[[gnu::noinline]] void motionSubspaces(detail::Work<S>& __restrict w) {
   // ---- motion subspaces S = [Sv; Sw] (World axes, at the base origin), indexed by the joint's
   // velocity index (joint order of the model header; a prismatic joint's Sw is zero, never read)
   w.Sw[6] = (w.R_abad_L_Link.col(0));
@@ -165,7 +165,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameJacobians(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameJacobians(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- frame Jacobians, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
   keel::spatial::storeBlock(d.J[OpFrame::left_foot], 0, 0, w.R_base_Link);
   keel::spatial::storeCol(d.J[OpFrame::left_foot], 0, 3, w.R_base_Link.col(0).cross(w.pF_left_foot));
@@ -212,7 +212,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void velocities(detail::Work<S>& w, const TangentVector<S>& v) {
+[[gnu::noinline]] void velocities(detail::Work<S>& __restrict w, const TangentVector<S>& __restrict v) {
   // ---- spatial velocities [v (at the base origin); w], World axes (RNEA forward pass)
   w.v_base_Link = w.R_base_Link * Vec3<S>{{v[0], v[1], v[2]}};
   w.w_base_Link = w.R_base_Link * Vec3<S>{{v[3], v[4], v[5]}};
@@ -249,7 +249,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void biasAccelerations(detail::Work<S>& w) {
+[[gnu::noinline]] void biasAccelerations(detail::Work<S>& __restrict w) {
   // ---- bias accelerations (a = 0, no gravity)
   const Vec3<S> a_abad_L_Link = w.w_base_Link.cross(w.vJ_abad_L_Link) + w.v_base_Link.cross(w.wJ_abad_L_Link);
   const Vec3<S> al_abad_L_Link = w.w_base_Link.cross(w.wJ_abad_L_Link);
@@ -266,7 +266,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameDrifts(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameDrifts(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- frame drifts Jdot v (classical acceleration of the frame origin at a = 0, World)
   const Vec3<S> pd_left_foot = w.v_knee_L_Link + w.w_knee_L_Link.cross(w.pF_left_foot);
   keel::spatial::storeSeg(d.Jdot_v[OpFrame::left_foot], 0, w.a_knee_L_Link + w.al_knee_L_Link.cross(w.pF_left_foot) + w.w_knee_L_Link.cross(pd_left_foot));
@@ -286,7 +286,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameJacobian_left_foot(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameJacobian_left_foot(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame Jacobian of left_foot, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
   keel::spatial::storeBlock(d.R_WF[OpFrame::left_foot], 0, 0, w.R_knee_L_Link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::left_foot], 0, w.p_WB + w.p_knee_L_Link + (w.R_knee_L_Link.col(0) * S(0.14999999999999999) + w.R_knee_L_Link.col(2) * S(-0.25980999999999999)));
@@ -304,7 +304,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameJacobian_right_foot(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameJacobian_right_foot(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame Jacobian of right_foot, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
   keel::spatial::storeBlock(d.R_WF[OpFrame::right_foot], 0, 0, w.R_knee_R_Link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::right_foot], 0, w.p_WB + w.p_knee_R_Link + (w.R_knee_R_Link.col(0) * S(0.14999999999999999) + w.R_knee_R_Link.col(2) * S(-0.25980999999999999)));
@@ -322,7 +322,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameJacobian_left_contact(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameJacobian_left_contact(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame Jacobian of left_contact, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
   keel::spatial::storeBlock(d.R_WF[OpFrame::left_contact], 0, 0, w.R_knee_L_Link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::left_contact], 0, w.p_WB + w.p_knee_L_Link + (w.R_knee_L_Link.col(0) * S(0.14999999999999999) + w.R_knee_L_Link.col(2) * S(-0.29181000000000001)));
@@ -340,7 +340,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameJacobian_right_contact(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameJacobian_right_contact(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame Jacobian of right_contact, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
   keel::spatial::storeBlock(d.R_WF[OpFrame::right_contact], 0, 0, w.R_knee_R_Link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::right_contact], 0, w.p_WB + w.p_knee_R_Link + (w.R_knee_R_Link.col(0) * S(0.14999999999999999) + w.R_knee_R_Link.col(2) * S(-0.29181000000000001)));
@@ -358,7 +358,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameJacobian_base(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameJacobian_base(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame Jacobian of base, LOCAL_WORLD_ALIGNED: [pdot_WF_W; w_WF_W] = J v
   keel::spatial::storeBlock(d.R_WF[OpFrame::base], 0, 0, w.R_base_Link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::base], 0, w.p_WB);
@@ -367,7 +367,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameDrift_left_foot(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameDrift_left_foot(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame drift of left_foot (classical acceleration of the origin at a = 0, World)
   keel::spatial::storeBlock(d.R_WF[OpFrame::left_foot], 0, 0, w.R_knee_L_Link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::left_foot], 0, w.p_WB + w.p_knee_L_Link + (w.R_knee_L_Link.col(0) * S(0.14999999999999999) + w.R_knee_L_Link.col(2) * S(-0.25980999999999999)));
@@ -378,7 +378,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameDrift_right_foot(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameDrift_right_foot(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame drift of right_foot (classical acceleration of the origin at a = 0, World)
   keel::spatial::storeBlock(d.R_WF[OpFrame::right_foot], 0, 0, w.R_knee_R_Link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::right_foot], 0, w.p_WB + w.p_knee_R_Link + (w.R_knee_R_Link.col(0) * S(0.14999999999999999) + w.R_knee_R_Link.col(2) * S(-0.25980999999999999)));
@@ -389,7 +389,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameDrift_left_contact(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameDrift_left_contact(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame drift of left_contact (classical acceleration of the origin at a = 0, World)
   keel::spatial::storeBlock(d.R_WF[OpFrame::left_contact], 0, 0, w.R_knee_L_Link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::left_contact], 0, w.p_WB + w.p_knee_L_Link + (w.R_knee_L_Link.col(0) * S(0.14999999999999999) + w.R_knee_L_Link.col(2) * S(-0.29181000000000001)));
@@ -400,7 +400,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameDrift_right_contact(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameDrift_right_contact(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame drift of right_contact (classical acceleration of the origin at a = 0, World)
   keel::spatial::storeBlock(d.R_WF[OpFrame::right_contact], 0, 0, w.R_knee_R_Link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::right_contact], 0, w.p_WB + w.p_knee_R_Link + (w.R_knee_R_Link.col(0) * S(0.14999999999999999) + w.R_knee_R_Link.col(2) * S(-0.29181000000000001)));
@@ -411,7 +411,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void frameDrift_base(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void frameDrift_base(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- placement and frame drift of base (classical acceleration of the origin at a = 0, World)
   keel::spatial::storeBlock(d.R_WF[OpFrame::base], 0, 0, w.R_base_Link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::base], 0, w.p_WB);
@@ -421,7 +421,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void crbaLocal(Data<S>& d, const ConfigVector<S>& q) {
+[[gnu::noinline]] void crbaLocal(Data<S>& __restrict d, const ConfigVector<S>& __restrict q) {
   // ---- CRBA in body coordinates (RBDA table 6.2), armature on the joint diagonal
   SinCos<S> Lsc[12];
   #pragma GCC unroll 1
@@ -735,7 +735,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void nleLocal(Data<S>& d, const ConfigVector<S>& q, const TangentVector<S>& v) {
+[[gnu::noinline]] void nleLocal(Data<S>& __restrict d, const ConfigVector<S>& __restrict q, const TangentVector<S>& __restrict v) {
   // ---- RNEA in body coordinates (RBDA table 5.1): nle = C v + g (a = 0)
   SinCos<S> Lsc[12];
   #pragma GCC unroll 1
@@ -1001,7 +1001,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void gravityLocal(Data<S>& d, const ConfigVector<S>& q) {
+[[gnu::noinline]] void gravityLocal(Data<S>& __restrict d, const ConfigVector<S>& __restrict q) {
   // ---- RNEA in body coordinates (RBDA table 5.1): g (v = 0, a = 0)
   SinCos<S> Lsc[12];
   #pragma GCC unroll 1
@@ -1434,7 +1434,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void bodyFirstMoments(detail::Work<S>& w) {
+[[gnu::noinline]] void bodyFirstMoments(detail::Work<S>& __restrict w) {
   // ---- body CoMs c and first moments h = m c (World axes, base origin)
   const Vec3<S> c_base_Link = (w.R_base_Link.col(0) * S(0.0457123084940073) + w.R_base_Link.col(1) * S(0.00013985409067222512) + w.R_base_Link.col(2) * S(-0.16380909848879624));
   w.h_base_Link = c_base_Link * S(9.5950000000000006);
@@ -1453,7 +1453,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void compositeFirstMoments(detail::Work<S>& w) {
+[[gnu::noinline]] void compositeFirstMoments(detail::Work<S>& __restrict w) {
   // ---- composite (subtree) first moments hc and inertias Ic; subtree masses are constants
   w.hc_knee_R_Link = w.h_knee_R_Link;
   w.hc_hip_R_Link = w.h_hip_R_Link + w.hc_knee_R_Link;
@@ -1465,7 +1465,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void crbaLinearForces(detail::Work<S>& w) {
+[[gnu::noinline]] void crbaLinearForces(detail::Work<S>& __restrict w) {
   // ---- F = Ic S per joint: [Ff; Fn] = [mc Sv - hc x Sw; hc x Sv + Ic Sw]
   w.Ff_abad_L_Link = w.Sv[6] * S(4.4990009999999998) - w.hc_abad_L_Link.cross(w.Sw[6]);
   w.Ff_hip_L_Link = w.Sv[7] * S(3.0300009999999999) - w.hc_hip_L_Link.cross(w.Sw[7]);
@@ -1476,14 +1476,14 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void centerOfMass(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void centerOfMass(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- centre of mass
   w.cG = w.hc_base_Link * S(0.053783676245503544);
   keel::spatial::storeSeg(d.com, 0, w.p_WB + w.cG);
 }
 
 template <typename S>
-[[gnu::noinline]] void comJacobian(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void comJacobian(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- CoM Jacobian: J_com = A_g (linear rows) / m
   keel::spatial::storeBlock(d.Jcom, 0, 0, w.R_base_Link);
   keel::spatial::storeCol(d.Jcom, 0, 3, w.R_base_Link.col(0).cross(w.cG));
@@ -1498,7 +1498,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void kinematics2(detail::Work<S>& w, const ConfigVector<S>& q) {
+[[gnu::noinline]] void kinematics2(detail::Work<S>& __restrict w, const ConfigVector<S>& __restrict q) {
   // ---- kinematics: R_<body> = R_W<body>, p_<body> = p_Base<body>_W
   w.R_base_Link = keel::spatial::rotationFromQuaternion<S>(q[3], q[4], q[5], q[6]);
   SinCos<S> sc[12];
@@ -1539,7 +1539,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void biasAccelerations2(detail::Work<S>& w) {
+[[gnu::noinline]] void biasAccelerations2(detail::Work<S>& __restrict w) {
   // ---- bias accelerations (a = 0, no gravity)
   w.a_abad_L_Link = w.w_base_Link.cross(w.vJ_abad_L_Link) + w.v_base_Link.cross(w.wJ_abad_L_Link);
   w.al_abad_L_Link = w.w_base_Link.cross(w.wJ_abad_L_Link);
@@ -1556,7 +1556,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void bodyLinearForces(detail::Work<S>& w) {
+[[gnu::noinline]] void bodyLinearForces(detail::Work<S>& __restrict w) {
   // ---- body momenta [l; k] = I v and forces [f; n] = I a + v x* (I v)
   const Vec3<S> l_base_Link = w.v_base_Link * S(9.5950000000000006) - w.h_base_Link.cross(w.w_base_Link);
   w.f_base_Link = w.w_base_Link.cross(l_base_Link);
@@ -1575,7 +1575,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void backwardPassLinear(detail::Work<S>& w) {
+[[gnu::noinline]] void backwardPassLinear(detail::Work<S>& __restrict w) {
   // ---- backward pass: subtree forces
   const Vec3<S> fc_knee_R_Link = w.f_knee_R_Link;
   const Vec3<S> fc_hip_R_Link = w.f_hip_R_Link + fc_knee_R_Link;
@@ -1587,13 +1587,13 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void comDrift(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void comDrift(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- CoM drift Jcom_dot v = (linear part of hdot at a = 0) / m
   keel::spatial::storeSeg(d.Jcom_dot_v, 0, w.fc_base_Link * S(0.053783676245503544));
 }
 
 template <typename S>
-[[gnu::noinline]] void centroidalMapLocal(Data<S>& d, detail::Work<S>& w, const ConfigVector<S>& q) {
+[[gnu::noinline]] void centroidalMapLocal(Data<S>& __restrict d, detail::Work<S>& __restrict w, const ConfigVector<S>& __restrict q) {
   // ---- centroidal map from the body-coordinate CRBA: Ag = X*_GB M[0:6, :] (Orin & Goswami 2013)
   #pragma GCC unroll 1
   for (int Lj = 6; Lj < 12; ++Lj) {
@@ -1973,7 +1973,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void centroidalDriftLocal(Data<S>& d, detail::Work<S>& w, const ConfigVector<S>& q, const TangentVector<S>& v) {
+[[gnu::noinline]] void centroidalDriftLocal(Data<S>& __restrict d, detail::Work<S>& __restrict w, const ConfigVector<S>& __restrict q, const TangentVector<S>& __restrict v) {
   // ---- RNEA in body coordinates (RBDA table 5.1): nle = C v + g (a = 0)
   const S Lgz_x = S(19.620000000000001) * (q[3] * q[5] - q[6] * q[4]);
   const S Lgz_y = S(19.620000000000001) * (q[4] * q[5] + q[6] * q[3]);
@@ -2256,7 +2256,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void centroidalMapLocal2(Data<S>& d, const ConfigVector<S>& q) {
+[[gnu::noinline]] void centroidalMapLocal2(Data<S>& __restrict d, const ConfigVector<S>& __restrict q) {
   // ---- centroidal map from the body-coordinate CRBA: Ag = X*_GB M[0:6, :] (Orin & Goswami 2013)
   SinCos<S> Lsc[12];
   #pragma GCC unroll 1
@@ -2637,7 +2637,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void kinematics3(detail::Work<S>& w, const ConfigVector<S>& q) {
+[[gnu::noinline]] void kinematics3(detail::Work<S>& __restrict w, const ConfigVector<S>& __restrict q) {
   // ---- kinematics: R_<body> = R_W<body>, p_<body> = p_Base<body>_W
   w.p_WB = Vec3<S>{{q[0], q[1], q[2]}};
   w.R_base_Link = keel::spatial::rotationFromQuaternion<S>(q[3], q[4], q[5], q[6]);
@@ -2678,7 +2678,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void framePlacements(Data<S>& d, detail::Work<S>& w) {
+[[gnu::noinline]] void framePlacements(Data<S>& __restrict d, detail::Work<S>& __restrict w) {
   // ---- operational frame placements (World)
   keel::spatial::storeBlock(d.R_WF[OpFrame::left_foot], 0, 0, w.R_knee_L_Link);
   keel::spatial::storeSeg(d.p_WF[OpFrame::left_foot], 0, w.p_WB + w.p_knee_L_Link + (w.R_knee_L_Link.col(0) * S(0.14999999999999999) + w.R_knee_L_Link.col(2) * S(-0.25980999999999999)));
@@ -2697,7 +2697,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void updateCrbaLocal(Data<S>& d, detail::Work<S>& w, const ConfigVector<S>& q) {
+[[gnu::noinline]] void updateCrbaLocal(Data<S>& __restrict d, detail::Work<S>& __restrict w, const ConfigVector<S>& __restrict q) {
   // ---- CRBA in body coordinates (RBDA table 6.2), armature on the joint diagonal; Ag = X*_GB M[0:6, :]
   // composite inertias (subtree mass: a literal; first moment hc, inertia Ic about the body origin) and M columns
   d.M(11, 11) = S(0.035025313759507418);
@@ -3136,7 +3136,7 @@ template <typename S>
 }
 
 template <typename S>
-[[gnu::noinline]] void updateNleLocal(Data<S>& d, detail::Work<S>& w, const ConfigVector<S>& q, const TangentVector<S>& v) {
+[[gnu::noinline]] void updateNleLocal(Data<S>& __restrict d, detail::Work<S>& __restrict w, const ConfigVector<S>& __restrict q, const TangentVector<S>& __restrict v) {
   // ---- RNEA in body coordinates (RBDA table 5.1): nle = C v + g (a = 0)
   const S Lgz_x = S(19.620000000000001) * (q[3] * q[5] - q[6] * q[4]);
   const S Lgz_y = S(19.620000000000001) * (q[4] * q[5] + q[6] * q[3]);

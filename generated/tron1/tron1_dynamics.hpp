@@ -136,6 +136,8 @@ struct Data {
   detail::Work<S> work;                            ///< internal: quantities shared between passes
 };
 
+// Arguments: q, v and a must not overlap d (the passes read them as __restrict); tau may be any
+// vector but d's.
 /// Placements of every link (R_WL, p_WL) and operational frame (R_WF, p_WF).
 template <typename S>
 void forwardKinematics(Data<S>& d, const ConfigVector<S>& q);
