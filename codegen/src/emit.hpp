@@ -79,18 +79,21 @@ std::string jname(const Model& m, int b);
 /// that a loop over a run of joints can index them (emitFrameJacobian).
 std::string swName(const Model& m, int b);
 std::string svName(const Model& m, int b);
+/// "array[v]": body b's entry of a per-joint workspace array indexed by velocity index (Sw, Sv,
+/// the sin/cos arrays of emitJointSinCos).
+std::string atV(const Model& m, const std::string& array, int b);
 
 // --- kinematics family (emit_kinematics.cpp) ---
 /// SinCos<S> array[nv]: array[v] = sinCos(q[v + nq - nv]) for every joint v (one rolled loop;
 /// entries of the base and of prismatic joints are not read).
 void emitJointSinCos(Code& c, const std::string& array);
-/// "array[v]" of body b's joint.
+/// "array[v]" of body b's joint (atV).
 std::string scName(const Model& m, const std::string& array, int b);
 void emitKinematics(Code& c);                 ///< R_, p_ for every body, joint sin/cos once
 /// d.R_WL/p_WL (when links), d.R_WF/p_WF and locals pF_<frame>
 void emitLinkAndFrameOutputs(Code& c, bool links = true);
 void emitFrameOutput(Code& c, const OpFrame& f);  ///< d.R_WF/p_WF[f] and the local pF_<f> of one frame
-void emitMotionSubspaces(Code& c);            ///< Sw_, Sv_
+void emitMotionSubspaces(Code& c);            ///< Sw[nv], Sv[nv]
 void emitFrameJacobians(Code& c);             ///< d.J[...]
 void emitFrameJacobian(Code& c, const OpFrame& f);  ///< d.J[f] of one frame
 void emitVelocities(Code& c);                 ///< v_, w_, vJ_, wJ_

@@ -46,10 +46,6 @@ void emitJointSinCos(Code& c, const std::string& array) {
   });
 }
 
-std::string scName(const Model& m, const std::string& array, int b) {
-  return array + "[" + std::to_string(m.vOf(b)) + "]";
-}
-
 void emitKinematics(Code& c) {
   const Model& m = c.model;
   const std::string r = bname(m, 0);
