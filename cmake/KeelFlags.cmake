@@ -5,6 +5,8 @@
 #   -ffp-contract=off   no fused multiply-add (GCC fuses by default on ARM)
 #   EIGEN_DONT_VECTORIZE  Eigen's explicit SIMD reorders reductions; scalar code does not.
 #   GCC's auto-vectoriser never reorders FP reductions without -ffast-math, so -O3 is safe.
+#   Keel's one explicit SIMD code, keel::math::sinCosArray (GCC vector extensions), is lane-wise
+#   (no reduction across lanes): bitwise the scalar results (host_tests/math).
 # keel_warnings: warnings as errors for codegen/, firmware_lib/ and generated/.
 include_guard(GLOBAL)
 

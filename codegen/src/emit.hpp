@@ -84,8 +84,8 @@ std::string svName(const Model& m, int b);
 std::string atV(const Model& m, const std::string& array, int b);
 
 // --- kinematics family (emit_kinematics.cpp) ---
-/// SinCos<S> array[nv]: array[v] = sinCos(q[v + nq - nv]) for every joint v (one rolled loop;
-/// entries of the base and of prismatic joints are not read).
+/// SinCos<S> array[nv]: array[v] = sinCos(q[v + nq - nv]) for every joint v (one
+/// keel::math::sinCosArray call; entries of the base and of prismatic joints are not read).
 void emitJointSinCos(Code& c, const std::string& array);
 /// "array[v]" of body b's joint (atV).
 std::string scName(const Model& m, const std::string& array, int b);

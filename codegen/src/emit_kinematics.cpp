@@ -32,18 +32,19 @@ void emitJointSinCos(Code& c, const std::string& array) {
   // would spill and reload every vector register live across it (all are caller-saved on SysV
   // x86-64; AAPCS64 keeps only the low halves of v8-v15). Hoisted, only the SinCos pairs are live
   // (G1, keel_dynamics_bench: rnea 1.15 -> 0.89 us, nonLinearEffects 1.14 -> 0.86).
-  // One rolled loop over every joint, not one keel::math::sinCos per joint: the function is
-  // inline (basic operations only, for bitwise equality across targets) and ~540 bytes of
-  // code, so written out per joint it was 15.6 kB of the G1's 24.6 kB kinematics pass, repeated
-  // in every pass that computes its own. A prismatic joint's entry is computed and never read
-  // (every joint has one q and one v, q index = v index + nq - nv), which keeps it one loop.
+  // One call for every joint, not one keel::math::sinCos per joint: that function is inline
+  // (basic operations only, for bitwise equality across targets) and ~540 bytes of code, so
+  // written out per joint it was 15.6 kB of the G1's 24.6 kB kinematics pass, repeated in every
+  // pass that computes its own. keel::math::sinCosArray computes four joints at a time where the
+  // target has SIMD registers (bitwise the same numbers as sinCos; G1, 29 joints, AVX2: 273 ->
+  // 125 ns), a plain loop elsewhere. A prismatic joint's entry is computed and never read
+  // (every joint has one q and one v, q index = v index + nq - nv), which keeps it one call.
   const Model& m = c.model;
   const int first = m.floating ? 6 : 0;
   c.line("SinCos<S> " + array + "[" + idx(m.nv) + "];");
   if (m.nv == first) return;
-  c.rolledLoop(first, m.nv, [&] {
-    c.line(array + "[Lj] = keel::math::sinCos(q[Lj + " + idx(m.nq - m.nv) + "]);");
-  });
+  c.line("keel::math::sinCosArray<" + idx(m.nv - first) + ">(&q[" + idx(first + m.nq - m.nv) + "], &" + array +
+         "[" + idx(first) + "]);");
 }
 
 void emitKinematics(Code& c) {

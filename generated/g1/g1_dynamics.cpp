@@ -28,10 +28,7 @@ template <typename S>
   w.p_WB = Vec3<S>{{q[0], q[1], q[2]}};
   w.R_pelvis = keel::spatial::rotationFromQuaternion<S>(q[3], q[4], q[5], q[6]);
   SinCos<S> sc[35];
-  #pragma GCC unroll 1
-  for (int Lj = 6; Lj < 35; ++Lj) {
-    sc[Lj] = keel::math::sinCos(q[Lj + 1]);
-  }
+  keel::math::sinCosArray<29>(&q[7], &sc[6]);
   // left_hip_pitch_joint (revolute about +y): pelvis -> left_hip_pitch_link
   w.R_left_hip_pitch_link.col(1) = w.R_pelvis.col(1);
   w.R_left_hip_pitch_link.col(2) = w.R_pelvis.col(2) * sc[6].c + w.R_pelvis.col(0) * sc[6].s;
@@ -1336,10 +1333,7 @@ template <typename S>
 [[gnu::noinline]] void crbaLocal(Data<S>& __restrict d, const ConfigVector<S>& __restrict q) {
   // ---- CRBA in body coordinates (RBDA table 6.2), armature on the joint diagonal
   SinCos<S> Lsc[35];
-  #pragma GCC unroll 1
-  for (int Lj = 6; Lj < 35; ++Lj) {
-    Lsc[Lj] = keel::math::sinCos(q[Lj + 1]);
-  }
+  keel::math::sinCosArray<29>(&q[7], &Lsc[6]);
   // composite inertias (subtree mass: a literal; first moment hc, inertia Ic about the body origin) and M columns
   d.M(34, 34) = S(0.0060871043164239524);
   const S LF_right_wrist_yaw_link_28_x = S(4.8813839372911226e-05) * Lsc[34].c - (S(0.018030233430345051) * Lsc[34].s);
@@ -3047,10 +3041,7 @@ template <typename S>
 [[gnu::noinline]] void nleLocal(Data<S>& __restrict d, const ConfigVector<S>& __restrict q, const TangentVector<S>& __restrict v) {
   // ---- RNEA in body coordinates (RBDA table 5.1): nle = C v + g (a = 0)
   SinCos<S> Lsc[35];
-  #pragma GCC unroll 1
-  for (int Lj = 6; Lj < 35; ++Lj) {
-    Lsc[Lj] = keel::math::sinCos(q[Lj + 1]);
-  }
+  keel::math::sinCosArray<29>(&q[7], &Lsc[6]);
   const S Lgz_x = S(19.620000000000001) * (q[3] * q[5] - q[6] * q[4]);
   const S Lgz_y = S(19.620000000000001) * (q[4] * q[5] + q[6] * q[3]);
   const S Lgz_z = S(9.8100000000000005) - S(19.620000000000001) * (q[3] * q[3] + q[4] * q[4]);
@@ -4330,10 +4321,7 @@ template <typename S>
 [[gnu::noinline]] void gravityLocal(Data<S>& __restrict d, const ConfigVector<S>& __restrict q) {
   // ---- RNEA in body coordinates (RBDA table 5.1): g (v = 0, a = 0)
   SinCos<S> Lsc[35];
-  #pragma GCC unroll 1
-  for (int Lj = 6; Lj < 35; ++Lj) {
-    Lsc[Lj] = keel::math::sinCos(q[Lj + 1]);
-  }
+  keel::math::sinCosArray<29>(&q[7], &Lsc[6]);
   const S Lgz_x = S(19.620000000000001) * (q[3] * q[5] - q[6] * q[4]);
   const S Lgz_y = S(19.620000000000001) * (q[4] * q[5] + q[6] * q[3]);
   const S Lgz_z = S(9.8100000000000005) - S(19.620000000000001) * (q[3] * q[3] + q[4] * q[4]);
@@ -5015,10 +5003,7 @@ template <typename S>
 [[gnu::noinline]] void rneaLocal(const ConfigVector<S>& q, const TangentVector<S>& v, const TangentVector<S>& a, TangentVector<S>& tau) {
   // ---- RNEA in body coordinates (RBDA table 5.1): tau = M a + C v + g
   SinCos<S> Lsc[35];
-  #pragma GCC unroll 1
-  for (int Lj = 6; Lj < 35; ++Lj) {
-    Lsc[Lj] = keel::math::sinCos(q[Lj + 1]);
-  }
+  keel::math::sinCosArray<29>(&q[7], &Lsc[6]);
   const S Lgz_x = S(19.620000000000001) * (q[3] * q[5] - q[6] * q[4]);
   const S Lgz_y = S(19.620000000000001) * (q[4] * q[5] + q[6] * q[3]);
   const S Lgz_z = S(9.8100000000000005) - S(19.620000000000001) * (q[3] * q[3] + q[4] * q[4]);
@@ -6518,10 +6503,7 @@ template <typename S>
   // ---- kinematics: R_<body> = R_W<body>, p_<body> = p_Base<body>_W
   w.R_pelvis = keel::spatial::rotationFromQuaternion<S>(q[3], q[4], q[5], q[6]);
   SinCos<S> sc[35];
-  #pragma GCC unroll 1
-  for (int Lj = 6; Lj < 35; ++Lj) {
-    sc[Lj] = keel::math::sinCos(q[Lj + 1]);
-  }
+  keel::math::sinCosArray<29>(&q[7], &sc[6]);
   // left_hip_pitch_joint (revolute about +y): pelvis -> left_hip_pitch_link
   w.R_left_hip_pitch_link.col(1) = w.R_pelvis.col(1);
   w.R_left_hip_pitch_link.col(2) = w.R_pelvis.col(2) * sc[6].c + w.R_pelvis.col(0) * sc[6].s;
@@ -6872,10 +6854,7 @@ template <typename S>
 template <typename S>
 [[gnu::noinline]] void centroidalMapLocal(Data<S>& __restrict d, detail::Work<S>& __restrict w, const ConfigVector<S>& __restrict q) {
   // ---- centroidal map from the body-coordinate CRBA: Ag = X*_GB M[0:6, :] (Orin & Goswami 2013)
-  #pragma GCC unroll 1
-  for (int Lj = 6; Lj < 35; ++Lj) {
-    w.Lsc[Lj] = keel::math::sinCos(q[Lj + 1]);
-  }
+  keel::math::sinCosArray<29>(&q[7], &w.Lsc[6]);
   // composite inertias (subtree mass: a literal; first moment hc, inertia Ic about the body origin) and M columns
   const S LF_right_wrist_yaw_link_28_x = S(4.8813839372911226e-05) * w.Lsc[34].c - (S(0.018030233430345051) * w.Lsc[34].s);
   const S LF_right_wrist_yaw_link_28_y = S(4.8813839372911226e-05) * w.Lsc[34].s + S(0.018030233430345051) * w.Lsc[34].c;
@@ -9862,10 +9841,7 @@ template <typename S>
 [[gnu::noinline]] void centroidalMapLocal2(Data<S>& __restrict d, const ConfigVector<S>& __restrict q) {
   // ---- centroidal map from the body-coordinate CRBA: Ag = X*_GB M[0:6, :] (Orin & Goswami 2013)
   SinCos<S> Lsc[35];
-  #pragma GCC unroll 1
-  for (int Lj = 6; Lj < 35; ++Lj) {
-    Lsc[Lj] = keel::math::sinCos(q[Lj + 1]);
-  }
+  keel::math::sinCosArray<29>(&q[7], &Lsc[6]);
   // composite inertias (subtree mass: a literal; first moment hc, inertia Ic about the body origin) and M columns
   const S LF_right_wrist_yaw_link_28_x = S(4.8813839372911226e-05) * Lsc[34].c - (S(0.018030233430345051) * Lsc[34].s);
   const S LF_right_wrist_yaw_link_28_y = S(4.8813839372911226e-05) * Lsc[34].s + S(0.018030233430345051) * Lsc[34].c;
@@ -11576,10 +11552,7 @@ template <typename S>
   // ---- kinematics: R_<body> = R_W<body>, p_<body> = p_Base<body>_W
   w.p_WB = Vec3<S>{{q[0], q[1], q[2]}};
   w.R_pelvis = keel::spatial::rotationFromQuaternion<S>(q[3], q[4], q[5], q[6]);
-  #pragma GCC unroll 1
-  for (int Lj = 6; Lj < 35; ++Lj) {
-    w.sc[Lj] = keel::math::sinCos(q[Lj + 1]);
-  }
+  keel::math::sinCosArray<29>(&q[7], &w.sc[6]);
   // left_hip_pitch_joint (revolute about +y): pelvis -> left_hip_pitch_link
   w.R_left_hip_pitch_link.col(1) = w.R_pelvis.col(1);
   w.R_left_hip_pitch_link.col(2) = w.R_pelvis.col(2) * w.sc[6].c + w.R_pelvis.col(0) * w.sc[6].s;

@@ -28,10 +28,7 @@ template <typename S>
   w.p_WB = Vec3<S>{{q[0], q[1], q[2]}};
   w.R_base_Link = keel::spatial::rotationFromQuaternion<S>(q[3], q[4], q[5], q[6]);
   SinCos<S> sc[12];
-  #pragma GCC unroll 1
-  for (int Lj = 6; Lj < 12; ++Lj) {
-    sc[Lj] = keel::math::sinCos(q[Lj + 1]);
-  }
+  keel::math::sinCosArray<6>(&q[7], &sc[6]);
   // abad_L_Joint (revolute about +x): base_Link -> abad_L_Link
   w.R_abad_L_Link.col(0) = w.R_base_Link.col(0);
   w.R_abad_L_Link.col(1) = w.R_base_Link.col(1) * sc[6].c + w.R_base_Link.col(2) * sc[6].s;
@@ -424,10 +421,7 @@ template <typename S>
 [[gnu::noinline]] void crbaLocal(Data<S>& __restrict d, const ConfigVector<S>& __restrict q) {
   // ---- CRBA in body coordinates (RBDA table 6.2), armature on the joint diagonal
   SinCos<S> Lsc[12];
-  #pragma GCC unroll 1
-  for (int Lj = 6; Lj < 12; ++Lj) {
-    Lsc[Lj] = keel::math::sinCos(q[Lj + 1]);
-  }
+  keel::math::sinCosArray<6>(&q[7], &Lsc[6]);
   // composite inertias (subtree mass: a literal; first moment hc, inertia Ic about the body origin) and M columns
   d.M(11, 11) = S(0.035025313759507418);
   const S LF_knee_R_Link_5_x = -(S(0.090557690616399983) * Lsc[11].c) - (S(0.055191949935371) * Lsc[11].s);
@@ -738,10 +732,7 @@ template <typename S>
 [[gnu::noinline]] void nleLocal(Data<S>& __restrict d, const ConfigVector<S>& __restrict q, const TangentVector<S>& __restrict v) {
   // ---- RNEA in body coordinates (RBDA table 5.1): nle = C v + g (a = 0)
   SinCos<S> Lsc[12];
-  #pragma GCC unroll 1
-  for (int Lj = 6; Lj < 12; ++Lj) {
-    Lsc[Lj] = keel::math::sinCos(q[Lj + 1]);
-  }
+  keel::math::sinCosArray<6>(&q[7], &Lsc[6]);
   const S Lgz_x = S(19.620000000000001) * (q[3] * q[5] - q[6] * q[4]);
   const S Lgz_y = S(19.620000000000001) * (q[4] * q[5] + q[6] * q[3]);
   const S Lgz_z = S(9.8100000000000005) - S(19.620000000000001) * (q[3] * q[3] + q[4] * q[4]);
@@ -1004,10 +995,7 @@ template <typename S>
 [[gnu::noinline]] void gravityLocal(Data<S>& __restrict d, const ConfigVector<S>& __restrict q) {
   // ---- RNEA in body coordinates (RBDA table 5.1): g (v = 0, a = 0)
   SinCos<S> Lsc[12];
-  #pragma GCC unroll 1
-  for (int Lj = 6; Lj < 12; ++Lj) {
-    Lsc[Lj] = keel::math::sinCos(q[Lj + 1]);
-  }
+  keel::math::sinCosArray<6>(&q[7], &Lsc[6]);
   const S Lgz_x = S(19.620000000000001) * (q[3] * q[5] - q[6] * q[4]);
   const S Lgz_y = S(19.620000000000001) * (q[4] * q[5] + q[6] * q[3]);
   const S Lgz_z = S(9.8100000000000005) - S(19.620000000000001) * (q[3] * q[3] + q[4] * q[4]);
@@ -1156,10 +1144,7 @@ template <typename S>
 [[gnu::noinline]] void rneaLocal(const ConfigVector<S>& q, const TangentVector<S>& v, const TangentVector<S>& a, TangentVector<S>& tau) {
   // ---- RNEA in body coordinates (RBDA table 5.1): tau = M a + C v + g
   SinCos<S> Lsc[12];
-  #pragma GCC unroll 1
-  for (int Lj = 6; Lj < 12; ++Lj) {
-    Lsc[Lj] = keel::math::sinCos(q[Lj + 1]);
-  }
+  keel::math::sinCosArray<6>(&q[7], &Lsc[6]);
   const S Lgz_x = S(19.620000000000001) * (q[3] * q[5] - q[6] * q[4]);
   const S Lgz_y = S(19.620000000000001) * (q[4] * q[5] + q[6] * q[3]);
   const S Lgz_z = S(9.8100000000000005) - S(19.620000000000001) * (q[3] * q[3] + q[4] * q[4]);
@@ -1502,10 +1487,7 @@ template <typename S>
   // ---- kinematics: R_<body> = R_W<body>, p_<body> = p_Base<body>_W
   w.R_base_Link = keel::spatial::rotationFromQuaternion<S>(q[3], q[4], q[5], q[6]);
   SinCos<S> sc[12];
-  #pragma GCC unroll 1
-  for (int Lj = 6; Lj < 12; ++Lj) {
-    sc[Lj] = keel::math::sinCos(q[Lj + 1]);
-  }
+  keel::math::sinCosArray<6>(&q[7], &sc[6]);
   // abad_L_Joint (revolute about +x): base_Link -> abad_L_Link
   w.R_abad_L_Link.col(0) = w.R_base_Link.col(0);
   w.R_abad_L_Link.col(1) = w.R_base_Link.col(1) * sc[6].c + w.R_base_Link.col(2) * sc[6].s;
@@ -1595,10 +1577,7 @@ template <typename S>
 template <typename S>
 [[gnu::noinline]] void centroidalMapLocal(Data<S>& __restrict d, detail::Work<S>& __restrict w, const ConfigVector<S>& __restrict q) {
   // ---- centroidal map from the body-coordinate CRBA: Ag = X*_GB M[0:6, :] (Orin & Goswami 2013)
-  #pragma GCC unroll 1
-  for (int Lj = 6; Lj < 12; ++Lj) {
-    w.Lsc[Lj] = keel::math::sinCos(q[Lj + 1]);
-  }
+  keel::math::sinCosArray<6>(&q[7], &w.Lsc[6]);
   // composite inertias (subtree mass: a literal; first moment hc, inertia Ic about the body origin) and M columns
   const S LF_knee_R_Link_5_x = -(S(0.090557690616399983) * w.Lsc[11].c) - (S(0.055191949935371) * w.Lsc[11].s);
   const S LF_knee_R_Link_5_z = (S(0.090557690616399983) * w.Lsc[11].s) - (S(0.055191949935371) * w.Lsc[11].c);
@@ -2259,10 +2238,7 @@ template <typename S>
 [[gnu::noinline]] void centroidalMapLocal2(Data<S>& __restrict d, const ConfigVector<S>& __restrict q) {
   // ---- centroidal map from the body-coordinate CRBA: Ag = X*_GB M[0:6, :] (Orin & Goswami 2013)
   SinCos<S> Lsc[12];
-  #pragma GCC unroll 1
-  for (int Lj = 6; Lj < 12; ++Lj) {
-    Lsc[Lj] = keel::math::sinCos(q[Lj + 1]);
-  }
+  keel::math::sinCosArray<6>(&q[7], &Lsc[6]);
   // composite inertias (subtree mass: a literal; first moment hc, inertia Ic about the body origin) and M columns
   const S LF_knee_R_Link_5_x = -(S(0.090557690616399983) * Lsc[11].c) - (S(0.055191949935371) * Lsc[11].s);
   const S LF_knee_R_Link_5_z = (S(0.090557690616399983) * Lsc[11].s) - (S(0.055191949935371) * Lsc[11].c);
@@ -2641,10 +2617,7 @@ template <typename S>
   // ---- kinematics: R_<body> = R_W<body>, p_<body> = p_Base<body>_W
   w.p_WB = Vec3<S>{{q[0], q[1], q[2]}};
   w.R_base_Link = keel::spatial::rotationFromQuaternion<S>(q[3], q[4], q[5], q[6]);
-  #pragma GCC unroll 1
-  for (int Lj = 6; Lj < 12; ++Lj) {
-    w.sc[Lj] = keel::math::sinCos(q[Lj + 1]);
-  }
+  keel::math::sinCosArray<6>(&q[7], &w.sc[6]);
   // abad_L_Joint (revolute about +x): base_Link -> abad_L_Link
   w.R_abad_L_Link.col(0) = w.R_base_Link.col(0);
   w.R_abad_L_Link.col(1) = w.R_base_Link.col(1) * w.sc[6].c + w.R_base_Link.col(2) * w.sc[6].s;
