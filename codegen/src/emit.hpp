@@ -87,8 +87,6 @@ std::string atV(const Model& m, const std::string& array, int b);
 /// SinCos<S> array[nv]: array[v] = sinCos(q[v + nq - nv]) for every joint v (one
 /// keel::math::sinCosArray call; entries of the base and of prismatic joints are not read).
 void emitJointSinCos(Code& c, const std::string& array);
-/// "array[v]" of body b's joint (atV).
-std::string scName(const Model& m, const std::string& array, int b);
 void emitKinematics(Code& c);                 ///< R_, p_ for every body, joint sin/cos once
 /// d.R_WL/p_WL (when links), d.R_WF/p_WF and locals pF_<frame>
 void emitLinkAndFrameOutputs(Code& c, bool links = true);

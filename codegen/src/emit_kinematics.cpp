@@ -78,7 +78,7 @@ void emitKinematics(Code& c) {
       c.def(V3, "p_" + n, {c.ref("p_" + P), c.colComb("R_" + P, B.X_PJ.p), c.scale(c.colComb(T, J.axis), qi)});
       continue;
     }
-    const std::string cq = scName(m, "sc", int(b)) + ".c", sq = scName(m, "sc", int(b)) + ".s";
+    const std::string cq = atV(m, "sc", int(b)) + ".c", sq = atV(m, "sc", int(b)) + ".s";
     const std::string R = "R_" + n;
     if (J.axis_index >= 0) {
       const int k = J.axis_index, i = (k + 1) % 3, j = (k + 2) % 3;

@@ -251,7 +251,7 @@ JointX jointTransform(Code& c, int b, bool emit_code, const std::string& sc) {
   }
   X.Sv = vnum(Vec3::Zero());
   X.Sw = vnum(J.axis);
-  const std::string cq = scName(m, sc, b) + ".c", sq = scName(m, sc, b) + ".s";
+  const std::string cq = atV(m, sc, b) + ".c", sq = atV(m, sc, b) + ".s";
   const Ex C = Ex::sym(cq), Sn = Ex::sym(sq);
   if (J.axis_index >= 0) {
     const int k = J.axis_index, i = (k + 1) % 3, j = (k + 2) % 3;

@@ -74,7 +74,6 @@ std::string jname(const Model& m, int b) { return m.joints[m.bodies[b].joint].na
 std::string atV(const Model& m, const std::string& array, int b) { return array + "[" + std::to_string(m.vOf(b)) + "]"; }
 std::string swName(const Model& m, int b) { return atV(m, "Sw", b); }
 std::string svName(const Model& m, int b) { return atV(m, "Sv", b); }
-std::string scName(const Model& m, const std::string& array, int b) { return atV(m, array, b); }
 
 void Code::rolledLoop(int lo, int hi, const std::function<void()>& body) {
   line("#pragma GCC unroll 1");

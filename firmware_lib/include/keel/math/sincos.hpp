@@ -182,16 +182,20 @@ inline SinCos<S> sinCos(S x) {
   return r;
 }
 
-/// Lanes of sinCosArray's vector path: 4 where the compiler has GCC vector extensions and the
-/// target has SIMD registers (x86-64: SSE2 always, one 256-bit register with AVX; aarch64: NEON);
-/// 0 elsewhere (Cortex-M7: no SIMD, the scalar loop).
+/// sinCosArray's vector path: where the compiler has GCC vector extensions and the target has
+/// SIMD registers (x86-64: SSE2 always, one 256-bit register with AVX; aarch64: NEON); not on the
+/// Cortex-M7 (no SIMD: the scalar loop).
 #if (defined(__GNUC__) || defined(__clang__)) && (defined(__SSE2__) || defined(__ARM_NEON))
+#define KEEL_MATH_SINCOS_VECTOR 1
+#endif
+/// Lanes of sinCosArray's vector path (0: the scalar loop).
+#if defined(KEEL_MATH_SINCOS_VECTOR)
 inline constexpr int kSinCosLanes = 4;
 #else
 inline constexpr int kSinCosLanes = 0;
 #endif
 
-#if (defined(__GNUC__) || defined(__clang__)) && (defined(__SSE2__) || defined(__ARM_NEON))
+#if defined(KEEL_MATH_SINCOS_VECTOR)
 namespace detail {
 
 using F64x4 = double __attribute__((vector_size(32)));
@@ -251,7 +255,7 @@ using F32x4 = float __attribute__((vector_size(16)));
 template <int N, typename S>
 inline void sinCosArray(const S* x, SinCos<S>* out) {
   static_assert(N >= 0, "count");
-#if (defined(__GNUC__) || defined(__clang__)) && (defined(__SSE2__) || defined(__ARM_NEON))
+#if defined(KEEL_MATH_SINCOS_VECTOR)
   if constexpr (N >= 4) {
     for (int g = 0; g < (N + 3) / 4; ++g) {
       const int i = (4 * g + 4 <= N) ? 4 * g : N - 4;
