@@ -17,7 +17,8 @@ include_guard(GLOBAL)
 #                   (a probe is run at configure time, result cached in KEEL_HOST_HAS_AVX2); the
 #                   generated dynamics also get GCC's SLP and loop vectorisers off
 #                   (-fno-tree-slp-vectorize -fno-tree-loop-vectorize; clang: -fno-slp-vectorize
-#                   -fno-vectorize), the QP solver and the controllers keep them on.
+#                   -fno-vectorize) and, with GCC, temporary expression replacement off
+#                   (-fno-tree-ter); the QP solver and the controllers keep all three on.
 #                   Cross builds, other CPUs, KEEL_DETERMINISTIC=OFF: nothing.
 #   none            nothing: the flags of the rest of the build (portable x86-64 baseline binaries)
 #   anything else   used as given (e.g. "-mavx2"), for all three; not applied when cross-compiling.
@@ -41,6 +42,16 @@ include_guard(GLOBAL)
 # run-time alias check (d vs w), i.e. two copies each: G1 frameJacobians 22.0 kB with the loops
 # vectorised vs 10.4 kB without, centroidalMapLocal2 56.0 vs 52.6 kB; fused update 3.73 -> 3.47 us
 # (medians of 6 interleaved rounds; +0.3 k instructions). Cross builds: not applied (unmeasured).
+# Why -fno-tree-ter in the generated dynamics (2026-12-16): TER folds single-use SSA temporaries
+# back into expression trees when GCC leaves SSA; on the straight-line passes this stretches the
+# live ranges across the whole folded tree, and with 16 vector registers the allocator spills.
+# Without it: G1 object code 937 -> 864 kB, fused update 2.82 -> 2.61 us (-7 %),
+# centroidalMomentum 1.92 -> 1.41 us (-27 %), crba 0.70 -> 0.69; the small passes move by
+# +1...+3 % (gravity 0.310 -> 0.320, centerOfMassDrift 0.69 -> 0.72); TRON1 unchanged (its code
+# fits the L1i). Medians of 3 interleaved rounds of 5 repetitions. Baseline SSE2 builds gain
+# nothing from it (update 3.56 -> 3.54, gravity +4 %), so it stays with auto. Compile time at -O2
+# unchanged (21 s). TER only decides which expressions are emitted as trees: outputs bitwise equal
+# with and without it (500 states x 14 functions, double and float, G1 and TRON1).
 # Results stay bitwise: no FMA (-mavx2 does not imply -mfma; -ffp-contract=off), no reassociation,
 # only the encoding and the vector packing change. host_tests/codegen's reference vectors and the
 # aarch64 torque hash (keel_timing_torque_hash_vs_host) compare the host build with the cross
@@ -110,7 +121,7 @@ function(keel_apply_dynamics_arch_flags target)
   keel_resolve_arch_flags(flags)
   if(flags AND KEEL_ARCH_FLAGS STREQUAL "auto")
     if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-      list(APPEND flags -fno-tree-slp-vectorize -fno-tree-loop-vectorize)
+      list(APPEND flags -fno-tree-slp-vectorize -fno-tree-loop-vectorize -fno-tree-ter)
     else()
       list(APPEND flags -fno-slp-vectorize -fno-vectorize)
     endif()
