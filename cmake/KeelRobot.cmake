@@ -49,9 +49,13 @@ include_guard(GLOBAL)
 # centroidalMomentum 1.92 -> 1.41 us (-27 %), crba 0.70 -> 0.69; the small passes move by
 # +1...+3 % (gravity 0.310 -> 0.320, centerOfMassDrift 0.69 -> 0.72); TRON1 unchanged (its code
 # fits the L1i). Medians of 3 interleaved rounds of 5 repetitions. Baseline SSE2 builds gain
-# nothing from it (update 3.56 -> 3.54, gravity +4 %), so it stays with auto. Compile time at -O2
+# nothing from it (update 3.56 -> 3.54, gravity +4 %), nor does the Cortex-M7 build (object
+# 790 036 -> 790 044 bytes, updateNleLocal 40.7 -> 41.0 kB), so it stays with auto. Compile time at -O2
 # unchanged (21 s). TER only decides which expressions are emitted as trees: outputs bitwise equal
 # with and without it (500 states x 14 functions, double and float, G1 and TRON1).
+# Not applied to the QP solver and the controllers (tried the same day): keel-qp-bench neutral,
+# the G1 tick +0.5 % instructions (callgrind gate) and median 28.2 -> 28.5 us (keel_g1_tick_bench,
+# 3 interleaved runs of 20 000 ticks).
 # Results stay bitwise: no FMA (-mavx2 does not imply -mfma; -ffp-contract=off), no reassociation,
 # only the encoding and the vector packing change. host_tests/codegen's reference vectors and the
 # aarch64 torque hash (keel_timing_torque_hash_vs_host) compare the host build with the cross
