@@ -42,20 +42,13 @@ include_guard(GLOBAL)
 # run-time alias check (d vs w), i.e. two copies each: G1 frameJacobians 22.0 kB with the loops
 # vectorised vs 10.4 kB without, centroidalMapLocal2 56.0 vs 52.6 kB; fused update 3.73 -> 3.47 us
 # (medians of 6 interleaved rounds; +0.3 k instructions). Cross builds: not applied (unmeasured).
-# Why -fno-tree-ter in the generated dynamics (2026-12-16): TER folds single-use SSA temporaries
-# back into expression trees when GCC leaves SSA; on the straight-line passes this stretches the
-# live ranges across the whole folded tree, and with 16 vector registers the allocator spills.
-# Without it: G1 object code 937 -> 864 kB, fused update 2.82 -> 2.61 us (-7 %),
-# centroidalMomentum 1.92 -> 1.41 us (-27 %), crba 0.70 -> 0.69; the small passes move by
-# +1...+3 % (gravity 0.310 -> 0.320, centerOfMassDrift 0.69 -> 0.72); TRON1 unchanged (its code
-# fits the L1i). Medians of 3 interleaved rounds of 5 repetitions. Baseline SSE2 builds gain
-# nothing from it (update 3.56 -> 3.54, gravity +4 %), nor does the Cortex-M7 build (object
-# 790 036 -> 790 044 bytes, updateNleLocal 40.7 -> 41.0 kB), so it stays with auto. Compile time at -O2
-# unchanged (21 s). TER only decides which expressions are emitted as trees: outputs bitwise equal
-# with and without it (500 states x 14 functions, double and float, G1 and TRON1).
-# Not applied to the QP solver and the controllers (tried the same day): keel-qp-bench neutral,
-# the G1 tick +0.5 % instructions (callgrind gate) and median 28.2 -> 28.5 us (keel_g1_tick_bench,
-# 3 interleaved runs of 20 000 ticks).
+# Why -fno-tree-ter in the generated dynamics (2026-12-16; figures and method in codegen/README.md,
+# "Eighth step"): TER folds single-use SSA temporaries back into expression trees when GCC leaves
+# SSA; on the straight-line passes that stretches live ranges across the whole folded tree, and
+# with 16 vector registers the allocator spills. Without it the G1 fused update is 7 % faster and
+# A + Adot v 25 %, bitwise the same outputs. Not applied where it was measured to gain nothing:
+# SSE2-only builds, the Cortex-M7 (object size unchanged), the QP solver and the controllers
+# (tick +0.5 % instructions, no faster).
 # Results stay bitwise: no FMA (-mavx2 does not imply -mfma; -ffp-contract=off), no reassociation,
 # only the encoding and the vector packing change. host_tests/codegen's reference vectors and the
 # aarch64 torque hash (keel_timing_torque_hash_vs_host) compare the host build with the cross
