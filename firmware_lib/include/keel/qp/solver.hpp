@@ -51,7 +51,9 @@
 //     as one block (a left-looking Cholesky of A_eq H⁻¹ A_eqᵀ), followed by (1): a range-space
 //     elimination once per solve. Dependent equality rows are detected (|dζ|² ≤ τ|v|²) and left
 //     out; they stay checked like any other row, so an inconsistent one is reported infeasible.
-// (4) Warm start: the previous call's working set (same sizes) is re-factorised in one pass,
+// (4) Warm start: the previous call's working set (same sizes) is re-factorised in one pass
+//     (its rows, like the equalities, transformed two at a time: two independent substitution
+//     chains per pass over L, bitwise the same v),
 //     (1) is solved on it directly, constraints with a negative multiplier are dropped one at a
 //     time (each drop keeps the guess dual feasible), and the GI iteration continues from that
 //     dual feasible point only if some constraint is still violated. Along a trajectory this is
@@ -165,10 +167,11 @@
 // No heap, no exceptions, no recursion, no virtual calls. Every loop is bounded by a capacity.
 // The object holds all workspace (about 8·(3·NMax² + (NEqMax+NInMax+1)·NMax) bytes for double,
 // 153 kB for <double, 59, 18, 69>): keep it in static storage, not on the stack. solve()
-// itself uses at most 1168 bytes of stack on x86-64 with AVX2 (GCC 12 -O3 -mavx2, the default on
-// an AVX2 build machine; -fstack-usage; deepest chain solve 464 → giStep 256 → accumulateV 384 →
-// axpy4 64, counted as if axpy4 were not inlined), 768 bytes without AVX2 (176 → 208 → 336 → 48);
-// see host_tests/qp/README.md "Stack".
+// itself uses at most 1136 bytes of stack on x86-64 with AVX2 (GCC 12 -O3 -mavx2, the default on
+// an AVX2 build machine; -fstack-usage, largest frame of each function over the instantiations;
+// deepest chain solve 432 → giStep 256 → accumulateV 384 → axpy4 64, counted as if axpy4 were
+// not inlined), 992 bytes without AVX2 (400 → 208 → 336 → 48); see host_tests/qp/README.md
+// "Stack".
 // Cost per call (G1 WBC, 59 variables): one 35×35 Cholesky, one pass over the rows, the block
 // factorisation of the equalities and the warm working set, then O(m² + nnz) per GI step.
 #pragma once
@@ -224,6 +227,8 @@ class Solver {
   // ---- linear algebra on the transformed rows v = L⁻¹a ----
   void forwardL(Scalar* x, int first) const;            // x ← L_dd⁻¹x on [first, n_d)
   void computeV(int id, Scalar sg, Scalar* out) const;
+  void computeV2(int ia, Scalar sa, Scalar* a, int ib, Scalar sb, Scalar* b) const;  // two at once
+  void forwardL2(Scalar* xa, int fa, Scalar* xb, int fb) const;                      // two at once
   Scalar dotV(int s, const Scalar* vp, int idp) const;
   Scalar dotVDense(int s, const Scalar* x) const;
   void axpyV(Scalar* dst, Scalar alpha, int s) const;
@@ -231,10 +236,11 @@ class Solver {
   static void axpy4(Scalar* __restrict dst, const Scalar* c, const Scalar* const* v, int lo, int hi);
   void solveLt(const Scalar* w, Scalar* x) const;        // x = L⁻ᵀ w
   void solveS(const Scalar* e, Scalar* x);               // x = S⁻¹ e = R⁻¹R⁻ᵀe
-  void forwardRt(const Scalar* u, Scalar* x) const;      // x = R⁻ᵀ u
+  void forwardRt(const Scalar* u, Scalar* x, int first = 0) const;  // x = R⁻ᵀ u (x[0:first] given)
   void backR(Scalar* x) const;                           // x ← R⁻¹ x
   // ---- working set ----
-  bool addInitial(int id, Scalar sg, bool eq);
+  bool addInitial(int id, Scalar sg, bool eq);           // v = L⁻¹a_id already in column phys_[m_]
+  void initialWorkingSet(bool warm);
   void appendSlot(int id, Scalar sg, bool eq, Scalar mu, Scalar diag);
   void dropSlot(int k);
   Scalar signedRhs(int id, Scalar sg) const { return sg > 0 ? hi_[id] : -lo_[id]; }

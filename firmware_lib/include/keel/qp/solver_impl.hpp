@@ -273,6 +273,84 @@ void KEEL_QP_CLS::forwardL(Scalar* x, int f) const {
 }
 
 KEEL_QP_TPL
+void KEEL_QP_CLS::computeV2(int ia, Scalar sa, Scalar* a, int ib, Scalar sb, Scalar* b) const {
+  // computeV for two rows at once (the initial working set): the same operations on each vector
+  // in the same order, so bitwise the same v; forwardL2 interleaves the two substitutions.
+  const int n = n_;
+  for (int k = 0; k < n; ++k) a[k] = 0;
+  for (int k = 0; k < n; ++k) b[k] = 0;
+  const int oa = off_[ia], na = nnz_[ia], ob = off_[ib], nb = nnz_[ib];
+  for (int k = 0; k < na; ++k) a[idx_[oa + k]] = sa * val_[oa + k];
+  for (int k = 0; k < nb; ++k) b[idx_[ob + k]] = sb * val_[ob + k];
+  forwardL2(a, first_[ia], b, first_[ib]);
+  for (int k = nnzd_[ia]; k < na; ++k) a[idx_[oa + k]] *= Linv_[idx_[oa + k]];
+  for (int k = nnzd_[ib]; k < nb; ++k) b[idx_[ob + k]] *= Linv_[idx_[ob + k]];
+}
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::forwardL2(Scalar* xa, int fa, Scalar* xb, int fb) const {
+  // forwardL(xa, fa) and forwardL(xb, fb) in one pass. Each is a chain of dependent 4×4
+  // diagonal blocks (≈ 60 cycles apiece, latency-bound); two independent chains overlap, and the
+  // row updates below the block share the loads of L. Per element the subtractions are the same
+  // as in forwardL, in the same (column) order: forwardL's result does not depend on how its
+  // columns are grouped into blocks (its comment), so the vector with the earlier first
+  // non-zero is advanced alone up to the other's, then both go together: bitwise the same as
+  // two forwardL calls.
+  if (fa > fb) {
+    Scalar* tx = xa;
+    xa = xb;
+    xb = tx;
+    const int tf = fa;
+    fa = fb;
+    fb = tf;
+  }
+  const int nd = nd_;
+  const int f = fb < nd ? fb : nd;
+  for (int k = fa; k < f; ++k) {  // xa alone on columns [fa, fb)
+    const Scalar xk = xa[k] * Linv_[k];
+    xa[k] = xk;
+    const Scalar* Lk = L_ + k * NMax;
+    for (int i = k + 1; i < nd; ++i) xa[i] -= xk * Lk[i];
+  }
+  int k = f;
+  for (; k + 4 <= nd; k += 4) {
+    const Scalar* L0 = L_ + k * NMax;
+    const Scalar *L1 = L0 + NMax, *L2 = L1 + NMax, *L3 = L2 + NMax;
+    const Scalar a0 = xa[k] * Linv_[k];
+    const Scalar b0 = xb[k] * Linv_[k];
+    const Scalar a1 = (xa[k + 1] - a0 * L0[k + 1]) * Linv_[k + 1];
+    const Scalar b1 = (xb[k + 1] - b0 * L0[k + 1]) * Linv_[k + 1];
+    const Scalar a2 = ((xa[k + 2] - a0 * L0[k + 2]) - a1 * L1[k + 2]) * Linv_[k + 2];
+    const Scalar b2 = ((xb[k + 2] - b0 * L0[k + 2]) - b1 * L1[k + 2]) * Linv_[k + 2];
+    const Scalar a3 = (((xa[k + 3] - a0 * L0[k + 3]) - a1 * L1[k + 3]) - a2 * L2[k + 3]) * Linv_[k + 3];
+    const Scalar b3 = (((xb[k + 3] - b0 * L0[k + 3]) - b1 * L1[k + 3]) - b2 * L2[k + 3]) * Linv_[k + 3];
+    xa[k] = a0;
+    xa[k + 1] = a1;
+    xa[k + 2] = a2;
+    xa[k + 3] = a3;
+    xb[k] = b0;
+    xb[k + 1] = b1;
+    xb[k + 2] = b2;
+    xb[k + 3] = b3;
+    for (int i = k + 4; i < nd; ++i) {
+      xa[i] = (((xa[i] - a0 * L0[i]) - a1 * L1[i]) - a2 * L2[i]) - a3 * L3[i];
+      xb[i] = (((xb[i] - b0 * L0[i]) - b1 * L1[i]) - b2 * L2[i]) - b3 * L3[i];
+    }
+  }
+  for (; k < nd; ++k) {
+    const Scalar ak = xa[k] * Linv_[k];
+    const Scalar bk = xb[k] * Linv_[k];
+    xa[k] = ak;
+    xb[k] = bk;
+    const Scalar* Lk = L_ + k * NMax;
+    for (int i = k + 1; i < nd; ++i) {
+      xa[i] -= ak * Lk[i];
+      xb[i] -= bk * Lk[i];
+    }
+  }
+}
+
+KEEL_QP_TPL
 Scalar KEEL_QP_CLS::dotV(int s, const Scalar* vp, int idp) const {
   const Scalar* vs = V_ + phys_[s] * NMax;
   const int ids = sid_[s];
@@ -332,7 +410,7 @@ void KEEL_QP_CLS::solveLt(const Scalar* w, Scalar* x) const {
 }
 
 KEEL_QP_TPL
-void KEEL_QP_CLS::forwardRt(const Scalar* u, Scalar* x) const {
+void KEEL_QP_CLS::forwardRt(const Scalar* u, Scalar* x, int first) const {
   // x = R⁻ᵀu, row by row. Each row depends on the one before, so this is latency-bound: with
   // x[i] = (u[i] − dot(R_i, x, i)) / R_ii the chain from x[i−1] to x[i] ran through the dot's
   // last multiply-add, its reduction (two adds), the subtraction and a division (by the usual
@@ -347,10 +425,13 @@ void KEEL_QP_CLS::forwardRt(const Scalar* u, Scalar* x) const {
   // With backR and solveLt below, keel-qp-bench --warm (min of 3 runs, pinned; the same
   // instructions per solve): traj median 16.4 → 14.1 µs, max 34.6 → 26.8; switch 18.1 → 15.1,
   // max 51.9 → 37.9; hard (cold) 254 → 201 (host_tests/qp/README.md).
+  // With first > 0, x[0:first] already holds the solution's leading part (row i of the
+  // substitution reads only x[0:i] and column i of R, so the rows below first are skipped: the
+  // result is bitwise the same as from row 0).
   const int m = m_;
-  if (m > 0) x[0] = u[0] * (Scalar(1) / R_[0]);
-  if (m > 1) x[1] = (u[1] - R_[NMax] * x[0]) * (Scalar(1) / R_[NMax + 1]);
-  for (int i = 2; i < m; ++i) {
+  if (m > 0 && first <= 0) x[0] = u[0] * (Scalar(1) / R_[0]);
+  if (m > 1 && first <= 1) x[1] = (u[1] - R_[NMax] * x[0]) * (Scalar(1) / R_[NMax + 1]);
+  for (int i = first > 2 ? first : 2; i < m; ++i) {
     const Scalar* Ri = R_ + i * NMax;
     const Scalar rinv = Scalar(1) / Ri[i];
     x[i] = (((u[i] - detail::dot(Ri, x, i - 2)) - Ri[i - 2] * x[i - 2]) - Ri[i - 1] * x[i - 1]) * rinv;
@@ -473,11 +554,10 @@ void KEEL_QP_CLS::appendSlot(int id, Scalar sg, bool eq, Scalar mu, Scalar diag)
 
 KEEL_QP_TPL
 bool KEEL_QP_CLS::addInitial(int id, Scalar sg, bool eq) {
-  // Appends row id to W with the factor update [R⁻ᵀVᵀv; √(|v|² − |R⁻ᵀVᵀv|²)] (left-looking
-  // Cholesky of S, one column at a time); skips it when it is linearly dependent on W.
-  if (m_ >= n_) return false;
-  Scalar* v = V_ + phys_[m_] * NMax;
-  computeV(id, sg, v);
+  // Appends row id, whose v = sg·L⁻¹a_id the caller has put in column phys_[m_] of V_ (m_ < n_),
+  // to W with the factor update [R⁻ᵀVᵀv; √(|v|² − |R⁻ᵀVᵀv|²)] (left-looking Cholesky of S, one
+  // column at a time); skips it when it is linearly dependent on W.
+  const Scalar* v = V_ + phys_[m_] * NMax;
   const Scalar vsq = detail::dot(v, v, n_);
   for (int s = 0; s < m_; ++s) u_[s] = dotV(s, v, id);
   Scalar* col = R_ + m_ * NMax;
@@ -486,6 +566,57 @@ bool KEEL_QP_CLS::addInitial(int id, Scalar sg, bool eq) {
   if (!(d2 > tau_ * vsq)) return false;
   appendSlot(id, sg, eq, Scalar(0), std::sqrt(d2));
   return true;
+}
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::initialWorkingSet(bool warm) {
+  // The independent equalities in order, then the warm-start guess (rows of the previous W that
+  // still have a finite bound on their side), each appended by addInitial. The transformed
+  // rows v = L⁻¹a are computed two at a time (computeV2), into the next two free columns of
+  // V_; when the first of a pair is dependent its column is free again, and the second's
+  // column takes its place in phys_ (phys_ stays a permutation of the columns).
+  int ei = 0, wi = 0;
+  auto next = [&](int& id, Scalar& sg, bool& eq) {
+    if (ei < neq_) {
+      id = ei++;
+      sg = 1;
+      eq = true;
+      return true;
+    }
+    while (warm && wi < wm_) {
+      const int c = wid_[wi];
+      const Scalar csg = wsg_[wi];
+      ++wi;
+      if (c < neq_ || inW_[c] >= 0) continue;
+      if (csg > 0 ? !(hi_[c] < kInf) : !(lo_[c] > -kInf)) continue;
+      id = c;
+      sg = csg;
+      eq = false;
+      return true;
+    }
+    return false;
+  };
+  int ia = 0, ib = 0;
+  Scalar sa = 1, sb = 1;
+  bool ea = true, eb = true;
+  bool have = next(ia, sa, ea);
+  // Each pass consumes one or two rows of the (finite) list; bounded by NEqMax + NMax passes.
+  for (int guard = 0; guard < NEqMax + NMax + 1 && have && m_ < n_; ++guard) {
+    Scalar* va = V_ + phys_[m_] * NMax;
+    if (m_ + 1 < n_ && next(ib, sb, eb)) {
+      computeV2(ia, sa, va, ib, sb, V_ + phys_[m_ + 1] * NMax);
+      if (!addInitial(ia, sa, ea)) {
+        const std::int16_t t = phys_[m_];
+        phys_[m_] = phys_[m_ + 1];
+        phys_[m_ + 1] = t;
+      }
+      addInitial(ib, sb, eb);
+    } else {
+      computeV(ia, sa, va);
+      addInitial(ia, sa, ea);
+    }
+    have = next(ia, sa, ea);
+  }
 }
 
 KEEL_QP_TPL
@@ -741,10 +872,20 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, Re
   Scalar mup = 0;
   // Each pass either adds p (and leaves) or drops one row of W: at most NMax + 1 passes.
   bool added = false;
+  // After a partial step (slot k dropped) the next pass needs Vᵀv_p and ρ = R⁻ᵀVᵀv_p for the
+  // smaller W. Vᵀv_p is the old one without entry k (the columns of V did not change), and the
+  // drop changed only the columns of R from k on, so ρ[0:k] is the old one too (dropSlot shifts
+  // ρ with the slots): only rows k… of the substitution are redone. Bitwise the same as the full
+  // recomputation, unless the pass re-orthogonalised (ρ corrected, u_ overwritten): then the next
+  // pass starts from scratch. GI drops mostly recent slots (the switch family's lift-off: k ≥ 30
+  // of m = 36…37), so a partial step's follow-up pass skips nearly all of both.
+  int reuse_from = -1;  // ≥ 0: u_ and e_[0:reuse_from] are valid for the current W
   for (int pass = 0; pass <= NMax && !added; ++pass) {
     const int m = m_;
-    for (int s = 0; s < m; ++s) u_[s] = dotV(s, vp_, p);
-    forwardRt(u_, e_);                     // e_ = ρ = R⁻ᵀVᵀv_p (the added factor column)
+    if (reuse_from < 0)
+      for (int s = 0; s < m; ++s) u_[s] = dotV(s, vp_, p);
+    forwardRt(u_, e_, reuse_from < 0 ? 0 : reuse_from);  // e_ = ρ (the added factor column)
+    bool reorthogonalised = false;
     for (int s = 0; s < m; ++s) r_[s] = e_[s];
     backR(r_);                             // r = S⁻¹Vᵀv_p
     for (int k = 0; k < n; ++k) dz_[k] = -vp_[k];
@@ -763,6 +904,7 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, Re
       for (int s = 0; s < m; ++s) r_[s] -= t2_[s];
       accumulateV(dz_, t2_, Scalar(-1));
       d2 = detail::dot(dz_, dz_, n);
+      reorthogonalised = true;
     }
     const bool dependent = m >= n || !(d2 > tau_ * vsq);
     const Scalar t1 = dependent ? kInf : viol / d2;
@@ -854,6 +996,12 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, Re
     }
     mu_[k] = 0;
     dropSlot(k);
+    if (reorthogonalised) {
+      reuse_from = -1;
+    } else {
+      for (int s = k; s + 1 < m; ++s) u_[s] = u_[s + 1];
+      reuse_from = k;
+    }
     if (iter_ >= cap_) return Step::kCap;
   }
   if (!added) return Step::kNumerical;
@@ -1070,16 +1218,7 @@ Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, Resul
     // Initial working set: the independent equalities as one block, then the warm-start guess.
     for (int k = 0; k < nk_; ++k) inW_[k] = -1;
     for (int s = 0; s < NMax; ++s) phys_[s] = static_cast<std::int16_t>(s);
-    for (int i = 0; i < neq_; ++i) addInitial(i, Scalar(1), true);
-    if (warm) {
-      for (int s = 0; s < wm_; ++s) {
-        const int id = wid_[s];
-        if (id < neq_ || inW_[id] >= 0) continue;
-        const Scalar sg = wsg_[s];
-        if (sg > 0 ? !(hi_[id] < kInf) : !(lo_[id] > -kInf)) continue;
-        addInitial(id, sg, false);
-      }
-    }
+    initialWorkingSet(warm);
     resolve();
     bool refined = true;
     // The working sets re-solved in this attempt (the last kResolvedKept of them, as digests).
