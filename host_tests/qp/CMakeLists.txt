@@ -9,6 +9,14 @@ target_link_libraries(keel-qp-bench PRIVATE keel_qp_fixtures)
 keel_add_gtest(keel_qp_fixtures_test SOURCES qp_fixtures_test.cpp LIBS keel_qp_fixtures LABELS qp)
 keel_add_gtest(keel_qp_random_test SOURCES qp_random_test.cpp LIBS keel_qp_fixtures LABELS qp)
 keel_add_gtest(keel_qp_api_test SOURCES qp_api_test.cpp LIBS keel_qp_fixtures ALLOC_COUNTER LABELS qp)
+# keel-qp-bench as users run it: exit status, summary, and its solution file against the shared
+# references. Host only: it starts the tool with popen(), which a cross build's emulator
+# (qemu-aarch64 for the test binary) would not apply to the child.
+if(NOT CMAKE_CROSSCOMPILING)
+  keel_add_gtest(keel_qp_bench_cli_test SOURCES qp_bench_cli_test.cpp LIBS keel_qp_fixtures LABELS qp)
+  target_compile_definitions(keel_qp_bench_cli_test PRIVATE KEEL_QP_BENCH="$<TARGET_FILE:keel-qp-bench>")
+  add_dependencies(keel_qp_bench_cli_test keel-qp-bench)
+endif()
 # Fuzzer findings (regressions/README.md): the status is checked for truth, case by case.
 keel_add_gtest(keel_qp_regression_test SOURCES qp_regression_test.cpp LIBS keel_qp_fixtures LABELS qp)
 target_compile_definitions(keel_qp_regression_test PRIVATE

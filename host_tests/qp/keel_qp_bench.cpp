@@ -13,6 +13,7 @@
 // NaN in z/obj/agree and the Farkas certificate in y.
 #include <algorithm>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -41,6 +42,22 @@ void usage() {
   std::fprintf(stderr,
                "usage: keel-qp-bench FILE [--ref REFFILE] [--warm] [--max-iter N] [--out SOLUTIONS]"
                " [--reps K] [--quiet]\n");
+}
+
+// A whole decimal number ≥ lo (and ≤ 1e6): "10x", "", "-1" or "1e3" are refused, not read as
+// something else (std::atoi would turn "abc" into 0).
+bool parseCount(const char* s, int lo, int& out) {
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(s, &end, 10);
+  if (end == s || *end != '\0' || errno != 0 || v < lo || v > 1000000) return false;
+  out = static_cast<int>(v);
+  return true;
+}
+
+int badNumber(const std::string& opt, const char* value) {
+  std::fprintf(stderr, "keel-qp-bench: %s needs a whole number (got \"%s\")\n", opt.c_str(), value);
+  return 2;
 }
 
 double percentile(std::vector<double> v, double p) {
@@ -170,8 +187,11 @@ int main(int argc, char** argv) {
     else if (a == "--out") o.out = next();
     else if (a == "--warm") o.warm = true;
     else if (a == "--quiet") o.quiet = true;
-    else if (a == "--max-iter") o.max_iter = std::atoi(next());
-    else if (a == "--reps") o.reps = std::max(1, std::atoi(next()));
+    else if (a == "--max-iter") {
+      if (!parseCount(next(), 0, o.max_iter)) return badNumber(a, argv[i]);
+    } else if (a == "--reps") {
+      if (!parseCount(next(), 1, o.reps)) return badNumber(a, argv[i]);
+    }
     else if (a == "-h" || a == "--help") {
       usage();
       return 0;

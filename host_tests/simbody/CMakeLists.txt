@@ -70,6 +70,14 @@ if(TARGET keel_g1)
   target_link_libraries(keel-parity-report PRIVATE keel_simbody_ref keel_g1)
   target_compile_definitions(keel-parity-report PRIVATE
     KEEL_MODELS_DIR="${KEEL_MODELS_DIR}" KEEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # `./keel parity` as users run it, on 50 states (the timings are printed, not judged: the
+  # benchmarks own speed): exit 0 and every quantity within 1e-10 of Simbody; bad counts refused.
+  add_test(NAME keel_parity_report_smoke COMMAND keel-parity-report --states 50)
+  set_tests_properties(keel_parity_report_smoke PROPERTIES LABELS "simbody;parity"
+    PASS_REGULAR_EXPRESSION "parity: PASS" FAIL_REGULAR_EXPRESSION "FAIL")
+  add_test(NAME keel_parity_report_bad_count COMMAND keel-parity-report --states 10x)
+  set_tests_properties(keel_parity_report_bad_count PROPERTIES LABELS "simbody;parity"
+    PASS_REGULAR_EXPRESSION "--states needs a whole number >= 1 \\(got \"10x\"\\)")
 endif()
 if(TARGET keel_tron1)
   keel_add_robot_parity_test(NAME tron1 URDF ${KEEL_MODELS_DIR}/pointfoot_PF_TRON1A.urdf TARGET keel_tron1)
