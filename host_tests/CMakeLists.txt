@@ -53,6 +53,9 @@ function(keel_add_gtest name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}" RUN_SERIAL ${serial})
 endfunction()
 set(KEEL_HOST_TESTS_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+# keel_cli_number: strict number arguments for the host tools (common/cli_number.hpp).
+add_library(keel_cli_number INTERFACE)
+target_include_directories(keel_cli_number INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
 
 # One folder per concern; each has its own CMakeLists.txt.
 # simbody before codegen: it defines keel_add_robot_parity_test(), which keel_add_robot() calls.

@@ -8,7 +8,7 @@ target_link_libraries(keel_dynamics_bench PRIVATE keel::g1 keel::tron1 benchmark
 # keel_dynamics_count: N calls of one G1 function, for callgrind instruction counts.
 add_executable(keel_dynamics_count dynamics_count.cpp)
 target_include_directories(keel_dynamics_count PRIVATE ${KEEL_HOST_TESTS_DIR}/codegen)
-target_link_libraries(keel_dynamics_count PRIVATE keel::g1)
+target_link_libraries(keel_dynamics_count PRIVATE keel::g1 keel_cli_number)
 
 # keel_g1_pass_footprint (built on request only): the G1 update's passes timed alone and back to
 # back, i.e. what the code footprint costs (codegen/README.md). Compiles the generated TU itself,

@@ -9,6 +9,7 @@
 #include <memory>
 #include <vector>
 
+#include "cli_number.hpp"
 #include "g1_dynamics.hpp"
 #include "robot_traits.hpp"
 
@@ -25,7 +26,8 @@ int main(int argc, char** argv) {
     return 64;
   }
   const char* fn = argv[1];
-  const int n = std::atoi(argv[2]);
+  int n = 0;
+  if (!keel::test::wholeArg("keel_dynamics_count", "N", argv[2], 1, 10000000, n)) return 64;
   using R = G1;
   keel::test::RandomStates<R> rs(2024);
   std::vector<R::Q> qs;

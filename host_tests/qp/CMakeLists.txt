@@ -4,7 +4,7 @@ target_include_directories(keel_qp_fixtures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(keel_qp_fixtures PUBLIC keel::qp)
 
 add_executable(keel-qp-bench keel_qp_bench.cpp)
-target_link_libraries(keel-qp-bench PRIVATE keel_qp_fixtures)
+target_link_libraries(keel-qp-bench PRIVATE keel_qp_fixtures keel_cli_number)
 
 keel_add_gtest(keel_qp_fixtures_test SOURCES qp_fixtures_test.cpp LIBS keel_qp_fixtures LABELS qp)
 keel_add_gtest(keel_qp_random_test SOURCES qp_random_test.cpp LIBS keel_qp_fixtures LABELS qp)

@@ -13,7 +13,6 @@
 // NaN in z/obj/agree and the Farkas certificate in y.
 #include <algorithm>
 #include <chrono>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -23,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_number.hpp"
 #include "fixture_io.hpp"
 #include "keel/qp/solver.hpp"
 #include "kkt_check.hpp"
@@ -42,22 +42,6 @@ void usage() {
   std::fprintf(stderr,
                "usage: keel-qp-bench FILE [--ref REFFILE] [--warm] [--max-iter N] [--out SOLUTIONS]"
                " [--reps K] [--quiet]\n");
-}
-
-// A whole decimal number ≥ lo (and ≤ 1e6): "10x", "", "-1" or "1e3" are refused, not read as
-// something else (std::atoi would turn "abc" into 0).
-bool parseCount(const char* s, int lo, int& out) {
-  char* end = nullptr;
-  errno = 0;
-  const long v = std::strtol(s, &end, 10);
-  if (end == s || *end != '\0' || errno != 0 || v < lo || v > 1000000) return false;
-  out = static_cast<int>(v);
-  return true;
-}
-
-int badNumber(const std::string& opt, const char* value) {
-  std::fprintf(stderr, "keel-qp-bench: %s needs a whole number (got \"%s\")\n", opt.c_str(), value);
-  return 2;
 }
 
 double percentile(std::vector<double> v, double p) {
@@ -188,9 +172,9 @@ int main(int argc, char** argv) {
     else if (a == "--warm") o.warm = true;
     else if (a == "--quiet") o.quiet = true;
     else if (a == "--max-iter") {
-      if (!parseCount(next(), 0, o.max_iter)) return badNumber(a, argv[i]);
+      if (!keel::test::wholeArg("keel-qp-bench", "--max-iter", next(), 0, 1000000, o.max_iter)) return 2;
     } else if (a == "--reps") {
-      if (!parseCount(next(), 1, o.reps)) return badNumber(a, argv[i]);
+      if (!keel::test::wholeArg("keel-qp-bench", "--reps", next(), 1, 1000000, o.reps)) return 2;
     }
     else if (a == "-h" || a == "--help") {
       usage();

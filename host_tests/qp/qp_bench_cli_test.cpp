@@ -104,10 +104,10 @@ TEST(QpBenchCli, BadArgumentsAreRefusedWithAMessage) {
     std::string args, message;
   } cases[] = {
       {"", "usage: keel-qp-bench"},
-      {traj + " --max-iter abc", "--max-iter needs a whole number (got \"abc\")"},
+      {traj + " --max-iter abc", "--max-iter needs a whole number in [0, 1000000] (got \"abc\")"},
       {traj + " --max-iter -1", "--max-iter needs a whole number"},
       {traj + " --max-iter 10x", "--max-iter needs a whole number"},
-      {traj + " --reps 0", "--reps needs a whole number"},
+      {traj + " --reps 0", "--reps needs a whole number in [1, 1000000] (got \"0\")"},
       {traj + " --reps", "usage: keel-qp-bench"},
       {traj + " --frobnicate", "usage: keel-qp-bench"},
       {traj + " " + traj, "usage: keel-qp-bench"},

@@ -57,6 +57,7 @@ function(keel_add_robot_parity_test)
   set(tool keel-reference-vectors-${P_NAME})
   add_executable(${tool} ${KEEL_SIMBODY_DIR}/reference_vectors.cpp)
   target_link_libraries(${tool} PRIVATE keel_simbody_ref ${P_TARGET})
+  target_include_directories(${tool} PRIVATE ${KEEL_SIMBODY_DIR}/../common)  # cli_number.hpp
   target_compile_definitions(${tool} PRIVATE
     KEEL_ROBOT_HEADER="${P_NAME}_dynamics.hpp"
     KEEL_ROBOT_NS=keel::${P_NAME}
@@ -68,6 +69,7 @@ if(TARGET keel_g1)
   keel_add_robot_parity_test(NAME g1 URDF ${KEEL_MODELS_DIR}/g1_29dof.urdf TARGET keel_g1)
   add_executable(keel-parity-report parity_report.cpp)
   target_link_libraries(keel-parity-report PRIVATE keel_simbody_ref keel_g1)
+  target_include_directories(keel-parity-report PRIVATE ${KEEL_SIMBODY_DIR}/../common)  # cli_number.hpp
   target_compile_definitions(keel-parity-report PRIVATE
     KEEL_MODELS_DIR="${KEEL_MODELS_DIR}" KEEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # `./keel parity` as users run it, on 50 states (the timings are printed, not judged: the
@@ -77,7 +79,7 @@ if(TARGET keel_g1)
     PASS_REGULAR_EXPRESSION "parity: PASS" FAIL_REGULAR_EXPRESSION "FAIL")
   add_test(NAME keel_parity_report_bad_count COMMAND keel-parity-report --states 10x)
   set_tests_properties(keel_parity_report_bad_count PROPERTIES LABELS "simbody;parity"
-    PASS_REGULAR_EXPRESSION "--states needs a whole number >= 1 \\(got \"10x\"\\)")
+    PASS_REGULAR_EXPRESSION "--states needs a whole number in \\[1, 10000000\\] \\(got \"10x\"\\)")
 endif()
 if(TARGET keel_tron1)
   keel_add_robot_parity_test(NAME tron1 URDF ${KEEL_MODELS_DIR}/pointfoot_PF_TRON1A.urdf TARGET keel_tron1)

@@ -15,13 +15,13 @@
 #include <time.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <functional>
 
+#include "cli_number.hpp"
 #include "keel_simbody/parity_sweep.hpp"
 
 namespace {
@@ -60,24 +60,11 @@ double medianMicros(const std::function<void(int)>& f, int n_states) {
 int main(int argc, char** argv) {
   int n_states = 1000;
   int cpu = -1;
-  // A whole decimal number in [lo, 1e7]; anything else ("abc", "10x", "-1") is refused, not
-  // read as 0 the way std::atoi would.
-  auto count = [](const char* opt, const char* s, int lo, int& out) {
-    char* end = nullptr;
-    errno = 0;
-    const long v = std::strtol(s, &end, 10);
-    if (end == s || *end != '\0' || errno != 0 || v < lo || v > 10000000) {
-      std::fprintf(stderr, "keel-parity-report: %s needs a whole number >= %d (got \"%s\")\n", opt, lo, s);
-      return false;
-    }
-    out = static_cast<int>(v);
-    return true;
-  };
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--states") && i + 1 < argc) {
-      if (!count("--states", argv[++i], 1, n_states)) return 2;
+      if (!keel::test::wholeArg("keel-parity-report", "--states", argv[++i], 1, 10000000, n_states)) return 2;
     } else if (!std::strcmp(argv[i], "--cpu") && i + 1 < argc) {
-      if (!count("--cpu", argv[++i], 0, cpu)) return 2;
+      if (!keel::test::wholeArg("keel-parity-report", "--cpu", argv[++i], 0, CPU_SETSIZE - 1, cpu)) return 2;
     } else {
       std::printf("usage: keel-parity-report [--states N] [--cpu K]\n");
       return argc == 2 && !std::strcmp(argv[1], "--help") ? 0 : 2;

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 
+#include "cli_number.hpp"
 #include "keel_simbody/parity_sweep.hpp"
 
 namespace {
@@ -34,8 +35,13 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 20261214;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
-    else if (!std::strcmp(argv[i], "--states") && i + 1 < argc) n = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--seed") && i + 1 < argc) seed = std::strtoull(argv[++i], nullptr, 10);
+    else if (!std::strcmp(argv[i], "--states") && i + 1 < argc) {
+      if (!keel::test::wholeArg(argv[0], "--states", argv[++i], 1, 10000000, n)) return 2;
+    } else if (!std::strcmp(argv[i], "--seed") && i + 1 < argc) {
+      long s = 0;
+      if (!keel::test::wholeArg(argv[0], "--seed", argv[++i], 0, 2147483647, s)) return 2;
+      seed = static_cast<std::uint64_t>(s);
+    }
     else {
       std::printf("usage: %s --out FILE [--states N] [--seed S]\n", argv[0]);
       return 2;

@@ -64,7 +64,7 @@ keel_add_gtest(keel_loop_alloc_test SOURCES loop_alloc_test.cpp LIBS keel::loop 
 keel_add_gtest(keel_loop_rt_setup_test SOURCES rt_setup_test.cpp LIBS keel::loop Threads::Threads
                LABELS unit)
 add_executable(keel_loop_demo keel_loop_demo.cpp)
-target_link_libraries(keel_loop_demo PRIVATE keel::loop Threads::Threads)
+target_link_libraries(keel_loop_demo PRIVATE keel::loop Threads::Threads keel_cli_number)
 
 add_executable(keel_loop_bench loop_bench.cpp)
 target_link_libraries(keel_loop_bench PRIVATE keel::loop benchmark::benchmark)
@@ -118,7 +118,12 @@ endif()
 # Not a CTest gate (wall clock on shared machines); keel_timing_tick_bench_smoke runs it short.
 if(TARGET keel_g1 AND TARGET keel_qp)
   add_executable(keel_g1_tick_bench tick_bench.cpp)
-  target_link_libraries(keel_g1_tick_bench PRIVATE keel::g1 keel::qp keel::firmware keel::deterministic keel::test_controllers)
+  target_link_libraries(keel_g1_tick_bench PRIVATE keel::g1 keel::qp keel::firmware keel::deterministic keel::test_controllers
+  keel_cli_number)
   add_test(NAME keel_timing_tick_bench_smoke COMMAND keel_g1_tick_bench 2000)
+  # an unknown tick type used to run nothing and exit 0
+  add_test(NAME keel_timing_tick_bench_bad_type COMMAND keel_g1_tick_bench 2000 dbl)
+  set_tests_properties(keel_timing_tick_bench_bad_type PROPERTIES LABELS timing
+    PASS_REGULAR_EXPRESSION "unknown tick type \"dbl\" \\(all, double, single, switch\\)")
   set_tests_properties(keel_timing_tick_bench_smoke PROPERTIES LABELS "timing" RUN_SERIAL TRUE)
 endif()

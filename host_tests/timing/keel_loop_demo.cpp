@@ -21,6 +21,7 @@
 #include <memory>
 #include <thread>
 
+#include "cli_number.hpp"
 #include "keel/loop/clock_posix.hpp"
 #include "keel/loop/loop_runner.hpp"
 #include "keel/loop/rt_setup.hpp"
@@ -117,8 +118,11 @@ void printJitter(const TimingHistogram<2048>& h) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const double seconds = argc > 1 ? std::atof(argv[1]) : 3.0;
-  const int control_cpu = argc > 2 ? std::atoi(argv[2]) : 1;
+  double seconds = 3.0;
+  int control_cpu = 1;
+  if (argc > 3 || (argc > 1 && !keel::test::realArg("keel_loop_demo", "seconds", argv[1], 1e-3, 86400, seconds)) ||
+      (argc > 2 && !keel::test::wholeArg("keel_loop_demo", "the control CPU", argv[2], 0, 1023, control_cpu)))
+    return 2;
   const int other_cpu = control_cpu == 0 ? 1 : 0;
   auto ch = std::make_unique<Channels>();
   std::atomic<bool> stop{false};

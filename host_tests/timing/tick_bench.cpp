@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_number.hpp"
 #include "g1_workload.hpp"
 
 namespace {
@@ -161,8 +162,14 @@ int run(const std::string& type, long n, long ref_iters) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const long n = argc > 1 ? std::atol(argv[1]) : 100000;
+  long n = 100000;
+  if (argc > 3 || (argc > 1 && !keel::test::wholeArg("keel_g1_tick_bench", "the tick count", argv[1], 1, 100000000, n)))
+    return 2;
   const std::string which = argc > 2 ? argv[2] : "all";
+  if (which != "all" && which != "double" && which != "single" && which != "switch") {
+    std::fprintf(stderr, "keel_g1_tick_bench: unknown tick type \"%s\" (all, double, single, switch)\n", which.c_str());
+    return 2;
+  }
   census(n >= 100000 ? 2.0 : 0.2);  // the smoke test (2000 ticks) keeps it short
   const long ref_iters = calibrateReference(30.0);
   std::printf("reference workload: %ld dependent multiply-adds, calibrated to a 30 us median\n", ref_iters);

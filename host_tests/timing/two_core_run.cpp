@@ -64,6 +64,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "cli_number.hpp"
 #include "alloc_counter.hpp"
 #include "g1_workload.hpp"
 #include "keel/loop/clock_posix.hpp"
@@ -187,13 +188,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: keel_g1_two_core_run <recording> [seconds] [log file] [spin us]\n");
     return 2;
   }
-  const double seconds = argc > 2 ? std::atof(argv[2]) : 60.0;
+  double seconds = 60.0, spin_us = 0.0;
   const char* log_path = argc > 3 ? argv[3] : "two_core_log.bin";
-  const double spin_us = argc > 4 ? std::atof(argv[4]) : 0.0;
-  if (!(seconds > 0) || !(spin_us >= 0)) {
-    std::fprintf(stderr, "keel_g1_two_core_run: seconds must be > 0 and spin us >= 0\n");
+  if (argc > 5 || (argc > 2 && !keel::test::realArg("keel_g1_two_core_run", "seconds", argv[2], 1e-3, 86400, seconds)) ||
+      (argc > 4 && !keel::test::realArg("keel_g1_two_core_run", "spin us", argv[4], 0, 1000, spin_us)))
     return 2;
-  }
   std::vector<G1RecordedTick> rec;
   if (!readRecording(argv[1], &rec)) {
     std::fprintf(stderr, "cannot read the recording %s\n", argv[1]);

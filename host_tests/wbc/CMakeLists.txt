@@ -51,7 +51,7 @@ endif()
 
 if(TARGET keel_g1 AND TARGET keel_qp)
   add_executable(keel_wbc_tick_timing tick_timing.cpp)
-  target_link_libraries(keel_wbc_tick_timing PRIVATE keel::g1 keel::qp keel::firmware keel::test_controllers)
+  target_link_libraries(keel_wbc_tick_timing PRIVATE keel::g1 keel::qp keel::firmware keel::test_controllers keel_cli_number)
 endif()
 
 if(TARGET keel_tron1 AND TARGET keel_qp)

@@ -14,6 +14,7 @@
 #include <memory>
 #include <vector>
 
+#include "cli_number.hpp"
 #include "../common/g1_stance.hpp"
 #include "controllers.hpp"
 
@@ -30,7 +31,9 @@ void report(const char* name, std::vector<double>& t) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int n = argc > 1 ? std::atoi(argv[1]) : 2000;
+  int n = 2000;
+  if (argc > 2 || (argc > 1 && !keel::test::wholeArg("keel_wbc_tick_timing", "the tick count", argv[1], 1, 100000000, n)))
+    return 2;
   const Eigen::Matrix<double, g1::kNq, 1> q = keel::test::g1NominalJoints();
   auto c = std::make_unique<Ctrl>();
   c->com.c_ref = Eigen::Vector3d(0.0306, 0.0001, 0.6691);
