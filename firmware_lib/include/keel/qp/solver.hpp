@@ -228,6 +228,8 @@ class Solver {
   void forwardL(Scalar* x, int first) const;            // x ← L_dd⁻¹x on [first, n_d)
   void computeV(int id, Scalar sg, Scalar* out) const;
   void computeV2(int ia, Scalar sa, Scalar* a, int ib, Scalar sb, Scalar* b) const;  // two at once
+  void scatterRow(int id, Scalar sg, Scalar* out) const;       // out = sg·a_id (dense, zeros elsewhere)
+  void scaleDiagonalBlock(int id, Scalar* out) const;          // out_i /= √D_i on a_id's non-zeros
   void forwardL2(Scalar* xa, int fa, Scalar* xb, int fb) const;                      // two at once
   Scalar dotV(int s, const Scalar* vp, int idp) const;
   Scalar dotVDense(int s, const Scalar* x) const;

@@ -233,11 +233,22 @@ KEEL_QP_TPL
 void KEEL_QP_CLS::computeV(int id, Scalar sg, Scalar* out) const {
   // out = sg·L⁻¹a_id: forward substitution from the row's first dense non-zero; the diagonal
   // block only rescales the row's own non-zeros.
-  const int n = n_;
-  for (int k = 0; k < n; ++k) out[k] = 0;
+  scatterRow(id, sg, out);
+  forwardL(out, first_[id]);
+  scaleDiagonalBlock(id, out);
+}
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::scatterRow(int id, Scalar sg, Scalar* out) const {
+  for (int k = 0; k < n_; ++k) out[k] = 0;
   const int o = off_[id], nz = nnz_[id];
   for (int k = 0; k < nz; ++k) out[idx_[o + k]] = sg * val_[o + k];
-  forwardL(out, first_[id]);
+}
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::scaleDiagonalBlock(int id, Scalar* out) const {
+  // the row's non-zeros in the diagonal block of H: v_i = a_i / √D_i
+  const int o = off_[id], nz = nnz_[id];
   for (int k = nnzd_[id]; k < nz; ++k) {
     const int i = idx_[o + k];
     out[i] *= Linv_[i];
@@ -276,15 +287,11 @@ KEEL_QP_TPL
 void KEEL_QP_CLS::computeV2(int ia, Scalar sa, Scalar* a, int ib, Scalar sb, Scalar* b) const {
   // computeV for two rows at once (the initial working set): the same operations on each vector
   // in the same order, so bitwise the same v; forwardL2 interleaves the two substitutions.
-  const int n = n_;
-  for (int k = 0; k < n; ++k) a[k] = 0;
-  for (int k = 0; k < n; ++k) b[k] = 0;
-  const int oa = off_[ia], na = nnz_[ia], ob = off_[ib], nb = nnz_[ib];
-  for (int k = 0; k < na; ++k) a[idx_[oa + k]] = sa * val_[oa + k];
-  for (int k = 0; k < nb; ++k) b[idx_[ob + k]] = sb * val_[ob + k];
+  scatterRow(ia, sa, a);
+  scatterRow(ib, sb, b);
   forwardL2(a, first_[ia], b, first_[ib]);
-  for (int k = nnzd_[ia]; k < na; ++k) a[idx_[oa + k]] *= Linv_[idx_[oa + k]];
-  for (int k = nnzd_[ib]; k < nb; ++k) b[idx_[ob + k]] *= Linv_[idx_[ob + k]];
+  scaleDiagonalBlock(ia, a);
+  scaleDiagonalBlock(ib, b);
 }
 
 KEEL_QP_TPL
