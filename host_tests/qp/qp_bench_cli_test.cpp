@@ -37,18 +37,26 @@ std::string fixture(const std::string& name) { return std::string(KEEL_QP_FIXTUR
 
 bool contains(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
 
-TEST(QpBenchCli, SwitchWarmWritesSolutionsThatMatchTheReference) {
-  const std::string out = ::testing::TempDir() + "keel_qp_bench_switch.bin";
+// Runs the tool on wbcA_<family>.bin with its reference and `extra` options, writing the solutions
+// to a fresh file, and reads that file and the reference back.
+ToolRun runWithSolutions(const std::string& family, const std::string& extra, RefFile& got, RefFile& ref,
+                         std::string& err) {
+  const std::string out = ::testing::TempDir() + "keel_qp_bench_" + family + ".bin";
   std::remove(out.c_str());
-  const ToolRun r = runTool(fixture("wbcA_switch.bin") + " --ref " + fixture("wbcA_switch_ref.bin") +
-                        " --warm --reps 1 --quiet --out " + out);
+  const std::string ref_path = fixture("wbcA_" + family + "_ref.bin");
+  const ToolRun r = runTool(fixture("wbcA_" + family + ".bin") + " --ref " + ref_path + " " + extra + " --out " + out);
+  if (!readRefs(out, got, &err) || !readRefs(ref_path, ref, &err)) got.recs.clear();
+  return r;
+}
+
+TEST(QpBenchCli, SwitchWarmWritesSolutionsThatMatchTheReference) {
+  RefFile got, ref;
+  std::string err;
+  const ToolRun r = runWithSolutions("switch", "--warm --reps 1 --quiet", got, ref, err);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "summary: 300 instances, warm")) << r.output;
   EXPECT_TRUE(contains(r.output, "failures 0")) << r.output;
-  RefFile got, ref;
-  std::string err;
-  ASSERT_TRUE(readRefs(out, got, &err)) << err;
-  ASSERT_TRUE(readRefs(fixture("wbcA_switch_ref.bin"), ref, &err)) << err;
+  ASSERT_TRUE(err.empty()) << err;
   ASSERT_EQ(got.n, ref.n);
   ASSERT_EQ(got.n_eq, ref.n_eq);
   ASSERT_EQ(got.n_in, ref.n_in);
@@ -65,16 +73,12 @@ TEST(QpBenchCli, SwitchWarmWritesSolutionsThatMatchTheReference) {
 }
 
 TEST(QpBenchCli, InfeasibleFamilyIsReportedInfeasibleWithCertificates) {
-  const std::string out = ::testing::TempDir() + "keel_qp_bench_infeasible.bin";
-  std::remove(out.c_str());
-  const ToolRun r = runTool(fixture("wbcA_infeasible.bin") + " --ref " + fixture("wbcA_infeasible_ref.bin") +
-                        " --reps 1 --quiet --out " + out);
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_TRUE(contains(r.output, "failures 0")) << r.output;
   RefFile got, ref;
   std::string err;
-  ASSERT_TRUE(readRefs(out, got, &err)) << err;
-  ASSERT_TRUE(readRefs(fixture("wbcA_infeasible_ref.bin"), ref, &err)) << err;
+  const ToolRun r = runWithSolutions("infeasible", "--reps 1 --quiet", got, ref, err);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "failures 0")) << r.output;
+  ASSERT_TRUE(err.empty()) << err;
   ASSERT_EQ(got.recs.size(), ref.recs.size());
   int infeasible = 0;
   for (std::size_t k = 0; k < ref.recs.size(); ++k) {

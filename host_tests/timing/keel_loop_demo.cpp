@@ -120,7 +120,11 @@ void printJitter(const TimingHistogram<2048>& h) {
 int main(int argc, char** argv) {
   double seconds = 3.0;
   int control_cpu = 1;
-  if (argc > 3 || (argc > 1 && !keel::test::realArg("keel_loop_demo", "seconds", argv[1], 1e-3, 86400, seconds)) ||
+  if (argc > 3) {
+    std::fprintf(stderr, "usage: keel_loop_demo [seconds] [control CPU]\n");
+    return 2;
+  }
+  if ((argc > 1 && !keel::test::realArg("keel_loop_demo", "seconds", argv[1], 1e-3, 86400, seconds)) ||
       (argc > 2 && !keel::test::wholeArg("keel_loop_demo", "the control CPU", argv[2], 0, 1023, control_cpu)))
     return 2;
   const int other_cpu = control_cpu == 0 ? 1 : 0;

@@ -162,11 +162,17 @@ int run(const std::string& type, long n, long ref_iters) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  long n = 100000;
-  if (argc > 3 || (argc > 1 && !keel::test::wholeArg("keel_g1_tick_bench", "the tick count", argv[1], 1, 100000000, n)))
+  static const char* const kTypes[] = {"double", "single", "switch"};
+  if (argc > 3) {
+    std::fprintf(stderr, "usage: keel_g1_tick_bench [ticks] [all|double|single|switch]\n");
     return 2;
+  }
+  long n = 100000;
+  if (argc > 1 && !keel::test::wholeArg("keel_g1_tick_bench", "the tick count", argv[1], 1, 100000000, n)) return 2;
   const std::string which = argc > 2 ? argv[2] : "all";
-  if (which != "all" && which != "double" && which != "single" && which != "switch") {
+  bool known = which == "all";
+  for (const char* type : kTypes) known = known || which == type;
+  if (!known) {
     std::fprintf(stderr, "keel_g1_tick_bench: unknown tick type \"%s\" (all, double, single, switch)\n", which.c_str());
     return 2;
   }
@@ -174,7 +180,7 @@ int main(int argc, char** argv) {
   const long ref_iters = calibrateReference(30.0);
   std::printf("reference workload: %ld dependent multiply-adds, calibrated to a 30 us median\n", ref_iters);
   int rc = 0;
-  for (const char* type : {"double", "single", "switch"})
+  for (const char* type : kTypes)
     if (which == "all" || which == type) rc |= run(type, n, ref_iters);
   return rc;
 }

@@ -184,13 +184,13 @@ bool readRecording(const char* path, std::vector<G1RecordedTick>* out) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
+  if (argc < 2 || argc > 5) {
     std::fprintf(stderr, "usage: keel_g1_two_core_run <recording> [seconds] [log file] [spin us]\n");
     return 2;
   }
   double seconds = 60.0, spin_us = 0.0;
   const char* log_path = argc > 3 ? argv[3] : "two_core_log.bin";
-  if (argc > 5 || (argc > 2 && !keel::test::realArg("keel_g1_two_core_run", "seconds", argv[2], 1e-3, 86400, seconds)) ||
+  if ((argc > 2 && !keel::test::realArg("keel_g1_two_core_run", "seconds", argv[2], 1e-3, 86400, seconds)) ||
       (argc > 4 && !keel::test::realArg("keel_g1_two_core_run", "spin us", argv[4], 0, 1000, spin_us)))
     return 2;
   std::vector<G1RecordedTick> rec;

@@ -32,8 +32,11 @@ void report(const char* name, std::vector<double>& t) {
 
 int main(int argc, char** argv) {
   int n = 2000;
-  if (argc > 2 || (argc > 1 && !keel::test::wholeArg("keel_wbc_tick_timing", "the tick count", argv[1], 1, 100000000, n)))
+  if (argc > 2) {
+    std::fprintf(stderr, "usage: keel_wbc_tick_timing [ticks]\n");
     return 2;
+  }
+  if (argc > 1 && !keel::test::wholeArg("keel_wbc_tick_timing", "the tick count", argv[1], 1, 100000000, n)) return 2;
   const Eigen::Matrix<double, g1::kNq, 1> q = keel::test::g1NominalJoints();
   auto c = std::make_unique<Ctrl>();
   c->com.c_ref = Eigen::Vector3d(0.0306, 0.0001, 0.6691);
