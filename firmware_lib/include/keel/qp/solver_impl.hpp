@@ -884,8 +884,9 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, Re
   // drop changed only the columns of R from k on, so ρ[0:k] is the old one too (dropSlot shifts
   // ρ with the slots): only rows k… of the substitution are redone. Bitwise the same as the full
   // recomputation, unless the pass re-orthogonalised (ρ corrected, u_ overwritten): then the next
-  // pass starts from scratch. GI drops mostly recent slots (the switch family's lift-off: k ≥ 30
-  // of m = 36…37), so a partial step's follow-up pass skips nearly all of both.
+  // pass starts from scratch. GI drops mostly recent slots (switch instance 36, the family's
+  // slowest warm solve: k ≥ 28 of m = 36…37), so a partial step's follow-up pass skips nearly all
+  // of both.
   int reuse_from = -1;  // ≥ 0: u_ and e_[0:reuse_from] are valid for the current W
   for (int pass = 0; pass <= NMax && !added; ++pass) {
     const int m = m_;
