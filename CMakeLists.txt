@@ -57,6 +57,12 @@ if(KEEL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize=object-size,pointer-overflow
                       -fno-sanitize-recover=all -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=address,undefined)
+  # -O1 instead of the Release -O3: the sanitizer tree builds from scratch in 7.1 min instead of
+  # 9.7 on the 2-core machines (2026-12-17), and its controller computes bitwise the same torques
+  # as the GCC -O3 build (keel_timing_torque_hash_vs_host, `./keel test`).
+  foreach(lang C CXX)
+    string(REGEX REPLACE "-O[0-9s]" "-O1" CMAKE_${lang}_FLAGS_RELEASE "${CMAKE_${lang}_FLAGS_RELEASE}")
+  endforeach()
 endif()
 
 if(KEEL_EIGEN3_HOST_DIR)  # set by the cross toolchain files: Eigen is header-only, use the host's
@@ -85,4 +91,46 @@ endif()
 if(KEEL_BUILD_FIRMWARE)
   enable_testing()
   add_subdirectory(host_tests/firmware firmware)  # binary dir stays build/firmware
+endif()
+
+# keel_uninstrumented_tests: what the tests that need an uninstrumented build run (CTest labels
+# timing, budget, determinism, firmware, no_heap and alloc: wall-clock and instruction-count
+# budgets, the torque hash the cross builds compare with, the firmware images, and the
+# allocation-counting tests, which the sanitizer build skips). `./keel test` builds only this in
+# build/ and runs only those labels there; every other test runs in the sanitizer build
+# (build-asan/), whose controller output is bitwise the same (keel_timing_torque_hash_vs_host).
+if(KEEL_BUILD_TESTS AND NOT CMAKE_CROSSCOMPILING)
+  function(keel_directory_targets out dir)
+    get_property(all DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+    set(t)
+    foreach(target IN LISTS all)  # not the ones `all` leaves out (the link-must-fail negatives)
+      get_target_property(excluded ${target} EXCLUDE_FROM_ALL)
+      if(NOT excluded)
+        list(APPEND t ${target})
+      endif()
+    endforeach()
+    get_property(subs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+    foreach(sub IN LISTS subs)
+      keel_directory_targets(st ${sub})
+      list(APPEND t ${st})
+    endforeach()
+    set(${out} ${t} PARENT_SCOPE)
+  endfunction()
+  get_property(alloc_tests GLOBAL PROPERTY KEEL_ALLOC_TEST_TARGETS)
+  set(uninstrumented ${alloc_tests})
+  set(dirs host_tests/timing)
+  if(KEEL_BUILD_FIRMWARE)
+    list(APPEND dirs host_tests/firmware)
+  endif()
+  foreach(dir IN LISTS dirs)
+    keel_directory_targets(t ${PROJECT_SOURCE_DIR}/${dir})
+    list(APPEND uninstrumented ${t})
+  endforeach()
+  if(TARGET keel-sim)
+    list(APPEND uninstrumented keel-sim)  # keel_timing_record: the two-core run's recording
+  endif()
+  add_custom_target(keel_uninstrumented_tests)
+  if(uninstrumented)
+    add_dependencies(keel_uninstrumented_tests ${uninstrumented})
+  endif()
 endif()

@@ -63,4 +63,5 @@ add_test(NAME keel_add_robot_external_project
     -DPROJECT_DIR=${CMAKE_CURRENT_SOURCE_DIR}/external_project
     -DKEEL_MODELS_DIR=${KEEL_MODELS_DIR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/external_project/run.cmake)
-set_tests_properties(keel_add_robot_external_project PROPERTIES LABELS codegen TIMEOUT 900)
+set_tests_properties(keel_add_robot_external_project PROPERTIES LABELS codegen TIMEOUT 900
+                     COST 60)  # ~55 s (CMake configure and build): started first in a fresh tree

@@ -120,6 +120,9 @@ if(TARGET keel-sim)
     # 10 s, the TRON1's criteria with the pelvis height.
     add_test(NAME keel_sim_g1_step_in_place COMMAND keel-sim --robot g1 --scenario step_in_place)
     set_tests_properties(keel_sim_g1_step_in_place PROPERTIES LABELS sim TIMEOUT 300)
+    # The longest sim tests start first in a fresh build tree (no CTest cost data yet, as in CI),
+    # instead of at the end of the run with one core idle beside them.
+    set_tests_properties(keel_sim_tron1_step_in_place keel_sim_g1_step_in_place PROPERTIES COST 50)
   endif()
 
   # Fault injection (issue 8, faults.hpp): a 2 s stand (3 s where noted), the fault at t = 1 s;

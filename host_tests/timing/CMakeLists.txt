@@ -5,12 +5,14 @@ if(TARGET keel_g1 AND TARGET keel_qp)
   # keel_g1_torque_hash: hash of 10 s of commanded G1 torques (torque_hash.hpp), printed.
   add_executable(keel_g1_torque_hash torque_hash_main.cpp)
   target_link_libraries(keel_g1_torque_hash PRIVATE keel::g1 keel::qp keel::firmware keel::deterministic keel::test_controllers)
-  # On a cross target with the host build's binary at hand (KEEL_HOST_TORQUE_HASH, `./keel cross`
-  # passes it for aarch64): the target's 10 s hash and torque bit patterns must equal the host's
-  # (compare_torque_hash.cmake); otherwise the program runs alone (exit status: every tick kOk).
+  # With the host build's binary at hand (KEEL_HOST_TORQUE_HASH: `./keel cross` passes it for
+  # aarch64, `./keel test` for the sanitizer build, clang -O1 with ASan + UBSan): this build's
+  # 10 s hash and torque bit patterns must equal the host's (compare_torque_hash.cmake; on a
+  # cross target run under its emulator); otherwise the program runs alone (exit status: every
+  # tick kOk).
   set(KEEL_HOST_TORQUE_HASH "" CACHE FILEPATH
-      "cross builds: the host build's keel_g1_torque_hash, compared bitwise with the target's (empty: no comparison)")
-  if(CMAKE_CROSSCOMPILING AND KEEL_HOST_TORQUE_HASH)
+      "the host build's keel_g1_torque_hash, compared bitwise with this build's (empty: no comparison)")
+  if(KEEL_HOST_TORQUE_HASH)
     add_test(NAME keel_timing_torque_hash_vs_host
              COMMAND ${CMAKE_COMMAND} -DHOST=${KEEL_HOST_TORQUE_HASH} -DTARGET=$<TARGET_FILE:keel_g1_torque_hash>
                      "-DEMULATOR=${CMAKE_CROSSCOMPILING_EMULATOR}" -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_torque_hash.cmake)

@@ -1,18 +1,19 @@
 # Compares the torque hash of two builds of keel_g1_torque_hash (torque_hash_main.cpp): the host
-# binary, and a cross binary run under an emulator. Every "hash" and "tau_*" line must be
-# identical (bitwise: the lines carry the IEEE-754 bit patterns).
-#   cmake -DHOST=<host binary> -DTARGET=<cross binary> [-DEMULATOR="qemu-aarch64;-L;/usr/aarch64-linux-gnu"]
+# binary, and another build's binary — a cross binary run under an emulator, or the sanitizer
+# build's (EMULATOR empty). Every "hash" and "tau_*" line must be identical (bitwise: the lines
+# carry the IEEE-754 bit patterns).
+#   cmake -DHOST=<host binary> -DTARGET=<other binary> [-DEMULATOR="qemu-aarch64;-L;/usr/aarch64-linux-gnu"]
 #         -P compare_torque_hash.cmake
-# Used by the cross CTest keel_timing_torque_hash_vs_host (KEEL_HOST_TORQUE_HASH; `./keel cross`
-# sets it for aarch64), by the host CTest keel_timing_torque_hash_aarch64 (KEEL_AARCH64_BUILD_DIR),
-# and callable by hand after both builds.
+# Used by the CTest keel_timing_torque_hash_vs_host (KEEL_HOST_TORQUE_HASH; `./keel cross` sets
+# it for aarch64, `./keel test` for build-asan), by the host CTest keel_timing_torque_hash_aarch64
+# (KEEL_AARCH64_BUILD_DIR), and callable by hand after both builds.
 if(NOT EXISTS "${HOST}")
   message(FATAL_ERROR "host binary ${HOST} not found: build it first "
                       "(cmake --build <host build> --target keel_g1_torque_hash)")
 endif()
 if(NOT EXISTS "${TARGET}")
-  message(FATAL_ERROR "cross binary ${TARGET} not found: build it first "
-                      "(cmake --build <aarch64 build> --target keel_g1_torque_hash)")
+  message(FATAL_ERROR "binary ${TARGET} not found: build it first "
+                      "(cmake --build <that build> --target keel_g1_torque_hash)")
 endif()
 if(NOT DEFINED EMULATOR)
   set(EMULATOR qemu-aarch64 -L /usr/aarch64-linux-gnu)
