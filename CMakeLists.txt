@@ -57,9 +57,10 @@ if(KEEL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize=object-size,pointer-overflow
                       -fno-sanitize-recover=all -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=address,undefined)
-  # -O1 instead of the Release -O3: the sanitizer tree builds from scratch in 7.1 min instead of
-  # 9.7 on the 2-core machines (2026-12-17), and its controller computes bitwise the same torques
-  # as the GCC -O3 build (keel_timing_torque_hash_vs_host, `./keel test`).
+  # -O1 instead of the Release -O3 (2026-12-17, 2-core Xeon VM): the largest translation unit
+  # (instantiate_g1_selectable.cpp) compiles in 59 s instead of 77 s, the whole tree from scratch
+  # in 7.1 min (875 s of compile CPU), its 383 tests take 6.0 min; its controller computes bitwise
+  # the same torques as the GCC -O3 build (keel_timing_torque_hash_vs_host, `./keel test`).
   foreach(lang C CXX)
     string(REGEX REPLACE "-O[0-9s]" "-O1" CMAKE_${lang}_FLAGS_RELEASE "${CMAKE_${lang}_FLAGS_RELEASE}")
   endforeach()
