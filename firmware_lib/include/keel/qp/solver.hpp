@@ -91,10 +91,10 @@
 //    re-orthogonalisation of (6), restores).
 //  * Skipping the re-orthogonalisation of (6) on a clearly partial step (t₂ < t₁/2, |dζ|² ≥
 //    10⁻⁶|v_p|²): switch instance 36 (the family's slowest warm solve) 35.1 → 31.9 µs, hard
-//    −3.1 % instructions, every fixture still solved; but the G1 controller's cold-started
-//    touch-down QP (the forced-cap tick of host_tests/timing) then needs 22 GI steps instead of
-//    18: the partial step's drift makes two rows that are exact combinations of W look violated,
-//    and GI swaps them in and out (forced-cap tick +11.8 % instructions).
+//    −104 k of 2.27 M instructions per solve, every fixture still solved; but the G1
+//    controller's cold-started touch-down QP (the forced-cap tick of host_tests/timing) then
+//    needs 22 GI steps instead of 18: the partial step's drift makes two rows that are exact
+//    combinations of W look violated, and GI swaps them in and out (forced-cap tick +11.8 %).
 //  * Keeping Vᵀv_p and the corrected ρ[0:k] after a re-orthogonalised partial step (the follow-up
 //    pass then redoes only rows k…): hard instance 76 ends in kNumericalFailure.
 //
