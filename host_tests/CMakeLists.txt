@@ -43,9 +43,6 @@ function(keel_add_gtest name)
   if(T_ALLOC_COUNTER AND NOT KEEL_SANITIZE)  # sanitizer build: those tests skip themselves
     target_sources(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/common/alloc_replace.cpp)
   endif()
-  if(T_ALLOC_COUNTER)  # run in the uninstrumented build too (keel_uninstrumented_tests)
-    set_property(GLOBAL APPEND PROPERTY KEEL_ALLOC_TEST_TARGETS ${name})
-  endif()
   target_compile_definitions(${name} PRIVATE
     KEEL_MODELS_DIR="${KEEL_MODELS_DIR}" KEEL_QP_FIXTURES_DIR="${KEEL_QP_FIXTURES_DIR}"
     KEEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -55,9 +52,10 @@ function(keel_add_gtest name)
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}" RUN_SERIAL ${serial})
   if(T_ALLOC_COUNTER)
-    # Label alloc on every test of the binary (`./keel test` runs it in build/). Not through
-    # PROPERTIES above: a list value loses its separators on the way to the discovery script
-    # (CMake 3.25). CTest includes this file after the discovered tests, which set ${name}_TESTS.
+    # Built by keel_uninstrumented_tests, with label alloc on every test of the binary: `./keel
+    # test` runs them in build/ (the sanitizer build skips the allocation tests). The label is not
+    # set through PROPERTIES above: a list value loses its separators on the way to the discovery
+    # script (CMake 3.25). CTest includes this file after the discovered tests (${name}_TESTS).
     set(labels_file ${CMAKE_CURRENT_BINARY_DIR}/${name}_alloc_label.cmake)
     set(labels ${T_LABELS} alloc)
     file(WRITE ${labels_file}
@@ -65,6 +63,7 @@ function(keel_add_gtest name)
          "  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"${labels}\")\n"
          "endforeach()\n")
     set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
+    set_property(GLOBAL APPEND PROPERTY KEEL_ALLOC_TEST_TARGETS ${name})
   endif()
 endfunction()
 set(KEEL_HOST_TESTS_DIR ${CMAKE_CURRENT_SOURCE_DIR})
