@@ -47,6 +47,10 @@
 //     O(n_d − max(first_i, first_j)) + O(min(nnz_D,i, nnz_D,j)); a friction row (2 non-zeros,
 //     forces only) costs O(1) instead of O(n). Single-non-zero rows (fz limits) and the simple
 //     bounds are the same object as any other row, at O(1) cost: no special case is needed.
+//     In a GI step, a pair with no dense-block overlap and disjoint column ranges in the
+//     diagonal block (friction rows of two different contacts) is not computed at all: its
+//     product is exactly +0 (disjoint()). That is 68–70 % of the products on switch instance 36
+//     and on `hard`: −3.5 % and −4.7 % instructions, bitwise the same solutions.
 // (3) Equalities are never "iterations": W starts as the independent rows of A_eq, factorised
 //     as one block (a left-looking Cholesky of A_eq H⁻¹ A_eqᵀ), followed by (1): a range-space
 //     elimination once per solve. Dependent equality rows are detected (|dζ|² ≤ τ|v|²) and left
@@ -224,6 +228,7 @@ class Solver {
   static constexpr int kPool = (NEqMax + NInMax) * NMax + NMax;
   static constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
   static constexpr Scalar kEps = std::numeric_limits<Scalar>::epsilon();
+  static constexpr int kNoColumn = 32767;  // "no column" for an empty column range
 
   // ---- setup ----
   Status setup(const ProblemType& qp);
@@ -240,6 +245,19 @@ class Solver {
   void scaleDiagonalBlock(int id, Scalar* out) const;          // out_i /= √D_i on a_id's non-zeros
   void forwardL2(Scalar* xa, int fa, Scalar* xb, int fb) const;                      // two at once
   Scalar dotV(int s, const Scalar* vp, int idp) const;
+  /// True when v_aᵀv_p is exactly +0 without computing it, for a row p with an entry in the
+  /// dense block iff pdense and its diagonal-block columns in [pf, pl] (pf > pl if none): one of
+  /// the two rows has no entry in the dense block (v is zero there for it) and their
+  /// diagonal-block columns lie in disjoint ranges. v = L⁻¹a is zero outside a's own non-zeros
+  /// in the diagonal block, so every product dotV would form is ±0 and its sum +0: skipping the
+  /// call is bitwise the same (for finite v; a row whose v overflows makes |v|² non-finite and
+  /// the step fails either way).
+  bool disjoint(int a, bool pdense, int pf, int pl) const {
+    if (pdense && first_[a] < nd_) return false;
+    if (nnz_[a] == nnzd_[a]) return true;
+    const int af = idx_[off_[a] + nnzd_[a]], al = idx_[off_[a] + nnz_[a] - 1];
+    return al < pf || pl < af;
+  }
   Scalar dotVDense(int s, const Scalar* x) const;
   void axpyV(Scalar* dst, Scalar alpha, int s) const;
   void accumulateV(Scalar* dst, const Scalar* coef, Scalar sign) const;  // dst += sign·V coef

@@ -888,10 +888,19 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, Re
   // slowest warm solve: k ≥ 28 of m = 36…37), so a partial step's follow-up pass skips nearly all
   // of both.
   int reuse_from = -1;  // ≥ 0: u_ and e_[0:reuse_from] are valid for the current W
+  // p's columns in the diagonal block lie in [pf, pl] (empty when it has none there): v_sᵀv_p is
+  // +0 for the slots that disjoint() finds, and dotV is not called for them.
+  int pf = kNoColumn, pl = -1;
+  if (nnz_[p] > nnzd_[p]) {
+    pf = idx_[off_[p] + nnzd_[p]];
+    pl = idx_[off_[p] + nnz_[p] - 1];
+  }
+  const bool pdense = first_[p] < nd_;
+
   for (int pass = 0; pass <= NMax && !added; ++pass) {
     const int m = m_;
     if (reuse_from < 0)
-      for (int s = 0; s < m; ++s) u_[s] = dotV(s, vp_, p);
+      for (int s = 0; s < m; ++s) u_[s] = disjoint(sid_[s], pdense, pf, pl) ? Scalar(0) : dotV(s, vp_, p);
     forwardRt(u_, e_, reuse_from < 0 ? 0 : reuse_from);  // e_ = ρ (the added factor column)
     bool reorthogonalised = false;
     for (int s = 0; s < m; ++s) r_[s] = e_[s];
