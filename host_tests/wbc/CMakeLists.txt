@@ -1,6 +1,7 @@
 # WBC host tests (firmware_lib/include/keel/wbc).
 keel_add_gtest(keel_wbc_geometry_test
   SOURCES convex_hull_test.cpp cop_test.cpp friction_test.cpp so3_test.cpp formulation_test.cpp col_piv_qr_test.cpp
+          task_projection_test.cpp
   LIBS keel::firmware keel::deterministic
   LABELS wbc)
 # Gait layer (wbc/gait): schedule, footstep rule, swing trajectories (issue 7, TRON1 stepping).

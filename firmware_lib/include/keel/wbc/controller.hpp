@@ -41,7 +41,7 @@
 //
 // Every formulation policy gets the same inputs (the rows of this tick, the contacts, the
 // regularisation and QP settings) and the same failure policy: its status (kAssemblyOverflow,
-// kQpFailed, kNonFiniteSolution, kNonFiniteModel) sends the tick to the fallback above, and the
+// kQpFailed, kNonFiniteSolution, kNonFiniteModel, kProjectionFailed) sends the tick to the fallback above, and the
 // inverse-dynamics clamp to s·τ_max applies to its (v̇, f) whether or not it has torque rows.
 #pragma once
 

@@ -22,6 +22,7 @@ enum class ControllerStatus : std::uint8_t {
   kNonFiniteSolution,    ///< the QP returned a non-finite point
   kStaleInput,           ///< q and v bitwise unchanged for more than max_stale_ticks ticks
   kBadLimits,            ///< torque_limits.scale not finite or outside (0, 1]
+  kProjectionFailed,     ///< WBIC/WBLC: M not positive definite, or a task's eigen-decomposition failed
 };
 
 inline const char* toString(ControllerStatus s) {
@@ -37,6 +38,7 @@ inline const char* toString(ControllerStatus s) {
     case ControllerStatus::kNonFiniteSolution: return "non_finite_solution";
     case ControllerStatus::kStaleInput: return "stale_input";
     case ControllerStatus::kBadLimits: return "bad_limits";
+    case ControllerStatus::kProjectionFailed: return "projection_failed";
   }
   return "unknown";
 }

@@ -52,8 +52,11 @@ class DynamicallyConsistentProjection {
 
   /// Add task rows A (R×NV; only the first `rows` used, rows with use[i] = false dropped) with
   /// targets b: q̈ ← q̈ + J̄_pre (b − A q̈), N ← N (I − J̄_pre J_pre).
+  /// False, with q̈, N and rank unchanged, when the eigen-decomposition of J_pre M⁻¹ J_preᵀ
+  /// reports no convergence (Eigen's tridiagonal QR gives up after 30·R sweeps; non-finite rows
+  /// end there too): the caller must not use the projection for this tick.
   template <int R, class MatA, class VecB, class Use>
-  void addTask(const MatA& A, const VecB& b, int rows, const Use& use) {
+  bool addTask(const MatA& A, const VecB& b, int rows, const Use& use) {
     Eigen::Matrix<S, R, NV> Jp;  // J_pre = A N (unused rows zero)
     Eigen::Matrix<S, R, 1> e;
     Jp.setZero();
@@ -67,6 +70,7 @@ class DynamicallyConsistentProjection {
     Eigen::Matrix<S, R, R> Lam = Jp * MJt;
     Lam = S(0.5) * (Lam + Lam.transpose()).eval();
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix<S, R, R>> es(Lam);
+    if (es.info() != Eigen::Success) return false;
     const auto& lam = es.eigenvalues();
     S lam0 = S(0);  // max_i A_i M⁻¹ A_iᵀ over the used rows (unprojected scale)
     for (int i = 0; i < rows; ++i) {
@@ -87,6 +91,7 @@ class DynamicallyConsistentProjection {
     // NV³ + NV²·R for forming I − J̄ J_pre and the product (G1: R = 3 … 29 against NV = 35).
     const Eigen::Matrix<S, NV, R> NJbar = N * Jbar;
     N.noalias() -= NJbar * Jp;
+    return true;
   }
 
  private:

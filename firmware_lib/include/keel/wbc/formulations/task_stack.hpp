@@ -57,7 +57,8 @@ void contactTargets(const Ctrl& c, const VecV& v, S kd, Eigen::Matrix<S, R, 1>& 
 }
 
 /// Runs the projection on c's rows, the contact rows with the damping kd [1/s] (contactTargets;
-/// v: measured velocity). False if M is not positive definite.
+/// v: measured velocity). False if M is not positive definite or a task's eigen-decomposition
+/// did not converge (DynamicallyConsistentProjection::addTask); the tasks after it are not added.
 template <class Ctrl, class VecV, typename S, int NV>
 bool projectTaskStack(const Ctrl& c, const VecV& v, S contact_kd, DynamicallyConsistentProjection<S, NV>& proj) {
   if (!proj.begin(c.data.M)) return false;
@@ -68,20 +69,21 @@ bool projectTaskStack(const Ctrl& c, const VecV& v, S contact_kd, DynamicallyCon
     contactMotionRows(c, u);
     Eigen::Matrix<S, kR, 1> b;
     contactTargets(c, v, contact_kd, b);
-    proj.template addTask<kR>(R.no_slip.A_v, b, R.no_slip.rows, u);
+    if (!proj.template addTask<kR>(R.no_slip.A_v, b, R.no_slip.rows, u)) return false;
   }
   auto add = [&](const auto& t) {
     constexpr int kR = std::decay_t<decltype(t)>::kRowsMax;
     RowUse<kR> u;
     for (int i = 0; i < t.rows; ++i) u.use[i] = t.weight[i] > S(0);
-    proj.template addTask<kR>(t.A_v, t.b, t.rows, u);
+    return proj.template addTask<kR>(t.A_v, t.b, t.rows, u);
   };
-  if (R.has_momentum) add(R.momentum);
-  if (R.has_com) add(R.com);
+  bool ok = true;
+  if (R.has_momentum) ok = ok && add(R.momentum);
+  if (R.has_com) ok = ok && add(R.com);
   for (int k = 0; k < Ctrl::Traits::kNFrameTasks; ++k)
-    if (R.has_frame[k]) add(R.frame[k]);
-  if (R.has_posture) add(R.posture);
-  return true;
+    if (R.has_frame[k]) ok = ok && add(R.frame[k]);
+  if (R.has_posture) ok = ok && add(R.posture);
+  return ok;
 }
 
 }  // namespace keel::wbc

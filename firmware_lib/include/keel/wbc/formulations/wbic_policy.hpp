@@ -55,7 +55,7 @@ class WbicPolicy {
 
   template <class Ctrl, class VecV, class Output>
   ControllerStatus solve(const Ctrl& c, const VecV& v, Output& out) {
-    if (!projectTaskStack(c, v, contact_kd, projection)) return ControllerStatus::kNonFiniteModel;
+    if (!projectTaskStack(c, v, contact_kd, projection)) return ControllerStatus::kProjectionFailed;
     if (!allFinite(projection.qdd)) return ControllerStatus::kNonFiniteSolution;
     const auto& R = c.rows;
     const auto& qdd = projection.qdd;

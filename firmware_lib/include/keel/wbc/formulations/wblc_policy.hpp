@@ -54,7 +54,7 @@ class WblcPolicy {
 
   template <class Ctrl, class VecV, class Output>
   ControllerStatus solve(const Ctrl& c, const VecV& v, Output& out) {
-    if (!projectTaskStack(c, v, contact_kd, projection)) return ControllerStatus::kNonFiniteModel;
+    if (!projectTaskStack(c, v, contact_kd, projection)) return ControllerStatus::kProjectionFailed;
     if (!allFinite(projection.qdd)) return ControllerStatus::kNonFiniteSolution;
     const auto& R = c.rows;
     const auto& qdd = projection.qdd;
