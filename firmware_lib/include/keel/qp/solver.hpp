@@ -65,8 +65,9 @@
 // (5) Accuracy: GI updates (z, μ) incrementally; when no constraint is violated, (1) is solved
 //     once more on the final W with one step of iterative refinement (skipped when the residual
 //     is already 1e-3 of the tolerance), and the iteration goes on if that cleaner point reveals
-//     a violation or a negative multiplier. When the whole call took ≤ 4 GI steps and the rows
-//     of W hold to 1e-3 of the tolerance, the incremental iterate is accepted as it is.
+//     a violation or a negative multiplier. When the whole call took ≤ 16 GI steps and the rows
+//     of W hold to 1e-2 of the tolerance, the incremental iterate is accepted as it is
+//     (finalize() verifies it against the data like any answer).
 // (6) Near-dependent rows (the `hard` family's near-duplicate friction rows, unloaded contacts
 //     with 5+ rows on 3 forces): the projection v_p − V S⁻¹Vᵀv_p is computed through the
 //     normal-equations factor, which squares cond(V). When it cancels (|dζ|² < 10⁻²|v_p|²) it

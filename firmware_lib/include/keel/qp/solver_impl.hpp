@@ -426,9 +426,13 @@ void KEEL_QP_CLS::forwardRt(const Scalar* u, Scalar* x, int first) const {
   // x[i−2], x[i−1] are subtracted after the dot over x[0:i−2]: the chain from x[i−1] is one
   // multiply, one subtract, one multiply, and the one through the dot's reduction spans three
   // rows. Standalone, m = 40: 1126 (division form) → 612 (one newest unknown apart) → 560 TSC
-  // cycles; m = 18: 452 → 240 → 204. The rounding differs from the division form (a reciprocal,
-  // another summation order); the results are deterministic all the same (the same operations on
-  // every target) and every fixture is still solved to its reference (host_tests/qp/README.md).
+  // cycles; m = 18: 452 → 240 → 204. Since 2026-12-17 the newest unknown's coefficient is divided
+  // by the diagonal beforehand, x[i] = (…)·(1/R_ii) − (R_{i−1,i}/R_ii)·x[i−1]: the chain from
+  // x[i−1] is one multiply and one subtract (switch instance 36, m ≈ 55: −0.5 µs of 32; every
+  // fixture still solved, hard's iterations mean 83.3 → 81.5). The rounding differs from the
+  // division form (a reciprocal, another summation order); the results are deterministic all the
+  // same (the same operations on every target) and every fixture is still solved to its
+  // reference (host_tests/qp/README.md).
   // With backR and solveLt below, keel-qp-bench --warm (min of 3 runs, pinned; the same
   // instructions per solve): traj median 16.4 → 14.1 µs, max 34.6 → 26.8; switch 18.1 → 15.1,
   // max 51.9 → 37.9; hard (cold) 254 → 201 (host_tests/qp/README.md).
@@ -441,7 +445,8 @@ void KEEL_QP_CLS::forwardRt(const Scalar* u, Scalar* x, int first) const {
   for (int i = first > 2 ? first : 2; i < m; ++i) {
     const Scalar* Ri = R_ + i * NMax;
     const Scalar rinv = Scalar(1) / Ri[i];
-    x[i] = (((u[i] - detail::dot(Ri, x, i - 2)) - Ri[i - 2] * x[i - 2]) - Ri[i - 1] * x[i - 1]) * rinv;
+    const Scalar c1 = Ri[i - 1] * rinv;  // off the chain: depends on R only
+    x[i] = ((u[i] - detail::dot(Ri, x, i - 2)) - Ri[i - 2] * x[i - 2]) * rinv - c1 * x[i - 1];
   }
 }
 
@@ -837,7 +842,7 @@ bool KEEL_QP_CLS::workingSetClean() const {
     if (!seq_[s] && mu_[s] < 0) return false;
     const Scalar b = signedRhs(sid_[s], ssg_[s]);
     const Scalar r = ssg_[s] * rowDot(sid_[s], z_) - b;
-    if (!(std::fabs(r) <= Scalar(1e-3) * tolp_ * (Scalar(1) + std::fabs(b)))) return false;
+    if (!(std::fabs(r) <= Scalar(1e-2) * tolp_ * (Scalar(1) + std::fabs(b)))) return false;
   }
   return true;
 }
@@ -1266,11 +1271,15 @@ Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, Resul
       }
       if (worst < bworst_) saveBest(worst);
       if (p < 0) {
-        // When the whole solve took at most four GI steps (the warm-start case), the incremental
-        // iterate is as good as a fresh solve if its working rows hold to three orders below
-        // tolerance and the signs are right. Otherwise (drift may have accumulated, and on
-        // ill-conditioned problems a small KKT residual does not mean a small error in z) re-solve
-        // (1) and look again.
+        // When the whole solve took at most 16 GI steps (the warm-start case, a contact switch
+        // included), the incremental iterate is as good as a fresh solve if its working rows hold
+        // to two orders below tolerance and the signs are right. Otherwise (drift may have
+        // accumulated, and on ill-conditioned problems a small KKT residual does not mean a small
+        // error in z) re-solve (1) and look again. (Until 2026-12-17: 4 steps, three orders.
+        // Measured on ../shared/qp: switch instance 36, 13 GI steps, no longer re-solved, 34.2 →
+        // 32.0 µs; max |z − z_ref| 3.6e-11 → 3.6e-11 (switch warm), 2.0e-11 → 5.5e-11 (single),
+        // max scaled KKT ≤ 2e-11 on every family; with 1e-1 instead of 1e-2 single's KKT grew
+        // to 1e-10 for no further gain. `hard` needs 80+ steps: unchanged.)
         // A W re-solved before in this solve is not re-solved again: that reproduces the iterate
         // GI already left from. In float, on nearly dependent rows (two near-parallel rows while
         // the G1's right foot unloads; which constraints they are was not identified), the
@@ -1281,7 +1290,7 @@ Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, Resul
         // tol_primal = 1e-5, while double solves the same data in 5–22 iterations). The
         // incremental iterate is then the answer if finalize() verifies it (below; otherwise the
         // status is a numerical failure, never an unverified optimum).
-        if (!refined && !(steps_total <= 4 && workingSetClean())) {
+        if (!refined && !(steps_total <= 16 && workingSetClean())) {
           const std::uint64_t sig = workingSetSignature();
           if (!resolvedBefore(sig)) {
             resolve();
