@@ -102,6 +102,8 @@
 //    combinations of W look violated, and GI swaps them in and out (forced-cap tick +11.8 %).
 //  * Keeping Vᵀv_p and the corrected ρ[0:k] after a re-orthogonalised partial step (the follow-up
 //    pass then redoes only rows k…): hard instance 76 ends in kNumericalFailure.
+//  * Pre-dividing the newest unknown's coefficient (as forwardRt does) in backR's 4×4 blocks:
+//    hard's iteration maximum 144 → 185; in solveLt: no faster.
 //
 // ── Semidefinite H ──────────────────────────────────────────────────────────────────────────
 // H must be positive definite. A Cholesky pivot (or diagonal entry of D) ≤ 100·ε·max_i H_ii
