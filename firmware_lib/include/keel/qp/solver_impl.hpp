@@ -1278,7 +1278,7 @@ Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, Resul
         // error in z) re-solve (1) and look again. (Until 2026-12-17: 4 steps, three orders.
         // Measured on ../shared/qp: switch instance 36, 13 GI steps, no longer re-solved, 34.2 →
         // 32.0 µs; max |z − z_ref| 3.6e-11 → 3.6e-11 (switch warm), 2.0e-11 → 5.5e-11 (single),
-        // max scaled KKT ≤ 2e-11 on every family; with 1e-1 instead of 1e-2 single's KKT grew
+        // max scaled KKT ≤ 3e-11 outside `hard`; with 1e-1 instead of 1e-2 single's KKT grew
         // to 1e-10 for no further gain. `hard` needs 80+ steps: unchanged.)
         // A W re-solved before in this solve is not re-solved again: that reproduces the iterate
         // GI already left from. In float, on nearly dependent rows (two near-parallel rows while
