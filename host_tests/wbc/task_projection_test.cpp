@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
-#include <keel/wbc/formulations/task_projection.hpp>
+#include <keel/wbc/formulations/task_stack.hpp>  // DynamicallyConsistentProjection, RowUse
 #include <limits>
 #include <random>
 
@@ -19,15 +19,11 @@ using MatV = Eigen::Matrix<double, kNv, kNv>;
 using VecV = Eigen::Matrix<double, kNv, 1>;
 using MatD = Eigen::MatrixXd;
 
+using keel::wbc::RowUse;
 template <int R>
-struct Use {
-  bool u[R];
-  bool operator[](int i) const { return u[i]; }
-};
-template <int R>
-Use<R> all(int rows) {
-  Use<R> s{};
-  for (int i = 0; i < R; ++i) s.u[i] = i < rows;
+RowUse<R> all(int rows) {
+  RowUse<R> s;
+  for (int i = 0; i < R; ++i) s.use[i] = i < rows;
   return s;
 }
 
@@ -98,7 +94,7 @@ TEST(TaskProjection, DependentRowsGetTheLeastSquaresCompromise) {
   A.row(1) = A.row(0);
   A.row(2).setConstant(std::numeric_limits<double>::quiet_NaN());
   const Eigen::Vector3d b(1.0, 3.0, 100.0);
-  Use<3> use{{true, true, false}};
+  RowUse<3> use = all<3>(2);  // rows 0 and 1
   Proj p;
   ASSERT_TRUE(p.begin(M));
   ASSERT_TRUE(p.addTask<3>(A, b, 3, use));

@@ -41,8 +41,9 @@
 //
 // Every formulation policy gets the same inputs (the rows of this tick, the contacts, the
 // regularisation and QP settings) and the same failure policy: its status (kAssemblyOverflow,
-// kQpFailed, kNonFiniteSolution, kNonFiniteModel, kProjectionFailed) sends the tick to the fallback above, and the
-// inverse-dynamics clamp to s·τ_max applies to its (v̇, f) whether or not it has torque rows.
+// kQpFailed, kNonFiniteSolution, kNonFiniteModel, kProjectionFailed) sends the tick to the
+// fallback above, and the inverse-dynamics clamp to s·τ_max applies to its (v̇, f) whether or not
+// it has torque rows.
 #pragma once
 
 #include <cmath>

@@ -77,13 +77,12 @@ bool projectTaskStack(const Ctrl& c, const VecV& v, S contact_kd, DynamicallyCon
     for (int i = 0; i < t.rows; ++i) u.use[i] = t.weight[i] > S(0);
     return proj.template addTask<kR>(t.A_v, t.b, t.rows, u);
   };
-  bool ok = true;
-  if (R.has_momentum) ok = ok && add(R.momentum);
-  if (R.has_com) ok = ok && add(R.com);
+  if (R.has_momentum && !add(R.momentum)) return false;
+  if (R.has_com && !add(R.com)) return false;
   for (int k = 0; k < Ctrl::Traits::kNFrameTasks; ++k)
-    if (R.has_frame[k]) ok = ok && add(R.frame[k]);
-  if (R.has_posture) ok = ok && add(R.posture);
-  return ok;
+    if (R.has_frame[k] && !add(R.frame[k])) return false;
+  if (R.has_posture && !add(R.posture)) return false;
+  return true;
 }
 
 }  // namespace keel::wbc
