@@ -33,6 +33,14 @@ keel_add_gtest(keel_wbc_controller_faults_test
   SOURCES controller_faults_test.cpp
   LIBS keel::firmware keel::deterministic keel_wbc_mock_controllers
   LABELS wbc)
+# WBIC/WBLC: a failed task projection (indefinite M) → kProjectionFailed and the fallback law.
+if(TARGET keel_qp)
+  keel_add_gtest(keel_wbc_projection_status_test
+    SOURCES projection_status_test.cpp
+    LIBS keel::firmware keel::qp keel::deterministic
+    LABELS wbc)
+  target_include_directories(keel_wbc_projection_status_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+endif()
 
 # With the generated G1 dynamics and the QP solver: full controller ticks.
 if(TARGET keel_g1 AND TARGET keel_qp)

@@ -10,7 +10,10 @@
 
 namespace keel::test {
 
-template <int EffortLimit>
+/// EffortLimit: τ_max of both joints [N·m]. IndefiniteMassAbove > 0: M(7, 7) is negated while
+/// the second joint is beyond IndefiniteMassAbove/10 rad (M finite and symmetric but not positive
+/// definite: a corrupted model that no input check can see, for the WBIC/WBLC projection status).
+template <int EffortLimit, int IndefiniteMassAbove = 0>
 struct MockRobotT {
   static constexpr int kNj = 2, kNv = 8, kNq = 9;
   static constexpr int kNumContacts = 2, kNumContactGroups = 2;
@@ -43,6 +46,7 @@ struct MockRobotT {
       for (int j = 0; j < kNv; ++j) B(i, j) = S(0.1) * sin(S(i + 2 * j) + q[7] + S(0.5) * q[8]);
     d.M = B * B.transpose() + S(2) * Eigen::Matrix<S, kNv, kNv>::Identity();
     d.M.template topLeftCorner<3, 3>() += S(kTotalMass) * Eigen::Matrix<S, 3, 3>::Identity();
+    if (IndefiniteMassAbove > 0 && q[8] > S(IndefiniteMassAbove) / S(10)) d.M(7, 7) = -d.M(7, 7);
     for (int i = 0; i < kNv; ++i) d.nle[i] = S(0.3) * cos(S(i) + q[7]) + S(0.01) * v[i] * v[i];
     d.nle[2] += S(kTotalMass * 9.81);
     for (int f = 0; f < kNumFrames; ++f) {
@@ -80,5 +84,7 @@ struct MockRobotT {
 /// Limits high enough for the equality-only test solver; MockRobotWeak's make it clamp.
 using MockRobot = MockRobotT<1000>;
 using MockRobotWeak = MockRobotT<5>;
+/// M indefinite while q[8] > 0.5 rad (projection_status_test.cpp).
+using MockRobotIndefinite = MockRobotT<1000, 5>;
 
 }  // namespace keel::test
