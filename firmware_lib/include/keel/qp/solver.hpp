@@ -104,6 +104,10 @@
 //    pass then redoes only rows k…): hard instance 76 ends in kNumericalFailure.
 //  * Pre-dividing the newest unknown's coefficient (as forwardRt does) in backR's 4×4 blocks:
 //    hard's iteration maximum 144 → 185; in solveLt: no faster.
+//  * A crash start for cold solves (every row violated at the equality-constrained minimum added
+//    at once, signs repaired, then GI): hard's median −25 % at best, but its maximum rises (280 →
+//    303…408 µs) and three rounds return two hard instances wrong (3e-3). With hard's own final W
+//    as the guess a solve takes 21 µs median: the cost is GI's search for W, not the algebra.
 //
 // ── Semidefinite H ──────────────────────────────────────────────────────────────────────────
 // H must be positive definite. A Cholesky pivot (or diagonal entry of D) ≤ 100·ε·max_i H_ii
