@@ -17,6 +17,11 @@
 // — has only round-off eigenvalues, ~1e-16·λ₀, and they were kept and inverted: q̈ ~ 1e14 on the
 // G1 at the single-leg lift-off, WBIC and WBLC failed there.)
 // Fixed-size throughout: R is the task's compile-time row capacity (unused rows are zero).
+// (One eigensolver type of run-time size in fixed NV×NV storage for every R, instead of one
+// fixed-size instantiation per R, was measured on 2026-12-17: instantiate_g1_selectable.cpp
+// 108 → 73…92 s with GCC 12, 61 → 50 s with clang 14, the same keel-sim outcomes and metrics,
+// but +1.5 % (WBIC) and +4.7 % (WBLC) instructions per stand tick, mostly in the eigensolver's
+// QR sweeps on run-time sizes. The tick is what ships, so the fixed sizes were kept.)
 #pragma once
 
 #include <Eigen/Cholesky>
