@@ -255,7 +255,7 @@ TEST(G1Formulations, WbicProjectionRespectsPriorities) {
   // the posture (29 rows in the remaining 17 dimensions) is not achievable: nonzero residual
   EXPECT_GT((R.posture.A_v * qdd - R.posture.b).norm(), 1e-6);
   // N spans the remaining freedom: J_c N = 0
-  const Eigen::Matrix<double, 12, kNv> JcN = R.no_slip.A_v * c->policy().projection.N;
+  const Eigen::Matrix<double, 12, kNv> JcN = R.no_slip.A_v * c->policy().projection.nullSpaceProjector();
   EXPECT_LT(JcN.cwiseAbs().maxCoeff(), 1e-9);
   // the relaxation only corrects the floating base: joint accelerations are q̈_cmd's
   EXPECT_EQ((c->output().vdot.tail<kNj>() - qdd.tail<kNj>()).cwiseAbs().maxCoeff(), 0.0);

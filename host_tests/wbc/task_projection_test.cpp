@@ -3,7 +3,8 @@
 // inverses: J̄ = M⁻¹Aᵀ(A M⁻¹ Aᵀ)⁻¹ for full-rank rows, N = I − J̄A, the priorities (a lower task
 // never changes a higher one's result), the pseudo-inverse on dependent rows (least squares, not
 // a basic solution: duplicated rows with targets 1 and 3 give 2), and the failure contract: M not
-// positive definite → begin() false; a non-finite row → addTask() false with q̈, N, rank unchanged.
+// positive definite → begin() false; a non-finite row → addTask() false with q̈, P = N M⁻¹, rank
+// unchanged; and P = N M⁻¹ symmetric (the identity the projection's products rest on).
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -63,7 +64,9 @@ TEST(TaskProjection, MatchesTheDefinitionAndKeepsPriorities) {
     const MatD Mi = MatD(M).inverse();
     const MatD Jbar1 = Mi * MatD(A1).transpose() * (MatD(A1) * Mi * MatD(A1).transpose()).inverse();
     EXPECT_LT((VecV(p.qdd) - Jbar1 * b1).cwiseAbs().maxCoeff(), 1e-10);
-    EXPECT_LT((MatD(p.N) - referenceN(M, A1)).cwiseAbs().maxCoeff(), 1e-10);
+    EXPECT_LT((MatD(p.nullSpaceProjector()) - referenceN(M, A1)).cwiseAbs().maxCoeff(), 1e-10);
+    EXPECT_LT((MatD(p.P) - referenceN(M, A1) * Mi).cwiseAbs().maxCoeff(), 1e-10);  // P = N M⁻¹
+    EXPECT_TRUE(p.P == p.P.transpose());
     EXPECT_EQ(p.rank, 2);
     ASSERT_TRUE(p.addTask<3>(A2, b2, 3, all<3>(3)));
     // 2 + 3 ≤ 7 generic rows: both tasks are met, and N is the projector of the stacked rows
@@ -71,7 +74,9 @@ TEST(TaskProjection, MatchesTheDefinitionAndKeepsPriorities) {
     EXPECT_LT((A2 * p.qdd - b2).cwiseAbs().maxCoeff(), 1e-10);
     MatD A12(5, kNv);
     A12 << MatD(A1), MatD(A2);
-    EXPECT_LT((MatD(p.N) - referenceN(M, A12)).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_LT((MatD(p.nullSpaceProjector()) - referenceN(M, A12)).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_LT((MatD(p.P) - referenceN(M, A12) * Mi).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_TRUE(p.P == p.P.transpose());
     EXPECT_EQ(p.rank, 5);
     // a third task that contradicts the first (the same rows, other targets) lies entirely in the
     // span of the higher tasks: nothing changes, no rank is added
@@ -125,13 +130,13 @@ TEST(TaskProjection, ANonFiniteRowFailsAndLeavesTheProjectionUnchanged) {
     ASSERT_TRUE(p.begin(M));
     ASSERT_TRUE(p.addTask<2>(A1, b1, 2, all<2>(2)));
     const VecV qdd = p.qdd;
-    const MatV N = p.N;
+    const MatV P = p.P;
     auto A2 = randomRows<2>(rng);
     A2(1, 3) = bad;
     EXPECT_FALSE(p.addTask<2>(A2, b1, 2, all<2>(2))) << bad;
     EXPECT_EQ(p.rank, 2);
     EXPECT_TRUE(p.qdd == qdd);  // bitwise: not touched
-    EXPECT_TRUE(p.N == N);
+    EXPECT_TRUE(p.P == P);
   }
 }
 

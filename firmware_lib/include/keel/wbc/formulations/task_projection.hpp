@@ -7,6 +7,9 @@
 //   J_i|pre = J_i N_{i−1}
 //   q̈_i = q̈_{i−1} + J̄_i|pre (ẍ_i − J̇_i q̇ − J_i q̈_{i−1}),   N_i = N_{i−1}(I − J̄_i|pre J_i|pre)
 //
+// Computed through P_i = N_i M⁻¹ (symmetric) instead of N_i: P_i = P_{i−1} − J̄_i|pre (P_{i−1}J_iᵀ)ᵀ,
+// J̄_i|pre = P_{i−1}J_iᵀ Λ_i⁺, Λ_i = J_i P_{i−1} J_iᵀ (addTask()).
+//
 // A task arrives as rows A q̈ = b (b = ẍ_des − J̇ q̇, the TaskRows / ConstraintRows of common.hpp);
 // rows of zero weight are left out. (J M⁻¹ Jᵀ)⁺ is the pseudo-inverse of an R×R symmetric
 // positive semidefinite matrix by a fixed-size eigen-decomposition, eigenvalues below
@@ -38,8 +41,10 @@ class DynamicallyConsistentProjection {
   using VecV = Eigen::Matrix<S, NV, 1>;
 
   S rel_threshold = S(1e-8);  ///< eigenvalues of J_pre M⁻¹ J_preᵀ below this × λ₀ are dropped
-  MatV Minv;   ///< M⁻¹
-  MatV N;      ///< null-space projector of the tasks so far
+  MatV Minv;   ///< M⁻¹ (NV×NV)
+  /// P = N M⁻¹ (NV×NV, symmetric positive semidefinite): the inverse inertia projected on the
+  /// null space of the tasks so far (N the dynamically consistent null-space projector).
+  MatV P;
   VecV qdd;    ///< q̈_cmd so far [m/s², rad/s²]
   int rank = 0;  ///< total rank used so far
 
@@ -47,60 +52,132 @@ class DynamicallyConsistentProjection {
   bool begin(const MatV& M) {
     llt_.compute(M);
     if (llt_.info() != Eigen::Success) return false;
-    Minv.setIdentity();
-    llt_.solveInPlace(Minv);
-    N.setIdentity();
+    M_ = M;
+    // M⁻¹ = L⁻ᵀL⁻¹ from the Cholesky factor M = L Lᵀ: L⁻¹ by forward substitution on its lower
+    // triangle (NV³/6 multiply-adds), then the lower triangle of L⁻ᵀL⁻¹ (NV³/6), mirrored;
+    // a solve against the identity would be NV³ (two full triangular solves).
+    const MatV& L = llt_.matrixLLT();  // its lower triangle holds L
+    MatV Li = MatV::Zero();
+    for (int j = 0; j < NV; ++j) {
+      Li(j, j) = S(1) / L(j, j);
+      for (int i = j + 1; i < NV; ++i) {
+        S acc = S(0);
+        for (int k = j; k < i; ++k) acc += L(i, k) * Li(k, j);
+        Li(i, j) = -acc / L(i, i);
+      }
+    }
+    for (int j = 0; j < NV; ++j)
+      for (int i = j; i < NV; ++i) {
+        S acc = S(0);
+        for (int k = i; k < NV; ++k) acc += Li(k, i) * Li(k, j);
+        Minv(i, j) = acc;
+        Minv(j, i) = acc;
+      }
+    P = Minv;
     qdd.setZero();
     rank = 0;
     return true;
   }
 
+  /// N = P M (NV×NV): the null-space projector of the tasks so far (for checks and logs; the
+  /// projection itself never forms it).
+  MatV nullSpaceProjector() const { return P * M_; }
+
   /// Add task rows A (R×NV; only the first `rows` used, rows with use[i] = false dropped) with
-  /// targets b: q̈ ← q̈ + J̄_pre (b − A q̈), N ← N (I − J̄_pre J_pre).
-  /// False, with q̈, N and rank unchanged, when the eigen-decomposition of J_pre M⁻¹ J_preᵀ
-  /// reports no convergence (Eigen's tridiagonal QR gives up after 30·R sweeps; non-finite rows
-  /// end there too): the caller must not use the projection for this tick.
+  /// targets b: q̈ ← q̈ + J̄_pre (b − A q̈), P ← P − J̄_pre J_pre M⁻¹.
+  /// False, with q̈, P and rank unchanged, when J_pre M⁻¹ J_preᵀ is not finite or its
+  /// eigen-decomposition reports no convergence: the caller must not use the projection for
+  /// this tick.
+  ///
+  /// The products go through P instead of N (Khatib's projected inertia; the identity
+  /// M⁻¹Nᵀ = N M⁻¹, i.e. P symmetric, holds for every dynamically consistent N):
+  ///   M⁻¹J_preᵀ = M⁻¹Nᵀ Aᵀ = P Aᵀ,   Λ = J_pre M⁻¹ J_preᵀ = A P Aᵀ (N idempotent),
+  ///   J̄_pre = P Aᵀ Λ⁺,   N J̄_pre = J̄_pre,   so  P' = N' M⁻¹ = P − J̄_pre (P Aᵀ)ᵀ.
+  /// J_pre = A N itself is never formed, and A enters only through its non-zeros (a posture row
+  /// has one, a contact row 12 of 35 on the G1): per task NV·nnz(A) for P Aᵀ and R·nnz(A) for Λ,
+  /// then the R×R eigen-decomposition, and with k kept eigenvalues NV·R·k for J̄'s factors and
+  /// NV²·k/2 for the symmetric update of P (its lower triangle, mirrored: P stays exactly
+  /// symmetric). Before 2026-12-17 the
+  /// projection kept N and formed J_pre = A N, M⁻¹J_preᵀ, N J̄ and N (I − J̄ J_pre) densely,
+  /// 4·NV²·R multiply-adds per task (host_tests/sim/README.md "WBIC and WBLC").
   template <int R, class MatA, class VecB, class Use>
   bool addTask(const MatA& A, const VecB& b, int rows, const Use& use) {
-    Eigen::Matrix<S, R, NV> Jp;  // J_pre = A N (unused rows zero)
-    Eigen::Matrix<S, R, 1> e;
-    Jp.setZero();
+    Eigen::Matrix<S, NV, R> MJt;  // M⁻¹ J_preᵀ = P Aᵀ (unused rows' columns zero)
+    Eigen::Matrix<S, R, 1> e;     // b − A q̈
+    int nz[R][NV];                // column indices of row i's non-zeros (a NaN is a non-zero)
+    int nnz[R];
+    MJt.setZero();
     e.setZero();
-    for (int i = 0; i < rows; ++i) {
-      if (!use[i]) continue;
-      Jp.row(i).noalias() = A.row(i) * N;
-      e[i] = b[i] - (A.row(i) * qdd).value();
-    }
-    const Eigen::Matrix<S, NV, R> MJt = Minv * Jp.transpose();
-    Eigen::Matrix<S, R, R> Lam = Jp * MJt;
-    Lam = S(0.5) * (Lam + Lam.transpose()).eval();
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<S, R, R>> es(Lam);
-    if (es.info() != Eigen::Success) return false;
-    const auto& lam = es.eigenvalues();
     S lam0 = S(0);  // max_i A_i M⁻¹ A_iᵀ over the used rows (unprojected scale)
-    for (int i = 0; i < rows; ++i) {
-      if (!use[i]) continue;
-      const S li = (A.row(i) * Minv * A.row(i).transpose()).value();
+    for (int i = 0; i < R; ++i) {
+      nnz[i] = 0;
+      if (i >= rows || !use[i]) continue;
+      for (int k = 0; k < NV; ++k)
+        if (A(i, k) != S(0)) nz[i][nnz[i]++] = k;
+      S ei = b[i], li = S(0);
+      for (int t = 0; t < nnz[i]; ++t) {
+        const int k = nz[i][t];
+        const S a = A(i, k);
+        MJt.col(i) += a * P.col(k);
+        ei -= a * qdd[k];
+        S mk = S(0);
+        for (int u = 0; u < nnz[i]; ++u) mk += Minv(k, nz[i][u]) * A(i, nz[i][u]);
+        li += a * mk;
+      }
+      e[i] = ei;
       lam0 = li > lam0 ? li : lam0;
     }
-    Eigen::Matrix<S, R, 1> inv;
-    for (int k = 0; k < R; ++k) {
-      const bool keep = lam0 > S(0) && lam[k] > rel_threshold * lam0;
-      inv[k] = keep ? S(1) / lam[k] : S(0);
-      rank += keep ? 1 : 0;
+    Eigen::Matrix<S, R, R> Lam = Eigen::Matrix<S, R, R>::Zero();  // A P Aᵀ
+    for (int i = 0; i < R; ++i)
+      for (int j = 0; j < R; ++j) {
+        S l = S(0);
+        for (int t = 0; t < nnz[i]; ++t) l += A(i, nz[i][t]) * MJt(nz[i][t], j);
+        Lam(i, j) = l;
+      }
+    Lam = S(0.5) * (Lam + Lam.transpose()).eval();
+    if (!Lam.allFinite()) return false;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<S, R, R>> es(Lam);
+    if (es.info() != Eigen::Success) return false;
+    // Λ⁺ = Σ_t v_t v_tᵀ/λ_t over the kept eigenpairs, so with g_t = M⁻¹J_preᵀ v_t (NV):
+    //   J̄_pre e = Σ_t g_t (v_tᵀe)/λ_t,   J̄_pre (M⁻¹J_preᵀ)ᵀ = Σ_t g_t g_tᵀ/λ_t,
+    // NV·R·k + NV²·k/2 multiply-adds for k kept of R (the G1 posture task: k ≈ 17 of 29 rows),
+    // instead of forming Λ⁺ (R³) and J̄_pre (NV·R²).
+    const auto& lam = es.eigenvalues();
+    const auto& Vec = es.eigenvectors();
+    Eigen::Matrix<S, NV, R> G;  // g_t, t < kept
+    S sc[R];                    // 1/λ_t
+    S w[R];                     // (v_tᵀe)/λ_t
+    int kept = 0;
+    for (int c = 0; c < R; ++c) {
+      if (!(lam0 > S(0) && lam[c] > rel_threshold * lam0)) continue;
+      G.col(kept).noalias() = MJt * Vec.col(c);
+      sc[kept] = S(1) / lam[c];
+      w[kept] = Vec.col(c).dot(e) * sc[kept];
+      ++kept;
     }
-    const Eigen::Matrix<S, R, R> Lpinv = es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose();
-    const Eigen::Matrix<S, NV, R> Jbar = MJt * Lpinv;
-    qdd.noalias() += Jbar * e;
-    // N ← N (I − J̄ J_pre) = N − (N J̄) J_pre: a rank-R update, 2·NV²·R multiply-adds instead of
-    // NV³ + NV²·R for forming I − J̄ J_pre and the product (G1: R = 3 … 29 against NV = 35).
-    const Eigen::Matrix<S, NV, R> NJbar = N * Jbar;
-    N.noalias() -= NJbar * Jp;
+    for (int i = 0; i < NV; ++i) {
+      S acc = S(0);
+      for (int t = 0; t < kept; ++t) acc += G(i, t) * w[t];
+      qdd[i] += acc;
+    }
+    for (int j = 0; j < NV; ++j) {
+      S h[R];
+      for (int t = 0; t < kept; ++t) h[t] = G(j, t) * sc[t];
+      for (int i = j; i < NV; ++i) {
+        S acc = S(0);
+        for (int t = 0; t < kept; ++t) acc += G(i, t) * h[t];
+        P(i, j) -= acc;
+      }
+    }
+    for (int j = 1; j < NV; ++j)
+      for (int i = 0; i < j; ++i) P(i, j) = P(j, i);
+    rank += kept;
     return true;
   }
 
  private:
   Eigen::LLT<MatV> llt_;
+  MatV M_;
 };
 
 }  // namespace keel::wbc
