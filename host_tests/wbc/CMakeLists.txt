@@ -39,7 +39,6 @@ if(TARGET keel_qp)
     SOURCES projection_status_test.cpp
     LIBS keel::firmware keel::qp keel::deterministic
     LABELS wbc)
-  target_include_directories(keel_wbc_projection_status_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
 
 # With the generated G1 dynamics and the QP solver: full controller ticks.

@@ -52,7 +52,6 @@ class DynamicallyConsistentProjection {
   bool begin(const MatV& M) {
     llt_.compute(M);
     if (llt_.info() != Eigen::Success) return false;
-    M_ = M;
     // M⁻¹ = L⁻ᵀL⁻¹ from the Cholesky factor M = L Lᵀ: L⁻¹ by forward substitution on its lower
     // triangle (NV³/6 multiply-adds), then the lower triangle of L⁻ᵀL⁻¹ (NV³/6), mirrored;
     // a solve against the identity would be NV³ (two full triangular solves).
@@ -79,9 +78,9 @@ class DynamicallyConsistentProjection {
     return true;
   }
 
-  /// N = P M (NV×NV): the null-space projector of the tasks so far (for checks and logs; the
-  /// projection itself never forms it).
-  MatV nullSpaceProjector() const { return P * M_; }
+  /// N = P M (NV×NV, M = L Lᵀ from the factor of begin()): the null-space projector of the tasks
+  /// so far (for checks and logs; the projection itself never forms it).
+  MatV nullSpaceProjector() const { return P * llt_.reconstructedMatrix(); }
 
   /// Add task rows A (R×NV; only the first `rows` used, rows with use[i] = false dropped) with
   /// targets b: q̈ ← q̈ + J̄_pre (b − A q̈), P ← P − J̄_pre J_pre M⁻¹.
@@ -97,9 +96,9 @@ class DynamicallyConsistentProjection {
   /// has one, a contact row 12 of 35 on the G1): per task NV·nnz(A) for P Aᵀ and R·nnz(A) for Λ,
   /// then the R×R eigen-decomposition, and with k kept eigenvalues NV·R·k for J̄'s factors and
   /// NV²·k/2 for the symmetric update of P (its lower triangle, mirrored: P stays exactly
-  /// symmetric). Before 2026-12-17 the
-  /// projection kept N and formed J_pre = A N, M⁻¹J_preᵀ, N J̄ and N (I − J̄ J_pre) densely,
-  /// 4·NV²·R multiply-adds per task (host_tests/sim/README.md "WBIC and WBLC").
+  /// symmetric). Before 2026-12-17 the projection kept N and formed J_pre = A N, M⁻¹J_preᵀ, N J̄
+  /// and N (I − J̄ J_pre) densely, 4·NV²·R multiply-adds per task (host_tests/sim/README.md
+  /// "WBIC and WBLC").
   template <int R, class MatA, class VecB, class Use>
   bool addTask(const MatA& A, const VecB& b, int rows, const Use& use) {
     Eigen::Matrix<S, NV, R> MJt;  // M⁻¹ J_preᵀ = P Aᵀ (unused rows' columns zero)
@@ -127,7 +126,7 @@ class DynamicallyConsistentProjection {
       e[i] = ei;
       lam0 = li > lam0 ? li : lam0;
     }
-    Eigen::Matrix<S, R, R> Lam = Eigen::Matrix<S, R, R>::Zero();  // A P Aᵀ
+    Eigen::Matrix<S, R, R> Lam;  // A P Aᵀ (every entry assigned below)
     for (int i = 0; i < R; ++i)
       for (int j = 0; j < R; ++j) {
         S l = S(0);
@@ -177,7 +176,6 @@ class DynamicallyConsistentProjection {
 
  private:
   Eigen::LLT<MatV> llt_;
-  MatV M_;
 };
 
 }  // namespace keel::wbc
