@@ -83,6 +83,17 @@ if(KEEL_BUILD_TESTS OR KEEL_BUILD_TARGET_TESTS)
   enable_testing()
   add_subdirectory(host_tests)
 endif()
+# The sanitizer tree leaves the benchmarks and instruction-count tools out of `all`: no test runs
+# them there, and instrumented timings and counts are not the product's (~27 s of compile CPU).
+# `cmake --build build-asan --target <name>` still builds one.
+if(KEEL_SANITIZE)
+  foreach(tool keel_qp_gbench keel_dynamics_bench keel_dynamics_count keel_loop_bench keel_wbc_tick_timing
+               keel_g1_tick_count)
+    if(TARGET ${tool})
+      set_target_properties(${tool} PROPERTIES EXCLUDE_FROM_ALL TRUE)
+    endif()
+  endforeach()
+endif()
 option(KEEL_FUZZ "Build the libFuzzer targets (clang; host_tests/fuzz/README.md)" OFF)
 set(KEEL_FUZZ_REPLAY_DIR "" CACHE PATH "Build + parity-test the generator inputs a fuzz run accepted")
 if(KEEL_FUZZ OR KEEL_FUZZ_REPLAY_DIR)

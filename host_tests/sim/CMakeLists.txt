@@ -150,6 +150,29 @@ if(TARGET keel-sim)
   add_test(NAME keel_fault_late_contact_50ms COMMAND keel-sim --robot g1 --scenario single_leg --set hold=1
            --set fault=late_contact --set fault_time=5.06 --set fault_value=0.01 --set fault_ticks=50)
   set_tests_properties(keel_fault_late_contact_50ms PROPERTIES LABELS "sim;fault" TIMEOUT 300)
+
+  # Where `./keel test` runs the closed-loop scenarios (README "In CI"). The sanitizer tree runs
+  # this subset under ASan + UBSan: every fault injection, the command-line refusals, and one
+  # scenario per controller path (G1 weighted QP in stand, push, hand reach, model mismatch,
+  # single precision; single_leg, the contact switch, under each of the five formulations; the
+  # gait layer on the TRON1). The others carry the label sanitizer_skip: they run in build/, the
+  # GCC Release tree with the deterministic flags (the code that ships; 3-4x faster than the
+  # clang -O1 sanitizer tree), and the sanitizer tree leaves them out.
+  set(sanitized keel_sim_stand keel_sim_push_90 keel_sim_hand_reach keel_sim_mismatch_0 keel_sim_float_push_0
+                keel_sim_single_leg keel_sim_hqp_single_leg keel_sim_wbic_single_leg keel_sim_wblc_single_leg
+                keel_sim_momentum_single_leg keel_sim_tron1_push_left)
+  get_property(tests DIRECTORY PROPERTY TESTS)
+  foreach(t IN LISTS sanitized)  # a renamed test must not drop out of the subset unnoticed
+    if(NOT t IN_LIST tests AND (TARGET keel_tron1 OR NOT t MATCHES "tron1"))
+      message(FATAL_ERROR "host_tests/sim: sanitizer subset names ${t}, which is no test")
+    endif()
+  endforeach()
+  foreach(t IN LISTS tests)
+    if(t MATCHES "^keel_sim_" AND NOT t MATCHES "^keel_sim_rejects_" AND NOT t IN_LIST sanitized)
+      get_test_property(${t} LABELS labels)
+      set_tests_properties(${t} PROPERTIES LABELS "${labels};sanitizer_skip")
+    endif()
+  endforeach()
 endif()
 
 # keel-record-ticks: re-records the controller-tick sequences the firmware images replay
