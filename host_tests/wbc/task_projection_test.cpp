@@ -9,6 +9,7 @@
 
 #include <Eigen/Dense>
 #include <keel/wbc/formulations/task_stack.hpp>  // DynamicallyConsistentProjection, RowUse
+#include <cstring>
 #include <limits>
 #include <random>
 
@@ -110,6 +111,39 @@ TEST(TaskProjection, DependentRowsGetTheLeastSquaresCompromise) {
   const MatD Mi = MatD(M).inverse();
   const MatD qref = Mi * a.transpose() * (2.0 / (a * Mi * a.transpose())(0, 0));
   EXPECT_LT((MatD(p.qdd) - qref).cwiseAbs().maxCoeff(), 1e-10);
+}
+
+// begin()'s M⁻¹ is written as vectorisable axpy loops whose every entry sums in the order of the
+// dot-product form (task_projection.hpp); that order is the determinism contract across targets.
+// Reference: the dot products themselves, from the same factor L (Eigen's LLT of M).
+TEST(TaskProjection, InverseInertiaIsBitwiseTheDotProductForm) {
+  std::mt19937 rng(41);
+  for (int trial = 0; trial < 200; ++trial) {
+    VecV d;  // spread the scales: M = D M₀ D stays SPD
+    for (int i = 0; i < kNv; ++i) d[i] = std::pow(10.0, i % 4 - 2);
+    const MatV M = d.asDiagonal() * randomSpd(rng) * d.asDiagonal();
+    Proj proj;
+    ASSERT_TRUE(proj.begin(M));
+    const Eigen::LLT<MatV> llt(M);
+    const MatV& L = llt.matrixLLT();
+    MatV Li = MatV::Zero();
+    for (int j = 0; j < kNv; ++j) {
+      Li(j, j) = 1.0 / L(j, j);
+      for (int i = j + 1; i < kNv; ++i) {
+        double acc = 0.0;
+        for (int k = j; k < i; ++k) acc += L(i, k) * Li(k, j);
+        Li(i, j) = -acc / L(i, i);
+      }
+    }
+    for (int j = 0; j < kNv; ++j)
+      for (int i = j; i < kNv; ++i) {
+        double acc = 0.0;
+        for (int k = i; k < kNv; ++k) acc += Li(k, i) * Li(k, j);
+        ASSERT_EQ(std::memcmp(&acc, &proj.Minv(i, j), sizeof acc), 0) << trial << ": (" << i << ", " << j << ")";
+        ASSERT_EQ(std::memcmp(&acc, &proj.Minv(j, i), sizeof acc), 0) << trial << ": (" << j << ", " << i << ")";
+      }
+    ASSERT_EQ(std::memcmp(proj.P.data(), proj.Minv.data(), sizeof(MatV)), 0);
+  }
 }
 
 TEST(TaskProjection, RefusesANonPositiveDefiniteMassMatrix) {

@@ -52,26 +52,37 @@ class DynamicallyConsistentProjection {
   bool begin(const MatV& M) {
     llt_.compute(M);
     if (llt_.info() != Eigen::Success) return false;
-    // M⁻¹ = L⁻ᵀL⁻¹ from the Cholesky factor M = L Lᵀ: L⁻¹ by forward substitution on its lower
-    // triangle (NV³/6 multiply-adds), then the lower triangle of L⁻ᵀL⁻¹ (NV³/6), mirrored;
-    // a solve against the identity would be NV³ (two full triangular solves).
+    // M⁻¹ = L⁻ᵀL⁻¹ from the Cholesky factor M = L Lᵀ, in NV³/3 multiply-adds (a solve against
+    // the identity would be NV³, two full triangular solves). Both halves are written as axpy
+    // loops over contiguous columns, which the compiler vectorises lane-wise; each entry still
+    // accumulates its products in the order of the dot-product form
+    //   (L⁻¹)ᵢⱼ = −(Σ_{k=j}^{i−1} Lᵢₖ (L⁻¹)ₖⱼ) / Lᵢᵢ,   (M⁻¹)ᵢⱼ = Σ_{k≥i} (L⁻¹)ₖᵢ (L⁻¹)ₖⱼ  (i ≥ j),
+    // k ascending from a zero accumulator, so the result is bitwise that of the dot products.
+    // Lit holds L⁻ᵀ (column k = row k of L⁻¹, contiguous for the second half).
     const MatV& L = llt_.matrixLLT();  // its lower triangle holds L
-    MatV Li = MatV::Zero();
+    MatV Lit;
     for (int j = 0; j < NV; ++j) {
-      Li(j, j) = S(1) / L(j, j);
-      for (int i = j + 1; i < NV; ++i) {
-        S acc = S(0);
-        for (int k = j; k < i; ++k) acc += L(i, k) * Li(k, j);
-        Li(i, j) = -acc / L(i, i);
+      S t[NV];  // t_i = Σ_{k<i} L_ik (L⁻¹)_kj so far, i > k
+      for (int i = j; i < NV; ++i) t[i] = S(0);
+      for (int k = j; k < NV; ++k) {
+        const S x = k == j ? S(1) / L(j, j) : -t[k] / L(k, k);  // (L⁻¹)_kj
+        Lit(j, k) = x;
+        const S* __restrict Lk = L.data() + k * NV;
+        for (int i = k + 1; i < NV; ++i) t[i] += Lk[i] * x;
       }
     }
     for (int j = 0; j < NV; ++j)
-      for (int i = j; i < NV; ++i) {
-        S acc = S(0);
-        for (int k = i; k < NV; ++k) acc += Li(k, i) * Li(k, j);
-        Minv(i, j) = acc;
-        Minv(j, i) = acc;
+      for (int i = j; i < NV; ++i) Minv(i, j) = S(0);
+    for (int k = 0; k < NV; ++k) {
+      const S* __restrict lk = Lit.data() + k * NV;  // row k of L⁻¹: (L⁻¹)_ki = lk[i], i ≤ k
+      for (int j = 0; j <= k; ++j) {
+        const S s = lk[j];
+        S* __restrict mj = Minv.data() + j * NV;
+        for (int i = j; i <= k; ++i) mj[i] += lk[i] * s;
       }
+    }
+    for (int j = 0; j < NV; ++j)
+      for (int i = j + 1; i < NV; ++i) Minv(j, i) = Minv(i, j);
     P = Minv;
     qdd.setZero();
     rank = 0;
@@ -154,19 +165,25 @@ class DynamicallyConsistentProjection {
       w[kept] = Vec.col(c).dot(e) * sc[kept];
       ++kept;
     }
-    for (int i = 0; i < NV; ++i) {
-      S acc = S(0);
-      for (int t = 0; t < kept; ++t) acc += G(i, t) * w[t];
-      qdd[i] += acc;
+    // q̈ and P as axpy loops over G's contiguous columns (vectorised lane-wise by the compiler);
+    // every entry accumulates its terms from zero with t ascending, the order of the dot-product
+    // form, so the results are bitwise those of the dot products (G itself stays Eigen's product:
+    // for small R it sums pairwise, an order a loop would have to copy).
+    S acc[NV];
+    for (int i = 0; i < NV; ++i) acc[i] = S(0);
+    for (int t = 0; t < kept; ++t) {  // q̈ += Σ_t g_t w_t
+      const S* __restrict g = G.data() + t * NV;
+      for (int i = 0; i < NV; ++i) acc[i] += g[i] * w[t];
     }
-    for (int j = 0; j < NV; ++j) {
-      S h[R];
-      for (int t = 0; t < kept; ++t) h[t] = G(j, t) * sc[t];
-      for (int i = j; i < NV; ++i) {
-        S acc = S(0);
-        for (int t = 0; t < kept; ++t) acc += G(i, t) * h[t];
-        P(i, j) -= acc;
+    for (int i = 0; i < NV; ++i) qdd[i] += acc[i];
+    for (int j = 0; j < NV; ++j) {  // lower triangle of P −= Σ_t g_t g_tᵀ/λ_t, column j
+      for (int i = j; i < NV; ++i) acc[i] = S(0);
+      for (int t = 0; t < kept; ++t) {
+        const S* __restrict g = G.data() + t * NV;
+        const S h = g[j] * sc[t];
+        for (int i = j; i < NV; ++i) acc[i] += g[i] * h;
       }
+      for (int i = j; i < NV; ++i) P(i, j) -= acc[i];
     }
     for (int j = 1; j < NV; ++j)
       for (int i = 0; i < j; ++i) P(i, j) = P(j, i);
