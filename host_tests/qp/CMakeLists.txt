@@ -9,6 +9,7 @@ target_link_libraries(keel-qp-bench PRIVATE keel_qp_fixtures keel_cli_number)
 keel_add_gtest(keel_qp_fixtures_test SOURCES qp_fixtures_test.cpp LIBS keel_qp_fixtures LABELS qp)
 keel_add_gtest(keel_qp_random_test SOURCES qp_random_test.cpp LIBS keel_qp_fixtures LABELS qp)
 keel_add_gtest(keel_qp_api_test SOURCES qp_api_test.cpp LIBS keel_qp_fixtures ALLOC_COUNTER LABELS qp)
+keel_add_gtest(keel_qp_presolve_test SOURCES qp_presolve_test.cpp LIBS keel_qp_fixtures LABELS qp)
 # keel-qp-bench as users run it: exit status, summary, and its solution file against the shared
 # references. Host only: it starts the tool with popen(), which a cross build's emulator
 # (qemu-aarch64 for the test binary) would not apply to the child.

@@ -197,6 +197,73 @@ TEST(QpRandom, DuplicatedRows) {
   }
 }
 
+TEST(QpRandom, NearDuplicateRowsOnASignKnownColumn) {
+  // `hard`-like twins (../shared/qp/FORMAT.md: row k again with one coefficient times 1 + ε),
+  // on a column with a sign source (the bound z_j ≥ 0, or the one-entry row z_j ≥ 0): the
+  // presolve (solver.hpp (9)) sets one of a pair aside when the other implies it. With it on and
+  // off: with it, every instance is solved (KKT checked in long double on the full rows) or
+  // certified infeasible as without it; where both are optimal the optima (unique: H is SPD)
+  // agree. Without it the solver returns kNumericalFailure on 7 of these 200 (measured
+  // 2026-12-17): the twins' exchange near the optimum (solver.hpp, the cycling guard) leaves an
+  // incremental iterate that does not verify; that is a truthful status, printed, not asserted.
+  auto on = std::make_unique<Sol>();
+  auto off = std::make_unique<Sol>();
+  Settings st_on, st_off;
+  st_on.warm_start = st_off.warm_start = false;
+  st_off.set_aside_implied_rows = false;
+  int set_aside = 0, optimal = 0, off_failed = 0;
+  for (int rep = 0; rep < 200; ++rep) {
+    SCOPED_TRACE(rep);
+    Gen g(17000 + rep);
+    Spec s;
+    s.n_in = 9;
+    s.p_sparse = 0.5;
+    std::vector<double> zf;
+    DenseQp q = randomQp(g, s, &zf);
+    int j = 0;
+    for (int k = 1; k < kN; ++k) j = std::fabs(zf[k]) > std::fabs(zf[j]) ? k : j;
+    const double sgn = zf[j] > 0 ? 1.0 : -1.0;  // the sign of z_j at the feasible point
+    if (rep % 2 == 0) {
+      q.lb[j] = sgn > 0 ? 0.0 : -kInf;
+      q.ub[j] = sgn > 0 ? kInf : 0.0;
+    } else {  // the one-entry row sgn·z_j ≥ 0 (row 0), written as −sgn·z_j ≤ 0 on odd reps of 4
+      for (int c = 0; c < kN; ++c) q.C[c] = c == j ? (rep % 4 == 1 ? sgn : -sgn) : 0.0;
+      q.l[0] = rep % 4 == 1 ? 0.0 : -kInf;
+      q.u[0] = rep % 4 == 1 ? kInf : 0.0;
+    }
+    for (int k = 1; k < 8 && q.n_in < kNI; ++k) {
+      // one-sided rows, as `hard`'s pyramid sides: a twin of a two-sided or l = u row would pin
+      // δ·z_j to an interval of width ~0 (near-dependent rows, a different test)
+      if (q.C[k * kN + j] == 0.0 || (q.l[k] > -kInf) == (q.u[k] < kInf)) continue;
+      const double eps = (g.coin(0.5) ? 1 : -1) * std::pow(10.0, g.uni(-9, -3));
+      for (int c = 0; c < kN; ++c) q.C.push_back(q.C[k * kN + c] * (c == j ? 1 + eps : 1.0));
+      q.l.push_back(q.l[k]);
+      q.u.push_back(q.u[k]);
+      ++q.n_in;
+    }
+    const Checked a = solveAndCheck(q, *on, st_on);
+    set_aside += on->impliedRows();
+    const Checked b = solveAndCheck(q, *off, st_off);
+    EXPECT_EQ(off->impliedRows(), 0);
+    if (b.status == Status::kInfeasible) {
+      expectInfeasible(a);
+      continue;
+    }
+    expectOptimal(a);
+    ++optimal;
+    if (b.status != Status::kOptimal) {
+      ++off_failed;
+      std::printf("rep %d: presolve off: %s\n", rep, toString(b.status));
+      continue;
+    }
+    expectOptimal(b);
+    for (int c = 0; c < kN; ++c) EXPECT_NEAR(a.z[c], b.z[c], 1e-7 * (1 + std::fabs(b.z[c])));
+  }
+  std::printf("optimal %d, set aside %d rows, presolve off not optimal on %d\n", optimal, set_aside, off_failed);
+  EXPECT_GE(optimal, 150);
+  EXPECT_GE(set_aside, 100);  // the presolve is exercised, not bypassed
+}
+
 TEST(QpRandom, DependentEqualities) {
   auto solver = std::make_unique<Sol>();
   for (int rep = 0; rep < 100; ++rep) {

@@ -80,6 +80,18 @@
 //     rounding bound of the dot product, see evaluate()): the result is bitwise the same as
 //     evaluating every row. Row packing and the diagonal-block scan test bit patterns with
 //     integer ORs, four entries per branch.
+// (9) Presolve, implied rows (Settings::set_aside_implied_rows, on by default): two rows of C
+//     with the same column pattern whose coefficients differ only on variables of known sign
+//     (z_j ≥ 0 or ≤ 0 from a bound or a one-entry row of C), all differences of one sign after
+//     that: then one row's value bounds the other's at every feasible z, and a row whose every
+//     finite side is implied by one other row is set aside (setAsideImpliedRows(): the
+//     argument, the soundness rules and the cost). It is not priced, holds a zero multiplier,
+//     and is checked at the point about to be accepted and in finalize(); if it is violated
+//     there beyond tolerance (its sign sources hold only to tolerance), every set-aside row is
+//     priced again and GI goes on. `hard`'s near-duplicate friction rows (FORMAT.md §6): 32 of
+//     109 rows set aside per instance, GI iterations 8 150 → 7 240 over the family. A problem
+//     without implied rows is solved bitwise as with the presolve off (the traj, switch and
+//     single families: identical solution files).
 //
 // ── Tried and rejected (measured; see host_tests/qp/README.md) ─────────────────────────────
 // These cut iterations or per-iteration work on `hard`, but change the rounding of the GI
@@ -177,7 +189,8 @@
 // never exceeds the cap: a sign repair that reaches the cap drops every inequality of W at once
 // (uncounted), which leaves GI's dual feasible starting point. When the cap
 // is hit the result is the best iterate seen at the top of the GI loop, by the criterion
-// "smallest maximum distance max_i violation_i/‖a_i‖₂ to a violated half-space". Every such
+// "smallest maximum distance max_i violation_i/‖a_i‖₂ to a violated half-space" over the
+// priced rows (a row set aside as implied (9) counts only in primal_residual). Every such
 // iterate has all (independent) equalities in W, so it satisfies A_eq z = b_eq; its stationarity
 // holds with the returned multipliers, which are sign-correct; primal_residual says how far it
 // is from feasible.
@@ -229,6 +242,11 @@ class Solver {
 
   /// Size n_d of the dense leading block of H detected by the last solve (H = blkdiag(H_dd, D)).
   int denseBlockSize() const { return nd_; }
+
+  /// Rows of C that the last solve set aside as implied by another row (solver.hpp (9)); 0 when
+  /// there were none, when Settings::set_aside_implied_rows is off, or after the fallback
+  /// (an implied row found violated at the end) priced them again.
+  int impliedRows() const { return nimpl_; }
 
  private:
   static constexpr int kK = kMaxConstraints;
@@ -300,7 +318,8 @@ class Solver {
   void resolve();                                        // (1) + refinement + sign repair
   void dropSign(int k);                                  // sign-repair drop, never past the cap
   int negativeMultiplier();                              // sign repair: the slot to drop, or −1
-  Scalar evaluate(int& p, Scalar& psg, Scalar& pviol);
+  void setAsideImpliedRows(const ProblemType& qp);      // presolve (9), after packRows()
+  Scalar evaluate(int& p, Scalar& psg, Scalar& pviol, bool implied_only = false);
   void saveBest(Scalar worst);
   bool workingSetClean() const;
   std::uint64_t workingSetSignature() const;             // digest of W (skips a repeated re-solve)
@@ -312,7 +331,10 @@ class Solver {
   void clearResult(ResultType& res) const;
 
   // sizes
-  int n_ = 0, neq_ = 0, nin_ = 0, nd_ = 0, nk_ = 0, nchecked_ = 0;
+  // checked_[0, nchecked_): the rows evaluate() prices; checked_[nchecked_, nchecked_ + nimpl_):
+  // the rows set aside as implied (9), evaluated only when no priced row is violated.
+  int n_ = 0, neq_ = 0, nin_ = 0, nd_ = 0, nk_ = 0, nchecked_ = 0, nimpl_ = 0;
+  bool implied_on_ = true;
   int iter_ = 0, cap_ = 0;
   Scalar tolp_ = 0, told_ = 0, tau_ = 0, last_viol_ = 0;
   // H = blkdiag(L_d L_dᵀ, D): L_ column-major (ld NMax), Linv_[k] = 1/L_kk (k < n_d), 1/√D_k.
@@ -327,6 +349,18 @@ class Solver {
   const Scalar* dense_[kK];  // the caller's row (valid during solve()) when it is dense, else null
   std::int16_t nnz_[kK], nnzd_[kK], first_[kK], inW_[kK], checked_[kK];
   Scalar lo_[kK], hi_[kK], nrm_[kK], inrm_[kK];
+  // presolve (9): sign of z_j known from a bound or a one-entry row (+1: z_j ≥ 0, −1: z_j ≤ 0,
+  // 0: unknown); per row of C: 0 kept, 1 set aside, 2 kept because it implies a set-aside row;
+  // a hash table of the rows' column patterns (chained through pnext_).
+  static constexpr int kInCap = NInMax > 0 ? NInMax : 1;
+  static constexpr int pow2AtLeast(int x) {
+    int p = 1;
+    while (p < x) p <<= 1;
+    return p;
+  }
+  static constexpr int kPatternTable = pow2AtLeast(2 * kInCap);
+  std::int8_t colsgn_[NMax], rstate_[kInCap];
+  std::int16_t phead_[kPatternTable], pnext_[kInCap];
   // evaluate(): z_ has moved a path length zpath_ (2-norm) in this solve; row i provably holds
   // while zpath_ < skip_[i].
   Scalar skip_[kK];

@@ -224,7 +224,118 @@ Status KEEL_QP_CLS::packRows(const ProblemType& qp) {
     hi_[id] = u;
     if (l > -kInf || u < kInf) checked_[nchecked_++] = static_cast<std::int16_t>(id);
   }
+  nimpl_ = 0;
+  if (implied_on_ && nin > 1) setAsideImpliedRows(qp);
   return Status::kOptimal;
+}
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::setAsideImpliedRows(const ProblemType& qp) {
+  // Presolve (solver.hpp (9)). Rows a, b of C with the same column pattern, whose coefficients
+  // differ only in columns j whose sign on the feasible set is known (z_j ≥ 0 or ≤ 0, from a
+  // bound or a one-entry row of C), each difference of the same sign s after multiplying by
+  // sign(z_j): then bᵀz − aᵀz = Σ_j (b_j − a_j) z_j has the sign s at every feasible z
+  // (s = 0: the same coefficients). So a's upper side is implied by b's when s ≥ 0 and
+  // u_b ≤ u_a, its lower side when s ≤ 0 and l_b ≥ l_a (and symmetrically). A row whose every
+  // finite side one other row implies is set aside: it cannot change the feasible set, so the
+  // optimum is the same and its multiplier is 0. Example: `hard`'s near-duplicate friction rows
+  // (../shared/qp/FORMAT.md: the fz coefficient times 1 + ε, fz ≥ 0): of each pair one is the
+  // tighter for every fz ≥ 0. GI would otherwise swap the twins in and out near the optimum.
+  // Soundness: one-entry rows (the sign sources) are never set aside, a row that implies a
+  // set-aside row is never set aside itself (rstate_ 2), so nothing is justified by a row that is
+  // gone. Rounding: the sign sources hold only to tolerance, so a set-aside row is evaluated
+  // whenever no priced row is violated (evaluate()), and all are priced again if one fails.
+  // Cost: rows are compared only within a hash bucket of their column pattern; on the G1 WBC the
+  // candidate pairs (the pyramid sides of a point, the torque rows of one leg) differ first in a
+  // column of unknown sign and are rejected at that entry.
+  const int n = n_, neq = neq_, nin = nin_;
+  // The bounds are the last checked_ entries (packRows()); none finite: no sign from them.
+  const bool bounds = nchecked_ > 0 && checked_[nchecked_ - 1] >= neq + nin;
+  if (bounds) {
+    for (int j = 0; j < n; ++j)
+      colsgn_[j] = static_cast<std::int8_t>(qp.lb[j] >= 0 ? 1 : (qp.ub[j] <= 0 ? -1 : 0));
+  } else {
+    std::memset(colsgn_, 0, static_cast<std::size_t>(n));
+  }
+  // Any sign deduced is true on the feasible set (both are when z_j = 0), so a later one may
+  // overwrite an earlier one.
+  for (int i = 0; i < nin; ++i) {
+    const int id = neq + i;
+    if (nnz_[id] != 1) continue;
+    const Scalar c = val_[off_[id]];
+    const int j = idx_[off_[id]];
+    if (lo_[id] >= 0) colsgn_[j] = static_cast<std::int8_t>(c > 0 ? 1 : -1);
+    else if (hi_[id] <= 0) colsgn_[j] = static_cast<std::int8_t>(c > 0 ? -1 : 1);
+  }
+  unsigned table = 4, shift = 30;  // table = 2^(32 − shift) buckets, ≥ 2·n_in
+  while (table < 2u * static_cast<unsigned>(nin)) table <<= 1, --shift;
+  for (unsigned h = 0; h < table; ++h) phead_[h] = -1;
+  int nset = 0;
+  for (int i = 0; i < nin; ++i) {
+    const int ib = neq + i;
+    const int nz = nnz_[ib];
+    rstate_[i] = 0;  // rows a < i were set in their own pass, before any chain reaches them
+    if (nz < 2 || (lo_[ib] == -kInf && hi_[ib] == kInf)) continue;
+    const std::int16_t* xb = idx_ + off_[ib];
+    const Scalar* vb = val_ + off_[ib];
+    // Related rows have equal coefficients on every column of unknown sign: the first entry's
+    // goes into the key when its column's sign is unknown (on the G1 WBC: a base column of a
+    // torque row, fx or fy of a pyramid side), so rows that cannot be related rarely share a
+    // bucket. Multiplicative hash, top bits (Knuth): every bit of the key reaches the bucket.
+    using UB = typename std::conditional<sizeof(Scalar) == 8, std::uint64_t, std::uint32_t>::type;
+    UB vbits = 0;
+    if (colsgn_[xb[0]] == 0) std::memcpy(&vbits, vb, sizeof(Scalar));
+    const std::uint32_t v32 = static_cast<std::uint32_t>(vbits ^ (vbits >> (4 * sizeof(Scalar))));
+    const std::uint32_t key = (static_cast<std::uint32_t>(nz) ^ (static_cast<std::uint32_t>(xb[0]) << 10) ^
+                               (static_cast<std::uint32_t>(xb[nz - 1]) << 20)) * 2654435761u ^ v32;
+    const unsigned h = static_cast<unsigned>((key * 2246822519u) >> shift);
+    for (int a = phead_[h]; a >= 0 && rstate_[i] != 1; a = pnext_[a]) {
+      const int ia = neq + a;
+      if (rstate_[a] == 1 || nnz_[ia] != nz) continue;
+      const std::int16_t* xa = idx_ + off_[ia];
+      const Scalar* va = val_ + off_[ia];
+      int s = 0;  // sign of bᵀz − aᵀz; 2: unknown or another pattern
+      for (int k = 0; k < nz && s != 2; ++k) {
+        if (xa[k] != xb[k]) s = 2;
+        else if (va[k] != vb[k]) {
+          const int cs = colsgn_[xb[k]];
+          const int d = vb[k] > va[k] ? cs : -cs;
+          s = cs == 0 || (s != 0 && s != d) ? 2 : d;
+        }
+      }
+      if (s == 2) continue;
+      // x implied by y, where sxy is the sign of yᵀz − xᵀz
+      auto impliedBy = [&](int x, int y, int sxy) {
+        return (hi_[x] == kInf || (sxy >= 0 && hi_[y] <= hi_[x])) &&
+               (lo_[x] == -kInf || (sxy <= 0 && lo_[y] >= lo_[x]));
+      };
+      if (rstate_[i] != 2 && impliedBy(ib, ia, -s)) {
+        rstate_[i] = 1;
+        rstate_[a] = 2;
+        ++nset;
+      } else if (rstate_[a] != 2 && impliedBy(ia, ib, s)) {
+        rstate_[a] = 1;
+        rstate_[i] = 2;
+        ++nset;
+      }
+    }
+    if (rstate_[i] != 1) {
+      pnext_[i] = phead_[h];
+      phead_[h] = static_cast<std::int16_t>(i);
+    }
+  }
+  if (nset == 0) return;
+  // Set-aside rows to the end of checked_, the others in their order (so a problem without
+  // implied rows is priced exactly as before).
+  int w = 0, ns = 0;
+  for (int c = 0; c < nchecked_; ++c) {
+    const int id = checked_[c];
+    if (id >= neq && id < neq + nin && rstate_[id - neq] == 1) pnext_[ns++] = static_cast<std::int16_t>(id);
+    else checked_[w++] = static_cast<std::int16_t>(id);
+  }
+  for (int k = 0; k < ns; ++k) checked_[w + k] = pnext_[k];
+  nchecked_ = w;
+  nimpl_ = ns;
 }
 
 // ───────────────────────────── transformed rows ─────────────────────────────
@@ -776,7 +887,7 @@ void KEEL_QP_CLS::projectBestOntoEqualities() {
 }
 
 KEEL_QP_TPL
-Scalar KEEL_QP_CLS::evaluate(int& p, Scalar& psg, Scalar& pviol) {
+Scalar KEEL_QP_CLS::evaluate(int& p, Scalar& psg, Scalar& pviol, bool implied_only) {
   // Returns the largest distance violation/‖a‖ over rows outside W (0 when feasible) and the
   // most violated row p beyond tolerance (−1 if none).
   //
@@ -800,38 +911,47 @@ Scalar KEEL_QP_CLS::evaluate(int& p, Scalar& psg, Scalar& pviol) {
   const Scalar zn = std::sqrt(detail::dot(z_, z_, n_));
   const Scalar path = zpath_;
   const Scalar c0 = path - Scalar(2) * gam * (zn + path);
-  for (int c = 0; c < nchecked_; ++c) {
-    const int id = checked_[c];
-    if (inW_[id] >= 0 || path < skip_[id]) continue;
-    const Scalar ax = rowDot(id, z_);
-    const Scalar vh = ax - hi_[id], vl = lo_[id] - ax;
-    maxviol = vh > maxviol ? vh : maxviol;
-    maxviol = vl > maxviol ? vl : maxviol;
-    if (vh > 0) {
-      const Scalar d = vh * (Scalar(1) / nrm_[id]);
-      worst = d > worst ? d : worst;
-      if (vh > tolp_ * (Scalar(1) + std::fabs(hi_[id])) && d > best) {
-        best = d;
-        p = id;
-        psg = 1;
-        pviol = vh;
+  auto price = [&](int c_begin, int c_end) {
+    for (int c = c_begin; c < c_end; ++c) {
+      const int id = checked_[c];
+      if (inW_[id] >= 0 || path < skip_[id]) continue;
+      const Scalar ax = rowDot(id, z_);
+      const Scalar vh = ax - hi_[id], vl = lo_[id] - ax;
+      maxviol = vh > maxviol ? vh : maxviol;
+      maxviol = vl > maxviol ? vl : maxviol;
+      if (vh > 0) {
+        const Scalar d = vh * (Scalar(1) / nrm_[id]);
+        worst = d > worst ? d : worst;
+        if (vh > tolp_ * (Scalar(1) + std::fabs(hi_[id])) && d > best) {
+          best = d;
+          p = id;
+          psg = 1;
+          pviol = vh;
+        }
+      } else if (vl > 0) {
+        const Scalar d = vl * (Scalar(1) / nrm_[id]);
+        worst = d > worst ? d : worst;
+        if (vl > tolp_ * (Scalar(1) + std::fabs(lo_[id])) && d > best) {
+          best = d;
+          p = id;
+          psg = -1;
+          pviol = vl;
+        }
+      } else if (!(vh <= 0 || vl <= 0)) {
+        worst = kInf;  // NaN in z
+      } else {
+        const Scalar slack = vh > vl ? -vh : -vl;  // ≥ 0; +∞ on a row with both sides infinite
+        skip_[id] = c0 + slack * inrm_[id] * c1;
       }
-    } else if (vl > 0) {
-      const Scalar d = vl * (Scalar(1) / nrm_[id]);
-      worst = d > worst ? d : worst;
-      if (vl > tolp_ * (Scalar(1) + std::fabs(lo_[id])) && d > best) {
-        best = d;
-        p = id;
-        psg = -1;
-        pviol = vl;
-      }
-    } else if (!(vh <= 0 || vl <= 0)) {
-      worst = kInf;  // NaN in z
-    } else {
-      const Scalar slack = vh > vl ? -vh : -vl;  // ≥ 0; +∞ on a row with both sides infinite
-      skip_[id] = c0 + slack * inrm_[id] * c1;
     }
+  };
+  if (implied_only) {
+    // (9): the rows set aside as implied, at a point about to be accepted (solve())
+    price(nchecked_, nchecked_ + nimpl_);
+    last_viol_ = maxviol > last_viol_ ? maxviol : last_viol_;
+    return worst;
   }
+  price(0, nchecked_);
   last_viol_ = maxviol;
   return worst;
 }
@@ -1110,7 +1230,7 @@ bool KEEL_QP_CLS::finalize(const ProblemType& qp, const Scalar* z, int m, const 
   Scalar viol = known_viol;
   if (!(viol >= 0)) {
     viol = 0;
-    for (int c = 0; c < nchecked_; ++c) {
+    for (int c = 0; c < nchecked_ + nimpl_; ++c) {
       const int i = checked_[c];
       const Scalar v = rowOk(i, rowDot(i, z));
       viol = v > viol ? v : viol;
@@ -1207,6 +1327,8 @@ Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, Resul
   nin_ = qp.n_in;
   nk_ = neq_ + nin_ + n_;
   cap_ = settings.max_iter < 0 ? 0 : (settings.max_iter > IterMax ? IterMax : settings.max_iter);
+  implied_on_ = settings.set_aside_implied_rows;
+  nimpl_ = 0;
   const Scalar floor_tol = Scalar(64) * kEps;
   tolp_ = Scalar(settings.tol_primal) > floor_tol ? Scalar(settings.tol_primal) : floor_tol;
   told_ = Scalar(settings.tol_dual) > floor_tol ? Scalar(settings.tol_dual) : floor_tol;
@@ -1296,6 +1418,21 @@ Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, Resul
             resolve();
             refined = true;
             resolved_w[n_resolved++ % kResolvedKept] = sig;
+            done = false;
+            continue;
+          }
+        }
+        if (nimpl_ > 0) {
+          // Presolve (9): the rows set aside as implied hold wherever the priced rows and their
+          // sign sources hold exactly; at the point about to be accepted they are checked like
+          // any row. One violated beyond tolerance (the sign sources hold only to tolerance):
+          // every set-aside row is priced from now on, and GI goes on (the fallback).
+          int pi;
+          Scalar si = 1, vi = 0;
+          evaluate(pi, si, vi, true);
+          if (pi >= 0) {
+            nchecked_ += nimpl_;
+            nimpl_ = 0;
             done = false;
             continue;
           }

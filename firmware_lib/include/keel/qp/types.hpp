@@ -72,6 +72,8 @@ struct Settings {
                                    ///< inequality multipliers are sign-exact (a negative one
                                    ///< leaves W). Both tolerances are raised to ≥ 64ε.
   bool warm_start = true;          ///< start from the previous call's working set
+  bool set_aside_implied_rows = true;  ///< presolve (solver.hpp (9)): a row of C that another
+                                   ///< row of C implies is not priced, only verified at the end
 };
 
 template <typename Scalar, int NMax, int NEqMax, int NInMax>
