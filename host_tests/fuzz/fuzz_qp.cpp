@@ -5,7 +5,8 @@
 // Decoding (FuzzedDataProvider): sizes n ≤ 10, n_eq ≤ 4, n_in ≤ 12; H = L Lᵀ + δ I with L's
 // entries in [−1, 1]·10^k (k ∈ [−3, 3]) and δ ∈ {0, 1e−9, 1e−6, 1e−3, 1}; rows of A_eq and C
 // with entries in [−1, 1]·10^k, each entry zero with probability ~1/2, rows possibly copied
-// from an earlier row (degenerate, duplicate and conflicting constraints); bounds from a target
+// from an earlier row (degenerate, duplicate and conflicting constraints), or copied with one
+// entry times 1 + ε, |ε| = 10^−(1…12) (near-duplicates, as `hard`'s); bounds from a target
 // point ± [0, 1] or infinite, l = u rows; max_iter ∈ [0, 600] (clamped to the cap IterMax).
 //
 // Contract checked, for every input (a violation aborts: a libFuzzer finding):
@@ -150,6 +151,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const int src = p.ConsumeIntegralInRange<int>(0, rows_before - 1);
       const double f = p.ConsumeBool() ? 1.0 : -2.0;
       for (int j = 0; j < kN; ++j) row[j] = f * prev_rows[src * kN + j];
+      return;
+    }
+    if (copy == 1 && rows_before > 0) {  // a near-duplicate: one entry times 1 + ε (`hard`'s twins,
+                                          // the presolve's dominated rows, solver.hpp (9))
+      const int src = p.ConsumeIntegralInRange<int>(0, rows_before - 1);
+      const int col = p.ConsumeIntegralInRange<int>(0, kN - 1);
+      const double eps = (p.ConsumeBool() ? 1.0 : -1.0) * std::pow(10.0, -p.ConsumeIntegralInRange<int>(1, 12));
+      for (int j = 0; j < kN; ++j) row[j] = prev_rows[src * kN + j] * (j == col ? 1.0 + eps : 1.0);
       return;
     }
     for (int j = 0; j < kN; ++j) row[j] = (j < m && p.ConsumeBool()) ? scaled(p, k) : 0.0;
