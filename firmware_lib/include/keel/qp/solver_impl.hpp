@@ -243,8 +243,9 @@ void KEEL_QP_CLS::setAsideImpliedRows(const ProblemType& qp) {
   // tighter for every fz ≥ 0. GI would otherwise swap the twins in and out near the optimum.
   // Soundness: one-entry rows (the sign sources) are never set aside, a row that implies a
   // set-aside row is never set aside itself (rstate_ 2), so nothing is justified by a row that is
-  // gone. Rounding: the sign sources hold only to tolerance, so a set-aside row is evaluated
-  // whenever no priced row is violated (evaluate()), and all are priced again if one fails.
+  // gone. Rounding: the sign sources hold only to tolerance, so a set-aside row is evaluated at
+  // the point about to be accepted (solve(), after the re-solve: the incremental iterate's drift
+  // would trip it), and all are priced again if one fails there.
   // Cost: rows are compared only within a hash bucket of their column pattern; on the G1 WBC the
   // candidate pairs (the pyramid sides of a point, the torque rows of one leg) differ first in a
   // column of unknown sign and are rejected at that entry.
