@@ -24,8 +24,33 @@ inline S dot(const S* a, const S* b, int n) {
     s2 += a[k + 2] * b[k + 2];
     s3 += a[k + 3] * b[k + 3];
   }
-  for (; k < n; ++k) s0 += a[k] * b[k];
+  // The (at most three) remaining terms, written out: as a loop GCC 12 vectorised this
+  // remainder too, and its set-up cost as much as the main loop on the solver's short dots.
+  if (k < n) {
+    s0 += a[k] * b[k];
+    if (k + 1 < n) {
+      s0 += a[k + 1] * b[k + 1];
+      if (k + 2 < n) s0 += a[k + 2] * b[k + 2];
+    }
+  }
   return (s0 + s1) + (s2 + s3);
+}
+
+/// Four lanes of S as one value (GCC/Clang vector extension): +, −, × act lane by lane with the
+/// IEEE rounding of the scalar operations, so a loop over Lanes4 values gives bitwise the same
+/// results as the same loop written on four scalars, on every target (on one without vector
+/// registers, e.g. Cortex-M7, the compiler emits the four scalar operations). Used where GCC's
+/// vectoriser rearranges a loop over four scalar accumulators into shuffles.
+template <typename S>
+struct Lanes4 {
+  typedef S type __attribute__((vector_size(4 * sizeof(S))));
+};
+
+/// v = p[0:4] (unaligned load; an out-parameter, not a return value: a vector return would
+/// change the ABI between translation units built with and without AVX, GCC -Wpsabi).
+template <typename S>
+inline void load4(typename Lanes4<S>::type& v, const S* p) {
+  std::memcpy(&v, p, sizeof(v));
 }
 
 /// y[k] += alpha·x[k] for k < n.

@@ -513,52 +513,155 @@ void KEEL_QP_CLS::axpyV(Scalar* dst, Scalar alpha, int s) const {
 
 KEEL_QP_TPL
 void KEEL_QP_CLS::solveLt(const Scalar* w, Scalar* x) const {
-  // Row-oriented back substitution. The two newest unknowns x[k+2], x[k+1] are subtracted on
-  // their own after the dot over the older ones, so the recurrence from one row to the next is
-  // one multiply, one subtract and one multiply, not the dot's accumulate-and-reduce tail (see
-  // forwardRt). Standalone, nd = 35: 1012 → 498 (one newest unknown apart) → 394 TSC cycles.
+  // x = L⁻ᵀw: row-oriented back substitution over the dense block, the mirror of forwardRt:
+  // rows in groups of four from the bottom of the block (group [g, g+4), g = n_d − 4, n_d − 8,
+  // …; the last group is cut at row 0),
+  //   x_k = ((w_k − D_k) − Σ_{t = k+2}^{top−1} L_{t,k}·x_t)·(1/L_kk) − (L_{k+1,k}/L_kk)·x_{k+1},
+  // top = min(g + 8, n_d), D_k = Σ_{t ≥ top} L_{t,k}·x_t in four lanes (t − top) mod 4, the
+  // four rows' lanes in one pass (lengths multiples of four, no remainder). The chain from x_{k+1}
+  // to x_k is one multiply and one subtract; D needs x only from two groups up. Before
+  // (2026-12-17): one dot per row with the two newest unknowns apart, 1012 → 394 TSC cycles
+  // standalone at n_d = 35 against the division form.
   const int n = n_, nd = nd_;
   for (int k = nd; k < n; ++k) x[k] = w[k] * Linv_[k];
-  if (nd > 0) x[nd - 1] = w[nd - 1] * Linv_[nd - 1];
-  if (nd > 1) x[nd - 2] = (w[nd - 2] - L_[(nd - 2) * NMax + nd - 1] * x[nd - 1]) * Linv_[nd - 2];
-  for (int k = nd - 3; k >= 0; --k) {
-    const Scalar* Lk = L_ + k * NMax;
-    x[k] = (((w[k] - detail::dot(Lk + k + 3, x + k + 3, nd - k - 3)) - Lk[k + 2] * x[k + 2]) - Lk[k + 1] * x[k + 1]) *
-           Linv_[k];
+  for (int g = nd - 4;; g -= 4) {
+    const int lo = g > 0 ? g : 0, hi = g + 4;  // rows [lo, hi)
+    if (hi <= 0) break;
+    const int top = g + 8 < nd ? g + 8 : nd;
+    const Scalar* L3 = L_ + (hi - 1) * NMax;
+    const Scalar* L2 = hi - 2 >= lo ? L3 - NMax : L3;
+    const Scalar* L1 = hi - 3 >= lo ? L3 - 2 * NMax : L3;
+    const Scalar* L0 = hi - 4 >= lo ? L3 - 3 * NMax : L3;
+    Scalar D0 = 0, D1 = 0, D2 = 0, D3 = 0;
+    if (top < nd) {
+      using V4 = typename detail::Lanes4<Scalar>::type;
+      V4 a0 = {}, a1 = {}, a2 = {}, a3 = {};
+      for (int t = top; t < nd; t += 4) {
+        V4 xt, l0, l1, l2, l3;
+        detail::load4(xt, x + t);
+        detail::load4(l0, L0 + t);
+        detail::load4(l1, L1 + t);
+        detail::load4(l2, L2 + t);
+        detail::load4(l3, L3 + t);
+        a0 += l0 * xt;
+        a1 += l1 * xt;
+        a2 += l2 * xt;
+        a3 += l3 * xt;
+      }
+      D0 = (a0[0] + a0[1]) + (a0[2] + a0[3]);
+      D1 = (a1[0] + a1[1]) + (a1[2] + a1[3]);
+      D2 = (a2[0] + a2[1]) + (a2[2] + a2[3]);
+      D3 = (a3[0] + a3[1]) + (a3[2] + a3[3]);
+    }
+    if (lo == g && top == g + 8) {
+      // a full group below the first two: every term written out (rows g+3 … g)
+      const Scalar xa = x[g + 7], xb = x[g + 6], xc = x[g + 5], xd = x[g + 4];
+      const Scalar r3 = Linv_[g + 3], r2 = Linv_[g + 2], r1 = Linv_[g + 1], r0 = Linv_[g];
+      const Scalar p3 = (((w[g + 3] - D3) - L3[g + 7] * xa) - L3[g + 6] * xb) - L3[g + 5] * xc;
+      const Scalar q2 = ((((w[g + 2] - D2) - L2[g + 7] * xa) - L2[g + 6] * xb) - L2[g + 5] * xc) - L2[g + 4] * xd;
+      const Scalar q1 = ((((w[g + 1] - D1) - L1[g + 7] * xa) - L1[g + 6] * xb) - L1[g + 5] * xc) - L1[g + 4] * xd;
+      const Scalar q0 = ((((w[g] - D0) - L0[g + 7] * xa) - L0[g + 6] * xb) - L0[g + 5] * xc) - L0[g + 4] * xd;
+      const Scalar x3 = p3 * r3 - (L3[g + 4] * r3) * xd;
+      const Scalar x2 = q2 * r2 - (L2[g + 3] * r2) * x3;
+      const Scalar x1 = (q1 - L1[g + 3] * x3) * r1 - (L1[g + 2] * r1) * x2;
+      x[g + 3] = x3;
+      x[g + 2] = x2;
+      x[g + 1] = x1;
+      x[g] = ((q0 - L0[g + 3] * x3) - L0[g + 2] * x2) * r0 - (L0[g + 1] * r0) * x1;
+      continue;
+    }
+    const Scalar D[4] = {D0, D1, D2, D3};
+    const Scalar* Lr[4] = {L0, L1, L2, L3};
+    for (int k = hi - 1; k >= lo; --k) {
+      const Scalar* Lk = Lr[k - g];
+      Scalar a = w[k] - D[k - g];
+      for (int t = top - 1; t >= k + 2; --t) a -= Lk[t] * x[t];
+      x[k] = k + 1 < nd ? a * Linv_[k] - (Lk[k + 1] * Linv_[k]) * x[k + 1] : a * Linv_[k];
+    }
   }
 }
 
 KEEL_QP_TPL
 void KEEL_QP_CLS::forwardRt(const Scalar* u, Scalar* x, int first) const {
   // x = R⁻ᵀu, row by row. Each row depends on the one before, so this is latency-bound: with
-  // x[i] = (u[i] − dot(R_i, x, i)) / R_ii the chain from x[i−1] to x[i] ran through the dot's
-  // last multiply-add, its reduction (two adds), the subtraction and a division (by the usual
-  // latencies ≈ 35 cycles per row; the instruction count is no guide here). Here the reciprocal
-  // 1/R_ii does not depend on x (it is computed off the chain) and the two newest unknowns
-  // x[i−2], x[i−1] are subtracted after the dot over x[0:i−2]: the chain from x[i−1] is one
-  // multiply, one subtract, one multiply, and the one through the dot's reduction spans three
-  // rows. Standalone, m = 40: 1126 (division form) → 612 (one newest unknown apart) → 560 TSC
-  // cycles; m = 18: 452 → 240 → 204. Since 2026-12-17 the newest unknown's coefficient is divided
-  // by the diagonal beforehand, x[i] = (…)·(1/R_ii) − (R_{i−1,i}/R_ii)·x[i−1]: the chain from
-  // x[i−1] is one multiply and one subtract (switch instance 36, m ≈ 55: −0.5 µs of 32; every
-  // fixture still solved, hard's iterations mean 83.3 → 81.5). The rounding differs from the
-  // division form (a reciprocal, another summation order); the results are deterministic all the
-  // same (the same operations on every target) and every fixture is still solved to its
-  // reference (host_tests/qp/README.md).
-  // With backR and solveLt below, keel-qp-bench --warm (min of 3 runs, pinned; the same
-  // instructions per solve): traj median 16.4 → 14.1 µs, max 34.6 → 26.8; switch 18.1 → 15.1,
-  // max 51.9 → 37.9; hard (cold) 254 → 201 (host_tests/qp/README.md).
-  // With first > 0, x[0:first] already holds the solution's leading part (row i of the
-  // substitution reads only x[0:i] and column i of R, so the rows below first are skipped: the
-  // result is bitwise the same as from row 0).
+  // x[i] = (u[i] − dot(R_i, x, i)) / R_ii the chain from x[i−1] to x[i] would run through a
+  // dot's last multiply-add, its reduction, the subtraction and a division (≈ 35 cycles per row).
+  // Rows in groups of four, aligned at multiples of four from row 0. Row i of group [g, g+4):
+  //   x_i = ((u_i − D_i) − Σ_{t = max(g−4,0)}^{i−2} R_{t,i}·x_t)·(1/R_ii) − (R_{i−1,i}/R_ii)·x_{i−1}
+  // (the terms subtracted in increasing t), D_i = Σ_{t < g−4} R_{t,i}·x_t summed in four lanes
+  // t mod 4, ((s0 + s1) + (s2 + s3)), the group's four rows in one pass that loads x once
+  // (Lanes4). The reciprocal and R_{i−1,i}/R_ii do not depend on x; D needs x only up to two
+  // groups back, so it is computed while the previous group's recurrence runs; the chain from
+  // x_{i−1} to x_i is one multiply and one subtract. D's lengths are multiples of four: no
+  // remainder. History (host_tests/qp/README.md): the division form, then one dot per row with the
+  // two newest unknowns apart (standalone, m = 40: 1126 → 560 TSC cycles), then the newest one's
+  // coefficient pre-divided (2026-12-17), then these groups (2026-12-17 night: `hard` −7.7 M of
+  // 190.8 M instructions over the family; the rounding differs from the one-dot-per-row form;
+  // deterministic all the same, every fixture still solved to its reference).
+  // With first > 0, x[0:first] already holds the solution's leading part: row i reads only
+  // x[0:i] and column i of R, and the groups do not depend on first, so the rows below first
+  // are skipped and the result is bitwise the same as from row 0.
   const int m = m_;
-  if (m > 0 && first <= 0) x[0] = u[0] * (Scalar(1) / R_[0]);
-  if (m > 1 && first <= 1) x[1] = (u[1] - R_[NMax] * x[0]) * (Scalar(1) / R_[NMax + 1]);
-  for (int i = first > 2 ? first : 2; i < m; ++i) {
-    const Scalar* Ri = R_ + i * NMax;
-    const Scalar rinv = Scalar(1) / Ri[i];
-    const Scalar c1 = Ri[i - 1] * rinv;  // off the chain: depends on R only
-    x[i] = ((u[i] - detail::dot(Ri, x, i - 2)) - Ri[i - 2] * x[i - 2]) * rinv - c1 * x[i - 1];
+  int g = first > 0 ? (first & ~3) : 0;
+  for (; g < m; g += 4) {
+    const int e = g + 4 < m ? g + 4 : m;
+    const int t0 = g >= 4 ? g - 4 : 0;  // first individually subtracted term
+    const Scalar* R0 = R_ + g * NMax;
+    const Scalar* R1 = e > g + 1 ? R0 + NMax : R0;
+    const Scalar* R2 = e > g + 2 ? R1 + NMax : R0;
+    const Scalar* R3 = e > g + 3 ? R2 + NMax : R0;
+    Scalar D0 = 0, D1 = 0, D2 = 0, D3 = 0;
+    if (t0 > 0) {
+      using V4 = typename detail::Lanes4<Scalar>::type;
+      V4 a0 = {}, a1 = {}, a2 = {}, a3 = {};
+      for (int t = 0; t < t0; t += 4) {
+        V4 xt, r0, r1, r2, r3;
+        detail::load4(xt, x + t);
+        detail::load4(r0, R0 + t);
+        detail::load4(r1, R1 + t);
+        detail::load4(r2, R2 + t);
+        detail::load4(r3, R3 + t);
+        a0 += r0 * xt;
+        a1 += r1 * xt;
+        a2 += r2 * xt;
+        a3 += r3 * xt;
+      }
+      D0 = (a0[0] + a0[1]) + (a0[2] + a0[3]);
+      D1 = (a1[0] + a1[1]) + (a1[2] + a1[3]);
+      D2 = (a2[0] + a2[1]) + (a2[2] + a2[3]);
+      D3 = (a3[0] + a3[1]) + (a3[2] + a3[3]);
+    }
+    if (g >= 4 && e == g + 4 && first <= g) {
+      // a full group after the first: every term written out (rows g … g+3)
+      const Scalar xa = x[g - 4], xb = x[g - 3], xc = x[g - 2], xd = x[g - 1];
+      const Scalar r0 = Scalar(1) / R0[g], r1 = Scalar(1) / R1[g + 1];
+      const Scalar r2 = Scalar(1) / R2[g + 2], r3 = Scalar(1) / R3[g + 3];
+      const Scalar p0 = ((((u[g] - D0) - R0[g - 4] * xa) - R0[g - 3] * xb) - R0[g - 2] * xc) * r0;
+      const Scalar q1 = (((u[g + 1] - D1) - R1[g - 4] * xa) - R1[g - 3] * xb) - R1[g - 2] * xc;
+      const Scalar q2 = (((u[g + 2] - D2) - R2[g - 4] * xa) - R2[g - 3] * xb) - R2[g - 2] * xc;
+      const Scalar q3 = (((u[g + 3] - D3) - R3[g - 4] * xa) - R3[g - 3] * xb) - R3[g - 2] * xc;
+      const Scalar x0 = p0 - (R0[g - 1] * r0) * xd;
+      const Scalar p1 = (q1 - R1[g - 1] * xd) * r1;
+      const Scalar x1 = p1 - (R1[g] * r1) * x0;
+      const Scalar p2 = ((q2 - R2[g - 1] * xd) - R2[g] * x0) * r2;
+      const Scalar x2 = p2 - (R2[g + 1] * r2) * x1;
+      const Scalar p3 = (((q3 - R3[g - 1] * xd) - R3[g] * x0) - R3[g + 1] * x1) * r3;
+      x[g] = x0;
+      x[g + 1] = x1;
+      x[g + 2] = x2;
+      x[g + 3] = p3 - (R3[g + 2] * r3) * x2;
+      continue;
+    }
+    const Scalar D[4] = {D0, D1, D2, D3};
+    const Scalar* Rc[4] = {R0, R1, R2, R3};
+    const int i0 = first > g ? first : g;
+    for (int i = i0; i < e; ++i) {
+      const Scalar* Ri = Rc[i - g];
+      const Scalar rinv = Scalar(1) / Ri[i];
+      Scalar a = u[i] - D[i - g];
+      for (int t = t0; t + 1 < i; ++t) a -= Ri[t] * x[t];
+      x[i] = i > 0 ? a * rinv - (Ri[i - 1] * rinv) * x[i - 1] : a * rinv;
+    }
   }
 }
 
@@ -594,40 +697,68 @@ void KEEL_QP_CLS::backR(Scalar* x) const {
 KEEL_QP_TPL
 void KEEL_QP_CLS::accumulateV(Scalar* dst, const Scalar* coef, Scalar sign) const {
   // dst += sign·Σ_s coef[s]·v_s over W, in slot order for every element (bitwise the same as
-  // m single axpyV calls); the dense parts of four slots share one pass from their largest
-  // first index on, the prefixes and the sparse force parts go one slot at a time.
+  // m single axpyV calls). The dense block [0, n_d) and the force block [n_d, n) are separate
+  // passes (they touch disjoint elements, so each element still gets its terms in slot order).
+  // Dense block: only the slots with a dense part (first_ < n_d; a row on forces only has
+  // v = +0 there and axpyV adds nothing for it), four per pass from their largest first index
+  // on, the prefixes one slot at a time. Grouping the dense slots, not four consecutive slots,
+  // keeps a force-only row from pushing its group's start to n_d, which left the other three
+  // rows' whole dense parts to the scalar prefix loop (`hard`: 6 M of 37 M instructions).
   const int m = m_, nd = nd_;
-  int s = 0;
-  for (; s + 4 <= m; s += 4) {
+  {
     const Scalar* v[4];
     Scalar c[4];
-    int f[4], F = 0;
-    for (int q = 0; q < 4; ++q) {
-      v[q] = V_ + phys_[s + q] * NMax;
-      c[q] = sign * coef[s + q];
-      f[q] = first_[sid_[s + q]];
-      F = f[q] > F ? f[q] : F;
+    int f[4], q = 0;
+    for (int s = 0; s < m; ++s) {
+      const int fs = first_[sid_[s]];
+      if (fs >= nd) continue;
+      v[q] = V_ + phys_[s] * NMax;
+      c[q] = sign * coef[s];
+      f[q] = fs;
+      if (++q < 4) continue;
+      q = 0;
+      int F = f[0] > f[1] ? f[0] : f[1];
+      F = f[2] > F ? f[2] : F;
+      F = f[3] > F ? f[3] : F;
+      for (int r = 0; r < 4; ++r)
+        for (int i = f[r]; i < F; ++i) dst[i] += c[r] * v[r][i];
+      axpy4(dst, c, v, F, nd);
     }
-    for (int q = 0; q < 4; ++q)
-      for (int i = f[q]; i < F; ++i) dst[i] += c[q] * v[q][i];
-    axpy4(dst, c, v, F, nd);
-    // Force block: one fused contiguous pass when the four rows have more non-zeros there
-    // than it is long (torque and dynamics rows), else each row's own non-zeros. Per element
-    // the terms are added in slot order either way; the fused pass only adds exact zeros for
-    // the others (which can at most turn a −0 into +0).
+    for (int r = 0; r < q; ++r) detail::axpy(dst + f[r], c[r], v[r] + f[r], nd - f[r]);
+  }
+  // Force block, four consecutive slots at a time: one fused contiguous pass when the four
+  // rows have more non-zeros there than it is long (torque and dynamics rows), else each row's
+  // own non-zeros. Per element the terms are added in slot order either way; the fused pass
+  // only adds exact zeros for the others (which can at most turn a −0 into +0).
+  int s = 0;
+  for (; NMax >= 4 && s + 4 <= m; s += 4) {  // (NMax ≥ 4: no out-of-range slot at compile time)
     int nf = 0;
     for (int q = 0; q < 4; ++q) nf += nnz_[sid_[s + q]] - nnzd_[sid_[s + q]];
     if (nf > n_ - nd) {
+      const Scalar* v[4];
+      Scalar c[4];
+      for (int q = 0; q < 4; ++q) {
+        v[q] = V_ + phys_[s + q] * NMax;
+        c[q] = sign * coef[s + q];
+      }
       axpy4(dst, c, v, nd, n_);
     } else {
       for (int q = 0; q < 4; ++q) {
         const int id = sid_[s + q];
+        const Scalar* vq = V_ + phys_[s + q] * NMax;
+        const Scalar cq = sign * coef[s + q];
         const int o = off_[id] + nnzd_[id], e = off_[id] + nnz_[id];
-        for (int k = o; k < e; ++k) dst[idx_[k]] += c[q] * v[q][idx_[k]];
+        for (int k = o; k < e; ++k) dst[idx_[k]] += cq * vq[idx_[k]];
       }
     }
   }
-  for (; s < m; ++s) axpyV(dst, sign * coef[s], s);
+  for (; s < m; ++s) {
+    const int id = sid_[s];
+    const Scalar* vs = V_ + phys_[s] * NMax;
+    const Scalar cs = sign * coef[s];
+    const int o = off_[id] + nnzd_[id], e = off_[id] + nnz_[id];
+    for (int k = o; k < e; ++k) dst[idx_[k]] += cs * vs[idx_[k]];
+  }
 }
 
 KEEL_QP_TPL
