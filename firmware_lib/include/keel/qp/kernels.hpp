@@ -24,8 +24,11 @@ inline S dot(const S* a, const S* b, int n) {
     s2 += a[k + 2] * b[k + 2];
     s3 += a[k + 3] * b[k + 3];
   }
+#if defined(__SSE2__) || defined(__ARM_NEON)
   // The (at most three) remaining terms, written out: as a loop GCC 12 vectorised this
   // remainder too, and its set-up cost as much as the main loop on the solver's short dots.
+  // (Where there are no vector registers, the loop is the cheaper form; the operations, and so
+  // the result, are the same.)
   if (k < n) {
     s0 += a[k] * b[k];
     if (k + 1 < n) {
@@ -33,6 +36,9 @@ inline S dot(const S* a, const S* b, int n) {
       if (k + 2 < n) s0 += a[k + 2] * b[k + 2];
     }
   }
+#else
+  for (; k < n; ++k) s0 += a[k] * b[k];
+#endif
   return (s0 + s1) + (s2 + s3);
 }
 

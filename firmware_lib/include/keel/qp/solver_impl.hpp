@@ -534,6 +534,7 @@ void KEEL_QP_CLS::solveLt(const Scalar* w, Scalar* x) const {
     const Scalar* L0 = hi - 4 >= lo ? L3 - 3 * NMax : L3;
     Scalar D0 = 0, D1 = 0, D2 = 0, D3 = 0;
     if (top < nd) {
+#if defined(__SSE2__) || defined(__ARM_NEON)
       using V4 = typename detail::Lanes4<Scalar>::type;
       V4 a0 = {}, a1 = {}, a2 = {}, a3 = {};
       for (int t = top; t < nd; t += 4) {
@@ -552,6 +553,13 @@ void KEEL_QP_CLS::solveLt(const Scalar* w, Scalar* x) const {
       D1 = (a1[0] + a1[1]) + (a1[2] + a1[3]);
       D2 = (a2[0] + a2[1]) + (a2[2] + a2[3]);
       D3 = (a3[0] + a3[1]) + (a3[2] + a3[3]);
+#else
+      // row by row, bitwise the same (see forwardRt)
+      D3 = detail::dot(L3 + top, x + top, nd - top);
+      if (hi - 2 >= lo) D2 = detail::dot(L2 + top, x + top, nd - top);
+      if (hi - 3 >= lo) D1 = detail::dot(L1 + top, x + top, nd - top);
+      if (hi - 4 >= lo) D0 = detail::dot(L0 + top, x + top, nd - top);
+#endif
     }
     if (lo == g && top == g + 8) {
       // a full group below the first two: every term written out (rows g+3 … g)
@@ -612,6 +620,9 @@ void KEEL_QP_CLS::forwardRt(const Scalar* u, Scalar* x, int first) const {
     const Scalar* R3 = e > g + 3 ? R2 + NMax : R0;
     Scalar D0 = 0, D1 = 0, D2 = 0, D3 = 0;
     if (t0 > 0) {
+#if defined(__SSE2__) || defined(__ARM_NEON)
+      // the four rows in one pass over x (four lanes: one AVX register per row, or two of SSE2 or
+      // NEON)
       using V4 = typename detail::Lanes4<Scalar>::type;
       V4 a0 = {}, a1 = {}, a2 = {}, a3 = {};
       for (int t = 0; t < t0; t += 4) {
@@ -630,26 +641,55 @@ void KEEL_QP_CLS::forwardRt(const Scalar* u, Scalar* x, int first) const {
       D1 = (a1[0] + a1[1]) + (a1[2] + a1[3]);
       D2 = (a2[0] + a2[1]) + (a2[2] + a2[3]);
       D3 = (a3[0] + a3[1]) + (a3[2] + a3[3]);
+#else
+      // the same sums row by row (detail::dot's lanes are these four lanes; t0 is a multiple of
+      // four, so there is no remainder): bitwise the same D. Without vector registers (Cortex-M7)
+      // GCC spills the four-lane values to the stack: +9 % instructions per G1 tick under QEMU.
+      D0 = detail::dot(R0, x, t0);
+      if (e > g + 1) D1 = detail::dot(R1, x, t0);
+      if (e > g + 2) D2 = detail::dot(R2, x, t0);
+      if (e > g + 3) D3 = detail::dot(R3, x, t0);
+#endif
     }
-    if (g >= 4 && e == g + 4 && first <= g) {
-      // a full group after the first: every term written out (rows g … g+3)
+    if (g >= 4 && first <= g) {
+      // a group after the first (full, or the last one cut at m): every term written out
       const Scalar xa = x[g - 4], xb = x[g - 3], xc = x[g - 2], xd = x[g - 1];
-      const Scalar r0 = Scalar(1) / R0[g], r1 = Scalar(1) / R1[g + 1];
-      const Scalar r2 = Scalar(1) / R2[g + 2], r3 = Scalar(1) / R3[g + 3];
-      const Scalar p0 = ((((u[g] - D0) - R0[g - 4] * xa) - R0[g - 3] * xb) - R0[g - 2] * xc) * r0;
-      const Scalar q1 = (((u[g + 1] - D1) - R1[g - 4] * xa) - R1[g - 3] * xb) - R1[g - 2] * xc;
-      const Scalar q2 = (((u[g + 2] - D2) - R2[g - 4] * xa) - R2[g - 3] * xb) - R2[g - 2] * xc;
-      const Scalar q3 = (((u[g + 3] - D3) - R3[g - 4] * xa) - R3[g - 3] * xb) - R3[g - 2] * xc;
-      const Scalar x0 = p0 - (R0[g - 1] * r0) * xd;
-      const Scalar p1 = (q1 - R1[g - 1] * xd) * r1;
-      const Scalar x1 = p1 - (R1[g] * r1) * x0;
-      const Scalar p2 = ((q2 - R2[g - 1] * xd) - R2[g] * x0) * r2;
-      const Scalar x2 = p2 - (R2[g + 1] * r2) * x1;
-      const Scalar p3 = (((q3 - R3[g - 1] * xd) - R3[g] * x0) - R3[g + 1] * x1) * r3;
+      const Scalar r0 = Scalar(1) / R0[g];
+      const Scalar x0 = ((((u[g] - D0) - R0[g - 4] * xa) - R0[g - 3] * xb) - R0[g - 2] * xc) * r0 - (R0[g - 1] * r0) * xd;
       x[g] = x0;
+      if (e == g + 1) continue;
+      const Scalar r1 = Scalar(1) / R1[g + 1];
+      const Scalar x1 =
+          (((((u[g + 1] - D1) - R1[g - 4] * xa) - R1[g - 3] * xb) - R1[g - 2] * xc) - R1[g - 1] * xd) * r1 -
+          (R1[g] * r1) * x0;
       x[g + 1] = x1;
+      if (e == g + 2) continue;
+      const Scalar r2 = Scalar(1) / R2[g + 2];
+      const Scalar x2 =
+          ((((((u[g + 2] - D2) - R2[g - 4] * xa) - R2[g - 3] * xb) - R2[g - 2] * xc) - R2[g - 1] * xd) - R2[g] * x0) *
+              r2 -
+          (R2[g + 1] * r2) * x1;
       x[g + 2] = x2;
-      x[g + 3] = p3 - (R3[g + 2] * r3) * x2;
+      if (e == g + 3) continue;
+      const Scalar r3 = Scalar(1) / R3[g + 3];
+      x[g + 3] = (((((((u[g + 3] - D3) - R3[g - 4] * xa) - R3[g - 3] * xb) - R3[g - 2] * xc) - R3[g - 1] * xd) -
+                   R3[g] * x0) -
+                  R3[g + 1] * x1) *
+                     r3 -
+                 (R3[g + 2] * r3) * x2;
+      continue;
+    }
+    if (g == 0 && e == 4 && first <= 0) {
+      // the first group (no terms before it): rows 0 … 3 written out
+      const Scalar r0 = Scalar(1) / R0[0], r1 = Scalar(1) / R1[1];
+      const Scalar r2 = Scalar(1) / R2[2], r3 = Scalar(1) / R3[3];
+      const Scalar x0 = u[0] * r0;
+      const Scalar x1 = u[1] * r1 - (R1[0] * r1) * x0;
+      const Scalar x2 = (u[2] - R2[0] * x0) * r2 - (R2[1] * r2) * x1;
+      x[0] = x0;
+      x[1] = x1;
+      x[2] = x2;
+      x[3] = ((u[3] - R3[0] * x0) - R3[1] * x1) * r3 - (R3[2] * r3) * x2;
       continue;
     }
     const Scalar D[4] = {D0, D1, D2, D3};
@@ -697,68 +737,40 @@ void KEEL_QP_CLS::backR(Scalar* x) const {
 KEEL_QP_TPL
 void KEEL_QP_CLS::accumulateV(Scalar* dst, const Scalar* coef, Scalar sign) const {
   // dst += sign·Σ_s coef[s]·v_s over W, in slot order for every element (bitwise the same as
-  // m single axpyV calls). The dense block [0, n_d) and the force block [n_d, n) are separate
-  // passes (they touch disjoint elements, so each element still gets its terms in slot order).
-  // Dense block: only the slots with a dense part (first_ < n_d; a row on forces only has
-  // v = +0 there and axpyV adds nothing for it), four per pass from their largest first index
-  // on, the prefixes one slot at a time. Grouping the dense slots, not four consecutive slots,
-  // keeps a force-only row from pushing its group's start to n_d, which left the other three
-  // rows' whole dense parts to the scalar prefix loop (`hard`: 6 M of 37 M instructions).
+  // m single axpyV calls); the dense parts of four slots share one pass from their largest
+  // first index on, the prefixes and the sparse force parts go one slot at a time.
   const int m = m_, nd = nd_;
-  {
+  int s = 0;
+  for (; s + 4 <= m; s += 4) {
     const Scalar* v[4];
     Scalar c[4];
-    int f[4], q = 0;
-    for (int s = 0; s < m; ++s) {
-      const int fs = first_[sid_[s]];
-      if (fs >= nd) continue;
-      v[q] = V_ + phys_[s] * NMax;
-      c[q] = sign * coef[s];
-      f[q] = fs;
-      if (++q < 4) continue;
-      q = 0;
-      int F = f[0] > f[1] ? f[0] : f[1];
-      F = f[2] > F ? f[2] : F;
-      F = f[3] > F ? f[3] : F;
-      for (int r = 0; r < 4; ++r)
-        for (int i = f[r]; i < F; ++i) dst[i] += c[r] * v[r][i];
-      axpy4(dst, c, v, F, nd);
+    int f[4], F = 0;
+    for (int q = 0; q < 4; ++q) {
+      v[q] = V_ + phys_[s + q] * NMax;
+      c[q] = sign * coef[s + q];
+      f[q] = first_[sid_[s + q]];
+      F = f[q] > F ? f[q] : F;
     }
-    for (int r = 0; r < q; ++r) detail::axpy(dst + f[r], c[r], v[r] + f[r], nd - f[r]);
-  }
-  // Force block, four consecutive slots at a time: one fused contiguous pass when the four
-  // rows have more non-zeros there than it is long (torque and dynamics rows), else each row's
-  // own non-zeros. Per element the terms are added in slot order either way; the fused pass
-  // only adds exact zeros for the others (which can at most turn a −0 into +0).
-  int s = 0;
-  for (; NMax >= 4 && s + 4 <= m; s += 4) {  // (NMax ≥ 4: no out-of-range slot at compile time)
+    for (int q = 0; q < 4; ++q)
+      for (int i = f[q]; i < F; ++i) dst[i] += c[q] * v[q][i];
+    axpy4(dst, c, v, F, nd);
+    // Force block: one fused contiguous pass when the four rows have more non-zeros there
+    // than it is long (torque and dynamics rows), else each row's own non-zeros. Per element
+    // the terms are added in slot order either way; the fused pass only adds exact zeros for
+    // the others (which can at most turn a −0 into +0).
     int nf = 0;
     for (int q = 0; q < 4; ++q) nf += nnz_[sid_[s + q]] - nnzd_[sid_[s + q]];
     if (nf > n_ - nd) {
-      const Scalar* v[4];
-      Scalar c[4];
-      for (int q = 0; q < 4; ++q) {
-        v[q] = V_ + phys_[s + q] * NMax;
-        c[q] = sign * coef[s + q];
-      }
       axpy4(dst, c, v, nd, n_);
     } else {
       for (int q = 0; q < 4; ++q) {
         const int id = sid_[s + q];
-        const Scalar* vq = V_ + phys_[s + q] * NMax;
-        const Scalar cq = sign * coef[s + q];
         const int o = off_[id] + nnzd_[id], e = off_[id] + nnz_[id];
-        for (int k = o; k < e; ++k) dst[idx_[k]] += cq * vq[idx_[k]];
+        for (int k = o; k < e; ++k) dst[idx_[k]] += c[q] * v[q][idx_[k]];
       }
     }
   }
-  for (; s < m; ++s) {
-    const int id = sid_[s];
-    const Scalar* vs = V_ + phys_[s] * NMax;
-    const Scalar cs = sign * coef[s];
-    const int o = off_[id] + nnzd_[id], e = off_[id] + nnz_[id];
-    for (int k = o; k < e; ++k) dst[idx_[k]] += cs * vs[idx_[k]];
-  }
+  for (; s < m; ++s) axpyV(dst, sign * coef[s], s);
 }
 
 KEEL_QP_TPL
