@@ -59,6 +59,42 @@ inline void load4(typename Lanes4<S>::type& v, const S* p) {
   std::memcpy(&v, p, sizeof(v));
 }
 
+/// d_r = dot(p_r, x, n) for r < rows (rows ≤ 4; the others may be computed too, or left as
+/// they are), n a multiple of four: bitwise the dot() values (whose four accumulators are these
+/// four lanes; no remainder). With vector registers the four rows go in one pass that loads x
+/// once; without (Cortex-M7) GCC spills the lanes to the stack (+9 % instructions per G1
+/// controller tick under QEMU), so there the rows go one by one.
+template <typename S>
+inline void dot4(const S* p0, const S* p1, const S* p2, const S* p3, const S* x, int n, int rows, S& d0, S& d1,
+                 S& d2, S& d3) {
+#if defined(__SSE2__) || defined(__ARM_NEON)
+  using V4 = typename Lanes4<S>::type;
+  V4 a0 = {}, a1 = {}, a2 = {}, a3 = {};
+  for (int t = 0; t < n; t += 4) {
+    V4 xt, r0, r1, r2, r3;
+    load4(xt, x + t);
+    load4(r0, p0 + t);
+    load4(r1, p1 + t);
+    load4(r2, p2 + t);
+    load4(r3, p3 + t);
+    a0 += r0 * xt;
+    a1 += r1 * xt;
+    a2 += r2 * xt;
+    a3 += r3 * xt;
+  }
+  d0 = (a0[0] + a0[1]) + (a0[2] + a0[3]);
+  d1 = (a1[0] + a1[1]) + (a1[2] + a1[3]);
+  d2 = (a2[0] + a2[1]) + (a2[2] + a2[3]);
+  d3 = (a3[0] + a3[1]) + (a3[2] + a3[3]);
+  (void)rows;
+#else
+  d0 = dot(p0, x, n);
+  if (rows > 1) d1 = dot(p1, x, n);
+  if (rows > 2) d2 = dot(p2, x, n);
+  if (rows > 3) d3 = dot(p3, x, n);
+#endif
+}
+
 /// y[k] += alpha·x[k] for k < n.
 template <typename S>
 inline void axpy(S* __restrict y, S alpha, const S* __restrict x, int n) {

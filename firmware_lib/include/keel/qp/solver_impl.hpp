@@ -533,34 +533,8 @@ void KEEL_QP_CLS::solveLt(const Scalar* w, Scalar* x) const {
     const Scalar* L1 = hi - 3 >= lo ? L3 - 2 * NMax : L3;
     const Scalar* L0 = hi - 4 >= lo ? L3 - 3 * NMax : L3;
     Scalar D0 = 0, D1 = 0, D2 = 0, D3 = 0;
-    if (top < nd) {
-#if defined(__SSE2__) || defined(__ARM_NEON)
-      using V4 = typename detail::Lanes4<Scalar>::type;
-      V4 a0 = {}, a1 = {}, a2 = {}, a3 = {};
-      for (int t = top; t < nd; t += 4) {
-        V4 xt, l0, l1, l2, l3;
-        detail::load4(xt, x + t);
-        detail::load4(l0, L0 + t);
-        detail::load4(l1, L1 + t);
-        detail::load4(l2, L2 + t);
-        detail::load4(l3, L3 + t);
-        a0 += l0 * xt;
-        a1 += l1 * xt;
-        a2 += l2 * xt;
-        a3 += l3 * xt;
-      }
-      D0 = (a0[0] + a0[1]) + (a0[2] + a0[3]);
-      D1 = (a1[0] + a1[1]) + (a1[2] + a1[3]);
-      D2 = (a2[0] + a2[1]) + (a2[2] + a2[3]);
-      D3 = (a3[0] + a3[1]) + (a3[2] + a3[3]);
-#else
-      // row by row, bitwise the same (see forwardRt)
-      D3 = detail::dot(L3 + top, x + top, nd - top);
-      if (hi - 2 >= lo) D2 = detail::dot(L2 + top, x + top, nd - top);
-      if (hi - 3 >= lo) D1 = detail::dot(L1 + top, x + top, nd - top);
-      if (hi - 4 >= lo) D0 = detail::dot(L0 + top, x + top, nd - top);
-#endif
-    }
+    if (top < nd)  // rows hi−1, hi−2, … first (on the cut bottom group the missing ones repeat L3)
+      detail::dot4(L3 + top, L2 + top, L1 + top, L0 + top, x + top, nd - top, hi - lo, D3, D2, D1, D0);
     if (lo == g && top == g + 8) {
       // a full group below the first two: every term written out (rows g+3 … g)
       const Scalar xa = x[g + 7], xb = x[g + 6], xc = x[g + 5], xd = x[g + 4];
@@ -598,14 +572,15 @@ void KEEL_QP_CLS::forwardRt(const Scalar* u, Scalar* x, int first) const {
   //   x_i = ((u_i − D_i) − Σ_{t = max(g−4,0)}^{i−2} R_{t,i}·x_t)·(1/R_ii) − (R_{i−1,i}/R_ii)·x_{i−1}
   // (the terms subtracted in increasing t), D_i = Σ_{t < g−4} R_{t,i}·x_t summed in four lanes
   // t mod 4, ((s0 + s1) + (s2 + s3)), the group's four rows in one pass that loads x once
-  // (Lanes4). The reciprocal and R_{i−1,i}/R_ii do not depend on x; D needs x only up to two
+  // (detail::dot4). The reciprocal and R_{i−1,i}/R_ii do not depend on x; D needs x only up to two
   // groups back, so it is computed while the previous group's recurrence runs; the chain from
   // x_{i−1} to x_i is one multiply and one subtract. D's lengths are multiples of four: no
   // remainder. History (host_tests/qp/README.md): the division form, then one dot per row with the
   // two newest unknowns apart (standalone, m = 40: 1126 → 560 TSC cycles), then the newest one's
-  // coefficient pre-divided (2026-12-17), then these groups (2026-12-17 night: `hard` −7.7 M of
-  // 190.8 M instructions over the family; the rounding differs from the one-dot-per-row form;
-  // deterministic all the same, every fixture still solved to its reference).
+  // coefficient pre-divided (2026-12-17), then these groups (2026-12-17 late night: with the dot's written-out
+  // remainder, `hard` 190.8 M → 176.8 M instructions over the family with AVX2; the rounding
+  // differs from the one-dot-per-row form; deterministic all the same, every fixture still
+  // solved to its reference).
   // With first > 0, x[0:first] already holds the solution's leading part: row i reads only
   // x[0:i] and column i of R, and the groups do not depend on first, so the rows below first
   // are skipped and the result is bitwise the same as from row 0.
@@ -620,36 +595,8 @@ void KEEL_QP_CLS::forwardRt(const Scalar* u, Scalar* x, int first) const {
     const Scalar* R3 = e > g + 3 ? R2 + NMax : R0;
     Scalar D0 = 0, D1 = 0, D2 = 0, D3 = 0;
     if (t0 > 0) {
-#if defined(__SSE2__) || defined(__ARM_NEON)
-      // the four rows in one pass over x (four lanes: one AVX register per row, or two of SSE2 or
-      // NEON)
-      using V4 = typename detail::Lanes4<Scalar>::type;
-      V4 a0 = {}, a1 = {}, a2 = {}, a3 = {};
-      for (int t = 0; t < t0; t += 4) {
-        V4 xt, r0, r1, r2, r3;
-        detail::load4(xt, x + t);
-        detail::load4(r0, R0 + t);
-        detail::load4(r1, R1 + t);
-        detail::load4(r2, R2 + t);
-        detail::load4(r3, R3 + t);
-        a0 += r0 * xt;
-        a1 += r1 * xt;
-        a2 += r2 * xt;
-        a3 += r3 * xt;
-      }
-      D0 = (a0[0] + a0[1]) + (a0[2] + a0[3]);
-      D1 = (a1[0] + a1[1]) + (a1[2] + a1[3]);
-      D2 = (a2[0] + a2[1]) + (a2[2] + a2[3]);
-      D3 = (a3[0] + a3[1]) + (a3[2] + a3[3]);
-#else
-      // the same sums row by row (detail::dot's lanes are these four lanes; t0 is a multiple of
-      // four, so there is no remainder): bitwise the same D. Without vector registers (Cortex-M7)
-      // GCC spills the four-lane values to the stack: +9 % instructions per G1 tick under QEMU.
-      D0 = detail::dot(R0, x, t0);
-      if (e > g + 1) D1 = detail::dot(R1, x, t0);
-      if (e > g + 2) D2 = detail::dot(R2, x, t0);
-      if (e > g + 3) D3 = detail::dot(R3, x, t0);
-#endif
+      // the group's rows' sums over t < t0 (on a cut last group the missing rows repeat R0)
+      detail::dot4(R0, R1, R2, R3, x, t0, e - g, D0, D1, D2, D3);
     }
     if (g >= 4 && first <= g) {
       // a group after the first (full, or the last one cut at m): every term written out
