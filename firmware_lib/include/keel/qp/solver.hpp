@@ -199,10 +199,10 @@
 // No heap, no exceptions, no recursion, no virtual calls. Every loop is bounded by a capacity.
 // The object holds all workspace (about 8·(3·NMax² + (NEqMax+NInMax+1)·NMax) bytes for double,
 // 153 kB for <double, 59, 18, 69>): keep it in static storage, not on the stack. solve()
-// itself uses at most 1160 bytes of stack on x86-64 with AVX2 (GCC 12 -O3 -mavx2, the default on
+// itself uses at most 1200 bytes of stack on x86-64 with AVX2 (GCC 12 -O3 -mavx2, the default on
 // an AVX2 build machine; -fstack-usage, largest frame of each function over the instantiations;
-// deepest chain solve 432 → giStep 288 → accumulateV 384 → axpy4 56, counted as if axpy4 were
-// not inlined), 1056 bytes without AVX2 (400 → 272 → 336 → 48); see host_tests/qp/README.md
+// deepest chain solve 464 → giStep 288 → accumulateV 384 → axpy4 64, counted as if axpy4 were
+// not inlined), 1072 bytes without AVX2 (416 → 272 → 336 → 48); see host_tests/qp/README.md
 // "Stack".
 // Cost per call (G1 WBC, 59 variables): one 35×35 Cholesky, one pass over the rows, the block
 // factorisation of the equalities and the warm working set, then O(m² + nnz) per GI step.
