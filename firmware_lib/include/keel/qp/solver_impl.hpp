@@ -575,12 +575,12 @@ void KEEL_QP_CLS::forwardRt(const Scalar* u, Scalar* x, int first) const {
   // (detail::dot4). The reciprocal and R_{i−1,i}/R_ii do not depend on x; D needs x only up to two
   // groups back, so it is computed while the previous group's recurrence runs; the chain from
   // x_{i−1} to x_i is one multiply and one subtract. D's lengths are multiples of four: no
-  // remainder. History (host_tests/qp/README.md): the division form, then one dot per row with the
-  // two newest unknowns apart (standalone, m = 40: 1126 → 560 TSC cycles), then the newest one's
-  // coefficient pre-divided (2026-12-17), then these groups (2026-12-17 late night: with the dot's written-out
-  // remainder, `hard` 190.8 M → 176.8 M instructions over the family with AVX2; the rounding
-  // differs from the one-dot-per-row form; deterministic all the same, every fixture still
-  // solved to its reference).
+  // remainder. History (host_tests/qp/README.md): the division form, then one dot per row with
+  // the two newest unknowns apart (standalone, m = 40: 1126 → 560 TSC cycles), then the newest
+  // one's coefficient pre-divided (2026-12-17), then these groups (2026-12-17 late night: with
+  // the dot's written-out remainder, `hard` 190.8 M → 176.8 M instructions over the family with
+  // AVX2; the rounding differs from the one-dot-per-row form; deterministic all the same, every
+  // fixture still solved to its reference).
   // With first > 0, x[0:first] already holds the solution's leading part: row i reads only
   // x[0:i] and column i of R, and the groups do not depend on first, so the rows below first
   // are skipped and the result is bitwise the same as from row 0.
@@ -602,7 +602,8 @@ void KEEL_QP_CLS::forwardRt(const Scalar* u, Scalar* x, int first) const {
       // a group after the first (full, or the last one cut at m): every term written out
       const Scalar xa = x[g - 4], xb = x[g - 3], xc = x[g - 2], xd = x[g - 1];
       const Scalar r0 = Scalar(1) / R0[g];
-      const Scalar x0 = ((((u[g] - D0) - R0[g - 4] * xa) - R0[g - 3] * xb) - R0[g - 2] * xc) * r0 - (R0[g - 1] * r0) * xd;
+      const Scalar x0 =
+          ((((u[g] - D0) - R0[g - 4] * xa) - R0[g - 3] * xb) - R0[g - 2] * xc) * r0 - (R0[g - 1] * r0) * xd;
       x[g] = x0;
       if (e == g + 1) continue;
       const Scalar r1 = Scalar(1) / R1[g + 1];
