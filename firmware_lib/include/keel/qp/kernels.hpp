@@ -11,6 +11,14 @@
 #include <cstring>
 #include <type_traits>
 
+// Whether the target has vector registers (x86-64: SSE2 or wider; aarch64: NEON). It selects
+// the form of a loop, never its arithmetic: both forms below give the same bits.
+#if defined(__SSE2__) || defined(__ARM_NEON)
+#define KEEL_QP_VECTOR_REGISTERS 1
+#else
+#define KEEL_QP_VECTOR_REGISTERS 0
+#endif
+
 namespace keel::qp::detail {
 
 /// Σ_k a[k]·b[k] for k < n, summed as ((s0 + s1) + (s2 + s3)) with s_j = Σ_{k ≡ j mod 4}.
@@ -24,7 +32,7 @@ inline S dot(const S* a, const S* b, int n) {
     s2 += a[k + 2] * b[k + 2];
     s3 += a[k + 3] * b[k + 3];
   }
-#if defined(__SSE2__) || defined(__ARM_NEON)
+#if KEEL_QP_VECTOR_REGISTERS
   // The (at most three) remaining terms, written out: as a loop GCC 12 vectorised this
   // remainder too, and its set-up cost as much as the main loop on the solver's short dots.
   // (Where there are no vector registers, the loop is the cheaper form; the operations, and so
@@ -44,9 +52,9 @@ inline S dot(const S* a, const S* b, int n) {
 
 /// Four lanes of S as one value (GCC/Clang vector extension): +, −, × act lane by lane with the
 /// IEEE rounding of the scalar operations, so a loop over Lanes4 values gives bitwise the same
-/// results as the same loop written on four scalars, on every target (on one without vector
-/// registers, e.g. Cortex-M7, the compiler emits the four scalar operations). Used where GCC's
-/// vectoriser rearranges a loop over four scalar accumulators into shuffles.
+/// results as the same loop written on four scalars. Used where GCC's vectoriser rearranges a
+/// loop over four scalar accumulators into shuffles, and only where KEEL_QP_VECTOR_REGISTERS
+/// (without vector registers GCC spills the lanes to the stack; see dot4).
 template <typename S>
 struct Lanes4 {
   typedef S type __attribute__((vector_size(4 * sizeof(S))));
@@ -67,7 +75,7 @@ inline void load4(typename Lanes4<S>::type& v, const S* p) {
 template <typename S>
 inline void dot4(const S* p0, const S* p1, const S* p2, const S* p3, const S* x, int n, int rows, S& d0, S& d1,
                  S& d2, S& d3) {
-#if defined(__SSE2__) || defined(__ARM_NEON)
+#if KEEL_QP_VECTOR_REGISTERS
   using V4 = typename Lanes4<S>::type;
   V4 a0 = {}, a1 = {}, a2 = {}, a3 = {};
   for (int t = 0; t < n; t += 4) {
