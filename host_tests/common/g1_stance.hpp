@@ -2,12 +2,14 @@
 // workloads (one definition; ../shared/qp/FORMAT.md §6.1 nominal joints).
 #pragma once
 
+#include <cmath>
 #include <memory>
 
 #include <Eigen/Core>
 #include <Eigen/LU>
 
 #include "g1_dynamics.hpp"
+#include <keel/wbc/tasks/frame.hpp>
 
 namespace keel::test {
 
@@ -49,6 +51,29 @@ inline G1Config g1NominalStance(double penetration) {
   return g1NominalStance(*d, penetration);
 }
 
+/// The stance set-up the G1 controller tests share: μ = 0.7 and f_min = 0 N at the 8 sole points,
+/// the CoM task (weight 100) to the CoM at q plus dc [m, world], the pelvis orientation task
+/// upright (weight 10; FORMAT.md §6.1), the posture at q's joints, regularisation 1e-4 on v̇ and
+/// on f. C is any G1 controller type. Set-up code only (heap workspace).
+template <class C>
+void g1ConfigureStance(C& c, const G1Config& q, const Eigen::Vector3d& dc = Eigen::Vector3d::Zero()) {
+  auto d = std::make_unique<keel::g1::Data<double>>();
+  keel::g1::update(*d, q, Eigen::Matrix<double, keel::g1::kNv, 1>::Zero().eval());
+  for (int k = 0; k < 8; ++k) {
+    c.contacts.contact[k].params.mu = 0.7;
+    c.contacts.contact[k].params.f_min = 0.0;
+  }
+  c.com.c_ref = d->com + dc;
+  c.com.weight.setConstant(100);
+  c.frames[0].enabled = true;
+  c.frames[0].frame = keel::g1::OpFrame::pelvis;
+  c.frames[0].mode = keel::wbc::FrameTaskMode::kOrientation;
+  c.frames[0].weight_orientation = 10;
+  c.posture.q_ref = q.template tail<keel::g1::kNj>();
+  c.regularisation.weight_vdot = 1e-4;
+  c.regularisation.weight_force = 1e-4;
+}
+
 /// Leg joint rates v(6:18) solved from J_sole v = 0 for both feet (12 equations, 12 leg joints),
 /// the other entries of v kept, so the state is consistent with the contacts (FORMAT.md §6.3).
 /// Set-up code only (heap workspace).
@@ -66,6 +91,17 @@ inline void g1ProjectOntoSoles(const G1Config& q, Eigen::Matrix<double, keel::g1
     b.segment<6>(6 * s) = -J * vo;
   }
   v.segment<12>(6) = A.fullPivLu().solve(b);
+}
+
+/// A perturbed, contact-consistent state number k (k ≥ 0): g1NominalStance(0) with the arm and
+/// waist joints (15…28) moved by 0.05 sin(0.7 j + k) rad, v_i = 0.05 cos(1.3 i + 0.4 k), and the
+/// leg rates then solved for zero sole velocity (g1ProjectOntoSoles). Set-up code only.
+inline void g1PerturbedStance(int k, G1Config& q, Eigen::Matrix<double, keel::g1::kNv, 1>& v) {
+  q = g1NominalStance(0.0);
+  for (int j = 15; j < keel::g1::kNj; ++j) q[7 + j] += 0.05 * std::sin(0.7 * j + k);
+  v.setZero();
+  for (int i = 0; i < keel::g1::kNv; ++i) v[i] = 0.05 * std::cos(1.3 * i + 0.4 * k);
+  g1ProjectOntoSoles(q, v);
 }
 
 /// Per foot g of the G1's 8 sole points (left 0–3, right 4–7) from the world-frame point forces

@@ -16,22 +16,26 @@ keel_add_gtest(keel_wbc_contact_test
 # The synthetic-robot controllers the tests share (mock_controllers/mock_controllers.hpp), compiled
 # once under the firmware flags (-fno-exceptions -fno-rtti -Werror): also the check that the
 # controller headers compile as firmware, double and float, point forces and edge cones.
+# Two libraries: the allocation test (keel_wbc_alloc_test, built uninstrumented in CI) needs only
+# the point-force and 4-edge-cone controllers; the tests link both.
 add_library(keel_wbc_mock_controllers STATIC
-  mock_controllers/instantiate_mock.cpp mock_controllers/instantiate_mock_cone.cpp
-  mock_controllers/instantiate_mock_weak.cpp mock_controllers/instantiate_mock_f32_cone6.cpp)
+  mock_controllers/instantiate_mock.cpp mock_controllers/instantiate_mock_cone.cpp)
 target_include_directories(keel_wbc_mock_controllers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${CMAKE_CURRENT_SOURCE_DIR}/mock_controllers)
 target_link_libraries(keel_wbc_mock_controllers PUBLIC keel::firmware PRIVATE keel::firmware_flags)
+add_library(keel_wbc_mock_controllers_more STATIC
+  mock_controllers/instantiate_mock_weak.cpp mock_controllers/instantiate_mock_f32_cone6.cpp)
+target_link_libraries(keel_wbc_mock_controllers_more PUBLIC keel_wbc_mock_controllers
+                      PRIVATE keel::firmware_flags)
 
 keel_add_gtest(keel_wbc_controller_mock_test
   SOURCES controller_mock_test.cpp
-  LIBS keel::firmware keel::deterministic keel_wbc_mock_controllers
-  LABELS wbc
-  ALLOC_COUNTER)
+  LIBS keel::firmware keel::deterministic keel_wbc_mock_controllers_more
+  LABELS wbc)
 # Fault statuses (issue 8): stale input, run-time torque-limit scale.
 keel_add_gtest(keel_wbc_controller_faults_test
   SOURCES controller_faults_test.cpp
-  LIBS keel::firmware keel::deterministic keel_wbc_mock_controllers
+  LIBS keel::firmware keel::deterministic keel_wbc_mock_controllers_more
   LABELS wbc)
 # WBIC/WBLC: a failed task projection (indefinite M) → kProjectionFailed and the fallback law.
 if(TARGET keel_qp)
@@ -46,6 +50,15 @@ if(TARGET keel_g1 AND TARGET keel_qp)
   keel_add_gtest(keel_wbc_g1_test
     SOURCES g1_stance_test.cpp
     LIBS keel::g1 keel::qp keel::test_controllers
+    LABELS wbc)
+endif()
+
+# No allocation per tick: the G1 (every formulation) and the synthetic robot (alloc_test.cpp). Not
+# in the sanitizer build, where the counting replacement is not linked and every test would skip.
+if(TARGET keel_g1 AND TARGET keel_qp AND NOT KEEL_SANITIZE)
+  keel_add_gtest(keel_wbc_alloc_test
+    SOURCES alloc_test.cpp
+    LIBS keel::g1 keel::qp keel::test_controllers keel_wbc_mock_controllers
     LABELS wbc
     ALLOC_COUNTER)
 endif()
@@ -97,6 +110,5 @@ if(TARGET keel_g1 AND TARGET keel_qp)
   keel_add_gtest(keel_wbc_formulations_g1_test
     SOURCES formulations_g1_test.cpp
     LIBS keel::g1 keel::qp keel::test_controllers
-    LABELS wbc
-    ALLOC_COUNTER)
+    LABELS wbc)
 endif()

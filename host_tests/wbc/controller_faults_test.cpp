@@ -21,16 +21,8 @@ using keel::wbc::ControllerStatus;
 using Ctrl = keel::test::MockController;
 using Weak = keel::test::MockControllerWeak;
 
-Ctrl::ConfigVector nominalQ() {
-  Ctrl::ConfigVector q;
-  q << 0, 0, 0.7, 0, 0, 0, 1, 0.2, -0.3;
-  return q;
-}
-Ctrl::TangentVector nominalV() {
-  Ctrl::TangentVector v;
-  v << 0.01, -0.02, 0.0, 0.03, 0.01, -0.01, 0.2, -0.1;
-  return v;
-}
+Ctrl::ConfigVector nominalQ() { return keel::test::mockNominalQ(); }
+Ctrl::TangentVector nominalV() { return keel::test::mockNominalV(); }
 template <class C>
 std::unique_ptr<C> make() {
   SolverSwitch::fail = false;

@@ -1,11 +1,11 @@
 // Controller plumbing on a synthetic robot: input validation statuses, finite fallback torques,
-// the fallback law, inverse dynamics consistency, the cone force model, and zero allocation.
+// the fallback law, inverse dynamics consistency, and the cone force model (zero allocation per
+// tick: alloc_test.cpp).
 #include <gtest/gtest.h>
 
 #include <keel/wbc/controller.hpp>
 #include <memory>
 
-#include "alloc_counter.hpp"
 #include "mock_controllers.hpp"
 
 namespace {
@@ -17,23 +17,9 @@ using Ctrl = keel::test::MockController;
 using CtrlCone = keel::test::MockControllerCone;
 
 template <class C>
-std::unique_ptr<C> makeController() {
-  auto c = std::make_unique<C>();
-  c->com.c_ref = Eigen::Vector3d(0.01, 0.0, 0.6);
-  c->posture.q_ref << 0.1, -0.1;
-  return c;
-}
-
-Ctrl::ConfigVector nominalQ() {
-  Ctrl::ConfigVector q;
-  q << 0, 0, 0.7, 0, 0, 0, 1, 0.2, -0.3;
-  return q;
-}
-Ctrl::TangentVector nominalV() {
-  Ctrl::TangentVector v;
-  v << 0.01, -0.02, 0.0, 0.03, 0.01, -0.01, 0.2, -0.1;
-  return v;
-}
+std::unique_ptr<C> makeController() { return keel::test::mockController<C>(); }
+Ctrl::ConfigVector nominalQ() { return keel::test::mockNominalQ(); }
+Ctrl::TangentVector nominalV() { return keel::test::mockNominalV(); }
 
 struct SwitchReset {
   SwitchReset() { SolverSwitch::fail = false; SolverSwitch::nan_solution = false; }
@@ -235,26 +221,6 @@ TEST(ControllerMock, FallbackWithNanVelocityIsFinite) {
   v[6] = std::numeric_limits<double>::quiet_NaN();
   const auto& out = c->tick(nominalQ(), v);
   expectFallbackFinite(out, ControllerStatus::kNonFiniteInput);
-}
-
-TEST(ControllerMock, TickDoesNotAllocate) {
-  KEEL_REQUIRE_ALLOC_COUNTER();
-  SwitchReset sr;
-  KEEL_REQUIRE_ALLOC_COUNTER();
-  auto c = makeController<Ctrl>();
-  auto c2 = makeController<CtrlCone>();
-  c->tick(nominalQ(), nominalV());
-  c2->tick(nominalQ(), nominalV());
-  auto q = nominalQ();
-  keel::test::AllocationGuard guard;
-  for (int k = 0; k < 20; ++k) {
-    q[7] = 0.01 * k;
-    c->tick(q, nominalV());
-    c2->tick(q, nominalV());
-  }
-  q[0] = std::numeric_limits<double>::quiet_NaN();
-  c->tick(q, nominalV());
-  EXPECT_EQ(guard.count(), 0u);
 }
 
 }  // namespace

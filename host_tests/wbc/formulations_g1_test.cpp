@@ -8,7 +8,7 @@
 //              gradient of its objective on an independently computed null space (FullPivLU);
 //   WBIC       the projection: contact rows exact, task rows in priority order exact when the
 //              stack has the rank for them;
-//   all        the same fallback contract as the weighted QP, and no allocation per tick.
+//   all        the same fallback contract as the weighted QP (no allocation per tick: alloc_test.cpp).
 // The weighted path through the policy interface equals the direct WeightedFormulation assembly
 // bit for bit.
 #include <gtest/gtest.h>
@@ -25,8 +25,8 @@
 #include <memory>
 #include <random>
 
-#include "alloc_counter.hpp"
 #include "controllers.hpp"
+#include "g1_formulation_controller.hpp"
 #include "g1_stance.hpp"
 
 namespace {
@@ -44,18 +44,9 @@ template <typename S, int N, int NEq, int NIn>
 using QpSolver = keel::qp::Solver<S, N, NEq, NIn>;
 using CtrlW = keel::test::G1Controller<>;  // compiled once (controllers.hpp)
 
-/// The other formulations run in keel-sim's controller (all five policies, selected at run time;
-/// compiled once, controllers.hpp) with the kind fixed; policy() is the selected one.
+/// The other formulations: keel-sim's controller with the kind fixed (controllers.hpp).
 template <w::FormulationKind K>
-struct CtrlK : keel::test::G1SelectableController {
-  CtrlK() { formulation.kind = K; }
-  auto& policy() {
-    if constexpr (K == w::FormulationKind::kHierarchical) return formulation.hqp;
-    else if constexpr (K == w::FormulationKind::kWbic) return formulation.wbic;
-    else if constexpr (K == w::FormulationKind::kWblc) return formulation.wblc;
-    else return formulation.momentum;
-  }
-};
+using CtrlK = keel::test::G1FormulationController<K>;
 using CtrlH = CtrlK<w::FormulationKind::kHierarchical>;
 using CtrlI = CtrlK<w::FormulationKind::kWbic>;
 using CtrlL = CtrlK<w::FormulationKind::kWblc>;
@@ -63,34 +54,12 @@ using CtrlM = CtrlK<w::FormulationKind::kMomentum>;
 
 ConfigVector nominalStance() { return keel::test::g1NominalStance(0.0); }
 
-
 template <class C>
 void configure(C& c, const ConfigVector& q) {
-  auto d = std::make_unique<g1::Data<double>>();
-  g1::update(*d, q, TangentVector::Zero().eval());
-  for (int k = 0; k < 8; ++k) {
-    c.contacts.contact[k].params.mu = 0.7;
-    c.contacts.contact[k].params.f_min = 0.0;
-  }
-  c.com.c_ref = d->com + Eigen::Vector3d(0.01, -0.005, -0.01);
-  c.com.weight.setConstant(100);
-  c.frames[0].enabled = true;
-  c.frames[0].frame = OpFrame::pelvis;
-  c.frames[0].mode = w::FrameTaskMode::kOrientation;
-  c.frames[0].weight_orientation = 10;
-  c.posture.q_ref = q.tail<kNj>();
-  c.regularisation.weight_vdot = 1e-4;
-  c.regularisation.weight_force = 1e-4;
+  keel::test::g1ConfigureStance(c, q, Eigen::Vector3d(0.01, -0.005, -0.01));
 }
 
-/// A perturbed, contact-consistent state.
-void perturbedState(int k, ConfigVector& q, TangentVector& v) {
-  q = nominalStance();
-  for (int j = 15; j < kNj; ++j) q[7 + j] += 0.05 * std::sin(0.7 * j + k);
-  v.setZero();
-  for (int i = 0; i < kNv; ++i) v[i] = 0.05 * std::cos(1.3 * i + 0.4 * k);
-  keel::test::g1ProjectOntoSoles(q, v);
-}
+void perturbedState(int k, ConfigVector& q, TangentVector& v) { keel::test::g1PerturbedStance(k, q, v); }
 
 /// Full dynamics through RNEA: max |RNEA(q, v, v̇) − Sᵀτ − J_cᵀ f|.
 template <class C>
@@ -718,31 +687,6 @@ TEST(G1Formulations, IterationCapGivesFallback) {
   fallbackCase<CtrlI>();
   fallbackCase<CtrlL>();
   fallbackCase<CtrlM>();
-}
-
-template <class C>
-void noAlloc() {
-  auto c = std::make_unique<C>();
-  ConfigVector q;
-  TangentVector v;
-  perturbedState(0, q, v);
-  configure(*c, q);
-  c->tick(q, v);
-  ConfigVector qs[5];
-  TangentVector vs[5];
-  for (int k = 0; k < 5; ++k) perturbedState(k, qs[k], vs[k]);
-  keel::test::AllocationGuard guard2;
-  for (int k = 0; k < 5; ++k) c->tick(qs[k], vs[k]);
-  EXPECT_EQ(guard2.count(), 0u);
-  EXPECT_EQ(c->output().status, ControllerStatus::kOk);
-}
-
-TEST(G1Formulations, TicksDoNotAllocate) {
-  KEEL_REQUIRE_ALLOC_COUNTER();
-  noAlloc<CtrlH>();
-  noAlloc<CtrlI>();
-  noAlloc<CtrlL>();
-  noAlloc<CtrlM>();
 }
 
 }  // namespace

@@ -78,20 +78,7 @@ TEST(JointLimitRows, IntervalNeverEmpty) {
 // --- G1 ticks --------------------------------------------------------------------------------
 ConfigVector nominalStance() { return keel::test::g1NominalStance(0.0); }
 
-void configure(Ctrl& c, const ConfigVector& q) {
-  auto d = std::make_unique<g1::Data<double>>();
-  g1::update(*d, q, TangentVector::Zero().eval());
-  for (int k = 0; k < 8; ++k) c.contacts.contact[k].params.mu = 0.7;
-  c.com.c_ref = d->com;
-  c.com.weight.setConstant(100);
-  c.frames[0].enabled = true;
-  c.frames[0].frame = OpFrame::pelvis;
-  c.frames[0].mode = keel::wbc::FrameTaskMode::kOrientation;
-  c.frames[0].weight_orientation = 10;
-  c.posture.q_ref = q.tail<kNj>();
-  c.regularisation.weight_vdot = 1e-4;
-  c.regularisation.weight_force = 1e-4;
-}
+void configure(Ctrl& c, const ConfigVector& q) { keel::test::g1ConfigureStance(c, q); }
 
 /// KKT of the assembled QP at the returned primal-dual point, in long double (types.hpp signs):
 /// stationarity H z + g + A_eqᵀ y_eq + Cᵀ y_in + y_bnd = 0, primal feasibility, and

@@ -18,7 +18,6 @@
 #include <memory>
 #include <vector>
 
-#include "alloc_counter.hpp"
 #include "g1_stance.hpp"
 #include "controllers.hpp"
 
@@ -38,24 +37,9 @@ using CtrlCone = keel::wbc::Controller<G1Robot, keel::qp::Solver, keel::wbc::Edg
 /// FORMAT.md §6.1 nominal stance, pelvis placed so that the mean sole-point height is exactly 0.
 ConfigVector nominalStance() { return keel::test::g1NominalStance(0.0); }
 
-
 template <class C>
 void configure(C& c, const ConfigVector& q) {
-  auto d = std::make_unique<g1::Data<double>>();
-  g1::update(*d, q, TangentVector::Zero().eval());
-  for (int k = 0; k < 8; ++k) {
-    c.contacts.contact[k].params.mu = 0.7;
-    c.contacts.contact[k].params.f_min = 0.0;
-  }
-  c.com.c_ref = d->com;               // at rest, at the reference
-  c.com.weight.setConstant(100);
-  c.frames[0].enabled = true;         // pelvis orientation, upright (FORMAT.md §6.1)
-  c.frames[0].frame = OpFrame::pelvis;
-  c.frames[0].mode = keel::wbc::FrameTaskMode::kOrientation;
-  c.frames[0].weight_orientation = 10;
-  c.posture.q_ref = q.tail<kNj>();
-  c.regularisation.weight_vdot = 1e-4;
-  c.regularisation.weight_force = 1e-4;
+  keel::test::g1ConfigureStance(c, q);  // CoM at rest, at the reference
 }
 
 struct CheckTolerances {
@@ -405,24 +389,6 @@ TEST(G1Stance, BadInputGivesStatusAndFiniteTorques) {
     EXPECT_LE(std::abs(out.tau[j]), g1::kEffortLimit[j]);
   }
   EXPECT_EQ(c->tick(q, TangentVector::Zero()).status, ControllerStatus::kOk);
-}
-
-TEST(G1Stance, TickDoesNotAllocate) {
-  KEEL_REQUIRE_ALLOC_COUNTER();
-  const ConfigVector q0 = nominalStance();
-  auto c = std::make_unique<Ctrl>();
-  configure(*c, q0);
-  c->tick(q0, TangentVector::Zero());
-  keel::test::AllocationGuard guard;
-  for (int k = 0; k < 50; ++k) {
-    ConfigVector q = q0;
-    q[7 + 15] += 0.002 * k;
-    TangentVector v = TangentVector::Zero();
-    v[6 + 15] = 0.1;
-    c->tick(q, v);
-  }
-  EXPECT_EQ(guard.count(), 0u);
-  EXPECT_EQ(c->output().status, ControllerStatus::kOk);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <keel/wbc/controller.hpp>
+#include <memory>
 
 #include "mock_robot.hpp"
 #include "test_solvers.hpp"
@@ -21,6 +22,29 @@ using MockControllerWeak = keel::wbc::Controller<MockRobotWeak, EqualityKktSolve
 /// Single precision with the 6-edge cone (compile check of the float path; no test ticks it).
 using MockControllerF32Cone6 =
     keel::wbc::Controller<MockRobot, EqualityKktSolver, keel::wbc::EdgeCone<6>, float>;
+
+/// The mock's nominal state: base at z = 0.7 m, identity orientation (quaternion x, y, z, w),
+/// joints (0.2, −0.3) rad.
+inline MockController::ConfigVector mockNominalQ() {
+  MockController::ConfigVector q;
+  q << 0, 0, 0.7, 0, 0, 0, 1, 0.2, -0.3;
+  return q;
+}
+/// A small nominal velocity (base linear, base angular, joints).
+inline MockController::TangentVector mockNominalV() {
+  MockController::TangentVector v;
+  v << 0.01, -0.02, 0.0, 0.03, 0.01, -0.01, 0.2, -0.1;
+  return v;
+}
+/// A mock controller C (heap: set-up code) with the CoM target (0.01, 0, 0.6) m and the posture
+/// target (0.1, −0.1) rad.
+template <class C>
+std::unique_ptr<C> mockController() {
+  auto c = std::make_unique<C>();
+  c->com.c_ref = Eigen::Vector3d(0.01, 0.0, 0.6);
+  c->posture.q_ref << 0.1, -0.1;
+  return c;
+}
 }  // namespace keel::test
 
 // Defined in instantiate_mock_*.cpp (keep the lists equal).
