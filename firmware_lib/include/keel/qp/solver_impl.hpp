@@ -689,6 +689,9 @@ void KEEL_QP_CLS::accumulateV(Scalar* dst, const Scalar* coef, Scalar sign) cons
   // first index on, the prefixes and the sparse force parts go one slot at a time.
   const int m = m_, nd = nd_;
   int s = 0;
+  // m ≤ NMax: with NMax < 4 there is no group of four (and without the constexpr test GCC 12
+  // warns that the fourth slot would be out of bounds, -Waggressive-loop-optimizations).
+  if constexpr (NMax >= 4)
   for (; s + 4 <= m; s += 4) {
     const Scalar* v[4];
     Scalar c[4];
