@@ -32,12 +32,20 @@ if(KEEL_SANITIZE)
   target_compile_definitions(keel_test_support PUBLIC KEEL_SANITIZE)
 endif()
 
-# keel_add_gtest(<name> SOURCES ... [LIBS ...] [LABELS ...] [ALLOC_COUNTER] [RUN_SERIAL])
+# keel_add_gtest(<name> SOURCES ... [LIBS ...] [LABELS ...] [ALLOC_COUNTER | ALLOC_ONLY] [RUN_SERIAL])
 # ALLOC_COUNTER links the counting malloc/operator new replacement into the binary (not with
 # KEEL_SANITIZE: the allocation tests then report SKIPPED, see common/alloc_counter.hpp).
+# ALLOC_ONLY: the same, for a binary whose every test needs the replacement; the sanitizer build
+# leaves it out (it would compile a binary of skipped tests).
 # RUN_SERIAL: ctest runs these tests alone (wall-clock timing tests on the 2-core machines).
 function(keel_add_gtest name)
-  cmake_parse_arguments(T "ALLOC_COUNTER;RUN_SERIAL" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "ALLOC_COUNTER;ALLOC_ONLY;RUN_SERIAL" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(T_ALLOC_ONLY)
+    if(KEEL_SANITIZE)
+      return()
+    endif()
+    set(T_ALLOC_COUNTER TRUE)
+  endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE keel_test_support GTest::gtest_main ${T_LIBS})
   if(T_ALLOC_COUNTER AND NOT KEEL_SANITIZE)  # sanitizer build: those tests skip themselves

@@ -37,7 +37,7 @@ keel_add_gtest(keel_codegen_alloc_test
   SOURCES alloc_test.cpp
   LIBS keel::g1 keel::tron1 keel::arm
   LABELS codegen
-  ALLOC_COUNTER)
+  ALLOC_ONLY)
 
 keel_add_gtest(keel_floating_base_test
   SOURCES floating_base_test.cpp

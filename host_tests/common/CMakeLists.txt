@@ -1,4 +1,4 @@
-keel_add_gtest(keel_alloc_counter_test SOURCES alloc_counter_test.cpp ALLOC_COUNTER LABELS unit)
+keel_add_gtest(keel_alloc_counter_test SOURCES alloc_counter_test.cpp ALLOC_ONLY LABELS unit)
 
 # keel_test_controllers: the G1 and TRON1 controllers the tests share, compiled once
 # (controllers/controllers.hpp explains why), under the firmware flags and with -fstack-usage.

@@ -62,7 +62,7 @@ keel_add_gtest(keel_loop_spsc_test SOURCES spsc_channel_test.cpp LIBS keel::loop
 keel_add_gtest(keel_loop_realtime_test SOURCES loop_realtime_test.cpp LIBS keel::loop
                Threads::Threads LABELS timing RUN_SERIAL)
 keel_add_gtest(keel_loop_alloc_test SOURCES loop_alloc_test.cpp LIBS keel::loop Threads::Threads
-               ALLOC_COUNTER LABELS unit)
+               ALLOC_ONLY LABELS unit)
 keel_add_gtest(keel_loop_rt_setup_test SOURCES rt_setup_test.cpp LIBS keel::loop Threads::Threads
                LABELS unit)
 add_executable(keel_loop_demo keel_loop_demo.cpp)

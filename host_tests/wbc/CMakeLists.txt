@@ -53,14 +53,13 @@ if(TARGET keel_g1 AND TARGET keel_qp)
     LABELS wbc)
 endif()
 
-# No allocation per tick: the G1 (every formulation) and the synthetic robot (alloc_test.cpp). Not
-# in the sanitizer build, where the counting replacement is not linked and every test would skip.
-if(TARGET keel_g1 AND TARGET keel_qp AND NOT KEEL_SANITIZE)
+# No allocation per tick: the G1 (every formulation) and the synthetic robot (alloc_test.cpp).
+if(TARGET keel_g1 AND TARGET keel_qp)
   keel_add_gtest(keel_wbc_alloc_test
     SOURCES alloc_test.cpp
     LIBS keel::g1 keel::qp keel::test_controllers keel_wbc_mock_controllers
     LABELS wbc
-    ALLOC_COUNTER)
+    ALLOC_ONLY)
 endif()
 
 if(TARGET keel_g1 AND TARGET keel_qp)
