@@ -44,7 +44,7 @@ template <typename S, int N, int NEq, int NIn>
 using QpSolver = keel::qp::Solver<S, N, NEq, NIn>;
 using CtrlW = keel::test::G1Controller<>;  // compiled once (controllers.hpp)
 
-/// The other formulations: keel-sim's controller with the kind fixed (controllers.hpp).
+/// The other formulations: keel-sim's controller with the kind fixed (g1_formulation_controller.hpp).
 template <w::FormulationKind K>
 using CtrlK = keel::test::G1FormulationController<K>;
 using CtrlH = CtrlK<w::FormulationKind::kHierarchical>;
