@@ -5,8 +5,17 @@
 // 1. Generated dynamics. For every recorded state, Data<float> and Data<double> from the same
 //    (q, v): M, nle, g, J and Jdot_v of every operational frame, com, Jcom, Ag, Ag_dot_v.
 //    Error of a quantity X: e(X) = max_ij |X_f − X_d| / max_ij |X_d| (norm-wise, ∞-norm); for the
-//    velocity-product drifts Jdot_v and Ag_dot_v, which cancel to ~0 at low speed, the
-//    denominator adds the size of their terms, ‖v‖₂²·1 m (times the total mass for Ag_dot_v).
+//    drifts Jdot_v and Ag_dot_v, which are ~0 at low speed, the denominator adds the size of the
+//    terms the generated code sums for them: ‖v‖₂²·1 m (the velocity products) plus G = 9.81 m/s²,
+//    times the total mass for Ag_dot_v. G is there because update() gets the drifts from the
+//    RNEA pass that also gives nle, whose base acceleration carries the gravity offset
+//    R_WBᵀ(0, 0, G) (codegen/src/emit_local.cpp, frameDrifts and momentum_rate): the linear drift
+//    is computed as R·a − (0, 0, G) and Ag_dot_v's linear part as R·f_c − (0, 0, m·G), exact in
+//    the algebra, a cancellation in rounding. At v = 0 (recorded TRON1 tick 0) Ag_dot_v is then
+//    2.8e-14 in double and 1.5e-5 in float instead of 0, 0.70 ε·m·G in both; at TRON1
+//    tick 16 (‖v‖² = 2.6e-3) the foot drifts are 1.2e-4 m/s² with a float error of 1.5e-6,
+//    1.3 ε_float·G. Against ‖v‖²·1 m alone those were 5e8 and 5.8e-4 "relative" (before
+//    2026-12-18 this test left both unasserted for the TRON1 as unexplained).
 //    Tolerance: the code is straight-line sums of products along the kinematic tree, so its
 //    forward error is bounded by γ_k = kε/(1 − kε) relative to the sum of the magnitudes of the
 //    terms (Higham, "Accuracy and Stability of Numerical Algorithms", 2nd ed., §3.1 and eq. 3.4
@@ -37,6 +46,7 @@
 
 #include <Eigen/SVD>
 #include <cstdio>
+#include <keel/conventions.hpp>
 #include <keel/qp/solver.hpp>
 #include <keel/wbc/controller.hpp>
 #include <keel/wbc/robots/g1.hpp>
@@ -103,20 +113,20 @@ DynErr dynamicsErrors(int n_links) {
     const Eigen::Matrix<double, Robot::kNv, 1> vd = vf.template cast<double>();
     Robot::update(*df, qf, vf);
     Robot::update(*dd, qd, vd);
-    // Velocity-product terms (Jdot_v, Ag_dot_v) cancel to near zero at low speed: their error is
-    // relative to the size of the terms, |v|²·1 m (·total mass for Ag_dot_v), not to the result.
-    const double v2 = vd.squaredNorm();
+    // Jdot_v, Ag_dot_v: relative to the size of their terms, |v|²·1 m + G (·total mass for
+    // Ag_dot_v), not to the result (header, 1.).
+    const double drift = vd.squaredNorm() + keel::kGravity;
     upd(e.M, relErr(df->M, dd->M));
     upd(e.nle, relErr(df->nle, dd->nle));
     upd(e.g, relErr(df->g, dd->g));
     for (int f = 0; f < Robot::OpFrame::kCount; ++f) {
       upd(e.J, relErr(df->J[f], dd->J[f]));
-      upd(e.Jdot_v, relErr(df->Jdot_v[f], dd->Jdot_v[f], v2));
+      upd(e.Jdot_v, relErr(df->Jdot_v[f], dd->Jdot_v[f], drift));
     }
     upd(e.com, relErr(df->com, dd->com));
     upd(e.Jcom, relErr(df->Jcom, dd->Jcom));
     upd(e.Ag, relErr(df->Ag, dd->Ag));
-    upd(e.Ag_dot_v, relErr(df->Ag_dot_v, dd->Ag_dot_v, Robot::kTotalMass * v2));
+    upd(e.Ag_dot_v, relErr(df->Ag_dot_v, dd->Ag_dot_v, Robot::kTotalMass * drift));
   }
   std::printf("dynamics float vs double (max over %d states, relative to max|X|): M %.2e nle %.2e g %.2e "
               "J %.2e Jdot_v %.2e com %.2e Jcom %.2e Ag %.2e Ag_dot_v %.2e; tol 64·%d·ε = %.2e\n",
@@ -146,10 +156,7 @@ struct G1Robot : keel::wbc::G1Robot {
 TEST(FloatAccuracy, Tron1GeneratedDynamics) {
   const int n_links = keel::tron1::kNumLinks;
   const DynErr e = dynamicsErrors<Tron1Rec, Tron1Robot>(n_links);
-  // OPEN (README "Single precision"): TRON1's float drifts Jdot_v (3.5e-4 with the |v|² floor)
-  // and Ag_dot_v (5e8 relative to its near-zero double value) exceed the bound; not yet
-  // explained, so they are printed and not asserted here. Every other quantity is.
-  for (double x : {e.M, e.nle, e.g, e.J, e.com, e.Jcom, e.Ag}) EXPECT_LE(x, 64.0 * n_links * kEpsF);
+  EXPECT_LE(e.max(), 64.0 * n_links * kEpsF);
   EXPECT_GT(e.M, 0.0);  // the float path is really float
 }
 
