@@ -28,6 +28,62 @@ if(TARGET keel_g1 AND TARGET keel_qp)
     # 10 s sequence is keel_timing_torque_hash_vs_host's, bitwise against the host).
     target_compile_definitions(keel_timing_determinism_test PRIVATE KEEL_TORQUE_HASH_TICKS=3000)
   endif()
+  # aarch64 (the G1's own computers): the instruction-count gate's regions counted under
+  # qemu-aarch64 by a QEMU plugin (qemu_insn_plugin.c, a host shared object built with the host C
+  # compiler), with the bound derived as on the host and the ratios to the host's budgets.
+  # A measurement, not a test (about 2 min under QEMU, CI time):
+  #   cmake --build build-aarch64 --target keel_aarch64_tick_count
+  if(KEEL_TARGET_TESTS_ONLY AND CMAKE_SYSTEM_PROCESSOR STREQUAL "aarch64")
+    add_executable(keel_g1_tick_count EXCLUDE_FROM_ALL tick_count.cpp)
+    target_compile_definitions(keel_g1_tick_count PRIVATE KEEL_TICK_COUNT_QEMU=1)
+    target_link_libraries(keel_g1_tick_count PRIVATE keel::g1 keel::qp keel::firmware keel::deterministic
+                          keel::test_controllers)
+    set(_plugin ${CMAKE_CURRENT_BINARY_DIR}/libkeel_qemu_insn.so)
+    add_custom_command(OUTPUT ${_plugin}
+                       COMMAND ${KEEL_HOST_C_COMPILER} -std=c11 -O2 -Wall -Wextra -Werror -shared -fPIC
+                               -o ${_plugin} ${CMAKE_CURRENT_SOURCE_DIR}/qemu_insn_plugin.c
+                       DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/qemu_insn_plugin.c
+                       COMMENT "Building the QEMU instruction-count plugin (host)")
+    add_custom_target(keel_qemu_insn_plugin ALL DEPENDS ${_plugin})
+    # The plugin against a known count (qemu_insn_plugin_check.c): under a second, in CI.
+    add_executable(keel_qemu_insn_plugin_check qemu_insn_plugin_check.c)
+    add_test(NAME keel_qemu_insn_plugin_check
+             COMMAND ${CMAKE_COMMAND} "-DEMULATOR=${CMAKE_CROSSCOMPILING_EMULATOR}" -DPLUGIN=${_plugin}
+                     -DPROGRAM=$<TARGET_FILE:keel_qemu_insn_plugin_check> -DDIR=${CMAKE_CURRENT_BINARY_DIR}/qemu_check
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/qemu_insn_plugin_check.cmake)
+    set_tests_properties(keel_qemu_insn_plugin_check PROPERTIES LABELS "timing;budget" TIMEOUT 120)
+    add_custom_target(keel_aarch64_tick_count
+                      COMMAND ${CMAKE_COMMAND} "-DEMULATOR=${CMAKE_CROSSCOMPILING_EMULATOR}" -DPLUGIN=${_plugin}
+                              -DPROGRAM=$<TARGET_FILE:keel_g1_tick_count>
+                              -DBUDGETS=${CMAKE_CURRENT_SOURCE_DIR}/instruction_budgets.txt
+                              -DDIR=${CMAKE_CURRENT_BINARY_DIR}/qemu_count
+                              -P ${CMAKE_CURRENT_SOURCE_DIR}/qemu_tick_count.cmake
+                      DEPENDS keel_g1_tick_count ${_plugin}
+                      USES_TERMINAL VERBATIM
+                      COMMENT "G1 tick instruction counts on aarch64 under QEMU (about 2 min)")
+  endif()
+endif()
+# keel_g1_tick_bench: full-tick timing per tick type, >= 100 000 ticks each (tick_bench.cpp):
+#   taskset -c 1 build/host_tests/timing/keel_g1_tick_bench [ticks] [double|single|switch|all]
+# Not a CTest gate (wall clock on shared machines); keel_timing_tick_bench_smoke runs it short.
+# In a cross build (aarch64) it is built on request only, to run on the robot's computer:
+#   cmake --build build-aarch64 --target keel_g1_tick_bench
+if(TARGET keel_g1 AND TARGET keel_qp)
+  if(KEEL_TARGET_TESTS_ONLY)
+    # the timed controller is not in a cross build's keel_test_controllers (host_tests/common)
+    add_executable(keel_g1_tick_bench EXCLUDE_FROM_ALL tick_bench.cpp
+                   ${KEEL_HOST_TESTS_DIR}/common/controllers/instantiate_g1_weighted_timed.cpp)
+  else()
+    add_executable(keel_g1_tick_bench tick_bench.cpp)
+    add_test(NAME keel_timing_tick_bench_smoke COMMAND keel_g1_tick_bench 2000)
+    # an unknown tick type used to run nothing and exit 0
+    add_test(NAME keel_timing_tick_bench_bad_type COMMAND keel_g1_tick_bench 2000 dbl)
+    set_tests_properties(keel_timing_tick_bench_bad_type PROPERTIES LABELS timing
+      PASS_REGULAR_EXPRESSION "unknown tick type \"dbl\" \\(all, double, single, switch\\)")
+    set_tests_properties(keel_timing_tick_bench_smoke PROPERTIES LABELS "timing" RUN_SERIAL TRUE)
+  endif()
+  target_link_libraries(keel_g1_tick_bench PRIVATE keel::g1 keel::qp keel::firmware keel::deterministic keel::test_controllers
+  keel_cli_number)
 endif()
 if(KEEL_TARGET_TESTS_ONLY)
   return()
@@ -115,17 +171,3 @@ if(TARGET keel_g1 AND TARGET keel_qp AND TARGET keel-sim)
                        FIXTURES_REQUIRED keel_g1_recording)
 endif()
 
-# keel_g1_tick_bench: full-tick timing per tick type, >= 100 000 ticks each (tick_bench.cpp):
-#   taskset -c 1 build/host_tests/timing/keel_g1_tick_bench [ticks] [double|single|switch|all]
-# Not a CTest gate (wall clock on shared machines); keel_timing_tick_bench_smoke runs it short.
-if(TARGET keel_g1 AND TARGET keel_qp)
-  add_executable(keel_g1_tick_bench tick_bench.cpp)
-  target_link_libraries(keel_g1_tick_bench PRIVATE keel::g1 keel::qp keel::firmware keel::deterministic keel::test_controllers
-  keel_cli_number)
-  add_test(NAME keel_timing_tick_bench_smoke COMMAND keel_g1_tick_bench 2000)
-  # an unknown tick type used to run nothing and exit 0
-  add_test(NAME keel_timing_tick_bench_bad_type COMMAND keel_g1_tick_bench 2000 dbl)
-  set_tests_properties(keel_timing_tick_bench_bad_type PROPERTIES LABELS timing
-    PASS_REGULAR_EXPRESSION "unknown tick type \"dbl\" \\(all, double, single, switch\\)")
-  set_tests_properties(keel_timing_tick_bench_smoke PROPERTIES LABELS "timing" RUN_SERIAL TRUE)
-endif()

@@ -4,6 +4,10 @@
 //       env -i valgrind --tool=callgrind --instr-atstart=no --collect-atstart=no, reads the dumps,
 //       checks the budgets and the worst-case bound; exit 0 = pass
 //   keel_g1_tick_count measure                          (what runs under valgrind)
+//   keel_g1_tick_count report <measure log> <marks> <budgets.txt> <isa>   a cross build (aarch64): the same
+//       regions counted under qemu-user by the keel_qemu_insn plugin (qemu_insn_plugin.c; target
+//       keel_aarch64_tick_count): the counts, the bound and the ratio to the host's budgets —
+//       a measurement, not a gate (the run takes ~2 min under QEMU)
 //
 // Measured ticks (callgrind Ir = instructions executed, exactly repeatable under env -i):
 //   double_support, single_support, contact_switch — the worst tick of each kind of the 10 s
@@ -43,7 +47,17 @@
 // check on forced_cap, a different problem than the calibration ones, guards that).
 #include <sys/stat.h>
 #include <unistd.h>
+
+#if KEEL_TICK_COUNT_QEMU
+// Cross build: no valgrind; the regions are delimited by countMark() only.
+#define CALLGRIND_ZERO_STATS
+#define CALLGRIND_TOGGLE_COLLECT
+#define CALLGRIND_DUMP_STATS_AT(name) ((void)(name))
+#define CALLGRIND_START_INSTRUMENTATION
+#define CALLGRIND_STOP_INSTRUMENTATION
+#else
 #include <valgrind/callgrind.h>
+#endif
 
 #include <algorithm>
 #include <cinttypes>
@@ -66,19 +80,36 @@ using Ctrl = G1Controller<>;
 using Vq = Eigen::Matrix<double, kNq, 1>;
 using Vv = Eigen::Matrix<double, kNv, 1>;
 
-/// One measured region: Ir counted around exactly one tick.
+/// A point the keel_qemu_insn plugin counts at (qemu_insn_plugin.c): on aarch64 the
+/// architectural no-op HINT #100 (0xD5032C9F); elsewhere an empty call. Not inlined, so every
+/// mark is the same two-instruction block (`hint #100; ret`).
+[[gnu::noinline]] void countMark() {
+#if defined(__aarch64__)
+  asm volatile("hint #100" ::: "memory");
+#else
+  asm volatile("" ::: "memory");
+#endif
+}
+int g_marks = 0;  ///< countMark() calls so far (the plugin numbers its marks the same way)
+
+/// One measured region: Ir counted around exactly one tick (callgrind), and between two marks
+/// (QEMU plugin). The region line names both marks' ordinals.
 void measureTick(Ctrl& c, const G1Input& in, const char* name) {
   const Eigen::Map<const Vq> q(in.q);
   const Eigen::Map<const Vv> v(in.v);
   const Vq qq = q;
   const Vv vv = v;
   CALLGRIND_ZERO_STATS;
+  const int m0 = g_marks++;
+  countMark();  // outside callgrind's collection: the host counts are the tick's alone
   CALLGRIND_TOGGLE_COLLECT;
   const auto& out = c.tick(qq, vv);
   CALLGRIND_TOGGLE_COLLECT;
+  const int m1 = g_marks++;
+  countMark();
   CALLGRIND_DUMP_STATS_AT(name);
-  std::printf("region %s iterations %d status %s qp %s\n", name, out.qp_iterations, keel::wbc::toString(out.status),
-              keel::qp::toString(out.qp_status));
+  std::printf("region %s iterations %d status %s qp %s marks %d %d\n", name, out.qp_iterations,
+              keel::wbc::toString(out.status), keel::qp::toString(out.qp_status), m0, m1);
 }
 
 int untimedIterations(Ctrl& scratch, const Ctrl& snap, const G1Input& in, bool warm, int cap, keel::qp::Status* st) {
@@ -98,6 +129,13 @@ int measure() {
   auto snap = std::make_unique<Ctrl>();
   auto scratch = std::make_unique<Ctrl>();
   configureG1(*ctrl, gen->q0);
+  {  // the marks' own cost (report subtracts it): two marks around nothing
+    const int m0 = g_marks++;
+    countMark();
+    const int m1 = g_marks++;
+    countMark();
+    std::printf("empty marks %d %d\n", m0, m1);
+  }
   const int cap_default = std::min(ctrl->qp_settings.max_iter, Ctrl::Formulation::Solver::kMaxIterations);
   // Pass 1: find the worst tick of each kind (most QP iterations).
   long worst[3] = {-1, -1, -1};
@@ -194,6 +232,9 @@ std::map<std::string, std::uint64_t> readDumps(const std::string& dir, int n_max
   return r;
 }
 
+int evaluate(std::map<std::string, std::uint64_t> ir, const std::string& log, const std::string& budgets_path,
+             const std::string& isa, int column);
+
 int gate(const char* self, const std::string& budgets_path, const std::string& dir, const std::string& isa) {
   // The budget column, checked before the (40 s) measurement.
   const int column = isa == "avx2" ? 0 : isa == "baseline" ? 1 : -1;
@@ -213,8 +254,13 @@ int gate(const char* self, const std::string& budgets_path, const std::string& d
     std::printf("FAIL: valgrind run failed (see %s/valgrind.txt)\n", dir.c_str());
     return 1;
   }
-  std::map<std::string, std::uint64_t> ir = readDumps(dir, 10000);
-  // region metadata
+  return evaluate(readDumps(dir, 10000), log, budgets_path, isa, column);
+}
+
+/// The measured regions against the bound and (column ≥ 0) the budgets: exit status 0 = pass.
+/// log: the measure run's output (region lines: iterations; the cap).
+int evaluate(std::map<std::string, std::uint64_t> ir, const std::string& log, const std::string& budgets_path,
+             const std::string& isa, int column) {
   std::map<std::string, int> iters;
   int cap = 0;
   {
@@ -278,16 +324,19 @@ int gate(const char* self, const std::string& budgets_path, const std::string& d
   const std::uint64_t tmax = F + std::uint64_t(cap) * c + E;
   std::printf("  at the controller's iteration cap %d: T_max = %" PRIu64 " instructions\n", cap, tmax);
   for (int k : {5, 10, 20, 50}) std::printf("  at cap %d: %" PRIu64 "\n", k, F + std::uint64_t(k) * c + E);
-  std::printf("\n%-16s %12s %6s %12s %12s %8s\n", "tick", "Ir", "iters", "bound(iters)", "budget", "ratio");
-  // Budgets.
-  std::map<std::string, std::uint64_t> budget;
+  // Budgets: the build's column (gate), or both host columns for comparison (report, column < 0).
+  std::map<std::string, std::uint64_t> budget, budget_avx2, budget_base;
   {
     std::ifstream f(budgets_path);
     if (!f) {
       std::printf("FAIL: cannot read %s\n", budgets_path.c_str());
       return 1;
     }
-    std::printf("budgets: column %s of %s\n", isa.c_str(), budgets_path.c_str());
+    if (column >= 0)
+      std::printf("budgets: column %s of %s\n", isa.c_str(), budgets_path.c_str());
+    else
+      std::printf("%s: no budgets (not a gate); ratios to the host's columns of %s\n", isa.c_str(),
+                  budgets_path.c_str());
     std::string line;
     while (std::getline(f, line)) {
       if (line.empty() || line[0] == '#') continue;
@@ -298,14 +347,35 @@ int gate(const char* self, const std::string& budgets_path, const std::string& d
         std::printf("FAIL: %s: expected '<name> <avx2> <baseline>', got '%s'\n", budgets_path.c_str(), line.c_str());
         return 1;
       }
-      budget[name] = b[column];
+      if (column >= 0) budget[name] = b[column];
+      budget_avx2[name] = b[0];
+      budget_base[name] = b[1];
     }
   }
+  if (column >= 0)
+    std::printf("\n%-16s %12s %6s %12s %12s %8s\n", "tick", "Ir", "iters", "bound(iters)", "budget", "ratio");
+  else
+    std::printf("\n%-16s %12s %6s %12s %12s %8s %12s %8s\n", "tick", "instructions", "iters", "bound(iters)",
+                "x86 avx2", "ratio", "x86 base", "ratio");
   const char* gated[4] = {"double_support", "single_support", "contact_switch", "forced_cap"};
   for (const char* g : gated) {
     const std::uint64_t x = ir[g];
     const int it = iters.count(g) ? iters[g] : 0;
     const std::uint64_t bound = F + std::uint64_t(it) * c + E;
+    if (column < 0) {
+      const std::uint64_t b0 = budget_avx2[g], b1 = budget_base[g];
+      std::printf("%-16s %12" PRIu64 " %6d %12" PRIu64 " %12" PRIu64 " %8.3f %12" PRIu64 " %8.3f\n", g, x, it, bound, b0,
+                  b0 ? double(x) / double(b0) : 0.0, b1, b1 ? double(x) / double(b1) : 0.0);
+      if (x > bound) {
+        std::printf("FAIL: %s costs more than the bound F + %d*c + E\n", g, it);
+        ok = false;
+      }
+      if (x == 0) {
+        std::printf("FAIL: %s counted 0 instructions\n", g);
+        ok = false;
+      }
+      continue;
+    }
     const std::uint64_t b = budget.count(g) ? budget[g] : 0;
     const double ratio = b ? double(x) / double(b) : 0.0;
     std::printf("%-16s %12" PRIu64 " %6d %12" PRIu64 " %12" PRIu64 " %8.3f\n", g, x, it, bound, b, ratio);
@@ -331,6 +401,70 @@ int gate(const char* self, const std::string& budgets_path, const std::string& d
   return ok ? 0 : 1;
 }
 
+/// Cross build: the regions of a measure run under qemu-user with the keel_qemu_insn plugin.
+/// log: the program's output (region lines with their marks' ordinals); marks: the plugin's
+/// "mark <ordinal> <count>" lines. A region's count is the difference of its two marks minus
+/// that of the empty region (the marks' own cost).
+int report(const std::string& log, const std::string& marks_path, const std::string& budgets_path,
+           const std::string& isa) {
+  std::map<long, std::uint64_t> mark;
+  {
+    std::ifstream f(marks_path);
+    std::string line;
+    while (std::getline(f, line)) {
+      std::istringstream is(line);
+      std::string w;
+      long k;
+      std::uint64_t n;
+      if (is >> w >> k >> n && w == "mark") mark[k] = n;
+    }
+  }
+  if (mark.empty()) {
+    std::printf("FAIL: no marks in %s (was the program run under the keel_qemu_insn plugin?)\n", marks_path.c_str());
+    return 1;
+  }
+  auto between = [&](long a, long b, std::uint64_t* out) {
+    if (!mark.count(a) || !mark.count(b) || mark[b] < mark[a]) return false;
+    *out = mark[b] - mark[a];
+    return true;
+  };
+  std::map<std::string, std::uint64_t> ir;
+  std::uint64_t empty = 0;
+  bool have_empty = false;
+  {
+    std::ifstream f(log);
+    if (!f) {
+      std::printf("FAIL: cannot read %s\n", log.c_str());
+      return 1;
+    }
+    std::string line;
+    while (std::getline(f, line)) {
+      std::istringstream is(line);
+      std::string w, name, tok;
+      is >> w;
+      if (w == "empty") {
+        long a, b;
+        if (is >> tok >> a >> b) have_empty = between(a, b, &empty);
+        continue;
+      }
+      if (w != "region") continue;
+      is >> name;
+      long a = -1, b = -1;
+      while (is >> tok)
+        if (tok == "marks") is >> a >> b;
+      std::uint64_t n;
+      if (!between(a, b, &n) || !have_empty || n < empty) {
+        std::printf("FAIL: region %s: marks %ld %ld not found or before the empty region\n", name.c_str(), a, b);
+        return 1;
+      }
+      ir[name] = n - empty;
+    }
+  }
+  std::printf("%zu regions; the marks' own cost (empty region): %" PRIu64 " instructions, subtracted\n", ir.size(),
+              empty);
+  return evaluate(ir, log, budgets_path, isa, -1);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -342,6 +476,9 @@ int main(int argc, char** argv) {
     self[n] = 0;
     return gate(self, argv[2], argv[3], argv[4]);
   }
-  std::fprintf(stderr, "usage: keel_g1_tick_count gate <budgets.txt> <work dir> <avx2|baseline> | measure\n");
+  if (argc == 6 && std::strcmp(argv[1], "report") == 0) return report(argv[2], argv[3], argv[4], argv[5]);
+  std::fprintf(stderr,
+               "usage: keel_g1_tick_count gate <budgets.txt> <work dir> <avx2|baseline> | measure | report <measure log> "
+               "<marks> <budgets.txt> <isa name>\n");
   return 2;
 }
