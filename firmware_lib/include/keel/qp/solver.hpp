@@ -96,7 +96,8 @@
 // ── Tried and rejected (measured; see host_tests/qp/README.md) ─────────────────────────────
 // These cut iterations or per-iteration work on `hard`, but change the rounding of the GI
 // path, and the path on near-dependent working sets is sensitive to it:
-//  * Entering rule "largest violation/‖L⁻¹a‖" (H-norm distance): hard 83 → 69 iterations, but
+//  * Entering rule "largest violation/‖L⁻¹a‖" (the exact H-norm distance; the diag(H)⁻¹ proxy
+//    of (Tolerances) is what a cold start uses since 2026-12-18): hard 83 → 69 iterations, but
 //    on the controller's infeasible G1 QP (host_tests/wbc, f_min = 2000 N) it builds a W with
 //    near-dependent rows (|dζ|²/|v|² ≈ 3e-8 at two adds) and ends on a dependent row whose dual
 //    direction proves infeasibility only to 2e-6 relative (‖Σ y a‖∞ = 1.4e-8 > 1e-9·(1 + 0.0076)):
@@ -172,7 +173,18 @@
 // ── Tolerances (Settings) ───────────────────────────────────────────────────────────────────
 // A row i is violated when its violation exceeds tol_primal·(1 + |b_i|), b_i the bound on the
 // violated side. Among violated rows the one with the largest violation / ‖a_i‖₂ (distance to
-// the hyperplane) enters. p is linearly dependent on W when |dζ|² ≤ τ|v_p|², i.e. when its
+// the hyperplane) enters; on a cold start (no warm working set: the attempt that starts from the
+// equalities alone) the largest violation / ‖a_i‖_D, ‖a‖_D² = Σ_j a_j²/H_jj, the distance in the
+// metric of diag(H)⁻¹, a Jacobi proxy of the H⁻¹-norm ‖L⁻¹a_i‖ (exact on the diagonal block).
+// On the WBC's QPs the force block of H is ~1e-8·I and the v̇ block O(1)–O(100), so the
+// Euclidean rule ranks a friction row like a torque row, the H-metric one by how far its
+// correction moves the optimum. Measured 2026-12-18 on `hard` (cold): GI iterations 72.4 → 63.0
+// mean, 118 → 92 max, time −10…−13 %; infeasible family 115.1 → 107.5 mean, 220 → 186 max;
+// every certificate and every controller test unchanged (host_tests/qp/README.md "Cold-start
+// pricing"). Each row's ‖a‖_D is computed from the packed row when it is first found violated
+// (pricingInvNorm()). Warm solves keep the Euclidean rule: their answers are byte-identical to
+// before, and the norms would only add cost there (the controller's warm ticks need the same
+// iterations either way). p is linearly dependent on W when |dζ|² ≤ τ|v_p|², i.e. when its
 // residual after projection on span V is below √τ of its length, τ = max(2⁻⁴⁰, (2¹³ε)²): for
 // double 2⁻⁴⁰ = 4096ε (relative residual 2⁻²⁰ ≈ 1e-6); for float the rounding floor
 // (2¹³ε)² = 2⁻²⁰ (relative residual 2¹³ε ≈ 1e-3; ε·κ(L) of the transformed rows stays below that
@@ -320,6 +332,7 @@ class Solver {
   int negativeMultiplier();                              // sign repair: the slot to drop, or −1
   void setAsideImpliedRows(const ProblemType& qp);      // presolve (9), after packRows()
   Scalar evaluate(int& p, Scalar& psg, Scalar& pviol, bool implied_only = false);
+  Scalar pricingInvNorm(int id);
   void saveBest(Scalar worst);
   bool workingSetClean() const;
   std::uint64_t workingSetSignature() const;             // digest of W (skips a repeated re-solve)
@@ -349,6 +362,10 @@ class Solver {
   const Scalar* dense_[kK];  // the caller's row (valid during solve()) when it is dense, else null
   std::int16_t nnz_[kK], nnzd_[kK], first_[kK], inW_[kK], checked_[kK];
   Scalar lo_[kK], hi_[kK], nrm_[kK], inrm_[kK];
+  Scalar hinv_[kK];    // 1/‖a_i‖ in the metric diag(H)⁻¹, 0 = not computed yet (pricingInvNorm())
+  Scalar dinv_[NMax];  // 1/H_jj, filled on the first pricingInvNorm() of a solve
+  const Scalar* hdiag_ = nullptr;  // the caller's H during solve()
+  bool dinv_ready_ = false, hprice_ = false;
   // presolve (9): sign of z_j known from a bound or a one-entry row (+1: z_j ≥ 0, −1: z_j ≤ 0,
   // 0: unknown); per row of C: 0 kept, 1 set aside, 2 kept because it implies a set-aside row;
   // a hash table of the rows' column patterns (chained through pnext_).
