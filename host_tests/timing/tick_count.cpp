@@ -324,8 +324,8 @@ int evaluate(std::map<std::string, std::uint64_t> ir, const std::string& log, co
   const std::uint64_t tmax = F + std::uint64_t(cap) * c + E;
   std::printf("  at the controller's iteration cap %d: T_max = %" PRIu64 " instructions\n", cap, tmax);
   for (int k : {5, 10, 20, 50}) std::printf("  at cap %d: %" PRIu64 "\n", k, F + std::uint64_t(k) * c + E);
-  // Budgets: the build's column (gate), or both host columns for comparison (report, column < 0).
-  std::map<std::string, std::uint64_t> budget, budget_avx2, budget_base;
+  // Budgets, both host columns: the gate checks its own, the report (column < 0) compares with both.
+  std::map<std::string, std::uint64_t> budget_avx2, budget_base;
   {
     std::ifstream f(budgets_path);
     if (!f) {
@@ -347,7 +347,6 @@ int evaluate(std::map<std::string, std::uint64_t> ir, const std::string& log, co
         std::printf("FAIL: %s: expected '<name> <avx2> <baseline>', got '%s'\n", budgets_path.c_str(), line.c_str());
         return 1;
       }
-      if (column >= 0) budget[name] = b[column];
       budget_avx2[name] = b[0];
       budget_base[name] = b[1];
     }
@@ -362,26 +361,24 @@ int evaluate(std::map<std::string, std::uint64_t> ir, const std::string& log, co
     const std::uint64_t x = ir[g];
     const int it = iters.count(g) ? iters[g] : 0;
     const std::uint64_t bound = F + std::uint64_t(it) * c + E;
-    if (column < 0) {
-      const std::uint64_t b0 = budget_avx2[g], b1 = budget_base[g];
+    const std::uint64_t b0 = budget_avx2[g], b1 = budget_base[g];
+    const std::uint64_t b = column == 0 ? b0 : b1;  // the gate's column
+    const double ratio = b ? double(x) / double(b) : 0.0;
+    if (column < 0)
       std::printf("%-16s %12" PRIu64 " %6d %12" PRIu64 " %12" PRIu64 " %8.3f %12" PRIu64 " %8.3f\n", g, x, it, bound, b0,
                   b0 ? double(x) / double(b0) : 0.0, b1, b1 ? double(x) / double(b1) : 0.0);
-      if (x > bound) {
-        std::printf("FAIL: %s costs more than the bound F + %d*c + E\n", g, it);
-        ok = false;
-      }
+    else
+      std::printf("%-16s %12" PRIu64 " %6d %12" PRIu64 " %12" PRIu64 " %8.3f\n", g, x, it, bound, b, ratio);
+    if (x > bound) {
+      std::printf("FAIL: %s costs more than the bound F + %d*c + E\n", g, it);
+      ok = false;
+    }
+    if (column < 0) {  // report: no budgets, but a count must exist
       if (x == 0) {
         std::printf("FAIL: %s counted 0 instructions\n", g);
         ok = false;
       }
       continue;
-    }
-    const std::uint64_t b = budget.count(g) ? budget[g] : 0;
-    const double ratio = b ? double(x) / double(b) : 0.0;
-    std::printf("%-16s %12" PRIu64 " %6d %12" PRIu64 " %12" PRIu64 " %8.3f\n", g, x, it, bound, b, ratio);
-    if (x > bound) {
-      std::printf("FAIL: %s costs more than the bound F + %d*c + E\n", g, it);
-      ok = false;
     }
     if (x > tmax) {
       std::printf("FAIL: %s above T_max(cap)\n", g);

@@ -179,7 +179,7 @@
 // On the WBC's QPs the force block of H is ~1e-8·I and the v̇ block O(1)–O(100), so the
 // Euclidean rule ranks a friction row like a torque row, the H-metric one by how far its
 // correction moves the optimum. Measured 2026-12-18 on `hard` (cold): GI iterations 72.4 → 63.0
-// mean, 118 → 92 max, time −10…−13 %; infeasible family 115.1 → 107.5 mean, 220 → 186 max;
+// mean, 118 → 90 max, time −10…−13 %; infeasible family 115.1 → 107.5 mean, 220 → 186 max;
 // every certificate and every controller test unchanged (host_tests/qp/README.md "Cold-start
 // pricing"). Each row's ‖a‖_D is computed from the packed row when it is first found violated
 // (pricingInvNorm()). Warm solves keep the Euclidean rule: their answers are byte-identical to
@@ -363,9 +363,8 @@ class Solver {
   std::int16_t nnz_[kK], nnzd_[kK], first_[kK], inW_[kK], checked_[kK];
   Scalar lo_[kK], hi_[kK], nrm_[kK], inrm_[kK];
   Scalar hinv_[kK];    // 1/‖a_i‖ in the metric diag(H)⁻¹, 0 = not computed yet (pricingInvNorm())
-  Scalar dinv_[NMax];  // 1/H_jj, filled on the first pricingInvNorm() of a solve
-  const Scalar* hdiag_ = nullptr;  // the caller's H during solve()
-  bool dinv_ready_ = false, hprice_ = false;
+  Scalar dinv_[NMax];  // 1/H_jj, set with hprice_ (solve())
+  bool hprice_ = false;  // this attempt is cold: price in the metric diag(H)⁻¹ (Tolerances)
   // presolve (9): sign of z_j known from a bound or a one-entry row (+1: z_j ≥ 0, −1: z_j ≤ 0,
   // 0: unknown); per row of C: 0 kept, 1 set aside, 2 kept because it implies a set-aside row;
   // a hash table of the rows' column patterns (chained through pnext_).

@@ -91,8 +91,6 @@ Status KEEL_QP_CLS::setup(const ProblemType& qp) {
     if (!(a > 0)) return notPositiveDefinite(qp);
     Linv_[k] = Scalar(1) / std::sqrt(a);
   }
-  hdiag_ = H;  // the caller's H, valid during solve(): diag(H)⁻¹ for the cold pricing, on demand
-  dinv_ready_ = false;
   // z₀ = −H⁻¹g.
   for (int k = 0; k < n; ++k) t1_[k] = -qp.g[k];
   forwardL(t1_, 0);
@@ -1019,7 +1017,7 @@ Scalar KEEL_QP_CLS::evaluate(int& p, Scalar& psg, Scalar& pviol, bool implied_on
       if (vh > 0) {
         const Scalar d = vh * (Scalar(1) / nrm_[id]);
         worst = d > worst ? d : worst;
-        const Scalar dp = hprice_ ? vh * (hinv_[id] > 0 ? hinv_[id] : pricingInvNorm(id)) : d;
+        const Scalar dp = hprice_ ? vh * pricingInvNorm(id) : d;
         if (vh > tolp_ * (Scalar(1) + std::fabs(hi_[id])) && dp > best) {
           best = dp;
           p = id;
@@ -1029,7 +1027,7 @@ Scalar KEEL_QP_CLS::evaluate(int& p, Scalar& psg, Scalar& pviol, bool implied_on
       } else if (vl > 0) {
         const Scalar d = vl * (Scalar(1) / nrm_[id]);
         worst = d > worst ? d : worst;
-        const Scalar dp = hprice_ ? vl * (hinv_[id] > 0 ? hinv_[id] : pricingInvNorm(id)) : d;
+        const Scalar dp = hprice_ ? vl * pricingInvNorm(id) : d;
         if (vl > tolp_ * (Scalar(1) + std::fabs(lo_[id])) && dp > best) {
           best = dp;
           p = id;
@@ -1058,12 +1056,9 @@ Scalar KEEL_QP_CLS::evaluate(int& p, Scalar& psg, Scalar& pviol, bool implied_on
 KEEL_QP_TPL
 Scalar KEEL_QP_CLS::pricingInvNorm(int id) {
   // 1/‖a‖ in the metric diag(H)⁻¹ (Tolerances: the entering rule), from the packed row, once per
-  // row and solve. A row whose norm overflows (or is 0) is priced by its Euclidean norm.
-  if (!dinv_ready_) {
-    for (int k = 0; k < nd_; ++k) dinv_[k] = Scalar(1) / hdiag_[k * NMax + k];  // > 0: L exists
-    for (int k = nd_; k < n_; ++k) dinv_[k] = Linv_[k] * Linv_[k];
-    dinv_ready_ = true;
-  }
+  // row and cold attempt (hinv_ and dinv_ are set in solve()). A row whose norm overflows (or is
+  // 0) is priced by its Euclidean norm.
+  if (hinv_[id] > 0) return hinv_[id];
   const Scalar* val = val_ + off_[id];
   const std::int16_t* idx = idx_ + off_[id];
   Scalar h2 = 0;
@@ -1473,8 +1468,12 @@ Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, Resul
         attempt == 0 && settings.warm_start && warm_valid_ && wn_ == n_ && wneq_ == neq_ && wnin_ == nin_;
     res.warm_started = warm;
     hprice_ = !warm;  // the entering rule (Tolerances): diag(H)⁻¹-metric distance on a cold start
-    if (hprice_)
+    if (hprice_) {
+      const Scalar* H = qp.H.data();
+      for (int k = 0; k < nd_; ++k) dinv_[k] = Scalar(1) / H[k * NMax + k];  // > 0: setup() factored H
+      for (int k = nd_; k < n_; ++k) dinv_[k] = Linv_[k] * Linv_[k];
       for (int k = 0; k < nk_; ++k) hinv_[k] = 0;  // each computed when first found violated
+    }
     for (int k = 0; k < n_; ++k) z_[k] = 0;  // zFromW() measures the path of z from here
     zpath_ = 0;
     if (attempt > 0)
