@@ -10,6 +10,9 @@
 #include <cstdint>
 #include <cstring>
 #include <type_traits>
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
 
 // Whether the target has vector registers (x86-64: SSE2 or wider; aarch64: NEON). It selects
 // the form of a loop, never its arithmetic: both forms below give the same bits.
