@@ -68,6 +68,39 @@ TEST(QpApi, BadInput) {
   expectBad([](P69& p) { p.n_eq = -1; }, "negative n_eq");
 }
 
+TEST(QpApi, RowScanFindsANonFiniteEntryInEveryColumn) {
+  // The row packing (solver_impl.hpp, appendNonZeros) is also the finiteness check of A_eq and C:
+  // it skips the quads of columns whose bits are all zero but for the sign (with AVX2 by one
+  // vptest, else by ORs of the bit patterns), so a NaN or ±∞ must be found in any column: the
+  // dense block, the diagonal block and the last, incomplete quad (columns 56–58). Rows: a
+  // friction row (two non-zeros, every other quad skipped), a torque-limit row (dense) and the
+  // last equality row.
+  const DenseQp& q = file("wbcA_traj").qps[0];
+  auto s = std::make_unique<S69>();
+  auto r = std::make_unique<R69>();
+  auto base = std::make_unique<P69>();
+  auto p = std::make_unique<P69>();
+  ASSERT_TRUE(toProblem(q, *base));
+  Settings st;
+  ASSERT_EQ(s->solve(*base, st, *r), Status::kOptimal);
+  const double values[] = {kNan, -kNan, kInf, -kInf};
+  int checked = 0;
+  for (int which = 0; which < 3; ++which) {
+    for (int j = 0; j < base->n; ++j) {
+      for (double x : values) {
+        *p = *base;
+        if (which == 0) p->C(0, j) = x;
+        else if (which == 1) p->C(45, j) = x;
+        else p->A_eq(base->n_eq - 1, j) = x;
+        s->resetWarmStart();
+        EXPECT_EQ(s->solve(*p, st, *r), Status::kBadInput) << "row kind " << which << ", column " << j << ", value " << x;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_EQ(checked, 3 * 59 * 4);
+}
+
 TEST(QpApi, SemidefiniteHessianIsANumericalFailure) {
   // Documented behaviour: no silent regularisation; a pivot ≤ 100·ε·max H_ii fails the call.
   const DenseQp& q = file("wbcA_traj").qps[0];
