@@ -4,6 +4,8 @@
 
 #include <Eigen/Geometry>
 #include <keel/wbc/formulations/weighted.hpp>
+#include <keel/wbc/tasks/posture.hpp>
+#include <cstring>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -131,6 +133,69 @@ TEST(WeightedFormulation, BlocksWithTheirFlagOffAreNotRead) {
   // the task's force block is off: H's force-force block is the regularisation alone
   EXPECT_EQ(P->H(kNv, kNv), 2e-3);
   EXPECT_EQ(P->H(kNv, 0), 0.0);
+}
+
+// TaskRows::selects_v is a hint: the weighted formulation adds a selection row without scanning
+// it. The posture task sets it, and its rows must be what the hint says ([0 | I], no forces),
+// and must give bitwise the same H and g as the same rows without the hint (the general scan),
+// also when the diagonal entries already hold other tasks' terms and some weights are 0.
+TEST(WeightedFormulation, SelectionHintGivesBitwiseTheSameCostAsTheScan) {
+  using F = keel::wbc::WeightedFormulation<double, kNv, kNc, keel::wbc::DirectForce, 10, 10>;
+  using Posture = keel::wbc::PostureTask<double, kNv, kNf>;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  F form;
+  Posture posture;
+  for (int j = 0; j < Posture::kNj; ++j) {
+    posture.weight[j] = j == 2 ? 0.0 : 1 + u(rng);
+    posture.kp[j] = 30 + 10 * u(rng);
+    posture.q_ref[j] = u(rng);
+  }
+  Eigen::Matrix<double, Posture::kNj, 1> q, qd;
+  for (int j = 0; j < Posture::kNj; ++j) {
+    q[j] = u(rng);
+    qd[j] = u(rng);
+  }
+  typename Posture::Rows hinted;
+  posture.write(q, qd, hinted);
+  ASSERT_EQ(hinted.selects_v, kNv - Posture::kNj);
+  ASSERT_FALSE(hinted.uses_f);
+  for (int i = 0; i < hinted.rows; ++i)
+    for (int k = 0; k < kNv; ++k) ASSERT_EQ(hinted.A_v(i, k), k == hinted.selects_v + i ? 1.0 : 0.0) << i << "," << k;
+  typename Posture::Rows scanned = hinted;
+  scanned.selects_v = -1;
+  keel::wbc::TaskRows<double, 3, kNv, kNf> other;  // a dense task first, so H's diagonal is not 0
+  other.rows = 3;
+  other.uses_f = true;
+  for (int i = 0; i < 3; ++i) {
+    for (int k = 0; k < kNv; ++k) other.A_v(i, k) = u(rng);
+    for (int k = 0; k < kNf; ++k) other.A_f(i, k) = u(rng);
+    other.b[i] = u(rng);
+  }
+  auto P1 = std::make_unique<typename F::Problem>();
+  auto P2 = std::make_unique<typename F::Problem>();
+  for (auto* P : {P1.get(), P2.get()}) {
+    form.begin(*P);
+    form.addTask(other, *P);
+  }
+  form.addTask(hinted, *P1);
+  form.addTask(scanned, *P2);
+  for (auto* P : {P1.get(), P2.get()}) {
+    form.addRegularisation(1e-3, 2e-3, *P);
+    form.finish(*P);
+  }
+  EXPECT_EQ(std::memcmp(P1->H.data(), P2->H.data(), sizeof(double) * P1->H.size()), 0);
+  EXPECT_EQ(std::memcmp(P1->g.data(), P2->g.data(), sizeof(double) * P1->g.size()), 0);
+  // and the hinted rows did add their terms: H_kk grew by 2w for each weighted joint
+  auto P0 = std::make_unique<typename F::Problem>();
+  form.begin(*P0);
+  form.addTask(other, *P0);
+  form.addRegularisation(1e-3, 2e-3, *P0);
+  form.finish(*P0);
+  for (int i = 0; i < hinted.rows; ++i) {
+    const int k = hinted.selects_v + i;
+    EXPECT_NEAR(P1->H(k, k) - P0->H(k, k), 2 * posture.weight[i], 1e-12) << i;
+  }
 }
 
 TEST(AllFinite, MatchesStdIsfiniteForEverySpecialValue) {

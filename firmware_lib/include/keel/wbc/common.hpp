@@ -76,6 +76,11 @@ template <typename S, int RMax, int NV, int NF>
 struct TaskRows : LinearRows<S, RMax, NV, NF> {
   Eigen::Matrix<S, RMax, 1> b = Eigen::Matrix<S, RMax, 1>::Zero();       ///< target [task units]
   Eigen::Matrix<S, RMax, 1> weight = Eigen::Matrix<S, RMax, 1>::Ones();  ///< w_i ≥ 0 per row
+  /// Structure hint: ≥ 0 when A_v is a selection from this column on (row i = e_{selects_v + i}ᵀ,
+  /// A_v = [0 | I]) and uses_f is false; −1 (default) otherwise. A_v is still written in full,
+  /// so a formulation that reads A_v needs nothing else; the weighted formulation uses the hint to
+  /// skip its scan of each row for non-zeros (weighted.hpp, addTask). Set by PostureTask.
+  int selects_v = -1;
 };
 
 /// Constraint rows: lower ≤ A z_f ≤ upper (lower = upper for an equality, ±∞ for a missing side).

@@ -74,14 +74,28 @@ class WeightedFormulation {
   /// walked along a row, one column stride per entry; finish() mirrors it), g −= 2 w b a.
   /// Bitwise the same H as the lower-triangle order (each entry gets the same additions in the
   /// same order). Cost O(nnz²) per row (a
-  /// posture row has one non-zero), stack O(kNz), no temporaries.
+  /// posture row has one non-zero), stack O(kNz), no temporaries. Rows with the selection hint
+  /// (TaskRows::selects_v ≥ 0: row i is A_v(i, k) e_kᵀ, k = selects_v + i) are not scanned: the
+  /// one entry is read and added with the same operations as the general path (bitwise the same
+  /// H and g); the G1 posture task's 29 rows × 35 columns of scan (~6 k instructions a tick).
   template <int R>
   void addTask(const TaskRows<S, R, NV, kNf>& t, Problem& p) const {
     S a[kNz];
     int idx[kNz];
+    const bool selection = t.selects_v >= 0 && t.uses_v && !t.uses_f;
     for (int i = 0; i < t.rows; ++i) {
       const S w = t.weight[i];
       if (!(w > S(0))) continue;
+      if (selection) {
+        const int k = t.selects_v + i;
+        const S ak = t.A_v(i, k);
+        if (ak != S(0)) {
+          const S ax = (S(2) * w) * ak;
+          p.g[k] -= ax * t.b[i];
+          p.H(k, k) += ax * ak;
+        }
+        continue;
+      }
       int nnz = 0;
       if (t.uses_v)
         for (int k = 0; k < NV; ++k)

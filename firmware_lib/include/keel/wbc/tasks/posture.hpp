@@ -28,6 +28,7 @@ struct PostureTask {
     out.rows = kNj;
     out.A_v.template leftCols<NV - kNj>().setZero();  // [0 | I], each entry written once
     out.A_v.template rightCols<kNj>().setIdentity();
+    out.selects_v = NV - kNj;  // row i selects joint i (common.hpp, TaskRows::selects_v)
     out.b = qdd_ref + kp.cwiseProduct(q_ref - q_j) + kd.cwiseProduct(qd_ref - qd_j);
     out.weight = weight;
   }
