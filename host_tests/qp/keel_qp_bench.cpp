@@ -1,7 +1,7 @@
 // keel-qp-bench: solve every instance of a WBCQP02 file with Keel's QP solver.
 //
 //   keel-qp-bench FILE [--ref REFFILE] [--warm] [--max-iter N] [--out SOLUTIONS]
-//                 [--reps K] [--quiet]
+//                 [--reps K] [--cold-form range|orthogonal] [--quiet]
 //
 // Per instance: status, iterations, time (best of K passes, default 7, each pass restarting from
 // the same solver state, so --warm times tick k warm-started from the solution of tick k−1),
@@ -35,13 +35,14 @@ using namespace keel::qp::test;
 struct Options {
   std::string file, ref, out;
   bool warm = false, quiet = false;
+  ColdForm cold_form = ColdForm::kRangeSpace;
   int max_iter = -1, reps = 7;
 };
 
 void usage() {
   std::fprintf(stderr,
                "usage: keel-qp-bench FILE [--ref REFFILE] [--warm] [--max-iter N] [--out SOLUTIONS]"
-               " [--reps K] [--quiet]\n");
+               " [--reps K] [--cold-form range|orthogonal] [--quiet]\n");
 }
 
 double percentile(std::vector<double> v, double p) {
@@ -62,6 +63,7 @@ int run(const Options& o, const InstanceFile& f, const RefFile* ref) {
   auto res = std::make_unique<R>();
   Settings st;
   st.warm_start = o.warm;
+  st.cold_form = o.cold_form;
   if (o.max_iter >= 0) st.max_iter = o.max_iter;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   RefFile outrefs;
@@ -171,6 +173,15 @@ int main(int argc, char** argv) {
     else if (a == "--out") o.out = next();
     else if (a == "--warm") o.warm = true;
     else if (a == "--quiet") o.quiet = true;
+    else if (a == "--cold-form") {
+      const std::string v = next();
+      if (v == "range") o.cold_form = ColdForm::kRangeSpace;
+      else if (v == "orthogonal") o.cold_form = ColdForm::kOrthogonal;
+      else {
+        std::fprintf(stderr, "keel-qp-bench: --cold-form must be range or orthogonal, not '%s'\n", v.c_str());
+        return 2;
+      }
+    }
     else if (a == "--max-iter") {
       if (!keel::test::wholeArg("keel-qp-bench", "--max-iter", next(), 0, 1000000, o.max_iter)) return 2;
     } else if (a == "--reps") {

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <map>
@@ -32,7 +34,13 @@ const InstanceFile& file(const std::string& name) {
   if (it == cache.end()) {
     InstanceFile f;
     std::string err;
-    EXPECT_TRUE(readInstances(kDir + "/" + name + ".bin", f, &err)) << err;
+    if (!readInstances(kDir + "/" + name + ".bin", f, &err) || f.qps.empty()) {
+      // Every test here indexes the instances: stop with the reason instead of reading past an
+      // empty list (a fixture directory that is missing or not ../shared/qp).
+      std::fprintf(stderr, "keel_qp_api_test: cannot use the fixture %s: %s\n", name.c_str(),
+                   err.empty() ? "no instances" : err.c_str());
+      std::exit(1);
+    }
     it = cache.emplace(name, std::move(f)).first;
   }
   return it->second;
@@ -125,14 +133,17 @@ TEST(QpApi, IterationCapReturnsBestIterateSatisfyingEqualities) {
   auto s = std::make_unique<S109>();
   auto r = std::make_unique<R109>();
   auto p = std::make_unique<P109>();
+  for (ColdForm form : {ColdForm::kRangeSpace, ColdForm::kOrthogonal})
   for (int cap : {0, 1, 5, 20}) {
     for (int k = 0; k < 10; ++k) {
-      SCOPED_TRACE("cap " + std::to_string(cap) + " instance " + std::to_string(k));
+      SCOPED_TRACE("cap " + std::to_string(cap) + " instance " + std::to_string(k) +
+                   (form == ColdForm::kOrthogonal ? " J form" : " range space"));
       const DenseQp& q = f.qps[k];
       ASSERT_TRUE(toProblem(q, *p));
       Settings st;
       st.max_iter = cap;
       st.warm_start = false;
+      st.cold_form = form;
       ASSERT_EQ(s->solve(*p, st, *r), Status::kIterationLimit);
       EXPECT_GE(r->iterations, cap);
       // equalities hold (scaled as in kkt_check.hpp), independently in long double
@@ -183,6 +194,16 @@ TEST(QpApi, ZeroAllocationsPerSolve) {
     EXPECT_EQ(sh->solve(*ph, st, *rh), Status::kOptimal);
     EXPECT_EQ(guard.count(), 0u) << "hard instance " << k;
   }
+  Settings orth;
+  orth.warm_start = false;
+  orth.cold_form = ColdForm::kOrthogonal;
+  for (int k = 5; k < 10; ++k) {
+    ASSERT_TRUE(toProblem(h.qps[k], *ph));
+    keel::test::AllocationGuard guard;
+    EXPECT_EQ(sh->solve(*ph, orth, *rh), Status::kOptimal);
+    EXPECT_EQ(guard.count(), 0u) << "hard instance " << k << ", J-form cold search";
+    EXPECT_FALSE(rh->retried);
+  }
 }
 
 TEST(QpApi, DeterministicBitwise) {
@@ -199,6 +220,26 @@ TEST(QpApi, DeterministicBitwise) {
     b->solve(*p, st, *rb);
     EXPECT_EQ(std::memcmp(ra->z.data(), rb->z.data(), sizeof(double) * 59), 0) << k;
     EXPECT_EQ(std::memcmp(ra->y_in.data(), rb->y_in.data(), sizeof(double) * 69), 0) << k;
+    EXPECT_EQ(ra->iterations, rb->iterations);
+  }
+}
+
+TEST(QpApi, OrthogonalColdSearchIsDeterministicBitwise) {
+  const InstanceFile& f = file("wbcA_hard");
+  auto a = std::make_unique<S109>();
+  auto b = std::make_unique<S109>();
+  auto ra = std::make_unique<R109>();
+  auto rb = std::make_unique<R109>();
+  auto p = std::make_unique<P109>();
+  Settings st;
+  st.warm_start = false;
+  st.cold_form = ColdForm::kOrthogonal;
+  for (int k = 0; k < 100; k += 9) {
+    ASSERT_TRUE(toProblem(f.qps[k], *p));
+    ASSERT_EQ(a->solve(*p, st, *ra), Status::kOptimal);
+    ASSERT_EQ(b->solve(*p, st, *rb), Status::kOptimal);
+    EXPECT_EQ(std::memcmp(ra->z.data(), rb->z.data(), sizeof(double) * 59), 0) << k;
+    EXPECT_EQ(std::memcmp(ra->y_in.data(), rb->y_in.data(), sizeof(double) * 109), 0) << k;
     EXPECT_EQ(ra->iterations, rb->iterations);
   }
 }
@@ -261,6 +302,21 @@ TEST(QpApi, FloatBuildSolvesTraj) {
   EXPECT_EQ(optimal, 30);
   EXPECT_LE(worst, 1e-3);
   std::printf("float: worst relative error %.3e\n", worst);
+  // The same instances cold, with the J-form search (solver.hpp (10)).
+  st.warm_start = false;
+  st.cold_form = ColdForm::kOrthogonal;
+  optimal = 0;
+  worst = 0;
+  for (int k = 0; k < 300; k += 10) {
+    ASSERT_TRUE(toProblem(f.qps[k], *p));
+    const Status stt = s->solve(*p, st, *r);
+    optimal += stt == Status::kOptimal && !r->retried;
+    for (int j = 0; j < 59; ++j)
+      worst = std::max(worst, std::fabs(double(r->z[j]) - ref.recs[k].z[j]) / (1 + std::fabs(ref.recs[k].z[j])));
+  }
+  EXPECT_EQ(optimal, 30);
+  EXPECT_LE(worst, 1e-3);
+  std::printf("float, J-form cold: worst relative error %.3e\n", worst);
 }
 
 }  // namespace

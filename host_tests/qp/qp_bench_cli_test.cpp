@@ -92,6 +92,25 @@ TEST(QpBenchCli, InfeasibleFamilyIsReportedInfeasibleWithCertificates) {
   EXPECT_GT(infeasible, 0);
 }
 
+TEST(QpBenchCli, HardWithTheOrthogonalColdSearchMatchesTheReference) {
+  // --cold-form orthogonal (solver.hpp (10)): every hard instance optimal, within FORMAT.md's
+  // 1e-4 of the reference in the solution file the tool wrote.
+  RefFile got, ref;
+  std::string err;
+  const ToolRun r = runWithSolutions("hard", "--cold-form orthogonal --reps 1 --quiet", got, ref, err);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "summary: 100 instances, cold")) << r.output;
+  EXPECT_TRUE(contains(r.output, "failures 0")) << r.output;
+  ASSERT_TRUE(err.empty()) << err;
+  ASSERT_EQ(got.recs.size(), ref.recs.size());
+  double worst = 0;
+  for (std::size_t k = 0; k < ref.recs.size(); ++k) {
+    ASSERT_FALSE(got.recs[k].infeasible()) << "instance " << k;
+    for (int j = 0; j < ref.n; ++j) worst = std::fmax(worst, std::fabs(got.recs[k].z[j] - ref.recs[k].z[j]));
+  }
+  EXPECT_LE(worst, 1e-4);
+}
+
 TEST(QpBenchCli, IterationCapZeroFailsEveryHardInstanceAndSaysSo) {
   // hard needs 30–144 GI iterations per instance: with a cap of 0 none can be optimal, and the
   // tool must count each as a failure and exit 1 (not 0).
@@ -120,6 +139,8 @@ TEST(QpBenchCli, BadArgumentsAreRefusedWithAMessage) {
       {traj + " --ref /nonexistent/ref.bin", "/nonexistent/ref.bin"},
       // variant B has 67 variables: its references do not fit variant A's instances
       {traj + " --ref " + fixture("wbcB_traj_ref.bin"), "sizes do not match"},
+      {traj + " --cold-form qr", "--cold-form must be range or orthogonal, not 'qr'"},
+      {traj + " --cold-form", "usage: keel-qp-bench"},
   };
   for (const Case& c : cases) {
     const ToolRun r = runTool(c.args);

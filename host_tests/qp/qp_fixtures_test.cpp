@@ -2,7 +2,8 @@
 // max|z − z_ref| ≤ 1e-6 (1e-4 on `hard`, FORMAT.md §3.3) with scaled KKT residuals ≤ 1e-8
 // computed independently in long double (kkt_check.hpp); every infeasible instance reported
 // infeasible with a Farkas certificate that is checked; traj and switch also warm-started tick
-// after tick.
+// after tick. Every cold family again with the J-form cold search (Settings::cold_form =
+// kOrthogonal, solver.hpp (10)), to the same tolerances.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -25,7 +26,7 @@ struct Family {
 };
 
 template <int N, int NE, int NI>
-void runFamily(const Family& fam, bool warm) {
+void runFamily(const Family& fam, bool warm, ColdForm form = ColdForm::kRangeSpace) {
   InstanceFile f;
   RefFile ref;
   std::string err;
@@ -37,6 +38,7 @@ void runFamily(const Family& fam, bool warm) {
   auto res = std::make_unique<Result<double, N, NE, NI>>();
   Settings st;
   st.warm_start = warm;
+  st.cold_form = form;
   int warm_used = 0;
   for (std::size_t k = 0; k < f.qps.size(); ++k) {
     SCOPED_TRACE(std::string(fam.file) + " instance " + std::to_string(k) + (warm ? " warm" : " cold"));
@@ -83,6 +85,16 @@ TEST(QpFixtures, InfeasibleCold) { runFamily<59, 18, 69>({"wbcA_infeasible", 0, 
 // One capacity for every layout (run-time sizes below capacity): the controller's use.
 TEST(QpFixtures, TrajABigCapacity) { runFamily<67, 18, 109>({"wbcA_traj", 1e-6, true}, true); }
 TEST(QpFixtures, TrajBBigCapacity) { runFamily<67, 18, 109>({"wbcB_traj", 1e-6, true}, true); }
+
+constexpr ColdForm kJ = ColdForm::kOrthogonal;
+TEST(QpFixturesOrthogonal, TrajACold) { runFamily<59, 18, 69>({"wbcA_traj", 1e-6, false}, false, kJ); }
+TEST(QpFixturesOrthogonal, TrajAWarm) { runFamily<59, 18, 69>({"wbcA_traj", 1e-6, true}, true, kJ); }
+TEST(QpFixturesOrthogonal, TrajBCold) { runFamily<67, 18, 29>({"wbcB_traj", 1e-6, false}, false, kJ); }
+TEST(QpFixturesOrthogonal, SwitchCold) { runFamily<59, 18, 69>({"wbcA_switch", 1e-6, false}, false, kJ); }
+TEST(QpFixturesOrthogonal, SingleCold) { runFamily<59, 18, 69>({"wbcA_single", 1e-6, false}, false, kJ); }
+TEST(QpFixturesOrthogonal, HardCold) { runFamily<59, 18, 109>({"wbcA_hard", 1e-4, false}, false, kJ); }
+TEST(QpFixturesOrthogonal, InfeasibleCold) { runFamily<59, 18, 69>({"wbcA_infeasible", 0, false}, false, kJ); }
+TEST(QpFixturesOrthogonal, TrajABigCapacity) { runFamily<67, 18, 109>({"wbcA_traj", 1e-6, false}, false, kJ); }
 
 }  // namespace
 }  // namespace keel::qp::test

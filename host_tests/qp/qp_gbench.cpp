@@ -19,7 +19,7 @@ using namespace keel::qp;
 using namespace keel::qp::test;
 
 template <int N, int NE, int NI>
-void solveFamily(benchmark::State& state, const char* name, bool warm) {
+void solveFamily(benchmark::State& state, const char* name, bool warm, ColdForm form = ColdForm::kRangeSpace) {
   InstanceFile f;
   std::string err;
   if (!readInstances(std::string(KEEL_QP_FIXTURES_DIR) + "/" + name + ".bin", f, &err)) {
@@ -35,6 +35,7 @@ void solveFamily(benchmark::State& state, const char* name, bool warm) {
   auto res = std::make_unique<Result<double, N, NE, NI>>();
   Settings st;
   st.warm_start = warm;
+  st.cold_form = form;
   std::size_t k = 0;
   long failures = 0, iters = 0;
   auto work = std::make_unique<Problem<double, N, NE, NI>>();
@@ -67,6 +68,12 @@ void BM_Switch_Warm(benchmark::State& s) { solveFamily<59, 18, 69>(s, "wbcA_swit
 void BM_Single_Cold(benchmark::State& s) { solveFamily<59, 18, 69>(s, "wbcA_single", false); }
 void BM_Hard_Cold(benchmark::State& s) { solveFamily<59, 18, 109>(s, "wbcA_hard", false); }
 void BM_Infeasible_Cold(benchmark::State& s) { solveFamily<59, 18, 69>(s, "wbcA_infeasible", false); }
+// The J-form cold search (Settings::cold_form, solver.hpp (10)).
+constexpr ColdForm kJ = ColdForm::kOrthogonal;
+void BM_TrajA_Cold_J(benchmark::State& s) { solveFamily<59, 18, 69>(s, "wbcA_traj", false, kJ); }
+void BM_Switch_Cold_J(benchmark::State& s) { solveFamily<59, 18, 69>(s, "wbcA_switch", false, kJ); }
+void BM_Hard_Cold_J(benchmark::State& s) { solveFamily<59, 18, 109>(s, "wbcA_hard", false, kJ); }
+void BM_Infeasible_Cold_J(benchmark::State& s) { solveFamily<59, 18, 69>(s, "wbcA_infeasible", false, kJ); }
 
 BENCHMARK(BM_TrajA_Cold)->Unit(benchmark::kMicrosecond)->UseManualTime();
 BENCHMARK(BM_TrajA_Warm)->Unit(benchmark::kMicrosecond)->UseManualTime();
@@ -77,6 +84,10 @@ BENCHMARK(BM_Switch_Warm)->Unit(benchmark::kMicrosecond)->UseManualTime();
 BENCHMARK(BM_Single_Cold)->Unit(benchmark::kMicrosecond)->UseManualTime();
 BENCHMARK(BM_Hard_Cold)->Unit(benchmark::kMicrosecond)->UseManualTime();
 BENCHMARK(BM_Infeasible_Cold)->Unit(benchmark::kMicrosecond)->UseManualTime();
+BENCHMARK(BM_TrajA_Cold_J)->Unit(benchmark::kMicrosecond)->UseManualTime();
+BENCHMARK(BM_Switch_Cold_J)->Unit(benchmark::kMicrosecond)->UseManualTime();
+BENCHMARK(BM_Hard_Cold_J)->Unit(benchmark::kMicrosecond)->UseManualTime();
+BENCHMARK(BM_Infeasible_Cold_J)->Unit(benchmark::kMicrosecond)->UseManualTime();
 
 }  // namespace
 

@@ -4,6 +4,8 @@
 //   random rows around a known feasible point (one- and two-sided, l = u, bounds),
 //   degenerate cases: duplicated rows, dependent equalities, zero rows, all or no constraints
 //   active, and infeasible sets.
+// Every test runs twice, once per cold search (Settings::cold_form, solver.hpp (10)): test names
+// end in /RangeSpace and /Orthogonal.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -23,6 +25,19 @@ using Sol = Solver<double, kN, kNE, kNI>;
 using Prob = Problem<double, kN, kNE, kNI>;
 using Res = Result<double, kN, kNE, kNI>;
 const double kInf = std::numeric_limits<double>::infinity();
+
+// The cold form of the running test (set by the fixture), and the settings every test starts from.
+ColdForm g_form = ColdForm::kRangeSpace;
+Settings base() {
+  Settings s;
+  s.cold_form = g_form;
+  return s;
+}
+
+class QpRandom : public ::testing::TestWithParam<ColdForm> {
+ protected:
+  void SetUp() override { g_form = GetParam(); }
+};
 
 struct Gen {
   std::mt19937_64 rng;
@@ -116,7 +131,7 @@ struct Checked {
   std::vector<double> z, y_in;
 };
 
-Checked solveAndCheck(const DenseQp& q, Sol& solver, const Settings& st = Settings{}) {
+Checked solveAndCheck(const DenseQp& q, Sol& solver, const Settings& st = base()) {
   auto p = std::make_unique<Prob>();
   auto r = std::make_unique<Res>();
   EXPECT_TRUE(toProblem(q, *p));
@@ -145,7 +160,7 @@ void expectInfeasible(const Checked& c) {
                                   << double(c.cert.wrong_side);
 }
 
-TEST(QpRandom, ConditionNumbersUpTo1e8) {
+TEST_P(QpRandom, ConditionNumbersUpTo1e8) {
   auto solver = std::make_unique<Sol>();
   int trial = 0;
   for (double cond : {1.0, 1e2, 1e4, 1e6, 1e8})
@@ -162,10 +177,10 @@ TEST(QpRandom, ConditionNumbersUpTo1e8) {
       }
 }
 
-TEST(QpRandom, WarmStartFromUnrelatedProblems) {
+TEST_P(QpRandom, WarmStartFromUnrelatedProblems) {
   // A warm start from any previous working set (here: the previous random problem) is safe.
   auto solver = std::make_unique<Sol>();
-  Settings st;
+  Settings st = base();
   st.warm_start = true;
   for (int rep = 0; rep < 200; ++rep) {
     SCOPED_TRACE(rep);
@@ -177,7 +192,7 @@ TEST(QpRandom, WarmStartFromUnrelatedProblems) {
   }
 }
 
-TEST(QpRandom, DuplicatedRows) {
+TEST_P(QpRandom, DuplicatedRows) {
   auto solver = std::make_unique<Sol>();
   for (int rep = 0; rep < 100; ++rep) {
     SCOPED_TRACE(rep);
@@ -197,7 +212,7 @@ TEST(QpRandom, DuplicatedRows) {
   }
 }
 
-TEST(QpRandom, NearDuplicateRowsOnASignKnownColumn) {
+TEST_P(QpRandom, NearDuplicateRowsOnASignKnownColumn) {
   // `hard`-like twins (../shared/qp/FORMAT.md: row k again with one coefficient times 1 + ε),
   // on a column with a sign source (the bound z_j ≥ 0, or the one-entry row z_j ≥ 0): the
   // presolve (solver.hpp (9)) sets one of a pair aside when the other implies it. With it on and
@@ -208,7 +223,7 @@ TEST(QpRandom, NearDuplicateRowsOnASignKnownColumn) {
   // incremental iterate that does not verify; that is a truthful status, printed, not asserted.
   auto on = std::make_unique<Sol>();
   auto off = std::make_unique<Sol>();
-  Settings st_on, st_off;
+  Settings st_on = base(), st_off = base();
   st_on.warm_start = st_off.warm_start = false;
   st_off.set_aside_implied_rows = false;
   int set_aside = 0, optimal = 0, off_failed = 0;
@@ -264,7 +279,7 @@ TEST(QpRandom, NearDuplicateRowsOnASignKnownColumn) {
   EXPECT_GE(set_aside, 100);  // the presolve is exercised, not bypassed
 }
 
-TEST(QpRandom, DependentEqualities) {
+TEST_P(QpRandom, DependentEqualities) {
   auto solver = std::make_unique<Sol>();
   for (int rep = 0; rep < 100; ++rep) {
     SCOPED_TRACE(rep);
@@ -282,7 +297,7 @@ TEST(QpRandom, DependentEqualities) {
   }
 }
 
-TEST(QpRandom, ZeroRows) {
+TEST_P(QpRandom, ZeroRows) {
   auto solver = std::make_unique<Sol>();
   for (int rep = 0; rep < 50; ++rep) {
     SCOPED_TRACE(rep);
@@ -303,7 +318,7 @@ TEST(QpRandom, ZeroRows) {
   }
 }
 
-TEST(QpRandom, AllConstraintsActive) {
+TEST_P(QpRandom, AllConstraintsActive) {
   // n_eq + n_in = n rows with l = u: a unique feasible point, every row active.
   auto solver = std::make_unique<Sol>();
   for (int rep = 0; rep < 100; ++rep) {
@@ -325,7 +340,7 @@ TEST(QpRandom, AllConstraintsActive) {
   }
 }
 
-TEST(QpRandom, AllInequalitiesActiveAtVertex) {
+TEST_P(QpRandom, AllInequalitiesActiveAtVertex) {
   // One-sided rows through z_f, with the unconstrained minimum beyond every one of them.
   auto solver = std::make_unique<Sol>();
   for (int rep = 0; rep < 100; ++rep) {
@@ -359,7 +374,7 @@ TEST(QpRandom, AllInequalitiesActiveAtVertex) {
   }
 }
 
-TEST(QpRandom, NoConstraintActive) {
+TEST_P(QpRandom, NoConstraintActive) {
   auto solver = std::make_unique<Sol>();
   for (int rep = 0; rep < 50; ++rep) {
     SCOPED_TRACE(rep);
@@ -392,7 +407,7 @@ TEST(QpRandom, NoConstraintActive) {
   }
 }
 
-TEST(QpRandom, InfeasibleSets) {
+TEST_P(QpRandom, InfeasibleSets) {
   auto solver = std::make_unique<Sol>();
   for (int rep = 0; rep < 100; ++rep) {
     SCOPED_TRACE(rep);
@@ -426,6 +441,11 @@ TEST(QpRandom, InfeasibleSets) {
     expectInfeasible(solveAndCheck(q, *solver));
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(ColdForms, QpRandom, ::testing::Values(ColdForm::kRangeSpace, ColdForm::kOrthogonal),
+                         [](const ::testing::TestParamInfo<ColdForm>& i) {
+                           return i.param == ColdForm::kRangeSpace ? "RangeSpace" : "Orthogonal";
+                         });
 
 }  // namespace
 }  // namespace keel::qp::test

@@ -13,11 +13,15 @@
 //   bad_input exactly when the data break the contract (checked here: NaN/Inf, l > u, lb > ub).
 // On the solver before the fix every case fails one of these checks (status optimal with a row
 // violated by 1e-5…1e-2, infeasible with a certificate residual of 0.1…10 at σ ≈ −1, 89
-// iterations at a cap of 88, numerical_failure for l > u with a singular H).
+// iterations at a cap of 88, numerical_failure for l > u with a singular H). Every case runs with
+// both cold searches (Settings::cold_form, solver.hpp (10)).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <memory>
+#include <tuple>
 #include <string>
 
 #include "fixture_io.hpp"
@@ -76,10 +80,10 @@ LD equalityViolation(const DenseQp& q, const std::vector<double>& z) {
   return scaledViolation(e, z);
 }
 
-class QpRegression : public ::testing::TestWithParam<const char*> {};
+class QpRegression : public ::testing::TestWithParam<std::tuple<const char*, ColdForm>> {};
 
 TEST_P(QpRegression, StatusIsTrue) {
-  const std::string path = std::string(KEEL_QP_REGRESSIONS_DIR) + "/" + GetParam() + ".txt";
+  const std::string path = std::string(KEEL_QP_REGRESSIONS_DIR) + "/" + std::get<0>(GetParam()) + ".txt";
   QpCase c;
   std::string err;
   ASSERT_TRUE(readCase(path, c, &err)) << err;
@@ -89,6 +93,7 @@ TEST_P(QpRegression, StatusIsTrue) {
   auto S = std::make_unique<Sol>();
   ASSERT_TRUE(toProblem(q, *P));
   Settings st;
+  st.cold_form = std::get<1>(GetParam());
   st.max_iter = c.max_iter;
   st.warm_start = !c.g_warm.empty();
   if (!c.g_warm.empty()) {
@@ -147,13 +152,59 @@ TEST_P(QpRegression, StatusIsTrue) {
   EXPECT_LE(R->iterations, c.max_iter);
 }
 
-INSTANTIATE_TEST_SUITE_P(FuzzFindings, QpRegression,
-                         ::testing::Values("optimal_eq_violated_warm_n2", "optimal_eq_violated_warm_n6",
-                                           "optimal_stationarity_bounds_n5", "infeasible_unverified_n1",
-                                           "infeasible_unverified_n3", "infeasible_unverified_y274_n3",
-                                           "iterations_above_cap_n2", "badinput_semidefinite_h_n4",
-                                           "optimal_complementarity_warm_n2", "optimal_complementarity_cold_n3",
-                                           "optimal_eq_violated_floor_n2"));
+// The J-form cold search's fallback (solver.hpp (10)): on these ill-conditioned problems its
+// answer often does not verify (finalize() or the certificate check refuses it). The call is
+// then repeated once in the range-space form, cold, with the iterations left. Each case's
+// problem is solved cold (g_warm is not used here); wherever the J-form attempt is retried
+// (Result::retried), the answer is the range-space solver's own: the same status, bitwise the
+// same z and multipliers, and the iterations of both attempts counted.
+TEST(QpRegressionFallback, OrthogonalSearchThatDoesNotVerifyIsRetriedInRangeSpace) {
+  int retried = 0;
+  for (const char* name : {"optimal_eq_violated_warm_n2", "optimal_eq_violated_warm_n6",
+                           "optimal_stationarity_bounds_n5", "infeasible_unverified_n1", "infeasible_unverified_n3",
+                           "infeasible_unverified_y274_n3", "iterations_above_cap_n2",
+                           "optimal_complementarity_warm_n2", "optimal_complementarity_cold_n3",
+                           "optimal_eq_violated_floor_n2"}) {
+    SCOPED_TRACE(name);
+    QpCase c;
+    std::string err;
+    ASSERT_TRUE(readCase(std::string(KEEL_QP_REGRESSIONS_DIR) + "/" + name + ".txt", c, &err)) << err;
+    auto P = std::make_unique<Prob>();
+    ASSERT_TRUE(toProblem(c.qp, *P));
+    auto Ro = std::make_unique<Res>();
+    auto Rr = std::make_unique<Res>();
+    Settings st;
+    st.max_iter = c.max_iter;
+    st.warm_start = false;
+    const Status range = Sol().solve(*P, st, *Rr);
+    EXPECT_FALSE(Rr->retried);
+    st.cold_form = ColdForm::kOrthogonal;
+    const Status orth = Sol().solve(*P, st, *Ro);
+    if (!Ro->retried) continue;
+    ++retried;
+    if (Rr->iterations == c.max_iter) continue;  // the range-space path alone used the whole cap
+    EXPECT_EQ(orth, range) << toString(orth) << " " << toString(range);
+    EXPECT_EQ(std::memcmp(Ro->z.data(), Rr->z.data(), sizeof(double) * kN), 0);
+    EXPECT_EQ(std::memcmp(Ro->y_in.data(), Rr->y_in.data(), sizeof(double) * kNI), 0);
+    EXPECT_GE(Ro->iterations, Rr->iterations);
+  }
+  std::printf("J-form attempts retried in range space: %d of 10\n", retried);
+  EXPECT_GE(retried, 3);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    FuzzFindings, QpRegression,
+    ::testing::Combine(::testing::Values("optimal_eq_violated_warm_n2", "optimal_eq_violated_warm_n6",
+                                         "optimal_stationarity_bounds_n5", "infeasible_unverified_n1",
+                                         "infeasible_unverified_n3", "infeasible_unverified_y274_n3",
+                                         "iterations_above_cap_n2", "badinput_semidefinite_h_n4",
+                                         "optimal_complementarity_warm_n2", "optimal_complementarity_cold_n3",
+                                         "optimal_eq_violated_floor_n2"),
+                       ::testing::Values(ColdForm::kRangeSpace, ColdForm::kOrthogonal)),
+    [](const ::testing::TestParamInfo<std::tuple<const char*, ColdForm>>& i) {
+      return std::string(std::get<0>(i.param)) +
+             (std::get<1>(i.param) == ColdForm::kRangeSpace ? "_RangeSpace" : "_Orthogonal");
+    });
 
 }  // namespace
 }  // namespace keel::qp::test

@@ -92,6 +92,26 @@
 //     109 rows set aside per instance, GI iterations 8 150 → 7 240 over the family. A problem
 //     without implied rows is solved bitwise as with the presolve off (the traj, switch and
 //     single families: identical solution files).
+// (10) Cold search in Goldfarb & Idnani's own J form (Settings::cold_form = kOrthogonal; the
+//     default stays kRangeSpace). The same GI iteration (entering rule, step rules, dependence
+//     test τ, certificate check, cap, best iterate) on J = L⁻ᵀQ (GI 1983 §4): JᵀHJ = I,
+//     J₁ᵀN_W = R upper triangular, J₂ a basis of W's null space in the metric of H. A step for
+//     c = ±a_p: d = Jᵀc (O(n²) dense, O(n·nnz) sparse), dz = −J₂d₂, r = R⁻¹d₁, |dζ|² = |d₂|²; an
+//     add is one Householder reflector on J₂, whose J₂v comes from dz (one pass over J₂); a drop
+//     rotates J's columns with R's rows (dropSlot), and then dz needs one axpy, no new dots. These
+//     are streaming sweeps over J's columns (padded to 32 bytes, kLdJ), where a range-space step
+//     is latency-bound triangular solves plus the re-orthogonalisation of (6); the orthogonal
+//     basis needs none. R = J₁ᵀN = Q₁ᵀV, so RᵀR = VᵀV = S: at the end R_ is already the factor
+//     of (1) for the W found. J lives in V_ during the search; V_ is then refilled with
+//     v = L⁻¹a and the call goes on exactly as after initialWorkingSet() (resolve(), pricing,
+//     finalize()'s verification). An answer that does not verify (numerical failure) is
+//     repeated once, cold, in the range-space form with the iterations left (Result::retried;
+//     host_tests/qp/qp_regression_test.cpp: on the fuzzer's ill-conditioned cases). Measured
+//     2026-12-18 (host_tests/qp/README.md "The J-form cold search"): `hard` 0.85 µs per GI step
+//     against 1.44, but the equality block is 18 dense adds (27 µs at cap 0 against 13); `hard`
+//     median 101 → 76 µs, max 151 → 100 µs; traj cold median 17 → 31 µs. Hence a setting, not
+//     the default: the crossover is near 15 GI steps, the controller's solves are warm, and its
+//     cold ones (17 steps at the forced-cap tick) sit at the crossover.
 //
 // ── Tried and rejected (measured; see host_tests/qp/README.md) ─────────────────────────────
 // These cut iterations or per-iteration work on `hard`, but change the rounding of the GI
@@ -210,12 +230,13 @@
 // ── Cost, memory ────────────────────────────────────────────────────────────────────────────
 // No heap, no exceptions, no recursion, no virtual calls. Every loop is bounded by a capacity.
 // The object holds all workspace (about 8·(3·NMax² + (NEqMax+NInMax+1)·NMax) bytes for double,
-// 153 kB for <double, 59, 18, 69>): keep it in static storage, not on the stack. solve()
-// itself uses at most 1200 bytes of stack on x86-64 with AVX2 (GCC 12 -O3 -mavx2, the default on
+// 156.6 kB for <double, 59, 18, 69>, 1.0 kB more than before (10)): keep it in static storage,
+// not on the stack. solve() itself uses at most 1208 bytes of stack on x86-64 with AVX2 (GCC 12 -O3 -mavx2, the default on
 // an AVX2 build machine; -fstack-usage, largest frame of each function over the instantiations;
-// deepest chain solve 464 → giStep 288 → accumulateV 384 → axpy4 64, counted as if axpy4 were
-// not inlined), 1072 bytes without AVX2 (416 → 272 → 336 → 48); see host_tests/qp/README.md
-// "Stack".
+// deepest chain solve 464 → giStep 296 → accumulateV 384 → axpy4 64, counted as if axpy4 were
+// not inlined; the J-form search's deepest, solve → orthogonalSearch 192 → orthStep 296 →
+// dropSlot 160, is 1112), 1072 bytes without AVX2 before (10) was added (416 → 272 → 336 → 48;
+// not measured again); see host_tests/qp/README.md "Stack".
 // Cost per call (G1 WBC, 59 variables): one 35×35 Cholesky, one pass over the rows, the block
 // factorisation of the equalities and the warm working set, then O(m² + nnz) per GI step.
 #pragma once
@@ -266,6 +287,10 @@ class Solver {
   static constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
   static constexpr Scalar kEps = std::numeric_limits<Scalar>::epsilon();
   static constexpr int kNoColumn = 32767;  // "no column" for an empty column range
+  // J's leading dimension in the J-form search (10): NMax rounded up to 32 bytes, so that its
+  // column sweeps are whole aligned vectors.
+  static constexpr int kLanes = int(32 / sizeof(Scalar));
+  static constexpr int kLdJ = (NMax + kLanes - 1) / kLanes * kLanes;
 
   // ---- setup ----
   Status setup(const ProblemType& qp);
@@ -307,7 +332,7 @@ class Solver {
   bool addInitial(int id, Scalar sg, bool eq);           // v = L⁻¹a_id already in column phys_[m_]
   void initialWorkingSet(bool warm);
   void appendSlot(int id, Scalar sg, bool eq, Scalar mu, Scalar diag);
-  void dropSlot(int k);
+  void dropSlot(int k, bool orth = false);  // orth: also rotate J (in V_) and d (in vp_), (10)
   Scalar signedRhs(int id, Scalar sg) const { return sg > 0 ? hi_[id] : -lo_[id]; }
   Scalar rowDot(int id, const Scalar* x) const {
     // rows with ≥ n/2 non-zeros: a contiguous dot on the caller's row-major row (no gather)
@@ -339,6 +364,16 @@ class Solver {
   void projectBestOntoEqualities();
   enum class Step : std::uint8_t { kDone, kInfeasible, kCap, kNumerical };
   Step giStep(int p, Scalar sg, Scalar viol, ResultType& res);
+  /// The dual direction r_ (m slots) proves p infeasible: build y, verify it on the rows.
+  Step certify(int p, Scalar sg, int m, ResultType& res);
+  // ---- cold search in the J = L⁻ᵀQ form (10); J lives in V_, R in R_ ----
+  Step orthogonalSearch(ResultType& res);
+  Step orthStep(int p, Scalar sg, Scalar viol, ResultType& res);
+  void orthDots(int id, Scalar sg, Scalar* d);         // d = Jᵀ(sg·a_id), n
+  void orthDirection(const Scalar* d, int q);           // dz_ = −J[:, q:n) d[q:n)
+  void orthAppend(int id, Scalar sg, bool eq, Scalar mu, Scalar d2);
+  void orthMove(Scalar t);                              // z += t·dz_, path length included
+  int padded() const { return (n_ + kLanes - 1) / kLanes * kLanes; }  // ≤ kLdJ
   bool finalize(const ProblemType& qp, const Scalar* z, int m, const std::int16_t* id, const Scalar* sg,
                 const Scalar* mu, Scalar known_viol, ResultType& res);
   void clearResult(ResultType& res) const;
@@ -353,7 +388,12 @@ class Solver {
   // H = blkdiag(L_d L_dᵀ, D): L_ column-major (ld NMax), Linv_[k] = 1/L_kk (k < n_d), 1/√D_k.
   Scalar L_[NMax * NMax];
   Scalar Linv_[NMax];
-  Scalar z0_[NMax], z_[NMax], w_[NMax], vp_[NMax], u_[NMax], r_[NMax], dz_[NMax], e_[NMax], t1_[NMax],
+  // dz_ and t1_ have kLdJ entries: the J-form search sweeps whole padded columns of J, whose
+  // padding rows stay exactly 0.
+  alignas(32) Scalar dz_[kLdJ];
+  alignas(32) Scalar t1_[kLdJ];
+  alignas(32) Scalar ap_[kLdJ];  // a dense row, zero-padded (orthDots)
+  Scalar z0_[NMax], z_[NMax], w_[NMax], vp_[NMax], u_[NMax], r_[NMax], e_[NMax],
       t2_[NMax];
   // packed rows: id = i (A_eq row i), n_eq + i (C row i), n_eq + n_in + j (bound on z_j)
   Scalar val_[kPool];
@@ -387,7 +427,8 @@ class Solver {
   std::int16_t sid_[NMax], phys_[NMax];
   Scalar ssg_[NMax], mu_[NMax];
   bool seq_[NMax];
-  Scalar V_[NMax * NMax];
+  // V_ also holds J during a J-form search (10), column j at V_ + j·kLdJ.
+  alignas(32) Scalar V_[NMax * kLdJ];
   Scalar R_[NMax * NMax];
   // best iterate (iteration cap)
   int bm_ = 0;

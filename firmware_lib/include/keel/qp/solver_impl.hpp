@@ -852,9 +852,11 @@ void KEEL_QP_CLS::initialWorkingSet(bool warm) {
 }
 
 KEEL_QP_TPL
-void KEEL_QP_CLS::dropSlot(int k) {
+void KEEL_QP_CLS::dropSlot(int k, bool orth) {
   // Remove slot k: shift the later slots (and their factor columns) left, then return the
   // upper-Hessenberg part to triangular form with Givens rotations (Golub & Van Loan §6.5.2).
+  // With orth (the J-form search, (10)), R = J₁ᵀN: rotating rows j, j+1 of R is rotating
+  // columns j, j+1 of J (in V_) the same way, and the entries j, j+1 of d = Jᵀc (in vp_).
   const int m = m_;
   inW_[sid_[k]] = -1;
   skip_[sid_[k]] = -kInf;  // its distance to violation is not known (evaluate() computes it)
@@ -886,6 +888,18 @@ void KEEL_QP_CLS::dropSlot(int k) {
       const Scalar x = Rc[j], y = Rc[j + 1];
       Rc[j] = c * x + s * y;
       Rc[j + 1] = c * y - s * x;
+    }
+    if (orth) {
+      Scalar* __restrict A = V_ + j * kLdJ;
+      Scalar* __restrict B = A + kLdJ;
+      for (int i = 0, np = padded(); i < np; ++i) {
+        const Scalar x = A[i], y = B[i];
+        A[i] = c * x + s * y;
+        B[i] = c * y - s * x;
+      }
+      const Scalar x = vp_[j], y = vp_[j + 1];
+      vp_[j] = c * x + s * y;
+      vp_[j + 1] = c * y - s * x;
     }
   }
   m_ = m - 1;
@@ -1190,61 +1204,7 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, Re
           k = s;
         }
       }
-    if (dependent && k < 0) {
-      // Multipliers of inequalities within rtol of zero are not blocking: they are zero here.
-      for (int s = 0; s < m; ++s)
-        if (!seq_[s] && r_[s] > 0) r_[s] = 0;
-      // Dual unbounded: w_p = 1, w_W = −r is a Farkas certificate, Σ w a = a_p − A_W r ≈ 0 and
-      // σ = b_p − rᵀb_W = −violation < 0. Normalised to σ = −1, mapped to the y sign convention.
-      Scalar sigma = signedRhs(p, sg);
-      for (int s = 0; s < m; ++s) sigma -= r_[s] * signedRhs(sid_[s], ssg_[s]);
-      const Scalar scale = sigma < 0 ? Scalar(1) / -sigma : Scalar(1);
-      res.y_eq.setZero();
-      res.y_in.setZero();
-      res.y_bnd.setZero();
-      auto put = [&](int id, Scalar y) {
-        if (id < neq_) res.y_eq[id] += y;
-        else if (id < neq_ + nin_) res.y_in[id - neq_] += y;
-        else res.y_bnd[id - neq_ - nin_] += y;
-      };
-      put(p, sg * scale);
-      for (int s = 0; s < m; ++s) put(sid_[s], -ssg_[s] * r_[s] * scale);
-      // Verify the certificate on the original rows before claiming infeasibility (solver.hpp
-      // "Infeasibility certificate"). For any z, Σ y_c(a_cᵀz − b_c) = rᵀz − σ(y), r = Σ y_c a_c;
-      // a z with ‖z‖₁ ≤ Z satisfying every row to its tolerance t_c = tol_primal·(1 + |b_c|)
-      // would give −σ(y) ≤ Σ|y_c|t_c + ‖r‖∞Z. The certificate is accepted when
-      //   −σ̂ − γΣ|y_c b_c|  >  2·(Σ|y_c| t_c + Z·(‖r̂‖∞ + γ Σ|y_c|‖a_c‖₂)),   Z = 10³(1 + ‖z‖₁),
-      // σ̂, r̂ computed here in working precision, γ = 2(NMax + 2)ε bounding their rounding: no
-      // point within 10³ times the iterate's distance from 0 satisfies the rows even relaxed by
-      // their tolerances. Otherwise the dual direction is not trustworthy (ill-conditioned W or
-      // a violation at rounding level) and the call reports a numerical failure.
-      for (int i = 0; i < n; ++i) t2_[i] = 0;
-      Scalar mag = 0, sig = 0, sigmag = 0, tolsum = 0;
-      auto acc = [&](int id, Scalar sgn, Scalar y) {  // y ≥ 0 on side sgn
-        const int o = off_[id];
-        const Scalar ys = sgn * y;
-        for (int q = 0; q < nnz_[id]; ++q) t2_[idx_[o + q]] += ys * val_[o + q];
-        const Scalar ay = std::fabs(y);
-        const Scalar b = signedRhs(id, sgn);  // sgn·b on that side
-        mag += ay * nrm_[id];
-        sig += y * b;
-        sigmag += std::fabs(y * b);
-        tolsum += ay * tolp_ * (Scalar(1) + std::fabs(b));
-      };
-      acc(p, sg, scale);
-      for (int s = 0; s < m; ++s) acc(sid_[s], ssg_[s], -r_[s] * scale);
-      Scalar resid = 0, z1 = 0;
-      for (int i = 0; i < n; ++i) {
-        resid = std::fabs(t2_[i]) > resid ? std::fabs(t2_[i]) : resid;
-        z1 += std::fabs(z_[i]);
-      }
-      const Scalar gam = Scalar(2 * (NMax + 2)) * kEps;
-      const Scalar Z = Scalar(1000) * (Scalar(1) + z1);
-      const Scalar margin = -sig - gam * sigmag;
-      const Scalar need = Scalar(2) * (tolsum + Z * (resid + gam * mag));
-      if (!(sigma < 0) || !(margin > need)) return Step::kNumerical;
-      return Step::kInfeasible;
-    }
+    if (dependent && k < 0) return certify(p, sg, m, res);
     const bool full = t1 <= t2;
     const Scalar t = full ? t1 : t2;
     for (int s = 0; s < m; ++s) mu_[s] -= t * r_[s];
@@ -1277,6 +1237,291 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, Re
   zFromW();
   if (!detail::allFinite(z_, n)) return Step::kNumerical;
   return Step::kDone;
+}
+
+// ───────────────────── cold search in the J = L⁻ᵀQ form (solver.hpp (10)) ─────────────────────
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::orthDots(int id, Scalar sg, Scalar* d) {
+  // d_j = J_jᵀ(sg·a_id), J_j column j of J (in V_): a contiguous dot on the caller's row when
+  // it is dense, else over the packed non-zeros.
+  const int n = n_;
+  if (dense_[id]) {
+    // a copied into ap_ with zero padding: four columns per pass over it (detail::dot4, no
+    // remainder: J's padding rows are 0).
+    const Scalar* a = dense_[id];
+    const int np = padded();
+    for (int i = 0; i < n; ++i) ap_[i] = a[i];
+    for (int i = n; i < np; ++i) ap_[i] = 0;
+    int j = 0;
+    for (; j + 4 <= n; j += 4) {
+      const Scalar* J0 = V_ + j * kLdJ;
+      detail::dot4(J0, J0 + kLdJ, J0 + 2 * kLdJ, J0 + 3 * kLdJ, ap_, np, 4, d[j], d[j + 1], d[j + 2], d[j + 3]);
+    }
+    for (; j < n; ++j) d[j] = detail::dot(V_ + j * kLdJ, ap_, np);
+    for (int k = 0; k < n; ++k) d[k] *= sg;
+    return;
+  }
+  // Row by row of J (stride kLdJ), the terms of each d_j in the order of a's non-zeros: the
+  // same sums as one dot per column.
+  const Scalar* val = val_ + off_[id];
+  const std::int16_t* idx = idx_ + off_[id];
+  const int nnz = nnz_[id];
+  for (int j = 0; j < n; ++j) d[j] = 0;
+  for (int t = 0; t < nnz; ++t) {
+    const Scalar a = val[t];
+    const Scalar* Jr = V_ + idx[t];
+    for (int j = 0; j < n; ++j) d[j] += a * Jr[j * kLdJ];
+  }
+  for (int j = 0; j < n; ++j) d[j] *= sg;
+}
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::orthDirection(const Scalar* d, int q) {
+  // dz_ = −J₂d₂ = −Σ_{j≥q} d_j J_j, four columns per pass over dz_.
+  const int n = n_, np = padded();
+  for (int i = 0; i < np; ++i) dz_[i] = 0;
+  int j = q;
+  for (; j + 4 <= n; j += 4) {
+    const Scalar* __restrict J0 = V_ + j * kLdJ;
+    const Scalar* __restrict J1 = J0 + kLdJ;
+    const Scalar* __restrict J2 = J1 + kLdJ;
+    const Scalar* __restrict J3 = J2 + kLdJ;
+    const Scalar d0 = d[j], d1 = d[j + 1], d2 = d[j + 2], d3 = d[j + 3];
+    Scalar* __restrict z = dz_;
+    for (int i = 0; i < np; ++i) z[i] -= (d0 * J0[i] + d1 * J1[i]) + (d2 * J2[i] + d3 * J3[i]);
+  }
+  for (; j < n; ++j) detail::axpy(dz_, -d[j], V_ + j * kLdJ, np);
+}
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::orthMove(Scalar t) {
+  // z += t·dz_; the path length grows by the change actually stored (as in zFromW()).
+  Scalar d2 = 0;
+  for (int k = 0; k < n_; ++k) {
+    const Scalar zk = z_[k] + t * dz_[k];
+    const Scalar dk = zk - z_[k];
+    d2 += dk * dk;
+    z_[k] = zk;
+  }
+  zpath_ += std::sqrt(d2);
+}
+
+KEEL_QP_TPL
+void KEEL_QP_CLS::orthAppend(int id, Scalar sg, bool eq, Scalar mu, Scalar d2) {
+  // Appends c = sg·a_id (d = Jᵀc in vp_, dz_ = −J₂d₂, d2 = |d₂|² > 0) as slot q = m_: one
+  // Householder reflector P = I − βvvᵀ on J₂ = J[:, q:n) maps d₂ to −α·e₁, α = sign(d_q)|d₂|
+  // (Golub & Van Loan §5.1.2), so that J₁ᵀ gains the row that makes R's new column
+  // [d₀ … d_{q−1}, |d₂|]. J₂v = J₂d₂ + αJ_q = αJ_q − dz_ comes from the step direction, so the
+  // update costs one pass over J₂: J_j −= v_j·w, w = β(αJ_q − dz_). Column q's sign is chosen
+  // so that the diagonal of R stays positive (the range-space code's convention).
+  const int n = n_, np = padded(), q = m_;
+  Scalar* d = vp_;
+  const Scalar nrm = std::sqrt(d2);
+  const Scalar alpha = d[q] >= 0 ? nrm : -nrm;
+  const Scalar beta = Scalar(1) / (nrm * (nrm + std::fabs(d[q])));  // 2/vᵀv
+  Scalar* Jq = V_ + q * kLdJ;
+  for (int i = 0; i < np; ++i) t1_[i] = beta * (alpha * Jq[i] - dz_[i]);
+  d[q] += alpha;  // v = d₂ + α e₁
+  for (int j = q; j < n; ++j) {
+    const Scalar vj = d[j];
+    if (vj == Scalar(0)) continue;
+    Scalar* __restrict Jj = V_ + j * kLdJ;
+    const Scalar* __restrict w = t1_;
+    for (int i = 0; i < np; ++i) Jj[i] -= vj * w[i];
+  }
+  // J_qᵀc is now −α: flip the column when α > 0, so that R_qq = |d₂| > 0.
+  if (alpha > 0)
+    for (int i = 0; i < np; ++i) Jq[i] = -Jq[i];
+  Scalar* col = R_ + q * NMax;
+  for (int s = 0; s < q; ++s) col[s] = d[s];
+  appendSlot(id, sg, eq, mu, nrm);
+}
+
+KEEL_QP_TPL
+typename KEEL_QP_CLS::Step KEEL_QP_CLS::orthStep(int p, Scalar sg, Scalar viol, ResultType& res) {
+  // One GI step for the violated c = sg·a_p (viol = cᵀz − b > 0), Goldfarb & Idnani (1983)
+  // §4 in their J form: d = Jᵀc, primal direction dz = −J₂d₂ (cᵀdz = −|d₂|²), dual direction
+  // r = R⁻¹d₁; full step t₁ = viol/|d₂|², partial t₂ = min μ_s/r_s over r_s > 0. The same
+  // step rules, tolerances and certificate as giStep(). After a partial step (slot k dropped),
+  // d and J are rotated together (dropSlot) and J₂ gains one column: dz −= d_q·J_q, no new dots.
+  const int n = n_;
+  Scalar* d = vp_;
+  orthDots(p, sg, d);
+  const Scalar vsq = detail::dot(d, d, n);  // |L⁻¹c|², as giStep's |v_p|²
+  orthDirection(d, m_);
+  Scalar mup = 0;
+  // Each pass either adds p (and returns) or drops one row of W: at most NMax + 1 passes.
+  for (int pass = 0; pass <= NMax; ++pass) {
+    const int m = m_;
+    Scalar d2 = 0;
+    for (int j = m; j < n; ++j) d2 += d[j] * d[j];
+    for (int s = 0; s < m; ++s) r_[s] = d[s];
+    backR(r_);
+    const bool dependent = m >= n || !(d2 > tau_ * vsq);
+    const Scalar t1 = dependent ? kInf : viol / d2;
+    Scalar rmax = 0;
+    for (int s = 0; s < m; ++s) rmax = std::fabs(r_[s]) > rmax ? std::fabs(r_[s]) : rmax;
+    const Scalar rtol = Scalar(64) * kEps * rmax;
+    int k = -1;
+    Scalar t2 = kInf;
+    for (int s = 0; s < m; ++s)
+      if (!seq_[s] && r_[s] > rtol) {
+        const Scalar qv = mu_[s] / r_[s];
+        if (qv < t2) {
+          t2 = qv;
+          k = s;
+        }
+      }
+    if (dependent && k < 0) return certify(p, sg, m, res);
+    const bool full = t1 <= t2;
+    const Scalar t = full ? t1 : t2;
+    for (int s = 0; s < m; ++s) mu_[s] -= t * r_[s];
+    mup += t;
+    if (!dependent) {
+      orthMove(t);
+      viol -= t * d2;
+    }
+    ++iter_;
+    if (full) {
+      orthAppend(p, sg, p < neq_, mup, d2);
+      return detail::allFinite(z_, n) ? Step::kDone : Step::kNumerical;
+    }
+    mu_[k] = 0;
+    dropSlot(k, true);
+    detail::axpy(dz_, -d[m_], V_ + m_ * kLdJ, n);
+    if (iter_ >= cap_) return Step::kCap;
+  }
+  return Step::kNumerical;
+}
+
+KEEL_QP_TPL
+typename KEEL_QP_CLS::Step KEEL_QP_CLS::orthogonalSearch(ResultType& res) {
+  // A cold search for W in the J form (solver.hpp (10)). J = L⁻ᵀ to begin with (JᵀHJ = I), z
+  // the unconstrained minimum z₀; the independent equalities are added in order, each with its
+  // full step (its multiplier has no sign), then GI steps (orthStep) priced by evaluate(), the
+  // best iterate kept for the cap as in solve(). On return (any outcome but kInfeasible) R_ is
+  // the Cholesky factor of S = A_W H⁻¹ A_Wᵀ for the W in the slots (R = J₁ᵀN = Q₁ᵀV, and
+  // S = VᵀV = RᵀR), and V_ holds v_s = L⁻¹a_s again (phys_ the identity): solve() continues
+  // with the range-space code (resolve(), pricing, finalize()) exactly as after
+  // initialWorkingSet().
+  const int n = n_, nd = nd_;
+  // J = L⁻ᵀ: upper triangular on the dense block (L_ holds L_dd column-major, Linv_ the
+  // reciprocals of its diagonal), 1/√D_j on the diagonal block.
+  for (int j = 0; j < n; ++j) {
+    Scalar* Jj = V_ + j * kLdJ;
+    for (int i = 0; i < kLdJ; ++i) Jj[i] = 0;  // rows n… are padding and stay 0
+    Jj[j] = Linv_[j];
+  }
+  // The dense block: row j of J = L_dd⁻ᵀ is column j of L_dd⁻¹, forwardL on e_j (from row j on).
+  for (int j = 0; j < nd; ++j) {
+    for (int i = 0; i < nd; ++i) t1_[i] = 0;
+    t1_[j] = 1;
+    forwardL(t1_, j);
+    for (int k = j; k < nd; ++k) V_[k * kLdJ + j] = t1_[k];
+  }
+  for (int k = 0; k < n; ++k) dz_[k] = z0_[k] - z_[k];
+  orthMove(Scalar(1));  // z = z₀, its distance from 0 counted in the path
+  for (int e = 0; e < neq_ && m_ < n; ++e) {
+    Scalar* d = vp_;
+    orthDots(e, Scalar(1), d);
+    const Scalar vsq = detail::dot(d, d, n);
+    const int q = m_;
+    Scalar d2 = 0;
+    for (int j = q; j < n; ++j) d2 += d[j] * d[j];
+    if (!(d2 > tau_ * vsq)) continue;  // dependent: left out, still priced (solver.hpp (3))
+    orthDirection(d, q);
+    for (int s = 0; s < q; ++s) r_[s] = d[s];
+    backR(r_);
+    const Scalar t = (rowDot(e, z_) - hi_[e]) / d2;  // either sign
+    for (int s = 0; s < q; ++s) mu_[s] -= t * r_[s];
+    orthMove(t);
+    orthAppend(e, Scalar(1), true, t, d2);
+  }
+  Step out = Step::kCap;
+  // Each pass does ≥ 1 iteration or returns: bounded by the cap.
+  for (int guard = 0; guard <= IterMax + 1; ++guard) {
+    int p;
+    Scalar psg = 1, pviol = 0;
+    const Scalar worst = evaluate(p, psg, pviol);
+    if (!(worst < kInf)) {
+      out = Step::kNumerical;
+      break;
+    }
+    if (worst < bworst_) saveBest(worst);
+    if (p < 0) {
+      out = Step::kDone;
+      break;
+    }
+    if (iter_ >= cap_) break;
+    out = orthStep(p, psg, pviol, res);
+    if (out != Step::kDone) break;
+    out = Step::kCap;
+  }
+  if (out == Step::kInfeasible) return out;
+  for (int s = 0; s < NMax; ++s) phys_[s] = static_cast<std::int16_t>(s);
+  for (int s = 0; s < m_; ++s) computeV(sid_[s], ssg_[s], V_ + s * NMax);
+  return out;
+}
+
+KEEL_QP_TPL
+typename KEEL_QP_CLS::Step KEEL_QP_CLS::certify(int p, Scalar sg, int m, ResultType& res) {
+  // p is dependent on the m slots of W (the dual direction r_ = S⁻¹Vᵀv_p, or R⁻¹J₁ᵀc in the
+  // J form) and no multiplier blocks: the dual is unbounded.
+  const int n = n_;
+  // Multipliers of inequalities within rtol of zero are not blocking: they are zero here.
+  for (int s = 0; s < m; ++s)
+    if (!seq_[s] && r_[s] > 0) r_[s] = 0;
+  // Dual unbounded: w_p = 1, w_W = −r is a Farkas certificate, Σ w a = a_p − A_W r ≈ 0 and
+  // σ = b_p − rᵀb_W = −violation < 0. Normalised to σ = −1, mapped to the y sign convention.
+  Scalar sigma = signedRhs(p, sg);
+  for (int s = 0; s < m; ++s) sigma -= r_[s] * signedRhs(sid_[s], ssg_[s]);
+  const Scalar scale = sigma < 0 ? Scalar(1) / -sigma : Scalar(1);
+  res.y_eq.setZero();
+  res.y_in.setZero();
+  res.y_bnd.setZero();
+  auto put = [&](int id, Scalar y) {
+    if (id < neq_) res.y_eq[id] += y;
+    else if (id < neq_ + nin_) res.y_in[id - neq_] += y;
+    else res.y_bnd[id - neq_ - nin_] += y;
+  };
+  put(p, sg * scale);
+  for (int s = 0; s < m; ++s) put(sid_[s], -ssg_[s] * r_[s] * scale);
+  // Verify the certificate on the original rows before claiming infeasibility (solver.hpp
+  // "Infeasibility certificate"). For any z, Σ y_c(a_cᵀz − b_c) = rᵀz − σ(y), r = Σ y_c a_c;
+  // a z with ‖z‖₁ ≤ Z satisfying every row to its tolerance t_c = tol_primal·(1 + |b_c|)
+  // would give −σ(y) ≤ Σ|y_c|t_c + ‖r‖∞Z. The certificate is accepted when
+  //   −σ̂ − γΣ|y_c b_c|  >  2·(Σ|y_c| t_c + Z·(‖r̂‖∞ + γ Σ|y_c|‖a_c‖₂)),   Z = 10³(1 + ‖z‖₁),
+  // σ̂, r̂ computed here in working precision, γ = 2(NMax + 2)ε bounding their rounding: no
+  // point within 10³ times the iterate's distance from 0 satisfies the rows even relaxed by
+  // their tolerances. Otherwise the dual direction is not trustworthy (ill-conditioned W or
+  // a violation at rounding level) and the call reports a numerical failure.
+  for (int i = 0; i < n; ++i) t2_[i] = 0;
+  Scalar mag = 0, sig = 0, sigmag = 0, tolsum = 0;
+  auto acc = [&](int id, Scalar sgn, Scalar y) {  // y ≥ 0 on side sgn
+    const int o = off_[id];
+    const Scalar ys = sgn * y;
+    for (int q = 0; q < nnz_[id]; ++q) t2_[idx_[o + q]] += ys * val_[o + q];
+    const Scalar ay = std::fabs(y);
+    const Scalar b = signedRhs(id, sgn);  // sgn·b on that side
+    mag += ay * nrm_[id];
+    sig += y * b;
+    sigmag += std::fabs(y * b);
+    tolsum += ay * tolp_ * (Scalar(1) + std::fabs(b));
+  };
+  acc(p, sg, scale);
+  for (int s = 0; s < m; ++s) acc(sid_[s], ssg_[s], -r_[s] * scale);
+  Scalar resid = 0, z1 = 0;
+  for (int i = 0; i < n; ++i) {
+    resid = std::fabs(t2_[i]) > resid ? std::fabs(t2_[i]) : resid;
+    z1 += std::fabs(z_[i]);
+  }
+  const Scalar gam = Scalar(2 * (NMax + 2)) * kEps;
+  const Scalar Z = Scalar(1000) * (Scalar(1) + z1);
+  const Scalar margin = -sig - gam * sigmag;
+  const Scalar need = Scalar(2) * (tolsum + Z * (resid + gam * mag));
+  if (!(sigma < 0) || !(margin > need)) return Step::kNumerical;
+  return Step::kInfeasible;
 }
 
 // ───────────────────────────── results ─────────────────────────────
@@ -1444,6 +1689,7 @@ Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, Resul
   iter_ = 0;
   m_ = 0;
   res.warm_started = false;
+  res.retried = false;
   if (qp.n < 1 || qp.n > NMax || qp.n_eq < 0 || qp.n_eq > NEqMax || qp.n_in < 0 || qp.n_in > NInMax) {
     n_ = 0;
     clearResult(res);
@@ -1475,12 +1721,18 @@ Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, Resul
   // At most two attempts: a warm-started one whose answer does not verify (kNumericalFailure:
   // e.g. the guessed working set is ill-conditioned on this H) is repeated once from the cold
   // start, with the iteration budget that is left (solver.hpp "Ill-conditioned H").
+  // A cold attempt in the J form (Settings::cold_form, solver.hpp (10)) that ends in a numerical
+  // failure is repeated once in the range-space form, the same way.
   Status status = Status::kOptimal;
   bool use_best = false;
+  bool orth_tried = false;
   for (int attempt = 0; attempt < 2; ++attempt) {
     const bool warm =
         attempt == 0 && settings.warm_start && warm_valid_ && wn_ == n_ && wneq_ == neq_ && wnin_ == nin_;
+    const bool orth = !warm && !orth_tried && settings.cold_form == ColdForm::kOrthogonal;
+    orth_tried = orth_tried || orth;
     res.warm_started = warm;
+    res.retried = attempt > 0;
     hprice_ = !warm;  // the entering rule (Tolerances): diag(H)⁻¹-metric distance on a cold start
     if (hprice_) {
       const Scalar* H = qp.H.data();
@@ -1496,8 +1748,13 @@ Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, Resul
     // Initial working set: the independent equalities as one block, then the warm-start guess.
     for (int k = 0; k < nk_; ++k) inW_[k] = -1;
     for (int s = 0; s < NMax; ++s) phys_[s] = static_cast<std::int16_t>(s);
-    initialWorkingSet(warm);
-    resolve();
+    bworst_ = kInf;
+    bm_ = -1;
+    // The J-form search leaves W, its factor R_ and V_ as initialWorkingSet() does; it may also
+    // end the attempt (certified infeasible, the cap, a numerical failure).
+    const Step search = orth ? orthogonalSearch(res) : Step::kDone;
+    if (!orth) initialWorkingSet(warm);
+    if (search == Step::kDone) resolve();
     bool refined = true;
     // The working sets re-solved in this attempt (the last kResolvedKept of them, as digests).
     constexpr int kResolvedKept = 8;
@@ -1510,11 +1767,15 @@ Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, Resul
     };
     resolved_w[n_resolved++ % kResolvedKept] = workingSetSignature();
     int steps_total = 0;
-    bworst_ = kInf;
-    bm_ = -1;
     status = Status::kOptimal;
     use_best = false;
-    bool done = false;
+    bool done = search != Step::kDone;
+    if (search == Step::kInfeasible) status = Status::kInfeasible;
+    if (search == Step::kNumerical) status = Status::kNumericalFailure;
+    if (search == Step::kCap) {
+      status = Status::kIterationLimit;
+      use_best = true;
+    }
     // Each pass does ≥ 1 iteration or a refinement (never two refinements in a row): bounded.
     for (int guard = 0; guard < 2 * (IterMax + NMax) + 4 && !done; ++guard) {
       done = true;
@@ -1624,7 +1885,7 @@ Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, Resul
       // Final verification (solver.hpp "Ill-conditioned H"): optimal only if it verifies.
       if (status == Status::kOptimal && !kkt) status = Status::kNumericalFailure;
     }
-    if (!(status == Status::kNumericalFailure && warm)) break;
+    if (!(status == Status::kNumericalFailure && (warm || orth))) break;
   }  // attempt
   // Remember the working set for the next call.
   const int m = use_best && bm_ >= 0 ? bm_ : m_;

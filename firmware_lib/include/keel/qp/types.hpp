@@ -64,6 +64,13 @@ struct Problem {
   Vec lb, ub;                                 ///< n, ±∞ allowed
 };
 
+/// How a cold solve (no warm working set) searches for the optimal working set (solver.hpp (10)).
+enum class ColdForm : std::uint8_t {
+  kRangeSpace,  ///< GI on S = A_W H⁻¹A_Wᵀ = RᵀR, the rows' sparsity exploited (the default)
+  kOrthogonal,  ///< GI in the original J = L⁻ᵀQ form: dense O(n²) streaming updates per step,
+                ///< no re-orthogonalisation; faster when a cold solve takes many steps
+};
+
 struct Settings {
   int max_iter = 500;              ///< run-time cap (clamped to the compile-time maximum)
   double tol_primal = 1e-9;        ///< row i is satisfied when its violation ≤ tol_primal·(1 + |b_i|)
@@ -74,6 +81,7 @@ struct Settings {
   bool warm_start = true;          ///< start from the previous call's working set
   bool set_aside_implied_rows = true;  ///< presolve (solver.hpp (9)): a row of C that another
                                    ///< row of C implies is not priced, only verified at the end
+  ColdForm cold_form = ColdForm::kRangeSpace;  ///< the search of a cold solve (solver.hpp (10))
 };
 
 template <typename Scalar, int NMax, int NEqMax, int NInMax>
@@ -85,6 +93,8 @@ struct Result {
   Scalar objective = 0;         ///< ½ zᵀHz + gᵀz
   int working_set_size = 0;     ///< rows in the final working set (equalities included)
   bool warm_started = false;    ///< the previous call's working set was used as the guess
+  bool retried = false;         ///< the first attempt (warm-started, or a J-form cold search)
+                                ///< did not verify; this is the cold range-space retry's answer
   Eigen::Matrix<Scalar, NMax, 1> z;
   Eigen::Matrix<Scalar, NEqMax, 1> y_eq;
   Eigen::Matrix<Scalar, NInMax, 1> y_in;
