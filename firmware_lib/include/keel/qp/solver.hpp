@@ -364,6 +364,7 @@ class Solver {
   void projectBestOntoEqualities();
   enum class Step : std::uint8_t { kDone, kInfeasible, kCap, kNumerical };
   Step giStep(int p, Scalar sg, Scalar viol, ResultType& res);
+  int ratioTest(int m, Scalar& t2) const;  // the blocking slot of a partial step (or −1), t₂
   /// The dual direction r_ (m slots) proves p infeasible: build y, verify it on the rows.
   Step certify(int p, Scalar sg, int m, ResultType& res);
   // ---- cold search in the J = L⁻ᵀQ form (10); J lives in V_, R in R_ ----

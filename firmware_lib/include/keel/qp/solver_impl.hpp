@@ -1138,6 +1138,27 @@ void KEEL_QP_CLS::saveBest(Scalar worst) {
 }
 
 KEEL_QP_TPL
+int KEEL_QP_CLS::ratioTest(int m, Scalar& t2) const {
+  // GI's partial step: the inequality slot whose multiplier reaches 0 first along −r_,
+  // t₂ = μ_k/r_k smallest over r_s > 64ε·max|r| (smaller r_s are zero to rounding: not
+  // blocking); −1 with t₂ = ∞ when none blocks.
+  Scalar rmax = 0;
+  for (int s = 0; s < m; ++s) rmax = std::fabs(r_[s]) > rmax ? std::fabs(r_[s]) : rmax;
+  const Scalar rtol = Scalar(64) * kEps * rmax;
+  int k = -1;
+  t2 = kInf;
+  for (int s = 0; s < m; ++s)
+    if (!seq_[s] && r_[s] > rtol) {
+      const Scalar q = mu_[s] / r_[s];
+      if (q < t2) {
+        t2 = q;
+        k = s;
+      }
+    }
+  return k;
+}
+
+KEEL_QP_TPL
 typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, ResultType& res) {
   const int n = n_;
   computeV(p, sg, vp_);
@@ -1191,19 +1212,8 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, Re
     }
     const bool dependent = m >= n || !(d2 > tau_ * vsq);
     const Scalar t1 = dependent ? kInf : viol / d2;
-    Scalar rmax = 0;
-    for (int s = 0; s < m; ++s) rmax = std::fabs(r_[s]) > rmax ? std::fabs(r_[s]) : rmax;
-    const Scalar rtol = Scalar(64) * kEps * rmax;
-    int k = -1;
     Scalar t2 = kInf;
-    for (int s = 0; s < m; ++s)
-      if (!seq_[s] && r_[s] > rtol) {
-        const Scalar q = mu_[s] / r_[s];
-        if (q < t2) {
-          t2 = q;
-          k = s;
-        }
-      }
+    const int k = ratioTest(m, t2);
     if (dependent && k < 0) return certify(p, sg, m, res);
     const bool full = t1 <= t2;
     const Scalar t = full ? t1 : t2;
@@ -1360,19 +1370,8 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::orthStep(int p, Scalar sg, Scalar viol, 
     backR(r_);
     const bool dependent = m >= n || !(d2 > tau_ * vsq);
     const Scalar t1 = dependent ? kInf : viol / d2;
-    Scalar rmax = 0;
-    for (int s = 0; s < m; ++s) rmax = std::fabs(r_[s]) > rmax ? std::fabs(r_[s]) : rmax;
-    const Scalar rtol = Scalar(64) * kEps * rmax;
-    int k = -1;
     Scalar t2 = kInf;
-    for (int s = 0; s < m; ++s)
-      if (!seq_[s] && r_[s] > rtol) {
-        const Scalar qv = mu_[s] / r_[s];
-        if (qv < t2) {
-          t2 = qv;
-          k = s;
-        }
-      }
+    const int k = ratioTest(m, t2);
     if (dependent && k < 0) return certify(p, sg, m, res);
     const bool full = t1 <= t2;
     const Scalar t = full ? t1 : t2;
