@@ -106,6 +106,7 @@
 //     v = L⁻¹a and the call goes on exactly as after initialWorkingSet() (resolve(), pricing,
 //     finalize()'s verification). An answer that does not verify (numerical failure) is
 //     repeated once, cold, in the range-space form with the iterations left (Result::retried;
+//     when a warm start failed first, the J-form search is that one retry and its answer stands;
 //     host_tests/qp/qp_regression_test.cpp: on the fuzzer's ill-conditioned cases). Measured
 //     2026-12-18 (host_tests/qp/README.md "The J-form cold search"): `hard` 0.85 µs per GI step
 //     against 1.44, but the equality block is 18 dense adds (27 µs at cap 0 against 13); `hard`
@@ -290,7 +291,8 @@ class Solver {
   // J's leading dimension in the J-form search (10): NMax rounded up to 32 bytes, so that its
   // column sweeps are whole aligned vectors.
   static constexpr int kLanes = int(32 / sizeof(Scalar));
-  static constexpr int kLdJ = (NMax + kLanes - 1) / kLanes * kLanes;
+  static constexpr int roundUpToLanes(int x) { return (x + kLanes - 1) / kLanes * kLanes; }
+  static constexpr int kLdJ = roundUpToLanes(NMax);
 
   // ---- setup ----
   Status setup(const ProblemType& qp);
@@ -374,7 +376,7 @@ class Solver {
   void orthDirection(const Scalar* d, int q);           // dz_ = −J[:, q:n) d[q:n)
   void orthAppend(int id, Scalar sg, bool eq, Scalar mu, Scalar d2);
   void orthMove(Scalar t);                              // z += t·dz_, path length included
-  int padded() const { return (n_ + kLanes - 1) / kLanes * kLanes; }  // ≤ kLdJ
+  int padded() const { return roundUpToLanes(n_); }  // ≤ kLdJ
   bool finalize(const ProblemType& qp, const Scalar* z, int m, const std::int16_t* id, const Scalar* sg,
                 const Scalar* mu, Scalar known_viol, ResultType& res);
   void clearResult(ResultType& res) const;

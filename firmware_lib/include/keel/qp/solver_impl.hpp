@@ -1253,15 +1253,14 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, Re
 
 KEEL_QP_TPL
 void KEEL_QP_CLS::orthDots(int id, Scalar sg, Scalar* d) {
-  // d_j = J_jᵀ(sg·a_id), J_j column j of J (in V_): a contiguous dot on the caller's row when
-  // it is dense, else over the packed non-zeros.
+  // d_j = J_jᵀ(sg·a_id), J_j column j of J (in V_). sg = ±1 is applied to a's entries (exact).
   const int n = n_;
   if (dense_[id]) {
-    // a copied into ap_ with zero padding: four columns per pass over it (detail::dot4, no
-    // remainder: J's padding rows are 0).
+    // The caller's row, times sg, in ap_ with zero padding: four columns of J per pass over it
+    // (detail::dot4, no remainder: J's padding rows are 0).
     const Scalar* a = dense_[id];
     const int np = padded();
-    for (int i = 0; i < n; ++i) ap_[i] = a[i];
+    for (int i = 0; i < n; ++i) ap_[i] = sg * a[i];
     for (int i = n; i < np; ++i) ap_[i] = 0;
     int j = 0;
     for (; j + 4 <= n; j += 4) {
@@ -1269,21 +1268,19 @@ void KEEL_QP_CLS::orthDots(int id, Scalar sg, Scalar* d) {
       detail::dot4(J0, J0 + kLdJ, J0 + 2 * kLdJ, J0 + 3 * kLdJ, ap_, np, 4, d[j], d[j + 1], d[j + 2], d[j + 3]);
     }
     for (; j < n; ++j) d[j] = detail::dot(V_ + j * kLdJ, ap_, np);
-    for (int k = 0; k < n; ++k) d[k] *= sg;
     return;
   }
-  // Row by row of J (stride kLdJ), the terms of each d_j in the order of a's non-zeros: the
-  // same sums as one dot per column.
+  // Row by row of J (stride kLdJ), the terms of each d_j in the order of a's non-zeros (the
+  // sums of one sparse dot per column).
   const Scalar* val = val_ + off_[id];
   const std::int16_t* idx = idx_ + off_[id];
   const int nnz = nnz_[id];
   for (int j = 0; j < n; ++j) d[j] = 0;
   for (int t = 0; t < nnz; ++t) {
-    const Scalar a = val[t];
+    const Scalar a = sg * val[t];
     const Scalar* Jr = V_ + idx[t];
     for (int j = 0; j < n; ++j) d[j] += a * Jr[j * kLdJ];
   }
-  for (int j = 0; j < n; ++j) d[j] *= sg;
 }
 
 KEEL_QP_TPL
@@ -1410,11 +1407,11 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::orthogonalSearch(ResultType& res) {
   for (int j = 0; j < n; ++j) {
     Scalar* Jj = V_ + j * kLdJ;
     for (int i = 0; i < kLdJ; ++i) Jj[i] = 0;  // rows n… are padding and stay 0
-    Jj[j] = Linv_[j];
+    if (j >= nd) Jj[j] = Linv_[j];
   }
   // The dense block: row j of J = L_dd⁻ᵀ is column j of L_dd⁻¹, forwardL on e_j (from row j on).
   for (int j = 0; j < nd; ++j) {
-    for (int i = 0; i < nd; ++i) t1_[i] = 0;
+    for (int i = j; i < nd; ++i) t1_[i] = 0;
     t1_[j] = 1;
     forwardL(t1_, j);
     for (int k = j; k < nd; ++k) V_[k * kLdJ + j] = t1_[k];
