@@ -377,6 +377,11 @@ class Solver {
   void orthAppend(int id, Scalar sg, bool eq, Scalar mu, Scalar d2);
   void orthMove(Scalar t);                              // z += t·dz_, path length included
   int padded() const { return roundUpToLanes(n_); }  // ≤ kLdJ
+  // The part of J that the J-form sweeps touch: rows [0, jrows_), columns [·, jcols_). While
+  // only rows without a diagonal-block entry have been added (the first phase of the equality
+  // block, orthogonalSearch()), J's columns of the diagonal block are still 1/√D_j·e_j and the
+  // others are zero below row n_d: padded(n_d) rows and n_d columns. Otherwise padded(), n_.
+  int jrows_ = 0, jcols_ = 0;
   bool finalize(const ProblemType& qp, const Scalar* z, int m, const std::int16_t* id, const Scalar* sg,
                 const Scalar* mu, Scalar known_viol, ResultType& res);
   void clearResult(ResultType& res) const;

@@ -1254,12 +1254,14 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::giStep(int p, Scalar sg, Scalar viol, Re
 KEEL_QP_TPL
 void KEEL_QP_CLS::orthDots(int id, Scalar sg, Scalar* d) {
   // d_j = J_jᵀ(sg·a_id), J_j column j of J (in V_). sg = ±1 is applied to a's entries (exact).
-  const int n = n_;
+  // Columns [jcols_, n) are 1/√D_j·e_j there, and a has no entry in the diagonal block: d_j = 0.
+  const int n = jcols_;
+  for (int j = n; j < n_; ++j) d[j] = 0;
   if (dense_[id]) {
     // The caller's row, times sg, in ap_ with zero padding: four columns of J per pass over it
     // (detail::dot4, no remainder: J's padding rows are 0).
     const Scalar* a = dense_[id];
-    const int np = padded();
+    const int np = jrows_;
     for (int i = 0; i < n; ++i) ap_[i] = sg * a[i];
     for (int i = n; i < np; ++i) ap_[i] = 0;
     int j = 0;
@@ -1285,9 +1287,10 @@ void KEEL_QP_CLS::orthDots(int id, Scalar sg, Scalar* d) {
 
 KEEL_QP_TPL
 void KEEL_QP_CLS::orthDirection(const Scalar* d, int q) {
-  // dz_ = −J₂d₂ = −Σ_{j≥q} d_j J_j, four columns per pass over dz_.
-  const int n = n_, np = padded();
-  for (int i = 0; i < np; ++i) dz_[i] = 0;
+  // dz_ = −J₂d₂ = −Σ_{j≥q} d_j J_j, four columns per pass over dz_ (d_j = 0 for j ≥ jcols_,
+  // and J is zero below row jrows_ in the other columns).
+  const int n = jcols_, np = jrows_;
+  for (int i = 0; i < kLdJ; ++i) dz_[i] = 0;
   int j = q;
   for (; j + 4 <= n; j += 4) {
     const Scalar* __restrict J0 = V_ + j * kLdJ;
@@ -1322,7 +1325,7 @@ void KEEL_QP_CLS::orthAppend(int id, Scalar sg, bool eq, Scalar mu, Scalar d2) {
   // [d₀ … d_{q−1}, |d₂|]. J₂v = J₂d₂ + αJ_q = αJ_q − dz_ comes from the step direction, so the
   // update costs one pass over J₂: J_j −= v_j·w, w = β(αJ_q − dz_). Column q's sign is chosen
   // so that the diagonal of R stays positive (the range-space code's convention).
-  const int n = n_, np = padded(), q = m_;
+  const int n = jcols_, np = jrows_, q = m_;
   Scalar* d = vp_;
   const Scalar nrm = std::sqrt(d2);
   const Scalar alpha = d[q] >= 0 ? nrm : -nrm;
@@ -1409,16 +1412,36 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::orthogonalSearch(ResultType& res) {
     for (int i = 0; i < kLdJ; ++i) Jj[i] = 0;  // rows n… are padding and stay 0
     if (j >= nd) Jj[j] = Linv_[j];
   }
-  // The dense block: row j of J = L_dd⁻ᵀ is column j of L_dd⁻¹, forwardL on e_j (from row j on).
-  for (int j = 0; j < nd; ++j) {
-    for (int i = j; i < nd; ++i) t1_[i] = 0;
+  // The dense block: row j of J = L_dd⁻ᵀ is column j of L_dd⁻¹, forwardL on e_j (from row j on),
+  // two columns per call (forwardL2: the two substitution chains overlap; bitwise forwardL's).
+  for (int j = 0; j < nd; j += 2) {
+    const bool two = j + 1 < nd;
+    for (int i = j; i < nd; ++i) t1_[i] = t2_[i] = 0;
     t1_[j] = 1;
-    forwardL(t1_, j);
+    if (two) {
+      t2_[j + 1] = 1;
+      forwardL2(t1_, j, t2_, j + 1);
+    } else {
+      forwardL(t1_, j);
+    }
     for (int k = j; k < nd; ++k) V_[k * kLdJ + j] = t1_[k];
+    if (two)
+      for (int k = j + 1; k < nd; ++k) V_[k * kLdJ + j + 1] = t2_[k];
   }
   for (int k = 0; k < n; ++k) dz_[k] = z0_[k] - z_[k];
   orthMove(Scalar(1));  // z = z₀, its distance from 0 counted in the path
-  for (int e = 0; e < neq_ && m_ < n; ++e) {
+  // The equalities without an entry in the diagonal block go first (the WBC's contact rows
+  // J_c q̈ = −J̇_c v): while only those are in W, J's diagonal-block columns stay 1/√D_j·e_j and
+  // the others stay zero below row n_d, so each add sweeps n_d × n_d instead of n × n
+  // (jrows_, jcols_). Then the rest (the floating-base dynamics rows, which hold the forces).
+  jrows_ = roundUpToLanes(nd);
+  jcols_ = nd;
+  for (int k = 0, e = 0; k < 2 * neq_ && m_ < n; ++k, e = k % neq_) {
+    if (k == neq_) {
+      jrows_ = padded();
+      jcols_ = n;
+    }
+    if ((nnzd_[e] == nnz_[e]) != (k < neq_)) continue;
     Scalar* d = vp_;
     orthDots(e, Scalar(1), d);
     const Scalar vsq = detail::dot(d, d, n);
@@ -1434,6 +1457,8 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::orthogonalSearch(ResultType& res) {
     orthMove(t);
     orthAppend(e, Scalar(1), true, t, d2);
   }
+  jrows_ = padded();
+  jcols_ = n;
   Step out = Step::kCap;
   // Each pass does ≥ 1 iteration or returns: bounded by the cap.
   for (int guard = 0; guard <= IterMax + 1; ++guard) {
@@ -1456,7 +1481,10 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::orthogonalSearch(ResultType& res) {
   }
   if (out == Step::kInfeasible) return out;
   for (int s = 0; s < NMax; ++s) phys_[s] = static_cast<std::int16_t>(s);
-  for (int s = 0; s < m_; ++s) computeV(sid_[s], ssg_[s], V_ + s * NMax);
+  // v = L⁻¹a of the slots, two per call (computeV2: bitwise computeV's).
+  int s = 0;
+  for (; s + 2 <= m_; s += 2) computeV2(sid_[s], ssg_[s], V_ + s * NMax, sid_[s + 1], ssg_[s + 1], V_ + (s + 1) * NMax);
+  if (s < m_) computeV(sid_[s], ssg_[s], V_ + s * NMax);
   return out;
 }
 
