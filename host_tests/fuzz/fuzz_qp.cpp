@@ -130,6 +130,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   keel::qp::Settings st;
   st.max_iter = p.ConsumeIntegralInRange<int>(0, 600);
   st.warm_start = p.ConsumeBool();
+  // Both cold searches (solver.hpp (10)), from a value already drawn: the inputs of the corpus
+  // and of host_tests/qp/qp_regression_test.cpp decode to the same problems as before.
+  st.cold_form = st.max_iter % 2 ? keel::qp::ColdForm::kOrthogonal : keel::qp::ColdForm::kRangeSpace;
   P->n = n;
   P->n_eq = n_eq;
   P->n_in = n_in;

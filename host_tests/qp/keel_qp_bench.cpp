@@ -3,6 +3,8 @@
 //   keel-qp-bench FILE [--ref REFFILE] [--warm] [--max-iter N] [--out SOLUTIONS]
 //                 [--reps K] [--cold-form range|orthogonal] [--quiet]
 //
+// --cold-form: the search of a cold solve (keel::qp::ColdForm, solver.hpp (10)); the default is
+// the library's, orthogonal (the J form).
 // Per instance: status, iterations, time (best of K passes, default 7, each pass restarting from
 // the same solver state, so --warm times tick k warm-started from the solution of tick k−1),
 // error max|z − z_ref| when --ref is given. Summary: median / p99 / max µs, failures (a status
@@ -35,7 +37,7 @@ using namespace keel::qp::test;
 struct Options {
   std::string file, ref, out;
   bool warm = false, quiet = false;
-  ColdForm cold_form = ColdForm::kRangeSpace;
+  ColdForm cold_form = Settings{}.cold_form;  // the library's default (orthogonal)
   int max_iter = -1, reps = 7;
 };
 

@@ -182,6 +182,7 @@ TEST(QpApi, ZeroAllocationsPerSolve) {
   auto rh = std::make_unique<R109>();
   auto ph = std::make_unique<P109>();
   Settings st;
+  st.cold_form = ColdForm::kRangeSpace;  // the J form: below
   for (int k = 0; k < 300; k += 7) {
     ASSERT_TRUE(toProblem(f.qps[k], *p));
     keel::test::AllocationGuard guard;
@@ -290,6 +291,7 @@ TEST(QpApi, FloatBuildSolvesTraj) {
   auto r = std::make_unique<Result<float, 59, 18, 69>>();
   Settings st;
   st.tol_primal = 1e-5;
+  st.cold_form = ColdForm::kRangeSpace;  // tick 0; the J form: below
   int optimal = 0;
   double worst = 0;
   for (int k = 0; k < 300; k += 10) {

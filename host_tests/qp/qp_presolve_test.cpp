@@ -171,6 +171,7 @@ TEST(QpPresolve, HardFamilyPyramidTwins) {
   auto res = std::make_unique<S::ResultType>();
   Settings st, st_off;
   st.warm_start = st_off.warm_start = false;
+  st.cold_form = st_off.cold_form = ColdForm::kRangeSpace;  // the GI iteration counts of solver.hpp (9)
   st_off.set_aside_implied_rows = false;
   long iters_on = 0, iters_off = 0;
   for (std::size_t k = 0; k < f.qps.size(); ++k) {

@@ -21,6 +21,7 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <random>
 #include <tuple>
 #include <string>
 
@@ -176,6 +177,7 @@ TEST(QpRegressionFallback, OrthogonalSearchThatDoesNotVerifyIsRetriedInRangeSpac
     Settings st;
     st.max_iter = c.max_iter;
     st.warm_start = false;
+    st.cold_form = ColdForm::kRangeSpace;
     const Status range = Sol().solve(*P, st, *Rr);
     EXPECT_FALSE(Rr->retried);
     st.cold_form = ColdForm::kOrthogonal;
@@ -205,6 +207,86 @@ INSTANTIATE_TEST_SUITE_P(
       return std::string(std::get<0>(i.param)) +
              (std::get<1>(i.param) == ColdForm::kRangeSpace ? "_RangeSpace" : "_Orthogonal");
     });
+
+}  // namespace
+}  // namespace keel::qp::test
+namespace keel::qp::test {
+namespace {
+
+// The whole fallback chain of solve() (solver.hpp (10), "Ill-conditioned H"): a warm start that
+// does not verify is repeated cold in the J form (the default), and a J-form answer that does
+// not verify once more in range space. Random small QPs with H = MMᵀ·10⁻²ᵏ + 10⁻¹⁴I (cond up to
+// 10¹⁸) and, on odd trials, near-twin rows of C, each solved, then warm-started after a change of
+// g. Wherever the second call took three attempts, its answer is the range-space solver's own
+// on that problem, cold (status, bitwise z and multipliers), unless the earlier attempts used
+// up the cap; at least one of them is optimal.
+TEST(QpRegressionFallback, FailedWarmStartAndJFormAreRetriedInRangeSpace) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(-1, 1);
+  int three = 0, three_optimal = 0, compared = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const int n = 3 + trial % 6, ne = trial % 3, ni = 4 + trial % 8;
+    auto P = std::make_unique<Prob>();
+    P->n = n;
+    P->n_eq = ne;
+    P->n_in = ni;
+    P->H.setZero();
+    P->g.setZero();
+    P->A_eq.setZero();
+    P->C.setZero();
+    Eigen::MatrixXd M(n, n);
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b) M(a, b) = U(rng);
+    const Eigen::MatrixXd H =
+        M * M.transpose() * std::pow(10.0, -2.0 * (trial % 8)) + 1e-14 * Eigen::MatrixXd::Identity(n, n);
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b) P->H(a, b) = H(a, b);
+    for (int a = 0; a < n; ++a) P->g[a] = U(rng);
+    for (int e = 0; e < ne; ++e) {
+      for (int a = 0; a < n; ++a) P->A_eq(e, a) = U(rng);
+      P->b_eq[e] = U(rng);
+    }
+    for (int r = 0; r < ni; ++r) {
+      for (int a = 0; a < n; ++a) P->C(r, a) = U(rng);
+      if (r > 0 && trial % 2)
+        for (int a = 0; a < n; ++a) P->C(r, a) = P->C(r - 1, a) + 1e-9 * U(rng);
+      P->l[r] = -std::numeric_limits<double>::infinity();
+      P->u[r] = 0.1 * U(rng);
+    }
+    for (int a = 0; a < n; ++a) {
+      P->lb[a] = -10;
+      P->ub[a] = 10;
+    }
+    auto S = std::make_unique<Sol>();
+    auto R = std::make_unique<Res>();
+    Settings st;  // the defaults: warm start, the J-form cold search
+    ASSERT_EQ(st.cold_form, ColdForm::kOrthogonal);
+    S->solve(*P, st, *R);
+    for (int a = 0; a < n; ++a) P->g[a] += 0.3 * U(rng);
+    const Status s = S->solve(*P, st, *R);
+    ASSERT_GE(R->attempts, 1);
+    ASSERT_LE(R->attempts, 3);
+    EXPECT_EQ(R->retried, R->attempts > 1);
+    if (R->attempts < 3) continue;
+    ++three;
+    three_optimal += s == Status::kOptimal;
+    if (R->iterations >= st.max_iter) continue;
+    Settings rs = st;
+    rs.warm_start = false;
+    rs.cold_form = ColdForm::kRangeSpace;
+    auto Rr = std::make_unique<Res>();
+    const Status sr = Sol().solve(*P, rs, *Rr);
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    EXPECT_EQ(s, sr) << toString(s) << " " << toString(sr);
+    EXPECT_EQ(std::memcmp(R->z.data(), Rr->z.data(), sizeof(double) * kN), 0);
+    EXPECT_EQ(std::memcmp(R->y_in.data(), Rr->y_in.data(), sizeof(double) * kNI), 0);
+    EXPECT_GE(R->iterations, Rr->iterations);
+    ++compared;
+  }
+  std::printf("three attempts: %d of 2000 warm-started calls (%d optimal, %d compared)\n", three, three_optimal,
+              compared);
+  EXPECT_GE(three_optimal, 1);
+}
 
 }  // namespace
 }  // namespace keel::qp::test

@@ -92,27 +92,33 @@
 //     109 rows set aside per instance, GI iterations 8 150 → 7 240 over the family. A problem
 //     without implied rows is solved bitwise as with the presolve off (the traj, switch and
 //     single families: identical solution files).
-// (10) Cold search in Goldfarb & Idnani's own J form (Settings::cold_form = kOrthogonal; the
-//     default stays kRangeSpace). The same GI iteration (entering rule, step rules, dependence
-//     test τ, certificate check, cap, best iterate) on J = L⁻ᵀQ (GI 1983 §4): JᵀHJ = I,
-//     J₁ᵀN_W = R upper triangular, J₂ a basis of W's null space in the metric of H. A step for
-//     c = ±a_p: d = Jᵀc (O(n²) dense, O(n·nnz) sparse), dz = −J₂d₂, r = R⁻¹d₁, |dζ|² = |d₂|²; an
-//     add is one Householder reflector on J₂, whose J₂v comes from dz (one pass over J₂); a drop
-//     rotates J's columns with R's rows (dropSlot), and then dz needs one axpy, no new dots. These
-//     are streaming sweeps over J's columns (padded to 32 bytes, kLdJ), where a range-space step
-//     is latency-bound triangular solves plus the re-orthogonalisation of (6); the orthogonal
-//     basis needs none. R = J₁ᵀN = Q₁ᵀV, so RᵀR = VᵀV = S: at the end R_ is already the factor
+// (10) Cold search in Goldfarb & Idnani's own J form (Settings::cold_form = kOrthogonal, the
+//     default since 2026-12-18; the WBC controller sets kRangeSpace). The same GI iteration
+//     (entering rule, step rules, dependence test τ, certificate check, cap, best iterate) on
+//     J = L⁻ᵀQ (GI 1983 §4): JᵀHJ = I, J₁ᵀN_W = R upper triangular, J₂ a basis of W's null space
+//     in the metric of H. A step for c = ±a_p: d = Jᵀc (O(n²) dense, O(n·nnz) sparse),
+//     dz = −J₂d₂, r = R⁻¹d₁, |dζ|² = |d₂|²; an add is one Householder reflector on J₂, whose J₂v
+//     comes from dz (one pass over J₂); a drop rotates J's columns with R's rows (dropSlot), and
+//     then dz needs one axpy, no new dots. These are streaming sweeps over J's columns (padded to
+//     32 bytes, kLdJ), where a range-space step is latency-bound triangular solves plus the
+//     re-orthogonalisation of (6); the orthogonal basis needs none. The equality block: J = L⁻ᵀ
+//     (two columns of L_dd⁻¹ per forwardL2), then first the equalities with no entry in the
+//     diagonal block (the contact rows), which only touch J's n_d × n_d part (jrows_, jcols_),
+//     then the others. R = J₁ᵀN = Q₁ᵀV, so RᵀR = VᵀV = S: at the end R_ is already the factor
 //     of (1) for the W found. J lives in V_ during the search; V_ is then refilled with
-//     v = L⁻¹a and the call goes on exactly as after initialWorkingSet() (resolve(), pricing,
-//     finalize()'s verification). An answer that does not verify (numerical failure) is
-//     repeated once, cold, in the range-space form with the iterations left (Result::retried;
-//     when a warm start failed first, the J-form search is that one retry and its answer stands;
-//     host_tests/qp/qp_regression_test.cpp: on the fuzzer's ill-conditioned cases). Measured
-//     2026-12-18 (host_tests/qp/README.md "The J-form cold search"): `hard` 0.85 µs per GI step
-//     against 1.44, but the equality block is 18 dense adds (27 µs at cap 0 against 13); `hard`
-//     median 101 → 76 µs, max 151 → 100 µs; traj cold median 17 → 31 µs. Hence a setting, not
-//     the default: the crossover is near 15 GI steps, the controller's solves are warm, and its
-//     cold ones (17 steps at the forced-cap tick) sit at the crossover.
+//     v = L⁻¹a (computeV2) and the call goes on exactly as after initialWorkingSet() (resolve(),
+//     pricing, finalize()'s verification). An answer that does not verify (numerical failure)
+//     is repeated once, cold, in the range-space form with the iterations left (Result::retried;
+//     after a failed warm start the J form is the first retry and range space the second;
+//     host_tests/qp/qp_regression_test.cpp: on the fuzzer's ill-conditioned cases).
+//     Why the default (host_tests/qp/README.md "The J-form cold search", 2026-12-18): a cold
+//     solve is the long one (a warm solve does not search), and the J form bounds it better
+//     wherever it is long: cold max `hard` 160 → 101 µs, `infeasible` 386 → 183, `switch` 73 →
+//     61; on short ones it costs up to 10 µs (cap 0 on `hard`: 22 µs against 14; traj cold
+//     median 15.5 → 24.6 µs, max 32.6 → 37.4). Per GI step 0.85 µs against 1.4 on `hard`: the
+//     crossover is near 15 steps. The controller keeps range space: its solves are warm, its
+//     cold ones (17 steps at the forced-cap tick) sit at the crossover, and the committed tick
+//     budgets (host_tests/timing) are for that form.
 //
 // ── Tried and rejected (measured; see host_tests/qp/README.md) ─────────────────────────────
 // These cut iterations or per-iteration work on `hard`, but change the rounding of the GI

@@ -1714,6 +1714,7 @@ Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, Resul
   m_ = 0;
   res.warm_started = false;
   res.retried = false;
+  res.attempts = 0;
   if (qp.n < 1 || qp.n > NMax || qp.n_eq < 0 || qp.n_eq > NEqMax || qp.n_in < 0 || qp.n_in > NInMax) {
     n_ = 0;
     clearResult(res);
@@ -1742,21 +1743,22 @@ Status KEEL_QP_CLS::solve(const ProblemType& qp, const Settings& settings, Resul
     warm_valid_ = false;
     return res.status = st;
   }
-  // At most two attempts: a warm-started one whose answer does not verify (kNumericalFailure:
-  // e.g. the guessed working set is ill-conditioned on this H) is repeated once from the cold
-  // start, with the iteration budget that is left (solver.hpp "Ill-conditioned H").
-  // A cold attempt in the J form (Settings::cold_form, solver.hpp (10)) that ends in a numerical
-  // failure is repeated once in the range-space form, the same way.
+  // At most three attempts: a warm-started one whose answer does not verify (kNumericalFailure:
+  // e.g. the guessed working set is ill-conditioned on this H) is repeated from the cold start,
+  // with the iteration budget that is left (solver.hpp "Ill-conditioned H"). A cold attempt in
+  // the J form (Settings::cold_form, solver.hpp (10)) that ends in a numerical failure is
+  // repeated once in the range-space form, the same way: warm → J form → range space at most.
   Status status = Status::kOptimal;
   bool use_best = false;
   bool orth_tried = false;
-  for (int attempt = 0; attempt < 2; ++attempt) {
+  for (int attempt = 0; attempt < 3; ++attempt) {
     const bool warm =
         attempt == 0 && settings.warm_start && warm_valid_ && wn_ == n_ && wneq_ == neq_ && wnin_ == nin_;
     const bool orth = !warm && !orth_tried && settings.cold_form == ColdForm::kOrthogonal;
     orth_tried = orth_tried || orth;
     res.warm_started = warm;
     res.retried = attempt > 0;
+    res.attempts = attempt + 1;
     hprice_ = !warm;  // the entering rule (Tolerances): diag(H)⁻¹-metric distance on a cold start
     if (hprice_) {
       const Scalar* H = qp.H.data();

@@ -65,10 +65,14 @@ struct Problem {
 };
 
 /// How a cold solve (no warm working set) searches for the optimal working set (solver.hpp (10)).
+/// The default is kOrthogonal, for its worst case: a cold solve is the long one (a warm solve
+/// never searches in either form), and the J form bounds it better wherever it is long (`hard`
+/// max 160 → 101 µs, `infeasible` 386 → 183) at ≤ 10 µs more on the short ones (traj cold
+/// median 15.5 → 24.6 µs). The WBC controller keeps kRangeSpace (wbc/controller.hpp).
 enum class ColdForm : std::uint8_t {
-  kRangeSpace,  ///< GI on S = A_W H⁻¹A_Wᵀ = RᵀR, the rows' sparsity exploited (the default)
+  kRangeSpace,  ///< GI on S = A_W H⁻¹A_Wᵀ = RᵀR, the rows' sparsity exploited
   kOrthogonal,  ///< GI in the original J = L⁻ᵀQ form: dense O(n²) streaming updates per step,
-                ///< no re-orthogonalisation; faster when a cold solve takes many steps
+                ///< no re-orthogonalisation; faster when a cold solve takes many steps (default)
 };
 
 struct Settings {
@@ -81,7 +85,7 @@ struct Settings {
   bool warm_start = true;          ///< start from the previous call's working set
   bool set_aside_implied_rows = true;  ///< presolve (solver.hpp (9)): a row of C that another
                                    ///< row of C implies is not priced, only verified at the end
-  ColdForm cold_form = ColdForm::kRangeSpace;  ///< the search of a cold solve (solver.hpp (10))
+  ColdForm cold_form = ColdForm::kOrthogonal;  ///< the search of a cold solve (solver.hpp (10))
 };
 
 template <typename Scalar, int NMax, int NEqMax, int NInMax>
@@ -94,7 +98,11 @@ struct Result {
   int working_set_size = 0;     ///< rows in the final working set (equalities included)
   bool warm_started = false;    ///< the previous call's working set was used as the guess
   bool retried = false;         ///< the first attempt (warm-started, or a J-form cold search)
-                                ///< did not verify; this is the cold range-space retry's answer
+                                ///< did not verify; this is a cold retry's answer (the J form
+                                ///< after a warm start when that is the setting, else or then
+                                ///< range space; solve() makes at most three attempts)
+  int attempts = 0;             ///< attempts this call made (1–3: warm, J form, range space; 0
+                                ///< when setup() rejected the input)
   Eigen::Matrix<Scalar, NMax, 1> z;
   Eigen::Matrix<Scalar, NEqMax, 1> y_eq;
   Eigen::Matrix<Scalar, NInMax, 1> y_in;

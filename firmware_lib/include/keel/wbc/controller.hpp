@@ -76,6 +76,13 @@
 
 namespace keel::wbc {
 
+/// qp::Settings{} with the range-space cold search (Controller::qp_settings).
+inline keel::qp::Settings rangeSpaceQpSettings() {
+  keel::qp::Settings s;
+  s.cold_form = keel::qp::ColdForm::kRangeSpace;
+  return s;
+}
+
 /// Robot: traits (robot_traits.hpp). SolverT<S, N, NEq, NIn>: a QP solver type with
 /// `qp::Status solve(const qp::Problem<S,N,NEq,NIn>&, const qp::Settings&, qp::Result<S,N,NEq,NIn>&)`.
 /// ForceModel: DirectForce (pyramid rows) or EdgeCone<m>. Clock: timing hook (status.hpp).
@@ -111,7 +118,12 @@ class Controller {
   /// stale tick 1); < 0 disables the check (the default: a noiseless simulation may repeat).
   int max_stale_ticks = -1;
   JointVector fallback_damping = JointVector::Constant(S(1));  ///< D [N·m·s/rad]
-  keel::qp::Settings qp_settings;
+  /// The QP's settings: the library's defaults but the range-space cold search
+  /// (qp::ColdForm::kRangeSpace). The controller's solves are warm-started tick after tick; its
+  /// cold ones (start-up, a warm start that failed, the forced-cap tick of the instruction
+  /// budgets, host_tests/timing) take ≈ 17 GI steps, where the J form's larger fixed cost is not
+  /// paid back (solver.hpp (10)), and the committed tick budgets are for this form.
+  keel::qp::Settings qp_settings = rangeSpaceQpSettings();
 
   // --- contacts, tasks, constraints (public: configure and set references directly) --------
   ContactSet<S, kNc, kNg> contacts;

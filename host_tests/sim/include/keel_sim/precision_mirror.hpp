@@ -35,6 +35,7 @@ void mirrorSettings(const Src& d, Dst& f) {
   f.fallback_damping = d.fallback_damping.template cast<S>();
   f.qp_settings.max_iter = d.qp_settings.max_iter;
   f.qp_settings.warm_start = d.qp_settings.warm_start;
+  f.qp_settings.cold_form = d.qp_settings.cold_form;
   for (int c = 0; c < Dst::kNc; ++c) f.contacts.contact[c].assignFrom(d.contacts.contact[c]);
   auto& fe = f.contact_estimator;
   const auto& de = d.contact_estimator;
