@@ -470,7 +470,10 @@ TEST(G1Formulations, WeightedPolicyEqualsDirectAssembly) {
   f->addInequality(R.cop, *P);
   f->addInequality(R.joint_limits, *P);
   f->finish(*P);
-  ASSERT_EQ(solver->solve(*P, keel::qp::Settings{}, *res), keel::qp::Status::kOptimal);
+  // The controller's own QP settings (range-space cold search, Controller::qp_settings): the same
+  // QP with the same settings gives bitwise the same answer. (With the library's default, the
+  // J-form search, the answer differs by rounding, 4e-15 here.)
+  ASSERT_EQ(solver->solve(*P, c->qp_settings, *res), keel::qp::Status::kOptimal);
   for (int i = 0; i < F::kNz; ++i) EXPECT_EQ(res->z[i], c->formulation.result.z[i]) << i;
   EXPECT_EQ(0.0, (c->output().vdot - res->z.head<kNv>()).cwiseAbs().maxCoeff());
 }
