@@ -49,6 +49,10 @@ if(TARGET keel-sim)
   keel_sim_refusal(key_of_another_scenario "--set reach was not used"
                    --scenario;push;--set;duration=0.05;--set;reach=0.2)
   keel_sim_refusal(non_numeric_value "--set duration=abc: not a finite number" --scenario;stand;--set;duration=abc)
+  keel_sim_refusal(qp_cap_not_integer "--set qp_max_iter=2.5: not an integer in \\[0, 500\\]"
+                   --scenario;stand;--set;duration=0.05;--set;qp_max_iter=2.5)
+  keel_sim_refusal(qp_cap_too_large "--set qp_max_iter=501: not an integer in \\[0, 500\\]"
+                   --scenario;stand;--set;duration=0.05;--set;qp_max_iter=501)
   # 3 s runs, push of 80% of the LIP bound at t = 1 s, every 45 degrees, all with the push
   # defaults (contact estimator, feet-flat tasks, CoM k_p 40 / k_d 12, pelvis orientation w 100;
   # README). The forward diagonals 45 and 315 used to need the stance settings (1-2 QP failures

@@ -74,6 +74,7 @@ bool runG1GaitScenario(const std::string& name, const Settings& s, const std::st
   c.regularisation.weight_force = 1e-4;
   c.cop.margin = s.get("cop_margin", 0.005);
   c.joint_limits.enabled = s.get("joint_limits", 0) != 0;  // on: QP failures and a fall at 2.8 s
+  applyQpIterationCap(s, c, keel::qp::Settings{}.max_iter);  // --set qp_max_iter=N
   c.frames[0].kr.setConstant(100);
   c.frames[0].kw.setConstant(20);
 
@@ -146,6 +147,7 @@ bool runG1GaitScenario(const std::string& name, const Settings& s, const std::st
     cpu.push_back(nowUs(CLOCK_THREAD_CPUTIME_ID) - c0);
     wall.push_back(nowUs(CLOCK_MONOTONIC) - w0);
     ++r->ticks;
+    r->noteQp(out.qp_iterations, out.qp_status == keel::qp::Status::kIterationLimit);
     if (out.fallback) {
       if (r->fallback_ticks == 0 && s.get("verbose", 0) != 0)
       {

@@ -383,7 +383,8 @@ std::string toJson(const Result& r) {
   if (r.max_track_err > 0) o << ",\"max_track_err_mm\":" << 1e3 * r.max_track_err;
   o << ",\"violations\":{\"torque\":" << r.viol_torque << ",\"friction\":" << r.viol_friction
     << ",\"unilateral\":" << r.viol_unilateral << ",\"cop\":" << r.viol_cop << ",\"clamped\":" << r.clamped
-    << "},\"ticks\":" << r.ticks << ",\"fallback_ticks\":" << r.fallback_ticks;
+    << "},\"ticks\":" << r.ticks << ",\"fallback_ticks\":" << r.fallback_ticks << ",\"qp_iterations\":{\"max\":"
+    << r.qp_iterations_max << ",\"capped_ticks\":" << r.qp_capped_ticks << "}";
   if (r.has_push)
     o << ",\"push\":{\"dir_deg\":" << r.push_dir_deg << ",\"impulse_Ns\":" << r.push_impulse
       << ",\"lip_bound_Ns\":" << r.push_bound << ",\"fraction\":" << r.push_impulse / r.push_bound << "}";
@@ -613,6 +614,7 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
   ctrl->frames[0].weight_orientation = s.get("w_pelvis_rot", push_defaults ? 100 : ctrl->frames[0].weight_orientation);
   ctrl->regularisation.weight_tangential_share = s.get("w_share", sc.w_share);
   if (sc.configure) sc.configure(*ctrl, in);
+  applyQpIterationCap(s, *ctrl, keel::qp::Settings{}.max_iter);  // --set qp_max_iter=N (float: mirrored)
   ctrl->max_stale_ticks = faults.maxStaleTicks();
   {  // formulation parameters for experiments (--set hqp_level_posture=3 ...); defaults unchanged
     auto& F = ctrl->formulation;
@@ -758,6 +760,7 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
     }
     times.push_back(1e-3 * double(out.t_total_ns));
     ++r->ticks;
+    r->noteQp(out.qp_iterations, out.qp_status == keel::qp::Status::kIterationLimit);
     faults.observe(k, int(out.status), keel::wbc::toString(out.status), int(out.qp_status), out.stale_ticks,
                    out.limits_changed, out.tau.data(), out.torque_limit_scale);
     // --set diag=N: every N ticks, the task residuals of the commanded v̇ (rows of this tick) and,

@@ -6,6 +6,7 @@
 #include <memory>
 #include <mutex>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,19 @@ struct Settings {
   std::shared_ptr<Reads> reads_ = std::make_shared<Reads>();
 };
 
+/// --set qp_max_iter=N: the controller's QP iteration cap (qp::Settings::max_iter; without the
+/// key the controller's default stands). An N that is not an integer in [0, cap_max] is refused
+/// (std::invalid_argument naming the key), as get() refuses a non-number.
+template <class Ctrl>
+void applyQpIterationCap(const Settings& s, Ctrl& c, int cap_max) {
+  if (!s.has("qp_max_iter")) return;
+  const double v = s.get("qp_max_iter", 0);
+  if (!(v >= 0 && v <= cap_max && v == static_cast<double>(static_cast<int>(v))))
+    throw std::invalid_argument("--set qp_max_iter=" + s.str("qp_max_iter", "") + ": not an integer in [0, " +
+                                std::to_string(cap_max) + "]");
+  c.qp_settings.max_iter = static_cast<int>(v);
+}
+
 /// One run's results (printed as one JSON line).
 struct Result {
   std::string scenario;
@@ -48,6 +62,13 @@ struct Result {
   double max_slip = 0;             ///< max sole-point slip after settling [m]
   double max_track_err = 0;        ///< scenario tracking error (pelvis height, swing foot, hands) [m]
   long ticks = 0, fallback_ticks = 0;
+  int qp_iterations_max = 0;       ///< most QP iterations of any tick (all levels for the hierarchical QP)
+  long qp_capped_ticks = 0;        ///< ticks whose QP stopped at its iteration cap (kIterationLimit)
+  /// Records one tick's QP iterations and whether it stopped at the cap.
+  void noteQp(int iterations, bool capped) {
+    qp_iterations_max = iterations > qp_iterations_max ? iterations : qp_iterations_max;
+    qp_capped_ticks += capped ? 1 : 0;
+  }
   long viol_torque = 0, viol_friction = 0, viol_unilateral = 0, viol_cop = 0, clamped = 0;
   double t_median_us = 0, t_p99_us = 0, t_max_us = 0;
   // push
