@@ -61,6 +61,23 @@ if(TARGET keel-sim)
   foreach(dir 0 45 90 135 180 225 270 315)
     keel_sim_test(push_${dir} --scenario push --set dir=${dir} --set fraction=0.8)
   endforeach()
+  # The QP iteration cap (--set qp_max_iter; the controller's default is 50, from the 1 ms
+  # deadline: wbc/controller.hpp kControllerQpIterationCap). With the cap at 5 (the 80 % pushes
+  # need up to 25 GI iterations in a tick, 33 with the float controller) 65-79 ticks per push stop
+  # at the cap and take the fallback; the next tick's QP is warm-started from the capped solve's
+  # best working set, so the search continues. The robot must survive with no violation on the
+  # other ticks, and every fallback tick must be a capped one (2026-12-18: all 16 pushes, double
+  # and float, 8 directions, survive at caps 5, 10, 15, 20; host_tests/sim/README.md "QP iteration
+  # cap"). keel-sim exits 1 (its push criteria allow no fallback tick); the JSON is checked instead.
+  foreach(dir 135 315)
+    add_test(NAME keel_sim_push_${dir}_qp_cap_5
+             COMMAND ${CMAKE_COMMAND}
+                     "-DCMD=$<TARGET_FILE:keel-sim>;--robot;g1;--scenario;push;--set;dir=${dir};--set;fraction=0.8;--set;qp_max_iter=5"
+                     -DRC=1
+                     "-DCHECKS=survived;EQ;true;violations.torque;EQ;0;violations.friction;EQ;0;violations.unilateral;EQ;0;violations.cop;EQ;0;violations.clamped;EQ;0;qp_iterations.max;LE;5;qp_iterations.capped_ticks;GE;20;fallback_ticks;EQ;@qp_iterations.capped_ticks"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_json.cmake)
+    set_tests_properties(keel_sim_push_${dir}_qp_cap_5 PROPERTIES LABELS sim TIMEOUT 300)
+  endforeach()
   # Single precision closing the loop (--set precision=float, keel_sim/precision_mirror.hpp): the
   # float G1 controller drives the plant, a double one runs as the scenario's brain and shadow.
   # Stand (10 s) and all eight pushes pass the double criteria with float row tolerances. (The

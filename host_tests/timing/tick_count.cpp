@@ -394,6 +394,37 @@ int evaluate(std::map<std::string, std::uint64_t> ir, const std::string& log, co
       std::printf("note: %s is %.1f %% under its budget: lower the budget to %" PRIu64 "\n", g, 100.0 * (1.0 - ratio), x);
     }
   }
+  // The deadline: T_max at the controller's cap within the instruction budget of one period
+  // (instruction_budgets.txt deadline_tmax; a requirement, not a measurement: it is not lowered
+  // with the counts). The largest cap that fits is printed beside it.
+  {
+    const std::uint64_t d0 = budget_avx2["deadline_tmax"], d1 = budget_base["deadline_tmax"];
+    auto fits = [&](std::uint64_t d) -> long long {
+      return d > F + E ? static_cast<long long>((d - F - E) / c) : -1;
+    };
+    if (column < 0) {
+      std::printf("\ndeadline: T_max(%d) = %" PRIu64 " against the host's deadline_tmax %" PRIu64 " / %" PRIu64
+                  " (ratio %.3f / %.3f; largest cap within it %lld / %lld)\n",
+                  cap, tmax, d0, d1, d0 ? double(tmax) / double(d0) : 0.0, d1 ? double(tmax) / double(d1) : 0.0,
+                  fits(d0), fits(d1));
+    } else {
+      const std::uint64_t d = column == 0 ? d0 : d1;
+      if (!d) {
+        std::printf("FAIL: no deadline_tmax in %s\n", budgets_path.c_str());
+        ok = false;
+      } else {
+        std::printf("\ndeadline: T_max(%d) = %" PRIu64 " <= deadline_tmax %" PRIu64 " (ratio %.3f; the largest cap "
+                    "within it is %lld)\n",
+                    cap, tmax, d, double(tmax) / double(d), fits(d));
+        if (tmax > d) {
+          std::printf("FAIL: at the controller's QP cap %d the tick's bound T_max exceeds deadline_tmax: lower the cap "
+                      "(keel::wbc::kControllerQpIterationCap) or make the tick cheaper\n",
+                      cap);
+          ok = false;
+        }
+      }
+    }
+  }
   std::printf("%s\n", ok ? "PASS" : "FAIL");
   return ok ? 0 : 1;
 }

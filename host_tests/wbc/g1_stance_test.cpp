@@ -148,12 +148,17 @@ TEST(G1Stance, StaticStanceTick) {
 }
 
 TEST(G1Stance, PerturbedTicksSatisfyEveryConstraint) {
-  // Moving state and references, CoP margin, both force models, over consecutive ticks.
+  // Moving state and references, CoP margin, both force models, over consecutive ticks. Every
+  // tick jumps to a new random state and CoM reference, so the warm start helps little: these
+  // solves need up to 48 GI iterations (pyramid) and 63 (4-edge cone; measured 2026-12-18), more
+  // than the controller's deadline cap of 50 (kControllerQpIterationCap). This test checks the
+  // solutions, not the tick's time: it runs at the library's cap of 500.
   const ConfigVector q0 = nominalStance();
   auto c = std::make_unique<Ctrl>();
   auto cc = std::make_unique<CtrlCone>();
   configure(*c, q0);
   configure(*cc, q0);
+  c->qp_settings.max_iter = cc->qp_settings.max_iter = keel::qp::Settings{}.max_iter;
   c->cop.margin = cc->cop.margin = 0.01;
   std::srand(3);
   auto u = [] { return 2.0 * std::rand() / RAND_MAX - 1.0; };
@@ -339,10 +344,18 @@ TEST(G1Stance, QpFallbackOnIterationCapAndInfeasibility) {
     }
   }
   // (2) infeasible: no friction and torque limits at 0.5 %, and f_min beyond what the
-  //     legs can push.
-  for (int variant = 0; variant < 2; ++variant) {
+  //     legs can push. Certifying the infeasibility takes up to 117 GI iterations (variant 0)
+  //     and 38 (variant 1), measured 2026-12-18: at the library's cap of 500 the status is
+  //     kInfeasible; at the controller's deadline cap of 50 (kControllerQpIterationCap)
+  //     variant 0 stops at the cap instead (kIterationLimit) and variant 1 is certified. Either
+  //     way the tick is kQpFailed and the fallback law is the same.
+  for (int run = 0; run < 4; ++run) {
+    const int variant = run % 2;
+    const bool library_cap = run < 2;
     auto c = std::make_unique<Ctrl>();
     configure(*c, q);
+    ASSERT_EQ(c->qp_settings.max_iter, keel::wbc::kControllerQpIterationCap);
+    if (library_cap) c->qp_settings.max_iter = keel::qp::Settings{}.max_iter;
     c->tick(q, v);
     const Eigen::Matrix<double, kNj, 1> tau0 = c->output().tau;
     if (variant == 0) {  // μ = 0 and torques at 0.5 % (FORMAT.md §6.7 `mu0`: feasible from 2–5 %)
@@ -356,7 +369,10 @@ TEST(G1Stance, QpFallbackOnIterationCapAndInfeasibility) {
     for (int k = 1; k <= 3; ++k) {
       const auto& out = c->tick(q, vm);
       ASSERT_EQ(out.status, ControllerStatus::kQpFailed) << variant;
-      EXPECT_EQ(out.qp_status, keel::qp::Status::kInfeasible) << variant;
+      const keel::qp::Status expect_status = library_cap || variant == 1 ? keel::qp::Status::kInfeasible
+                                                                        : keel::qp::Status::kIterationLimit;
+      EXPECT_EQ(out.qp_status, expect_status) << "variant " << variant << ", cap " << c->qp_settings.max_iter;
+      EXPECT_LE(out.qp_iterations, c->qp_settings.max_iter);
       const double alpha = std::exp(-c->dt / c->fallback_decay_time);
       for (int j = 0; j < kNj; ++j) {
         double expect = std::pow(alpha, k) * tau0[j] - c->fallback_damping[j] * 0.3;

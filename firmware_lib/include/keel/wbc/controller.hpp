@@ -76,10 +76,36 @@
 
 namespace keel::wbc {
 
-/// qp::Settings{} with the range-space cold search (Controller::qp_settings).
+/// qp::Settings{} with the range-space cold search.
 inline keel::qp::Settings rangeSpaceQpSettings() {
   keel::qp::Settings s;
   s.cold_form = keel::qp::ColdForm::kRangeSpace;
+  return s;
+}
+
+/// The controller's QP iteration cap (per QP solve), chosen from the 1 ms deadline. The tick's
+/// worst case is T_max(cap) = F + cap·c + E instructions (host_tests/timing/README.md §3: F the
+/// tick with the QP capped at 0, c one GI iteration, E the last iteration and the inverse
+/// dynamics; measured by the callgrind gate). At 50 it is 1.16 M (x86-64 with AVX2), 1.45 M
+/// (x86-64 without AVX2) and 1.44 M (aarch64): within the gate's deadline budget of 1.5 M
+/// instructions, 1 ms at 1.5 instructions/ns (instruction_budgets.txt `deadline_tmax`, checked
+/// in CI; the bound is the gated controller's, pyramid friction rows). The most iterations any
+/// closed-loop tick of the keel-sim scenarios needs is 33 (an 80 % push, float controller), of
+/// the synthetic gate sequence 25 (a touch-down). More is needed only far from closed-loop
+/// operation: a new random state and reference every tick (G1Stance.PerturbedTicks…, up to 48,
+/// 63 with the 4-edge cone) or a certificate of infeasibility (up to 117). A tick that reaches
+/// the cap reports kQpFailed (QP kIterationLimit) and takes the fallback, as an infeasible one
+/// does; the solver keeps the best iterate's working set as the next tick's warm start, so the
+/// search goes on from there (tested: keel_fault_qp_cap_100ms and keel_sim_push_*_qp_cap_5,
+/// host_tests/sim). The library default (qp::Settings::max_iter = 500) bounds a tick at 8.6 M
+/// instructions: several ms here.
+inline constexpr int kControllerQpIterationCap = 50;
+
+/// Controller::qp_settings' default: the range-space cold search and the deadline-derived
+/// iteration cap kControllerQpIterationCap.
+inline keel::qp::Settings controllerQpSettings() {
+  keel::qp::Settings s = rangeSpaceQpSettings();
+  s.max_iter = kControllerQpIterationCap;
   return s;
 }
 
@@ -118,12 +144,14 @@ class Controller {
   /// stale tick 1); < 0 disables the check (the default: a noiseless simulation may repeat).
   int max_stale_ticks = -1;
   JointVector fallback_damping = JointVector::Constant(S(1));  ///< D [N·m·s/rad]
-  /// The QP's settings: the library's defaults but the range-space cold search
-  /// (qp::ColdForm::kRangeSpace). The controller's solves are warm-started tick after tick; its
-  /// cold ones (start-up, a warm start that failed, the forced-cap tick of the instruction
-  /// budgets, host_tests/timing) take ≈ 17 GI steps, where the J form's larger fixed cost is not
-  /// paid back (solver.hpp (10)), and the committed tick budgets are for this form.
-  keel::qp::Settings qp_settings = rangeSpaceQpSettings();
+  /// The QP's settings (controllerQpSettings()): the library's defaults but
+  ///  * the range-space cold search (qp::ColdForm::kRangeSpace). The controller's solves are
+  ///    warm-started tick after tick; its cold ones (start-up, a warm start that failed, the
+  ///    forced-cap tick of the instruction budgets, host_tests/timing) take ≈ 17 GI steps, where
+  ///    the J form's larger fixed cost is not paid back (solver.hpp (10)), and the committed tick
+  ///    budgets are for this form;
+  ///  * the iteration cap kControllerQpIterationCap (50, from the 1 ms deadline) instead of 500.
+  keel::qp::Settings qp_settings = controllerQpSettings();
 
   // --- contacts, tasks, constraints (public: configure and set references directly) --------
   ContactSet<S, kNc, kNg> contacts;
