@@ -64,7 +64,7 @@ if(TARGET keel_g1 AND TARGET keel_qp)
   endif()
 endif()
 # keel_g1_tick_bench: full-tick timing per tick type, >= 100 000 ticks each (tick_bench.cpp):
-#   taskset -c 1 build/host_tests/timing/keel_g1_tick_bench [ticks] [double|single|switch|all]
+#   taskset -c 1 build/host_tests/timing/keel_g1_tick_bench [ticks] [double|single|switch|capped|all]
 # Not a CTest gate (wall clock on shared machines); keel_timing_tick_bench_smoke runs it short.
 # In a cross build (aarch64) it is built on request only, to run on the robot's computer:
 #   cmake --build build-aarch64 --target keel_g1_tick_bench
@@ -79,7 +79,7 @@ if(TARGET keel_g1 AND TARGET keel_qp)
     # an unknown tick type used to run nothing and exit 0
     add_test(NAME keel_timing_tick_bench_bad_type COMMAND keel_g1_tick_bench 2000 dbl)
     set_tests_properties(keel_timing_tick_bench_bad_type PROPERTIES LABELS timing
-      PASS_REGULAR_EXPRESSION "unknown tick type \"dbl\" \\(all, double, single, switch\\)")
+      PASS_REGULAR_EXPRESSION "unknown tick type \"dbl\" \\(all, double, single, switch, capped\\)")
     set_tests_properties(keel_timing_tick_bench_smoke PROPERTIES LABELS "timing" RUN_SERIAL TRUE)
   endif()
   target_link_libraries(keel_g1_tick_bench PRIVATE keel::g1 keel::qp keel::firmware keel::deterministic keel::test_controllers

@@ -3,7 +3,7 @@
 // double support median ≤ 30 µs and p99.9 ≤ 50 µs; single support and contact switches within
 // the same budget).
 //
-//   taskset -c 1 keel_g1_tick_bench [ticks per type = 100000] [double|single|switch|all]
+//   taskset -c 1 keel_g1_tick_bench [ticks per type = 100000] [double|single|switch|capped|all]
 //
 // Timing: the controller's own Clock hook (CLOCK_MONOTONIC around the whole tick(), ~30 ns a
 // read), so preemption by other jobs on a shared machine shows up in the tail (p99.9, max): run
@@ -12,7 +12,11 @@
 //   double — the 10 s sequence with the right foot held down (CoM shift and back, arm motion);
 //   single — the right foot lifted for good after a warm-up lift-off (not timed), swing task on;
 //   switch — the right foot toggled every 50 ticks (ramp-down 50 ticks, touch-down, ramp-up 50
-//            ticks, ...), only ticks with a ramp active are timed.
+//            ticks, ...), only ticks with a ramp active are timed;
+//   capped — the double-support sequence made infeasible (μ = 0, torque limits at 0.5 %) and the
+//            QP cold-started every tick, so every tick runs the QP to the controller's iteration
+//            cap (kControllerQpIterationCap) and takes the fallback: the time of the worst case
+//            the cap allows (the instruction gate's at_cap tick, host_tests/timing/README.md §3).
 #include <time.h>
 
 #include <algorithm>
@@ -111,14 +115,21 @@ int run(const std::string& type, long n, long ref_iters) {
   upd.reserve(size_t(n));
   asmb.reserve(size_t(n));
   qp.reserve(size_t(n));
-  long iters = 0, max_iters = 0, not_ok = 0, k = 0;
-  const TickKind want = type == "double"   ? TickKind::kDoubleSupport
-                        : type == "single" ? TickKind::kSingleSupport
-                                           : TickKind::kContactSwitch;
+  long iters = 0, max_iters = 0, not_ok = 0, k = 0, at_cap = 0;
+  const bool capped = type == "capped";
+  const TickKind want = type == "double" || capped ? TickKind::kDoubleSupport
+                        : type == "single"         ? TickKind::kSingleSupport
+                                                   : TickKind::kContactSwitch;
+  if (capped) {
+    c->torque_limits.scale = 0.005;
+    for (int p = 0; p < Ctrl::kNc; ++p) c->contacts.contact[p].params.mu = 0.0;
+    c->qp_settings.warm_start = false;
+  }
+  const int cap = c->qp_settings.max_iter;
   G1Input in;
   while (long(tot.size()) < n) {
     gen->input(k, in);
-    if (type == "double") {
+    if (type == "double" || capped) {
       in.r.right_down = 1;
       in.r.swing = 0;
     } else if (type == "single") {
@@ -144,6 +155,7 @@ int run(const std::string& type, long n, long ref_iters) {
     iters += out.qp_iterations;
     max_iters = std::max<long>(max_iters, out.qp_iterations);
     if (out.status != keel::wbc::ControllerStatus::kOk) ++not_ok;
+    if (out.qp_status == keel::qp::Status::kIterationLimit && out.qp_iterations == cap) ++at_cap;
   }
   const Stats t = stats(tot), u = stats(upd), a = stats(asmb), s = stats(qp), r = stats(ref);
   std::printf("%-7s n=%ld  tick median %6.1f  p99 %6.1f  p99.9 %7.1f  max %8.1f  mean %6.1f us | update %5.1f  "
@@ -153,6 +165,11 @@ int run(const std::string& type, long n, long ref_iters) {
   std::printf("        reference (constant work, interleaved): median %6.1f  p99 %6.1f  p99.9 %7.1f  max %8.1f us | "
               "tick / reference: median %.2f  p99 %.2f  p99.9 %.2f\n",
               r.median, r.p99, r.p999, r.max, t.median / r.median, t.p99 / r.p99, t.p999 / r.p999);
+  if (capped) {
+    std::printf("        ticks that ran the QP to the cap of %d: %ld of %ld (the rest is an error); the period is 1000 us\n",
+                cap, at_cap, n);
+    return at_cap == n ? 0 : 1;
+  }
   const bool met = t.median <= 30.0 && t.p999 <= 50.0;
   std::printf("        targets (median <= 30 us, p99.9 <= 50 us): %s%s\n", met ? "met" : "NOT met",
               r.p999 > 50.0 ? " (this machine's floor: the constant 30 us reference alone has p99.9 > 50 us)" : "");
@@ -162,9 +179,9 @@ int run(const std::string& type, long n, long ref_iters) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  static const char* const kTypes[] = {"double", "single", "switch"};
+  static const char* const kTypes[] = {"double", "single", "switch", "capped"};
   if (argc > 3) {
-    std::fprintf(stderr, "usage: keel_g1_tick_bench [ticks] [all|double|single|switch]\n");
+    std::fprintf(stderr, "usage: keel_g1_tick_bench [ticks] [all|double|single|switch|capped]\n");
     return 2;
   }
   long n = 100000;
@@ -173,7 +190,8 @@ int main(int argc, char** argv) {
   bool known = which == "all";
   for (const char* type : kTypes) known = known || which == type;
   if (!known) {
-    std::fprintf(stderr, "keel_g1_tick_bench: unknown tick type \"%s\" (all, double, single, switch)\n", which.c_str());
+    std::fprintf(stderr, "keel_g1_tick_bench: unknown tick type \"%s\" (all, double, single, switch, capped)\n",
+                 which.c_str());
     return 2;
   }
   census(n >= 100000 ? 2.0 : 0.2);  // the smoke test (2000 ticks) keeps it short

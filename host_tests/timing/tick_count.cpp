@@ -16,7 +16,11 @@
 //     the QP's iterations and the (bounded) active-set sizes; warm-started as in operation;
 //   forced_cap — the contact-switch tick's state, QP cold-started (empty working set, the most
 //     iterations a real tick can need) with its iteration cap set one below what that solve needs,
-//     so the solver stops at the cap (kIterationLimit) and the controller takes its fallback.
+//     so the solver stops at the cap (kIterationLimit) and the controller takes its fallback;
+//   at_cap — not budgeted, checked against the bound: the double-support tick's state made
+//     infeasible (μ = 0, torque limits at 0.5 %), QP cold at the controller's own cap, which it
+//     runs to (its infeasibility certificate needs more iterations), with larger working sets
+//     than any feasible tick: the tick at the cap itself, and a calibration of c there.
 // Each is one call of Controller::tick(q, v) (model update, assembly, QP, torques), the
 // references already applied.
 //
@@ -34,7 +38,8 @@
 //       equality block and the warm working set factorised), fallback torques;
 //   c = max over calibration solves of the cost of one more GI iteration: the double- and
 //       single-support ticks re-solved cold with caps k = 0 … N−1 (N the iterations the cold
-//       solve needs), c = max_k [Ir(k) − Ir(k−1)];
+//       solve needs), and the infeasible at_cap state with caps k = 0 … cap−1,
+//       c = max_k [Ir(k) − Ir(k−1)];
 //   E = max over the same solves of Ir(unlimited) − Ir(N − 1): the last iteration, the final
 //       refinement and the inverse dynamics of a completed tick.
 // Why one iteration's cost is bounded (solver.hpp): one GI step scans every row once
@@ -205,6 +210,27 @@ int measure() {
       scratch->qp_settings.max_iter = n_cold > 1 ? n_cold - 1 : 1;
       measureTick(*scratch, in, "forced_cap");
     }
+    if (kind == static_cast<int>(TickKind::kDoubleSupport)) {
+      // A tick that runs the QP to the controller's cap itself: this state made infeasible
+      // (μ = 0, torque limits at 0.5 %; G1Stance.QpFallbackOnIterationCapAndInfeasibility's
+      // variant 0), cold, so GI adds rows until the cap (its certificate needs more), with
+      // working sets larger than the feasible ticks reach. Calibrated one iteration at a time
+      // like the others (its increments enter c), then measured at the cap ("at_cap").
+      auto infeasible = [&](Ctrl& s) {
+        s = *snap;
+        s.qp_settings.warm_start = false;
+        s.torque_limits.scale = 0.005;
+        for (int p = 0; p < Ctrl::kNc; ++p) s.contacts.contact[p].params.mu = 0.0;
+      };
+      for (int cap = 0; cap < cap_default; ++cap) {
+        infeasible(*scratch);
+        scratch->qp_settings.max_iter = cap;
+        std::snprintf(name, sizeof name, "cal_infeasible_%d", cap);
+        measureTick(*scratch, in, name);
+      }
+      infeasible(*scratch);  // at the controller's cap
+      measureTick(*scratch, in, "at_cap");
+    }
     CALLGRIND_STOP_INSTRUMENTATION;
   }
   return 0;
@@ -262,6 +288,7 @@ int gate(const char* self, const std::string& budgets_path, const std::string& d
 int evaluate(std::map<std::string, std::uint64_t> ir, const std::string& log, const std::string& budgets_path,
              const std::string& isa, int column) {
   std::map<std::string, int> iters;
+  std::map<std::string, std::string> qp_status;  // the QP's status per region
   int cap = 0;
   {
     std::ifstream f(log);
@@ -272,8 +299,10 @@ int evaluate(std::map<std::string, std::uint64_t> ir, const std::string& log, co
       is >> w;
       if (w == "region") {
         int it;
-        is >> name >> kw >> it;
+        std::string kst, st, kqp, qst;
+        is >> name >> kw >> it >> kst >> st >> kqp >> qst;
         iters[name] = it;
+        qp_status[name] = qst;
       } else if (w == "cap") {
         is >> cap;
       }
@@ -287,10 +316,11 @@ int evaluate(std::map<std::string, std::uint64_t> ir, const std::string& log, co
       std::printf("FAIL: no measurement for %s\n", k);
       ok = false;
     }
-  if (!ir.count("forced_cap")) {
-    std::printf("FAIL: no forced_cap measurement\n");
-    ok = false;
-  }
+  for (const char* k : {"forced_cap", "at_cap"})
+    if (!ir.count(k)) {
+      std::printf("FAIL: no %s measurement\n", k);
+      ok = false;
+    }
   if (!ok) return 1;
   // Bound.
   std::uint64_t F = 0, c = 0, E = 0;
@@ -298,20 +328,27 @@ int evaluate(std::map<std::string, std::uint64_t> ir, const std::string& log, co
     if (kv.first.compare(0, 6, "fixed_") == 0 || (kv.first.compare(0, 4, "cal_") == 0 && kv.first.size() > 2 &&
                                                    kv.first.substr(kv.first.size() - 2) == "_0"))
       F = std::max(F, kv.second);
-  for (const char* k : kinds) {
+  const char* calibrated[4] = {"double_support", "single_support", "contact_switch", "infeasible"};
+  for (const char* k : calibrated) {
     const std::string base = std::string("cal_") + k + "_";
     int n = 0;
     while (ir.count(base + std::to_string(n))) ++n;
+    std::uint64_t ck = 0;  // this calibration's largest increment
     for (int i = 1; i < n; ++i) {
       const std::uint64_t a = ir[base + std::to_string(i)], b = ir[base + std::to_string(i - 1)];
-      if (a > b) c = std::max(c, a - b);
+      if (a > b) ck = std::max(ck, a - b);
     }
+    c = std::max(c, ck);
     const std::string full = std::string("calfull_") + k + "_" + std::to_string(n);
     if (n > 0 && ir.count(full)) {
       const std::uint64_t last_capped = ir[base + std::to_string(n - 1)];
       if (ir[full] > last_capped) E = std::max(E, ir[full] - last_capped);
-      std::printf("calibration %s: cold solve %d iterations, capped 0: %" PRIu64 ", full: %" PRIu64 "\n", k, n,
-                  ir[base + "0"], ir[full]);
+      std::printf("calibration %s: cold solve %d iterations, capped 0: %" PRIu64 ", full: %" PRIu64
+                  ", largest step %" PRIu64 "\n",
+                  k, n, ir[base + "0"], ir[full], ck);
+    } else if (n > 0) {
+      std::printf("calibration %s: capped 0 … %d: %" PRIu64 " … %" PRIu64 ", largest step %" PRIu64 "\n", k, n - 1,
+                  ir[base + "0"], ir[base + std::to_string(n - 1)], ck);
     }
   }
   if (c == 0) {
@@ -392,6 +429,23 @@ int evaluate(std::map<std::string, std::uint64_t> ir, const std::string& log, co
       ok = false;
     } else if (double(x) < 0.9 * double(b)) {
       std::printf("note: %s is %.1f %% under its budget: lower the budget to %" PRIu64 "\n", g, 100.0 * (1.0 - ratio), x);
+    }
+  }
+  // The tick at the controller's cap itself (measure(): an infeasible state, cold): it must have
+  // stopped at the cap and cost no more than T_max(cap).
+  {
+    const std::uint64_t x = ir["at_cap"];
+    const int it = iters.count("at_cap") ? iters["at_cap"] : -1;
+    std::printf("\nat_cap (the QP run to the controller's cap %d): %d iterations, QP %s, %" PRIu64
+                " instructions, T_max(cap) %" PRIu64 " (ratio %.3f)\n",
+                cap, it, qp_status["at_cap"].c_str(), x, tmax, tmax ? double(x) / double(tmax) : 0.0);
+    if (it != cap || qp_status["at_cap"] != "iteration_limit") {
+      std::printf("FAIL: at_cap did not stop at the cap (%d iterations, QP %s)\n", it, qp_status["at_cap"].c_str());
+      ok = false;
+    }
+    if (x > tmax) {
+      std::printf("FAIL: at_cap costs more than T_max(cap)\n");
+      ok = false;
     }
   }
   // The deadline: T_max at the controller's cap within the instruction budget of one period

@@ -86,10 +86,12 @@ inline keel::qp::Settings rangeSpaceQpSettings() {
 /// The controller's QP iteration cap (per QP solve), chosen from the 1 ms deadline. The tick's
 /// worst case is T_max(cap) = F + cap·c + E instructions (host_tests/timing/README.md §3: F the
 /// tick with the QP capped at 0, c one GI iteration, E the last iteration and the inverse
-/// dynamics; measured by the callgrind gate). At 50 it is 1.16 M (x86-64 with AVX2), 1.45 M
-/// (x86-64 without AVX2) and 1.44 M (aarch64): within the gate's deadline budget of 1.5 M
-/// instructions, 1 ms at 1.5 instructions/ns (instruction_budgets.txt `deadline_tmax`, checked
-/// in CI; the bound is the gated controller's, pyramid friction rows). The most iterations any
+/// dynamics; measured by the callgrind gate, c on the working sets of a tick that runs to the
+/// cap). At 50 it is 2.04 M (x86-64 with AVX2), 2.72 M (x86-64 without AVX2) and 2.67 M
+/// (aarch64): within the gate's deadline budget of 3.0 M instructions, 1 ms at 3 instructions/ns
+/// (instruction_budgets.txt `deadline_tmax`, checked in CI; the bound is the gated controller's,
+/// pyramid friction rows). A real tick at the cap costs 1.38 M instructions (AVX2) and takes
+/// 104 µs median, 172 µs p99.9 back to back here (keel_g1_tick_bench capped). The most iterations any
 /// closed-loop tick of the keel-sim scenarios needs is 33 (an 80 % push, float controller), of
 /// the synthetic gate sequence 25 (a touch-down). More is needed only far from closed-loop
 /// operation: a new random state and reference every tick (G1Stance.PerturbedTicks…, up to 48,
