@@ -124,6 +124,18 @@ void configureG1(Ctrl& c, const Eigen::Matrix<double, kNq, 1>& q0) {
   c.joint_limits.enabled = false;  // keel-sim's default (joint_limits=0)
 }
 
+/// The state of the tick that runs the QP to the controller's cap (the tick gate's at_cap region,
+/// keel_g1_tick_bench's type capped): the QP made infeasible (μ = 0 at every contact, torque
+/// limits at 0.5 %; G1Stance.QpFallbackOnIterationCapAndInfeasibility's variant 0) and solved
+/// cold, so GI adds rows until the cap, since its certificate of infeasibility needs more than 50
+/// iterations. The iteration cap itself is left as it is.
+template <class Ctrl>
+void makeQpInfeasible(Ctrl& c) {
+  c.torque_limits.scale = 0.005;
+  for (int p = 0; p < Ctrl::kNc; ++p) c.contacts.contact[p].params.mu = 0.0;
+  c.qp_settings.warm_start = false;
+}
+
 /// Applies a tick's references to the controller (before tick()). The swing task and the
 /// contact switches follow keel-sim's single_leg scenario.
 template <class Ctrl>

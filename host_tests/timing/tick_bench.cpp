@@ -120,11 +120,7 @@ int run(const std::string& type, long n, long ref_iters) {
   const TickKind want = type == "double" || capped ? TickKind::kDoubleSupport
                         : type == "single"         ? TickKind::kSingleSupport
                                                    : TickKind::kContactSwitch;
-  if (capped) {
-    c->torque_limits.scale = 0.005;
-    for (int p = 0; p < Ctrl::kNc; ++p) c->contacts.contact[p].params.mu = 0.0;
-    c->qp_settings.warm_start = false;
-  }
+  if (capped) makeQpInfeasible(*c);
   const int cap = c->qp_settings.max_iter;
   G1Input in;
   while (long(tot.size()) < n) {

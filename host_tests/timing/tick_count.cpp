@@ -218,9 +218,7 @@ int measure() {
       // like the others (its increments enter c), then measured at the cap ("at_cap").
       auto infeasible = [&](Ctrl& s) {
         s = *snap;
-        s.qp_settings.warm_start = false;
-        s.torque_limits.scale = 0.005;
-        for (int p = 0; p < Ctrl::kNc; ++p) s.contacts.contact[p].params.mu = 0.0;
+        makeQpInfeasible(s);
       };
       for (int cap = 0; cap < cap_default; ++cap) {
         infeasible(*scratch);

@@ -74,7 +74,7 @@ bool runG1GaitScenario(const std::string& name, const Settings& s, const std::st
   c.regularisation.weight_force = 1e-4;
   c.cop.margin = s.get("cop_margin", 0.005);
   c.joint_limits.enabled = s.get("joint_limits", 0) != 0;  // on: QP failures and a fall at 2.8 s
-  applyQpIterationCap(s, c, keel::qp::Settings{}.max_iter);  // --set qp_max_iter=N
+  applyQpIterationCap(s, c);  // --set qp_max_iter=N
   c.frames[0].kr.setConstant(100);
   c.frames[0].kw.setConstant(20);
 

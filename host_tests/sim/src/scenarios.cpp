@@ -614,7 +614,7 @@ bool runScenario(const std::string& name, const Settings& s, const std::string& 
   ctrl->frames[0].weight_orientation = s.get("w_pelvis_rot", push_defaults ? 100 : ctrl->frames[0].weight_orientation);
   ctrl->regularisation.weight_tangential_share = s.get("w_share", sc.w_share);
   if (sc.configure) sc.configure(*ctrl, in);
-  applyQpIterationCap(s, *ctrl, keel::qp::Settings{}.max_iter);  // --set qp_max_iter=N (float: mirrored)
+  applyQpIterationCap(s, *ctrl);  // --set qp_max_iter=N (float: mirrored)
   ctrl->max_stale_ticks = faults.maxStaleTicks();
   {  // formulation parameters for experiments (--set hqp_level_posture=3 ...); defaults unchanged
     auto& F = ctrl->formulation;

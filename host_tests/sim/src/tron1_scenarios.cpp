@@ -164,7 +164,7 @@ bool runTron1Scenario(const std::string& name, const Settings& s, const std::str
   c.no_slip.kd = s.get("contact_kd", 20);
   c.joint_limits.enabled = s.get("joint_limits", 0) != 0;
   c.posture.q_ref = q0.tail<kNj>();
-  applyQpIterationCap(s, c, keel::qp::Settings{}.max_iter);  // --set qp_max_iter=N
+  applyQpIterationCap(s, c);  // --set qp_max_iter=N
   c.posture.weight.setConstant(s.get("w_posture", 0.1));
   c.posture.kp.setConstant(s.get("posture_kp", 50));
   c.posture.kd.setConstant(s.get("posture_kd", 14));

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <keel/qp/types.hpp>
+
 namespace keel::sim {
 
 /// --set key=value parameters. Nothing is silently ignored: get() refuses a value that is not a
@@ -38,10 +40,12 @@ struct Settings {
 
 /// --set qp_max_iter=N: the controller's QP iteration cap (qp::Settings::max_iter; without the
 /// key the controller's default stands). An N that is not an integer in [0, cap_max] is refused
-/// (std::invalid_argument naming the key), as get() refuses a non-number.
+/// (std::invalid_argument naming the key), as get() refuses a non-number; cap_max is the QP
+/// library's default cap (qp::Settings{}.max_iter, 500), the most any keel-sim run is given.
 template <class Ctrl>
-void applyQpIterationCap(const Settings& s, Ctrl& c, int cap_max) {
+void applyQpIterationCap(const Settings& s, Ctrl& c) {
   if (!s.has("qp_max_iter")) return;
+  const int cap_max = keel::qp::Settings{}.max_iter;
   const double v = s.get("qp_max_iter", 0);
   if (!(v >= 0 && v <= cap_max && v == static_cast<double>(static_cast<int>(v))))
     throw std::invalid_argument("--set qp_max_iter=" + s.str("qp_max_iter", "") + ": not an integer in [0, " +
