@@ -169,5 +169,16 @@ if(TARGET keel_g1 AND TARGET keel_qp AND TARGET keel-sim)
                    ${CMAKE_CURRENT_BINARY_DIR}/two_core_log.bin)
   set_tests_properties(keel_timing_two_core_run PROPERTIES LABELS "timing" TIMEOUT 600 RUN_SERIAL TRUE
                        FIXTURES_REQUIRED keel_g1_recording)
+  # The same loop with every tick at the QP's iteration cap (mode capped: the worst-case tick of
+  # the deadline bound, in the loop): 5 s, its own gates (two_core_run.cpp). Not in the sanitizer
+  # tree: an instrumented tick at the cap takes most of the period, and its timing is not the
+  # product's (the capped path itself runs there in G1Stance.QpFallbackOnIterationCapAndInfeasibility).
+  if(NOT KEEL_SANITIZE)
+    add_test(NAME keel_timing_two_core_run_capped
+             COMMAND keel_g1_two_core_run ${KEEL_G1_RECORDING} 5 ${CMAKE_CURRENT_BINARY_DIR}/two_core_log_capped.bin 0
+                     capped)
+    set_tests_properties(keel_timing_two_core_run_capped PROPERTIES LABELS "timing" TIMEOUT 300 RUN_SERIAL TRUE
+                         FIXTURES_REQUIRED keel_g1_recording)
+  endif()
 endif()
 

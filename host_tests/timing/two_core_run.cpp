@@ -3,7 +3,17 @@
 // SPSC channels (state in, torques out, log records out).
 //
 //   keel_g1_two_core_run <recording> [seconds = 60] [log file = two_core_log.bin] [spin µs = 0]
+//                        [mode = replay | capped]
 //
+// mode capped: every tick at the QP's iteration cap, in the loop as it runs (cold caches after
+// each sleep, the other core busy feeding and logging): the controller's QP made infeasible after
+// configureG1 (makeQpInfeasible, g1_workload.hpp: μ = 0, torque limits at 0.5 %, cold), so each
+// QP runs to the controller's cap and the tick takes the fallback. It measures the worst-case
+// tick of the deadline bound (README "Timing", host_tests/timing/README.md) where it counts, in
+// the loop. The fidelity check and the status gate do not apply there (every tick is a fallback
+// by construction); instead every tick must be a fallback whose QP stopped at the cap (or was
+// certified infeasible sooner, which happens around a contact switch), at the cap in ≥ 95 %. CTest
+// keel_timing_two_core_run_capped runs 5 s of it.
 // spin > 0: the control loop uses PosixSpinClock (clock_posix.hpp) — it sleeps until `spin` µs
 // before each release and polls the clock from there (spin ≥ 1000: never sleeps). The CTest
 // runs the default, spin 0 (clock_nanosleep up to the deadline).
@@ -110,9 +120,11 @@ struct ChannelIo {
 struct ControlStep {
   Ctrl* ctrl;
   LogChannel* log;
-  std::uint64_t ticks_with_alloc = 0, not_ok = 0;
+  std::uint64_t steps = 0, ticks_with_alloc = 0, not_ok = 0, at_cap = 0, certified = 0;
+  std::uint64_t qp_status[5] = {0, 0, 0, 0, 0};  // ticks per keel::qp::Status
   bool operator()(const StateMsg& s, CommandMsg& c) {
     const std::size_t a0 = keel::test::allocationCount();
+    ++steps;
     applyRefs(*ctrl, s.in.r);
     const TickKind kind = classify(*ctrl);
     const Eigen::Map<const Eigen::Matrix<double, kNq, 1>> q(s.in.q);
@@ -123,6 +135,9 @@ struct ControlStep {
     std::memcpy(c.tau, out.tau.data(), sizeof c.tau);
     c.status = static_cast<std::uint8_t>(out.status);
     if (out.status != keel::wbc::ControllerStatus::kOk) ++not_ok;
+    if (out.qp_status == keel::qp::Status::kIterationLimit && out.qp_iterations == ctrl->qp_settings.max_iter) ++at_cap;
+    if (out.qp_status == keel::qp::Status::kInfeasible) ++certified;
+    ++qp_status[static_cast<int>(out.qp_status) < 5 ? static_cast<int>(out.qp_status) : 4];
     LogRecord r;
     r.seq = s.seq;
     r.t_total_ns = out.t_total_ns;
@@ -184,8 +199,13 @@ bool readRecording(const char* path, std::vector<G1RecordedTick>* out) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2 || argc > 5) {
-    std::fprintf(stderr, "usage: keel_g1_two_core_run <recording> [seconds] [log file] [spin us]\n");
+  if (argc < 2 || argc > 6) {
+    std::fprintf(stderr, "usage: keel_g1_two_core_run <recording> [seconds] [log file] [spin us] [replay|capped]\n");
+    return 2;
+  }
+  const bool capped = argc > 5 && std::strcmp(argv[5], "capped") == 0;
+  if (argc > 5 && !capped && std::strcmp(argv[5], "replay") != 0) {
+    std::fprintf(stderr, "keel_g1_two_core_run: mode must be replay or capped, not '%s'\n", argv[5]);
     return 2;
   }
   double seconds = 60.0, spin_us = 0.0;
@@ -198,9 +218,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "cannot read the recording %s\n", argv[1]);
     return 2;
   }
-  // Fidelity, off the clock.
+  // Fidelity, off the clock (replay mode only: a capped controller's torques are the fallback's).
   std::uint64_t compared = 0, mismatched = 0, replay_not_ok = 0;
-  {
+  if (capped) {
+    std::printf("mode capped: every tick's QP made infeasible and run to the controller's cap; fidelity check "
+                "skipped\n");
+  } else {
     auto c = std::make_unique<Ctrl>();
     g1::Data<double> d;
     configureG1(*c, nominalStance(d));
@@ -211,9 +234,10 @@ int main(int argc, char** argv) {
       if (out.status != keel::wbc::ControllerStatus::kOk) ++replay_not_ok;
     }
   }
-  std::printf("fidelity: %" PRIu64 " recorded ticks replayed off the clock, %" PRIu64 " torque vectors differ from "
-              "keel-sim's (bitwise); %" PRIu64 " not-ok (fallback) ticks in one pass\n",
-              compared, mismatched, replay_not_ok);
+  if (!capped)
+    std::printf("fidelity: %" PRIu64 " recorded ticks replayed off the clock, %" PRIu64 " torque vectors differ from "
+                "keel-sim's (bitwise); %" PRIu64 " not-ok (fallback) ticks in one pass\n",
+                compared, mismatched, replay_not_ok);
 #ifdef KEEL_SANITIZE
   // The counting malloc replacement conflicts with ASan's allocator: not linked, gates skipped.
   constexpr bool kCountAllocations = false;
@@ -241,6 +265,7 @@ int main(int argc, char** argv) {
     g1::Data<double> d;
     configureG1(*ctrl, nominalStance(d));
   }
+  if (capped) makeQpInfeasible(*ctrl);
   const int fd = ::open(log_path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd < 0) {
     std::fprintf(stderr, "cannot open %s\n", log_path);
@@ -262,9 +287,11 @@ int main(int argc, char** argv) {
   std::uint64_t commands = 0, records = 0, log_bytes = 0, seq_gaps = 0;
   auto by_kind = std::make_unique<TimingHistogram<2048>[]>(3);
   auto parts = std::make_unique<TimingHistogram<2048>[]>(3);  // update, assemble, solve
+  // 0.25 µs bins up to 512 µs; 0.5 µs up to 1 024 µs in capped mode (ticks of 0.1–0.5 ms)
+  const HistogramRange phase_range{0, capped ? 500 : 250};
   for (int k = 0; k < 3; ++k) {
-    by_kind[k].setRange({0, 250});
-    parts[k].setRange({0, 250});
+    by_kind[k].setRange(phase_range);
+    parts[k].setRange(phase_range);
   }
   std::uint64_t kind_count[3] = {0, 0, 0}, max_iter_kind[3] = {0, 0, 0};
 
@@ -278,6 +305,7 @@ int main(int argc, char** argv) {
     ChannelIo io{state_in.get(), torque_out.get()};
     LoopConfig cfg;
     cfg.period = kT;
+    cfg.phase_range = phase_range;
     auto run = [&](auto& clock) {
       using ClockT = std::remove_reference_t<decltype(clock)>;
       auto loop = std::make_unique<Runner<ClockT>>(clock, io, step, cfg, CommandMsg{});
@@ -399,6 +427,14 @@ int main(int argc, char** argv) {
               step.not_ok, commands, records, log_bytes, state_in->dropped(), state_in->superseded(),
               torque_out->dropped(), log_ch->dropped());
   std::printf("torque sequence gaps (inputs superseded or lost before a tick): %" PRIu64 "\n", seq_gaps);
+  if (capped)
+    std::printf("controller ticks (the loop's ticks but those held without a fresh state) %" PRIu64
+                ": QP stopped at the controller's cap of %d in %" PRIu64 ", certified infeasible below the cap in %" PRIu64 "\n",
+                step.steps, ctrl->qp_settings.max_iter, step.at_cap, step.certified);
+  std::printf("QP status per tick:");
+  for (int k = 0; k < 5; ++k)
+    std::printf(" %s %" PRIu64, keel::qp::toString(static_cast<keel::qp::Status>(k)), step.qp_status[k]);
+  std::printf("\n");
 
   bool ok = true;
   auto check = [&](bool c, const char* what) {
@@ -415,8 +451,16 @@ int main(int argc, char** argv) {
     check(allocs == 0, "no allocation in the whole run (all threads)");
     check(step.ticks_with_alloc == 0, "no tick allocated");
   }
-  check(double(step.not_ok) <= 0.01 * double(counters.ticks), "controller status ok in >= 99 % of the ticks");
-  check(compared == std::uint64_t(n_rec) && mismatched == 0, "the replay reproduces keel-sim's torques bit for bit");
+  if (capped) {
+    // Around a contact switch the infeasibility certificate can take fewer than 50 iterations
+    // (51 of 5 000 ticks, 43 at most, 2026-12-18): those ticks end kInfeasible, sooner.
+    check(step.steps > 0 && step.not_ok == step.steps && step.at_cap + step.certified == step.steps,
+          "every tick is a fallback: its QP stopped at the controller's cap or was certified infeasible");
+    check(double(step.at_cap) >= 0.95 * double(step.steps), "the QP stopped at the cap in >= 95 % of the ticks");
+  } else {
+    check(double(step.not_ok) <= 0.01 * double(counters.ticks), "controller status ok in >= 99 % of the ticks");
+    check(compared == std::uint64_t(n_rec) && mismatched == 0, "the replay reproduces keel-sim's torques bit for bit");
+  }
   check(double(log_ch->dropped()) < 0.01 * double(counters.ticks + 1), "log records lost < 1 %");
   std::printf("%s\n", ok ? "PASS" : "FAIL");
   return ok ? 0 : 1;
