@@ -7,8 +7,9 @@
 //
 // Timing: the controller's own Clock hook (CLOCK_MONOTONIC around the whole tick(), ~30 ns a
 // read), so preemption by other jobs on a shared machine shows up in the tail (p99.9, max): run
-// it pinned and when the machine is quiet. Inputs: the synthetic sequence (g1_workload.hpp),
-// periodic over 10 s, so there is no jump at the wrap:
+// it pinned and when the machine is quiet. First a census of the core's interruptions and a replay
+// of them (census(): the p99.9 that interruptions alone give a constant-work tick). Inputs: the
+// synthetic sequence (g1_workload.hpp), periodic over 10 s, so there is no jump at the wrap:
 //   double — the 10 s sequence with the right foot held down (CoM shift and back, arm motion);
 //   single — the right foot lifted for good after a warm-up lift-off (not timed), swing task on;
 //   switch — the right foot toggled every 50 ticks (ramp-down 50 ticks, touch-down, ramp-up 50
@@ -81,14 +82,24 @@ long calibrateReference(double target_us) {
 
 /// Interruption census: back-to-back clock reads for `seconds`; a gap > 2 µs is an interruption
 /// (timer interrupt, hypervisor exit, another task).
+///
+/// Then a replay of that timeline (a model, printed as such): a piece of constant work of T µs
+/// started at any instant t of the census (1 µs grid, not inside a gap) takes T plus every gap
+/// that begins before it ends (each gap extends its end). The p99.9 of that over all t is what
+/// this core's interruptions alone do to a T µs tick; it is printed for a few T with the largest
+/// T whose p99.9 stays ≤ 50 µs (issue 5's target). The constant 30 µs reference workload of
+/// run() is the check of the model: its measured p99.9 should be near the replay's for T = 30.
 void census(double seconds) {
-  std::vector<double> g;
+  struct Gap {
+    double at, len;  // start from the census start, length [µs]
+  };
+  std::vector<Gap> g;
   g.reserve(1 << 20);
   const double t0 = nowUs(), end = t0 + 1e6 * seconds;
   double last = t0;
   for (;;) {
     const double t = nowUs();
-    if (t - last > 2.0 && g.size() < g.capacity()) g.push_back(t - last);
+    if (t - last > 2.0 && g.size() < g.capacity()) g.push_back({last - t0, t - last});
     last = t;
     if (t > end) break;
   }
@@ -96,13 +107,44 @@ void census(double seconds) {
     std::printf("interruptions: none > 2 us in %.0f s\n", seconds);
     return;
   }
-  std::sort(g.begin(), g.end());
+  std::vector<double> len;
+  len.reserve(g.size());
   double lost = 0;
-  for (double x : g) lost += x;
-  const size_t m = g.size();
+  for (const Gap& x : g) {
+    len.push_back(x.len);
+    lost += x.len;
+  }
+  std::sort(len.begin(), len.end());
+  const size_t m = len.size();
   std::printf("interruptions of this core (gaps > 2 us between clock reads, %.0f s): %.0f/s, %.2f %% of the time lost, "
               "gap median %.1f  p99 %.1f  max %.1f us\n",
-              seconds, double(m) / seconds, 100.0 * lost / (1e6 * seconds), g[m / 2], g[m * 99 / 100], g[m - 1]);
+              seconds, double(m) / seconds, 100.0 * lost / (1e6 * seconds), len[m / 2], len[m * 99 / 100], len[m - 1]);
+  // The replay. extra(T, t) = the gaps a T µs piece started at t collects (g is in time order).
+  const double span = 1e6 * seconds - 200.0;  // the last 200 µs: not enough timeline after them
+  auto p999 = [&](double T) {
+    std::vector<double> extra;
+    extra.reserve(size_t(span) + 1);
+    size_t first = 0;  // the first gap that ends after t
+    for (double t = 0; t < span; t += 1.0) {
+      while (first < g.size() && g[first].at + g[first].len <= t) ++first;
+      if (first < g.size() && g[first].at <= t) continue;  // t inside a gap: the core is not running
+      double e = t + T, x = 0;
+      for (size_t k = first; k < g.size() && g[k].at < e; ++k) {
+        x += g[k].len;
+        e += g[k].len;
+      }
+      extra.push_back(x);
+    }
+    const size_t r = size_t(0.999 * double(extra.size()));
+    std::nth_element(extra.begin(), extra.begin() + long(r), extra.end());
+    return T + extra[r];
+  };
+  double t_star = 0;
+  for (double T = 1; T <= 50; T += 1)
+    if (p999(T) <= 50.0) t_star = T;
+  std::printf("  replay of these interruptions (a model): constant work of 10 / 20 / 30 / 40 us -> p99.9 %.1f / %.1f / "
+              "%.1f / %.1f us; p99.9 <= 50 us for work up to %.0f us\n",
+              p999(10), p999(20), p999(30), p999(40), t_star);
 }
 
 int run(const std::string& type, long n, long ref_iters) {
