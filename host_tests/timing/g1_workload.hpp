@@ -136,6 +136,13 @@ void makeQpInfeasible(Ctrl& c) {
   c.qp_settings.warm_start = false;
 }
 
+/// Whether a tick's QP stopped at the controller's iteration cap (kIterationLimit after exactly
+/// qp_settings.max_iter iterations): what the capped workloads above must produce.
+template <class Ctrl>
+bool qpStoppedAtCap(const Ctrl& c, const typename Ctrl::Output& out) {
+  return out.qp_status == keel::qp::Status::kIterationLimit && out.qp_iterations == c.qp_settings.max_iter;
+}
+
 /// Applies a tick's references to the controller (before tick()). The swing task and the
 /// contact switches follow keel-sim's single_leg scenario.
 template <class Ctrl>

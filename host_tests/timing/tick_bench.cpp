@@ -139,12 +139,15 @@ void census(double seconds) {
     std::nth_element(extra.begin(), extra.begin() + long(r), extra.end());
     return T + extra[r];
   };
-  double t_star = 0;
-  for (double T = 1; T <= 50; T += 1)
-    if (p999(T) <= 50.0) t_star = T;
+  double at[51] = {};  // at[T]: the replay's p99.9 for T µs of work, T = 1 … 50
+  int t_star = 0;
+  for (int T = 1; T <= 50; ++T) {
+    at[T] = p999(double(T));
+    if (at[T] <= 50.0) t_star = T;
+  }
   std::printf("  replay of these interruptions (a model): constant work of 10 / 20 / 30 / 40 us -> p99.9 %.1f / %.1f / "
-              "%.1f / %.1f us; p99.9 <= 50 us for work up to %.0f us\n",
-              p999(10), p999(20), p999(30), p999(40), t_star);
+              "%.1f / %.1f us; p99.9 <= 50 us for work up to %d us\n",
+              at[10], at[20], at[30], at[40], t_star);
 }
 
 int run(const std::string& type, long n, long ref_iters) {
@@ -163,7 +166,6 @@ int run(const std::string& type, long n, long ref_iters) {
                         : type == "single"         ? TickKind::kSingleSupport
                                                    : TickKind::kContactSwitch;
   if (capped) makeQpInfeasible(*c);
-  const int cap = c->qp_settings.max_iter;
   G1Input in;
   while (long(tot.size()) < n) {
     gen->input(k, in);
@@ -193,7 +195,7 @@ int run(const std::string& type, long n, long ref_iters) {
     iters += out.qp_iterations;
     max_iters = std::max<long>(max_iters, out.qp_iterations);
     if (out.status != keel::wbc::ControllerStatus::kOk) ++not_ok;
-    if (out.qp_status == keel::qp::Status::kIterationLimit && out.qp_iterations == cap) ++at_cap;
+    if (qpStoppedAtCap(*c, out)) ++at_cap;
   }
   const Stats t = stats(tot), u = stats(upd), a = stats(asmb), s = stats(qp), r = stats(ref);
   std::printf("%-7s n=%ld  tick median %6.1f  p99 %6.1f  p99.9 %7.1f  max %8.1f  mean %6.1f us | update %5.1f  "
@@ -205,7 +207,7 @@ int run(const std::string& type, long n, long ref_iters) {
               r.median, r.p99, r.p999, r.max, t.median / r.median, t.p99 / r.p99, t.p999 / r.p999);
   if (capped) {
     std::printf("        ticks that ran the QP to the cap of %d: %ld of %ld (the rest is an error); the period is 1000 us\n",
-                cap, at_cap, n);
+                c->qp_settings.max_iter, at_cap, n);
     return at_cap == n ? 0 : 1;
   }
   const bool met = t.median <= 30.0 && t.p999 <= 50.0;

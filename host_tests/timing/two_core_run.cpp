@@ -120,8 +120,9 @@ struct ChannelIo {
 struct ControlStep {
   Ctrl* ctrl;
   LogChannel* log;
-  std::uint64_t steps = 0, ticks_with_alloc = 0, not_ok = 0, at_cap = 0, certified = 0;
-  std::uint64_t qp_status[5] = {0, 0, 0, 0, 0};  // ticks per keel::qp::Status
+  static constexpr int kQpStatuses = static_cast<int>(keel::qp::Status::kBadInput) + 1;
+  std::uint64_t steps = 0, ticks_with_alloc = 0, not_ok = 0, at_cap = 0;
+  std::uint64_t qp_status[kQpStatuses] = {};  // ticks per keel::qp::Status
   bool operator()(const StateMsg& s, CommandMsg& c) {
     const std::size_t a0 = keel::test::allocationCount();
     ++steps;
@@ -135,9 +136,8 @@ struct ControlStep {
     std::memcpy(c.tau, out.tau.data(), sizeof c.tau);
     c.status = static_cast<std::uint8_t>(out.status);
     if (out.status != keel::wbc::ControllerStatus::kOk) ++not_ok;
-    if (out.qp_status == keel::qp::Status::kIterationLimit && out.qp_iterations == ctrl->qp_settings.max_iter) ++at_cap;
-    if (out.qp_status == keel::qp::Status::kInfeasible) ++certified;
-    ++qp_status[static_cast<int>(out.qp_status) < 5 ? static_cast<int>(out.qp_status) : 4];
+    if (qpStoppedAtCap(*ctrl, out)) ++at_cap;
+    ++qp_status[static_cast<int>(out.qp_status)];
     LogRecord r;
     r.seq = s.seq;
     r.t_total_ns = out.t_total_ns;
@@ -233,11 +233,10 @@ int main(int argc, char** argv) {
       if (std::memcmp(out.tau.data(), t.tau, sizeof t.tau) != 0) ++mismatched;
       if (out.status != keel::wbc::ControllerStatus::kOk) ++replay_not_ok;
     }
-  }
-  if (!capped)
     std::printf("fidelity: %" PRIu64 " recorded ticks replayed off the clock, %" PRIu64 " torque vectors differ from "
                 "keel-sim's (bitwise); %" PRIu64 " not-ok (fallback) ticks in one pass\n",
                 compared, mismatched, replay_not_ok);
+  }
 #ifdef KEEL_SANITIZE
   // The counting malloc replacement conflicts with ASan's allocator: not linked, gates skipped.
   constexpr bool kCountAllocations = false;
@@ -427,12 +426,13 @@ int main(int argc, char** argv) {
               step.not_ok, commands, records, log_bytes, state_in->dropped(), state_in->superseded(),
               torque_out->dropped(), log_ch->dropped());
   std::printf("torque sequence gaps (inputs superseded or lost before a tick): %" PRIu64 "\n", seq_gaps);
+  const std::uint64_t certified = step.qp_status[static_cast<int>(keel::qp::Status::kInfeasible)];
   if (capped)
     std::printf("controller ticks (the loop's ticks but those held without a fresh state) %" PRIu64
                 ": QP stopped at the controller's cap of %d in %" PRIu64 ", certified infeasible below the cap in %" PRIu64 "\n",
-                step.steps, ctrl->qp_settings.max_iter, step.at_cap, step.certified);
+                step.steps, ctrl->qp_settings.max_iter, step.at_cap, certified);
   std::printf("QP status per tick:");
-  for (int k = 0; k < 5; ++k)
+  for (int k = 0; k < ControlStep::kQpStatuses; ++k)
     std::printf(" %s %" PRIu64, keel::qp::toString(static_cast<keel::qp::Status>(k)), step.qp_status[k]);
   std::printf("\n");
 
@@ -454,7 +454,7 @@ int main(int argc, char** argv) {
   if (capped) {
     // Around a contact switch the infeasibility certificate can take fewer than 50 iterations
     // (51 of 5 000 ticks, 43 at most, 2026-12-18): those ticks end kInfeasible, sooner.
-    check(step.steps > 0 && step.not_ok == step.steps && step.at_cap + step.certified == step.steps,
+    check(step.steps > 0 && step.not_ok == step.steps && step.at_cap + certified == step.steps,
           "every tick is a fallback: its QP stopped at the controller's cap or was certified infeasible");
     check(double(step.at_cap) >= 0.95 * double(step.steps), "the QP stopped at the cap in >= 95 % of the ticks");
   } else {
