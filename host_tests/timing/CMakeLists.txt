@@ -65,6 +65,7 @@ if(TARGET keel_g1 AND TARGET keel_qp)
 endif()
 # keel_g1_tick_bench: full-tick timing per tick type, >= 100 000 ticks each (tick_bench.cpp):
 #   taskset -c 1 build/host_tests/timing/keel_g1_tick_bench [ticks] [double|single|switch|capped|all]
+#                                                          [back-to-back|paced]
 # Not a CTest gate (wall clock on shared machines); keel_timing_tick_bench_smoke runs it short.
 # In a cross build (aarch64) it is built on request only, to run on the robot's computer:
 #   cmake --build build-aarch64 --target keel_g1_tick_bench
@@ -81,9 +82,15 @@ if(TARGET keel_g1 AND TARGET keel_qp)
     set_tests_properties(keel_timing_tick_bench_bad_type PROPERTIES LABELS timing
       PASS_REGULAR_EXPRESSION "unknown tick type \"dbl\" \\(all, double, single, switch, capped\\)")
     set_tests_properties(keel_timing_tick_bench_smoke PROPERTIES LABELS "timing" RUN_SERIAL TRUE)
+    # the paced mode (1 kHz deadlines, SCHED_FIFO where permitted), 2 000 double-support ticks
+    add_test(NAME keel_timing_tick_bench_paced_smoke COMMAND keel_g1_tick_bench 2000 double paced)
+    set_tests_properties(keel_timing_tick_bench_paced_smoke PROPERTIES LABELS "timing" RUN_SERIAL TRUE)
+    add_test(NAME keel_timing_tick_bench_bad_pacing COMMAND keel_g1_tick_bench 2000 double slow)
+    set_tests_properties(keel_timing_tick_bench_bad_pacing PROPERTIES LABELS timing
+      PASS_REGULAR_EXPRESSION "unknown pacing \"slow\" \\(back-to-back, paced\\)")
   endif()
-  target_link_libraries(keel_g1_tick_bench PRIVATE keel::g1 keel::qp keel::firmware keel::deterministic keel::test_controllers
-  keel_cli_number)
+  target_link_libraries(keel_g1_tick_bench PRIVATE keel::g1 keel::qp keel::firmware keel::loop keel::deterministic
+                        keel::test_controllers keel_cli_number)
 endif()
 if(KEEL_TARGET_TESTS_ONLY)
   return()

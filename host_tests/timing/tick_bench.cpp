@@ -4,6 +4,17 @@
 // the same budget).
 //
 //   taskset -c 1 keel_g1_tick_bench [ticks per type = 100000] [double|single|switch|capped|all]
+//                                   [back-to-back|paced]
+//
+// Pacing (third argument):
+//   back-to-back (default) — each tick starts as soon as the previous one (and its reference run)
+//            has finished: the core never idles, which is the bench of the tick's cost;
+//   paced  — each tick starts at the next 1 ms deadline of CLOCK_MONOTONIC (clock_nanosleep with
+//            TIMER_ABSTIME, keel::loop::PosixClock), after a real-time setup of the bench thread
+//            (SCHED_FIFO 80, 256 KiB of stack pre-faulted; each step's outcome printed, a refused
+//            step does not stop the run): the tick as the 1 kHz control loop runs it,
+//            with the core idle between ticks, without the loop's channels and threads (those
+//            are the two-core run's, README §1). 100 000 ticks take 100 s per type.
 //
 // Timing: the controller's own Clock hook (CLOCK_MONOTONIC around the whole tick(), ~30 ns a
 // read), so preemption by other jobs on a shared machine shows up in the tail (p99.9, max): run
@@ -30,6 +41,8 @@
 
 #include "cli_number.hpp"
 #include "g1_workload.hpp"
+#include "keel/loop/clock_posix.hpp"
+#include "keel/loop/rt_setup.hpp"
 
 namespace {
 
@@ -150,7 +163,28 @@ void census(double seconds) {
               at[10], at[20], at[30], at[40], t_star);
 }
 
-int run(const std::string& type, long n, long ref_iters) {
+/// The 1 ms grid of the paced mode: wait() sleeps until the next deadline. A tick that ends past
+/// its slot moves the grid to the next deadline after now (slots are skipped, not caught up) and
+/// counts as late.
+struct Pacer {
+  static constexpr keel::loop::Nanos kPeriod = 1000000;
+  bool on = false;
+  keel::loop::Nanos next = 0;
+  long late = 0;
+  void wait() {
+    if (!on) return;
+    const keel::loop::Nanos now = keel::loop::PosixClock::now();
+    if (next == 0) next = now + kPeriod;
+    if (now >= next) {
+      ++late;
+      next += ((now - next) / kPeriod + 1) * kPeriod;
+    }
+    keel::loop::PosixClock::waitUntil(next);
+    next += kPeriod;
+  }
+};
+
+int run(const std::string& type, long n, long ref_iters, bool paced) {
   auto gen = std::make_unique<SyntheticG1>();
   auto c = std::make_unique<Ctrl>();
   configureG1(*c, gen->q0);
@@ -167,6 +201,9 @@ int run(const std::string& type, long n, long ref_iters) {
                                                    : TickKind::kContactSwitch;
   if (capped) makeQpInfeasible(*c);
   G1Input in;
+  Pacer pacer;
+  pacer.on = paced;
+  const keel::loop::Nanos t_begin = keel::loop::PosixClock::now();
   while (long(tot.size()) < n) {
     gen->input(k, in);
     if (type == "double" || capped) {
@@ -184,6 +221,7 @@ int run(const std::string& type, long n, long ref_iters) {
     const TickKind kind = classify(*c);
     const Eigen::Map<const Eigen::Matrix<double, kNq, 1>> q(in.q);
     const Eigen::Map<const Eigen::Matrix<double, kNv, 1>> v(in.v);
+    pacer.wait();
     const auto& out = c->tick(q, v);
     ++k;
     if (kind != want || k < 200) continue;  // warm-up: caches, the first lift-off
@@ -202,26 +240,33 @@ int run(const std::string& type, long n, long ref_iters) {
               "assembly %5.1f  QP %5.1f (medians) | QP iterations mean %.2f max %ld | not ok %ld\n",
               type.c_str(), n, t.median, t.p99, t.p999, t.max, t.mean, u.median, a.median, s.median,
               double(iters) / double(n), max_iters, not_ok);
+  // Paced: k ticks on a 1 ms grid span at least k − 1 periods (late slots only add to it).
+  const double span_ms = 1e-6 * double(keel::loop::PosixClock::now() - t_begin);
+  const bool pacing_ok = !paced || span_ms >= double(k - 1);
+  if (paced)
+    std::printf("        paced at 1 kHz: %ld ticks (warm-up included) in %.0f ms, %ld ended past their slot%s\n", k,
+                span_ms, pacer.late, pacing_ok ? "" : " -- NOT PACED (less than one period per tick)");
   std::printf("        reference (constant work, interleaved): median %6.1f  p99 %6.1f  p99.9 %7.1f  max %8.1f us | "
               "tick / reference: median %.2f  p99 %.2f  p99.9 %.2f\n",
               r.median, r.p99, r.p999, r.max, t.median / r.median, t.p99 / r.p99, t.p999 / r.p999);
   if (capped) {
     std::printf("        ticks that ran the QP to the cap of %d: %ld of %ld (the rest is an error); the period is 1000 us\n",
                 c->qp_settings.max_iter, at_cap, n);
-    return at_cap == n ? 0 : 1;
+    return at_cap == n && pacing_ok ? 0 : 1;
   }
   const bool met = t.median <= 30.0 && t.p999 <= 50.0;
-  std::printf("        targets (median <= 30 us, p99.9 <= 50 us): %s%s\n", met ? "met" : "NOT met",
-              r.p999 > 50.0 ? " (this machine's floor: the constant 30 us reference alone has p99.9 > 50 us)" : "");
-  return not_ok == 0 ? 0 : 1;
+  std::printf("        targets (median <= 30 us, p99.9 <= 50 us): %s%s%s\n", met ? "met" : "NOT met",
+              r.p999 > 50.0 ? " (this machine's floor: the constant 30 us reference alone has p99.9 > 50 us)" : "",
+              n < 100000 ? " (fewer than the 100 000 ticks the target is stated for: not a measurement of it)" : "");
+  return not_ok == 0 && pacing_ok ? 0 : 1;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   static const char* const kTypes[] = {"double", "single", "switch", "capped"};
-  if (argc > 3) {
-    std::fprintf(stderr, "usage: keel_g1_tick_bench [ticks] [all|double|single|switch|capped]\n");
+  if (argc > 4) {
+    std::fprintf(stderr, "usage: keel_g1_tick_bench [ticks] [all|double|single|switch|capped] [back-to-back|paced]\n");
     return 2;
   }
   long n = 100000;
@@ -234,11 +279,28 @@ int main(int argc, char** argv) {
                  which.c_str());
     return 2;
   }
+  const std::string pacing = argc > 3 ? argv[3] : "back-to-back";
+  if (pacing != "back-to-back" && pacing != "paced") {
+    std::fprintf(stderr, "keel_g1_tick_bench: unknown pacing \"%s\" (back-to-back, paced)\n", pacing.c_str());
+    return 2;
+  }
+  const bool paced = pacing == "paced";
+  if (paced) {
+    keel::loop::RtRequest req;  // the CPU is left as taskset set it
+    req.fifo_priority = 80;
+    // No mlockall: with MCL_FUTURE, a user's RLIMIT_MEMLOCK would make the sample vectors'
+    // allocations fail; the controller's memory is touched before the first timed tick anyway.
+    req.prefault_stack_kib = 256;
+    const keel::loop::RtReport rt = keel::loop::applyRealtimeSetup(req);
+    char buf[1024];
+    rt.format(buf, sizeof buf);
+    std::printf("paced at 1 kHz (clock_nanosleep, TIMER_ABSTIME); real-time setup of the bench thread:\n%s\n", buf);
+  }
   census(n >= 100000 ? 2.0 : 0.2);  // the smoke test (2000 ticks) keeps it short
   const long ref_iters = calibrateReference(30.0);
   std::printf("reference workload: %ld dependent multiply-adds, calibrated to a 30 us median\n", ref_iters);
   int rc = 0;
   for (const char* type : kTypes)
-    if (which == "all" || which == type) rc |= run(type, n, ref_iters);
+    if (which == "all" || which == type) rc |= run(type, n, ref_iters, paced);
   return rc;
 }
