@@ -1434,31 +1434,34 @@ typename KEEL_QP_CLS::Step KEEL_QP_CLS::orthogonalSearch(ResultType& res) {
   // J_c q̈ = −J̇_c v): while only those are in W, J's diagonal-block columns stay 1/√D_j·e_j and
   // the others stay zero below row n_d, so each add sweeps n_d × n_d instead of n × n
   // (jrows_, jcols_). Then the rest (the floating-base dynamics rows, which hold the forces).
+  // Each equality e with (no entry in the diagonal block) == dense_only, in order, with its full
+  // step (either sign of t: an equality's multiplier is free); a dependent one is left out and
+  // stays priced (solver.hpp (3)).
+  auto addEqualities = [&](bool dense_only) {
+    for (int e = 0; e < neq_ && m_ < n; ++e) {
+      if ((nnzd_[e] == nnz_[e]) != dense_only) continue;
+      Scalar* d = vp_;
+      orthDots(e, Scalar(1), d);
+      const Scalar vsq = detail::dot(d, d, n);
+      const int q = m_;
+      Scalar d2 = 0;
+      for (int j = q; j < n; ++j) d2 += d[j] * d[j];
+      if (!(d2 > tau_ * vsq)) continue;
+      orthDirection(d, q);
+      for (int s = 0; s < q; ++s) r_[s] = d[s];
+      backR(r_);
+      const Scalar t = (rowDot(e, z_) - hi_[e]) / d2;
+      for (int s = 0; s < q; ++s) mu_[s] -= t * r_[s];
+      orthMove(t);
+      orthAppend(e, Scalar(1), true, t, d2);
+    }
+  };
   jrows_ = roundUpToLanes(nd);
   jcols_ = nd;
-  for (int k = 0, e = 0; k < 2 * neq_ && m_ < n; ++k, e = k % neq_) {
-    if (k == neq_) {
-      jrows_ = padded();
-      jcols_ = n;
-    }
-    if ((nnzd_[e] == nnz_[e]) != (k < neq_)) continue;
-    Scalar* d = vp_;
-    orthDots(e, Scalar(1), d);
-    const Scalar vsq = detail::dot(d, d, n);
-    const int q = m_;
-    Scalar d2 = 0;
-    for (int j = q; j < n; ++j) d2 += d[j] * d[j];
-    if (!(d2 > tau_ * vsq)) continue;  // dependent: left out, still priced (solver.hpp (3))
-    orthDirection(d, q);
-    for (int s = 0; s < q; ++s) r_[s] = d[s];
-    backR(r_);
-    const Scalar t = (rowDot(e, z_) - hi_[e]) / d2;  // either sign
-    for (int s = 0; s < q; ++s) mu_[s] -= t * r_[s];
-    orthMove(t);
-    orthAppend(e, Scalar(1), true, t, d2);
-  }
+  addEqualities(true);
   jrows_ = padded();
   jcols_ = n;
+  addEqualities(false);
   Step out = Step::kCap;
   // Each pass does ≥ 1 iteration or returns: bounded by the cap.
   for (int guard = 0; guard <= IterMax + 1; ++guard) {
