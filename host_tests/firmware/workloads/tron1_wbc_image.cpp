@@ -10,29 +10,13 @@
 #include "replay.hpp"
 #include "wbc_ticks.hpp"
 
-#ifndef KEEL_WBC_SCALAR
-#define KEEL_WBC_SCALAR double
-#endif
-#ifndef KEEL_WBC_TAU_TOL
-#define KEEL_WBC_TAU_TOL 1e-6
-#endif
-
 namespace keel::firmware {
 namespace {
 
 namespace ws = wbc_schedule;
 namespace rec = recorded::tron1;
-template <typename S, int N, int NEq, int NIn>
-using QpSolver = keel::qp::Solver<S, N, NEq, NIn>;
-using Ctrl = keel::wbc::Controller<keel::wbc::Tron1Robot, QpSolver, keel::wbc::DirectForce, KEEL_WBC_SCALAR>;
-
-struct Rec {
-  static constexpr int kFirstTick = rec::kFirstTick, kTicks = rec::kTicks, kTauStride = rec::kTauStride;
-  static constexpr int kFallbackTicks = rec::kFallbackTicks;
-  static constexpr auto& kQ = rec::kQ;
-  static constexpr auto& kV = rec::kV;
-  static constexpr auto& kTau = rec::kTau;
-};
+using Ctrl = keel::wbc::Controller<keel::wbc::Tron1Robot, keel::qp::Solver, keel::wbc::DirectForce, KEEL_WBC_SCALAR>;
+using Rec = Recording<rec::kFirstTick, rec::kTicks, rec::kTauStride, rec::kFallbackTicks, rec::kQ, rec::kV, rec::kTau>;
 
 Ctrl controller;  // static (.bss): Data, Problem, Solver workspaces
 

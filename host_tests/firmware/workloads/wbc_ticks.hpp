@@ -22,7 +22,28 @@
 #include "replay.hpp"
 #include "wbc_schedule.hpp"
 
+// The image's scalar (KEEL_WBC_SCALAR=float for the *_wbc_f32 images, robots.cmake) and its
+// torque tolerance against the recorder's double torques [N·m].
+#ifndef KEEL_WBC_SCALAR
+#define KEEL_WBC_SCALAR double
+#endif
+#ifndef KEEL_WBC_TAU_TOL
+#define KEEL_WBC_TAU_TOL 1e-6
+#endif
+
 namespace keel::firmware {
+
+/// One recording of recorded/<robot>_ticks.hpp as the type runControllerTicks reads:
+/// `using Rec = Recording<rec::kFirstTick, rec::kTicks, rec::kTauStride, rec::kFallbackTicks,
+/// rec::kQ, rec::kV, rec::kTau>;` with rec the recording's namespace.
+template <int FirstTick, int Ticks, int TauStride, int FallbackTicks, const auto& Q, const auto& V, const auto& Tau>
+struct Recording {
+  static constexpr int kFirstTick = FirstTick, kTicks = Ticks, kTauStride = TauStride;
+  static constexpr int kFallbackTicks = FallbackTicks;
+  static constexpr auto& kQ = Q;
+  static constexpr auto& kV = V;
+  static constexpr auto& kTau = Tau;
+};
 
 /// The schedule's initial values (a struct of doubles, e.g. wbc_schedule::G1Initial) from the
 /// recording's bit patterns (recorded/<robot>_ticks.hpp kInitial).
