@@ -16,7 +16,8 @@
 // wake-up path), and the core does not idle between ticks, so its caches, TLB and — on a VM —
 // its physical CPU stay with the controller. Measured on this project's 2-core VM
 // (host_tests/timing/README.md §1): sleeping between ticks made the tick itself ~2× slower than
-// back to back. The price is a core at 100 % (on a laptop: power and heat).
+// back to back on 2026-12-16, ~1.16× on 2026-12-18 (`keel_g1_tick_bench … paced`, §5). The
+// price is a core at 100 % (on a laptop: power and heat).
 #pragma once
 
 #include <cerrno>
