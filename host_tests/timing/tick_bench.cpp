@@ -12,9 +12,9 @@
 //   paced  — each tick starts at the next 1 ms deadline of CLOCK_MONOTONIC (clock_nanosleep with
 //            TIMER_ABSTIME, keel::loop::PosixClock), after a real-time setup of the bench thread
 //            (SCHED_FIFO 80, 256 KiB of stack pre-faulted; each step's outcome printed, a refused
-//            step does not stop the run): the tick as the 1 kHz control loop runs it,
-//            with the core idle between ticks, without the loop's channels and threads (those
-//            are the two-core run's, README §1). 100 000 ticks take 100 s per type.
+//            step does not stop the run): the tick as the 1 kHz control loop runs it, with the
+//            core idle between ticks, without the loop's channels and threads (those are the
+//            two-core run's, host_tests/timing/README.md §1). 100 000 ticks take 100 s per type.
 //
 // Timing: the controller's own Clock hook (CLOCK_MONOTONIC around the whole tick(), ~30 ns a
 // read), so preemption by other jobs on a shared machine shows up in the tail (p99.9, max): run
