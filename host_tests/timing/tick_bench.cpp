@@ -9,8 +9,9 @@
 // Pacing (third argument):
 //   back-to-back (default) — each tick starts as soon as the previous one (and its reference run)
 //            has finished: the core never idles, which is the bench of the tick's cost;
-//   paced  — each tick starts at the next 1 ms deadline of CLOCK_MONOTONIC (clock_nanosleep with
-//            TIMER_ABSTIME, keel::loop::PosixClock), after a real-time setup of the bench thread
+//   paced  — each tick starts at the next 1 ms release of keel::loop::LoopRunner on PosixClock
+//            (clock_nanosleep with TIMER_ABSTIME; the loop's schedule: missed slots skipped,
+//            never caught up), after a real-time setup of the bench thread
 //            (SCHED_FIFO 80, 256 KiB of stack pre-faulted; each step's outcome printed, a refused
 //            step does not stop the run): the tick as the 1 kHz control loop runs it, with the
 //            core idle between ticks, without the loop's channels and threads (those are the
@@ -42,6 +43,7 @@
 #include "cli_number.hpp"
 #include "g1_workload.hpp"
 #include "keel/loop/clock_posix.hpp"
+#include "keel/loop/loop_runner.hpp"
 #include "keel/loop/rt_setup.hpp"
 
 namespace {
@@ -163,24 +165,20 @@ void census(double seconds) {
               at[10], at[20], at[30], at[40], t_star);
 }
 
-/// The 1 ms grid of the paced mode: wait() sleeps until the next deadline. A tick that ends past
-/// its slot moves the grid to the next deadline after now (slots are skipped, not caught up) and
-/// counts as late.
-struct Pacer {
-  static constexpr keel::loop::Nanos kPeriod = 1000000;
-  bool on = false;
-  keel::loop::Nanos next = 0;
-  long late = 0;
-  void wait() {
-    if (!on) return;
-    const keel::loop::Nanos now = keel::loop::PosixClock::now();
-    if (next == 0) next = now + kPeriod;
-    if (now >= next) {
-      ++late;
-      next += ((now - next) / kPeriod + 1) * kPeriod;
-    }
-    keel::loop::PosixClock::waitUntil(next);
-    next += kPeriod;
+/// The paced mode's loop: keel::loop::LoopRunner on PosixClock at its default 1 kHz, with no
+/// state to read and no command to write; its controller is the bench's tick body.
+struct NoIo {
+  struct State {};
+  using Command = State;
+  bool read(State&) { return true; }
+  void write(const Command&) {}
+};
+template <class Body>
+struct BodyStep {
+  Body* body;
+  bool operator()(const NoIo::State&, NoIo::Command&) {
+    (*body)();
+    return true;
   }
 };
 
@@ -201,10 +199,8 @@ int run(const std::string& type, long n, long ref_iters, bool paced) {
                                                    : TickKind::kContactSwitch;
   if (capped) makeQpInfeasible(*c);
   G1Input in;
-  Pacer pacer;
-  pacer.on = paced;
-  const keel::loop::Nanos t_begin = keel::loop::PosixClock::now();
-  while (long(tot.size()) < n) {
+  // One tick of the sequence (and, when it is of the wanted kind, its record and a reference run).
+  auto body = [&] {
     gen->input(k, in);
     if (type == "double" || capped) {
       in.r.right_down = 1;
@@ -221,10 +217,9 @@ int run(const std::string& type, long n, long ref_iters, bool paced) {
     const TickKind kind = classify(*c);
     const Eigen::Map<const Eigen::Matrix<double, kNq, 1>> q(in.q);
     const Eigen::Map<const Eigen::Matrix<double, kNv, 1>> v(in.v);
-    pacer.wait();
     const auto& out = c->tick(q, v);
     ++k;
-    if (kind != want || k < 200) continue;  // warm-up: caches, the first lift-off
+    if (kind != want || k < 200) return;  // warm-up: caches, the first lift-off
     tot.push_back(1e-3 * double(out.t_total_ns));
     upd.push_back(1e-3 * double(out.t_update_ns));
     asmb.push_back(1e-3 * double(out.t_assemble_ns));
@@ -234,18 +229,34 @@ int run(const std::string& type, long n, long ref_iters, bool paced) {
     max_iters = std::max<long>(max_iters, out.qp_iterations);
     if (out.status != keel::wbc::ControllerStatus::kOk) ++not_ok;
     if (qpStoppedAtCap(*c, out)) ++at_cap;
+  };
+  using Step = BodyStep<decltype(body)>;
+  using Runner = keel::loop::LoopRunner<keel::loop::PosixClock, NoIo, Step>;
+  keel::loop::PosixClock clock;
+  NoIo io;
+  Step step{&body};
+  auto runner = paced ? std::make_unique<Runner>(clock, io, step, keel::loop::LoopConfig{}, NoIo::Command{}) : nullptr;
+  const keel::loop::Nanos t_begin = keel::loop::PosixClock::now();
+  while (long(tot.size()) < n) {
+    if (runner)
+      runner->tick();
+    else
+      body();
   }
   const Stats t = stats(tot), u = stats(upd), a = stats(asmb), s = stats(qp), r = stats(ref);
   std::printf("%-7s n=%ld  tick median %6.1f  p99 %6.1f  p99.9 %7.1f  max %8.1f  mean %6.1f us | update %5.1f  "
               "assembly %5.1f  QP %5.1f (medians) | QP iterations mean %.2f max %ld | not ok %ld\n",
               type.c_str(), n, t.median, t.p99, t.p999, t.max, t.mean, u.median, a.median, s.median,
               double(iters) / double(n), max_iters, not_ok);
-  // Paced: k ticks on a 1 ms grid span at least k − 1 periods (late slots only add to it).
+  // Paced: k ticks on a 1 ms grid span at least k − 1 periods (missed slots only add to it).
   const double span_ms = 1e-6 * double(keel::loop::PosixClock::now() - t_begin);
   const bool pacing_ok = !paced || span_ms >= double(k - 1);
-  if (paced)
-    std::printf("        paced at 1 kHz: %ld ticks (warm-up included) in %.0f ms, %ld ended past their slot%s\n", k,
-                span_ms, pacer.late, pacing_ok ? "" : " -- NOT PACED (less than one period per tick)");
+  if (runner)
+    std::printf("        paced at 1 kHz: %ld ticks (warm-up included) in %.0f ms, %llu deadline misses, %llu missed "
+                "slots%s\n",
+                k, span_ms, static_cast<unsigned long long>(runner->counters().deadline_misses),
+                static_cast<unsigned long long>(runner->counters().missed_slots),
+                pacing_ok ? "" : " -- NOT PACED (less than one period per tick)");
   std::printf("        reference (constant work, interleaved): median %6.1f  p99 %6.1f  p99.9 %7.1f  max %8.1f us | "
               "tick / reference: median %.2f  p99 %.2f  p99.9 %.2f\n",
               r.median, r.p99, r.p999, r.max, t.median / r.median, t.p99 / r.p99, t.p999 / r.p999);
